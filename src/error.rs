@@ -1,0 +1,32 @@
+//! Error type shared by the library: every failure names what is wrong and where.
+
+/// An error of the library. Input errors (`Input`) map to exit code 2 in the CLI,
+/// runtime failures (`Diverged`) to exit code 1.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Bad input: a file, field, flag or value. The message names the field and the problem.
+    #[error("{0}")]
+    Input(String),
+    /// A computation that could not go on (divergence, singularity); the message gives
+    /// the time and state where it stopped.
+    #[error("{0}")]
+    Diverged(String),
+    /// An I/O failure, with the path involved.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path that failed.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// Shorthand for an input error naming `field`.
+    pub fn input(field: &str, problem: impl std::fmt::Display) -> Self {
+        Error::Input(format!("{field}: {problem}"))
+    }
+}
+
+/// Result alias of the library.
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,36 @@
+//! # muav — manipulating unmanned aerial vehicles
+//!
+//! Modelling, control, simulation and Lyapunov stability analysis of a multirotor carrying a
+//! robot arm that touches its environment, after *Dynamic Stability and Control of a
+//! Manipulating Unmanned Aerial Vehicle* (see `shared/reference/paper.md`) and the project
+//! specification.
+//!
+//! The modules follow the paper's architecture, each depending only on those above it:
+//!
+//! | layer | module | holds |
+//! |---|---|---|
+//! | algebra | [`scalar`], [`spatial`] | the scalar trait (f64 or dual numbers), Featherstone spatial algebra |
+//! | model | [`model`] | the immutable rigid-body tree on a floating base, rotors, model files |
+//! | dynamics | [`dynamics`] | RNEA, CRBA, ABA, kinematic matrix V(q), frame kinematics, coupling wrench |
+//! | plant parts | [`vehicle`], [`environment`] | rotors and mixer; wall contact |
+//! | control | [`control`] | position/attitude loops, joint loop with IK, impedance and force control |
+//! | closed loop | [`closed_loop`] | the one right-hand side every analysis shares |
+//! | integration | [`ode`] | Dormand–Prince 5(4) with dense output and events |
+//! | analysis | [`lyapunov`] | Lyapunov spectra, vectors, reference systems, sweeps |
+//! | scenarios | [`scenario`] | the paper's scenarios and scenario files |
+//! | output | [`output`] | CSV, JSON and PNG plots |
+#![warn(missing_docs)]
+
+pub mod closed_loop;
+pub mod control;
+pub mod dynamics;
+pub mod environment;
+pub mod error;
+pub mod lyapunov;
+pub mod model;
+pub mod ode;
+pub mod output;
+pub mod scalar;
+pub mod scenario;
+pub mod spatial;
+pub mod vehicle;

@@ -1,0 +1,2 @@
+//! The `muav` command-line program: a thin shell over the library.
+fn main() {}
