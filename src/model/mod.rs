@@ -1,1 +1,93 @@
-//! (under construction)
+//! The immutable description of a manipulating UAV's multibody system: a rigid-body tree on a
+//! floating base (the vehicle), with revolute and prismatic joints and named frames (the tip).
+//!
+//! Bodies are numbered in topological order: body 0 is the floating base (the vehicle, frame B
+//! at its centre of mass, SPEC §1), body `i ≥ 1` is carried by link `i − 1` of [`Model::links`],
+//! whose parent body index is smaller than `i`. The model never changes during a run; the
+//! per-evaluation buffers live in [`crate::dynamics::Workspace`].
+
+mod body;
+mod paper;
+mod validate;
+
+pub use body::{Body, Frame, Joint, JointKind, Link};
+pub use paper::PaperParameters;
+pub use validate::Warning;
+
+use crate::spatial::Vec3;
+
+/// A rigid-body tree on a floating base.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The floating base (the multirotor vehicle), frame B at its centre of mass.
+    pub base: Body,
+    /// The arm's links in topological order; link `k` carries body `k + 1`.
+    pub links: Vec<Link>,
+    /// Named frames fixed to bodies (the end effector "tip" first by convention).
+    pub frames: Vec<Frame>,
+    /// Gravitational acceleration g (m/s²) along world −z.
+    pub gravity: f64,
+}
+
+impl Model {
+    /// Number of joints n (one degree of freedom each).
+    pub fn n_joints(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Number of bodies, base included.
+    pub fn n_bodies(&self) -> usize {
+        self.links.len() + 1
+    }
+
+    /// Dimension of the generalized velocity `ν = [p, q, r, u, v, w, b…]`: 6 + n.
+    pub fn nv(&self) -> usize {
+        6 + self.links.len()
+    }
+
+    /// Dimension of the state `X = [φ, θ, ψ, x, y, z, a…, p, q, r, u, v, w, b…]` (paper eq. 8).
+    pub fn n_state(&self) -> usize {
+        2 * self.nv()
+    }
+
+    /// Parent body index of body `i ≥ 1`.
+    pub fn parent(&self, body: usize) -> usize {
+        self.links[body - 1].parent
+    }
+
+    /// Total mass of all bodies.
+    pub fn total_mass(&self) -> f64 {
+        self.base.mass + self.links.iter().map(|l| l.body.mass).sum::<f64>()
+    }
+
+    /// Index of the frame called `name`.
+    pub fn frame_index(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// The names of the state entries, in the order of paper eq. (8); joint entries are
+    /// `a`/`b` for a single joint and `a1…`/`b1…` for several.
+    pub fn state_names(&self) -> Vec<String> {
+        let n = self.n_joints();
+        let joint = |p: &str, k: usize| {
+            if n == 1 {
+                p.to_string()
+            } else {
+                format!("{p}{}", k + 1)
+            }
+        };
+        let mut names: Vec<String> = ["phi", "theta", "psi", "x", "y", "z"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        names.extend((0..n).map(|k| joint("a", k)));
+        names.extend(["p", "q", "r", "u", "v", "w"].iter().map(|s| s.to_string()));
+        names.extend((0..n).map(|k| joint("b", k)));
+        names
+    }
+
+    /// A frame's position in its body, as given.
+    pub fn frame_position(&self, frame: usize) -> Vec3<f64> {
+        self.frames[frame].position
+    }
+}
