@@ -1,1 +1,43 @@
-//! (under construction)
+//! Rigid-body dynamics of the floating-base tree, each algorithm a plain function over the
+//! immutable [`Model`](crate::model::Model) and a preallocated [`Workspace`].
+//!
+//! Conventions (SPEC §1): configuration `q = [φ, θ, ψ, x, y, z, a…]`, generalized velocity
+//! (quasi-velocity) `ν = [p, q, r, u, v, w, b…]` with body-frame angular and linear velocity of
+//! the vehicle, generalized force `τ = [torque about body x, y, z; force along body x, y, z;
+//! joint torques]`. The equations of motion are paper eq. (5) in robotics form:
+//! `q̇ = V(q) ν`, `M(q) ν̇ + h(q, ν) = τ`.
+//!
+//! | function | computes |
+//! |---|---|
+//! | [`rnea`] | inverse dynamics τ(q, ν, ν̇) (recursive Newton–Euler) |
+//! | [`crba`] | mass matrix M(q) (composite rigid body) |
+//! | [`aba`] | forward dynamics ν̇ (articulated body, floating base) |
+//! | [`forward_dynamics`] | forward dynamics by the faster method for small trees |
+//! | [`kinematic_matrix`], [`euler_rate_matrix`] | V(q) for ZYX Euler angles |
+//! | [`state_derivative`] | Ẋ = f(X, τ) of paper eqs. (7)–(9) |
+//! | [`frame_position`], [`frame_velocity`], [`frame_jacobian`] | tip kinematics |
+//! | [`coupling_wrench`] | the arm's wrench on the vehicle (paper eqs. 11–16) |
+
+mod aba;
+mod cholesky;
+mod coupling;
+mod crba;
+mod euler;
+mod forward;
+mod frames;
+mod jacobian;
+mod kinematics;
+mod rnea;
+mod workspace;
+
+pub use aba::aba;
+pub use cholesky::{cholesky_factor, cholesky_solve};
+pub use coupling::coupling_wrench;
+pub use crba::crba;
+pub use euler::{euler_rate_matrix, kinematic_matrix};
+pub use forward::{forward_dynamics, forward_dynamics_crba, nonlinear_effects, state_derivative};
+pub use frames::{frame_jacobian, frame_position, frame_velocity};
+pub use jacobian::{StateJacobian, state_jacobian_fd};
+pub use kinematics::{joint_transforms, velocities};
+pub use rnea::rnea;
+pub use workspace::Workspace;

@@ -1,0 +1,72 @@
+//! In-place Cholesky factorisation and solve for small dense symmetric positive-definite
+//! matrices (row-major), allocation-free and generic over the scalar.
+
+use crate::scalar::Scalar;
+
+/// Factors the row-major `n × n` matrix `a = L Lᵀ` in place (lower triangle holds L; the
+/// strict upper triangle is left untouched). Returns `false` if `a` is not positive definite.
+pub fn cholesky_factor<T: Scalar>(a: &mut [T], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if !(d.val() > 0.0) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        let inv = d.recip();
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = s * inv;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ x = b` in place (`b` becomes x) with the factor from [`cholesky_factor`].
+pub fn cholesky_solve<T: Scalar>(l: &[T], n: usize, b: &mut [T]) {
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i * n + k] * b[k];
+        }
+        b[i] = s / l[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= l[k * n + i] * b[k];
+        }
+        b[i] = s / l[i * n + i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_spd_system() {
+        let a0 = [4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0];
+        let mut a = a0;
+        assert!(cholesky_factor(&mut a, 3));
+        let x = [0.3, -1.2, 2.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                b[i] += a0[i * 3 + j] * x[j];
+            }
+        }
+        cholesky_solve(&a, 3, &mut b);
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14);
+        }
+        let mut bad = [1.0, 2.0, 2.0, 1.0];
+        assert!(!cholesky_factor(&mut bad, 2));
+    }
+}

@@ -1,0 +1,34 @@
+//! The coupling wrench between arm and vehicle (paper eqs. 11–16, SPEC §3).
+
+use super::rnea::{gravity_in_base, rnea_passes};
+use super::{Workspace, joint_transforms, velocities};
+use crate::model::Model;
+use crate::scalar::Scalar;
+use crate::spatial::{Force, Motion};
+
+/// The wrench the arm exerts on the vehicle, about the body origin in body axes, gravity
+/// included, by the Newton–Euler recursion (paper eqs. 11–16): outward from the vehicle's twist
+/// and acceleration (`nu[..6]`, `nudot[..6]`) through the joints' angles, rates and
+/// accelerations, then inward summing each link's inertial and gravity forces. It is minus the
+/// wrench the vehicle transmits through the arm's root joints.
+///
+/// Consistency (tested): with `nudot` from forward dynamics, the vehicle's own Newton–Euler
+/// equation `I₀ a₀ + v₀ ×* I₀ v₀ = τ₀ + coupling` holds, where `a₀` includes gravity.
+pub fn coupling_wrench<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    nu: &[T],
+    nudot: &[T],
+) -> Force<T> {
+    joint_transforms(model, ws, q);
+    velocities(model, ws, nu);
+    let mut scratch = std::mem::take(&mut ws.scratch);
+    rnea_passes(model, ws, nu, nudot, &mut scratch);
+    ws.scratch = scratch;
+    let a0 = Motion::from_slice(&nudot[..6]) - gravity_in_base(model, ws);
+    let v0 = ws.v[0];
+    let i0 = ws.inertia[0];
+    let own = i0.mul_motion(&a0) + v0.cross_force(&i0.mul_motion(&v0));
+    own - ws.f[0]
+}

@@ -1,0 +1,59 @@
+//! Recursive Newton–Euler algorithm (inverse dynamics) on the floating base.
+
+use super::{Workspace, joint_transforms, velocities};
+use crate::model::Model;
+use crate::scalar::Scalar;
+use crate::spatial::{Motion, Vec3};
+
+/// Gravity as a spatial acceleration in vehicle coordinates: `(0, Rᵀ (0, 0, −g))`.
+#[inline(always)]
+pub(crate) fn gravity_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>) -> Motion<T> {
+    let g = Vec3::new(T::zero(), T::zero(), T::c(-model.gravity));
+    Motion::new(Vec3::zeros(), ws.rot.tr_mul(&g))
+}
+
+/// Inverse dynamics: the generalized force `τ = M(q) ν̇ + h(q, ν)` that produces the
+/// generalized acceleration `nudot` (Featherstone Table 5.1 with the floating base as body 0;
+/// gravity enters as the fictitious base acceleration `−a_g`). Equivalent to the paper's
+/// Newton–Euler recursion, eqs. (11)–(15), extended to the vehicle.
+pub fn rnea<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    nu: &[T],
+    nudot: &[T],
+    tau: &mut [T],
+) {
+    joint_transforms(model, ws, q);
+    velocities(model, ws, nu);
+    rnea_passes(model, ws, nu, nudot, tau);
+}
+
+/// The forward and backward passes of [`rnea`], for kinematics already computed.
+pub(crate) fn rnea_passes<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    nu: &[T],
+    nudot: &[T],
+    tau: &mut [T],
+) {
+    let ag = gravity_in_base(model, ws);
+    ws.a[0] = Motion::from_slice(&nudot[..6]) - ag;
+    let v0 = ws.v[0];
+    ws.f[0] = ws.inertia[0].mul_motion(&ws.a[0]) + v0.cross_force(&ws.inertia[0].mul_motion(&v0));
+    for i in 1..ws.nb {
+        let ap = ws.a[ws.parent[i]];
+        let vi = ws.v[i];
+        let sq = ws.s[i] * nu[5 + i];
+        ws.a[i] = ws.xup[i].apply_motion(&ap) + ws.s[i] * nudot[5 + i] + vi.cross_motion(&sq);
+        let ii = ws.inertia[i];
+        ws.f[i] = ii.mul_motion(&ws.a[i]) + vi.cross_force(&ii.mul_motion(&vi));
+    }
+    for i in (1..ws.nb).rev() {
+        tau[5 + i] = ws.s[i].dot(&ws.f[i]);
+        let fp = ws.xup[i].inv_apply_force(&ws.f[i]);
+        let p = ws.parent[i];
+        ws.f[p] += fp;
+    }
+    ws.f[0].write_to(tau);
+}
