@@ -1,1 +1,21 @@
-//! (under construction)
+//! The multirotor: rotors, the paper's eq. (4) mixer, wrench allocation with saturation and
+//! the optional motor lag (SPEC §2, §4.7).
+//!
+//! Rotor `i` at body position `r_i` with unit axis `a_i` pushes `F_i = k_T w_i²` along `a_i`
+//! and twists the body by `s_i k_Q w_i² a_i` ([`Spin::reaction_sign`] `s_i`). The body wrench
+//! `[U1, tau_x, tau_y, tau_z]` (thrust along body z, torque about the centre of mass) is
+//! `B F` with the allocation matrix `B` of [`RotorSet`]; for the paper's "+" quad this is
+//! eq. (4) with `tau_x = L·U2`, `tau_y = L·U3`, `tau_z = (k_Q/k_T)·U4`.
+//!
+//! Everything on the closed-loop right-hand side is generic over [`crate::scalar::Scalar`]
+//! so that the Lyapunov analysis can differentiate it with dual numbers.
+
+mod allocation;
+pub mod mixer;
+mod motor_lag;
+mod rotor;
+mod rotor_set;
+
+pub use allocation::Allocation;
+pub use rotor::{Aero, Rotor, Spin};
+pub use rotor_set::{DEFAULT_W_MAX, MAX_ROTORS, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};

@@ -1,0 +1,142 @@
+//! A plane wall fixed in the world (SPEC §5).
+
+use nalgebra::Vector3;
+
+use crate::error::{Error, Result};
+use crate::scalar::Scalar;
+
+/// Default regularisation speed of the Coulomb friction (m/s): below about this tangential
+/// speed the friction force grows linearly instead of jumping.
+pub const DEFAULT_FRICTION_VELOCITY: f64 = 1e-3;
+
+/// Paper §5: wall stiffness k_e (N/m).
+pub const PAPER_WALL_STIFFNESS: f64 = 100.0;
+
+/// A plane fixed in the world, given by a point on it and its unit normal pointing out of the
+/// wall into free space, with stiffness `k_e`, optional normal damping `d` and optional
+/// Coulomb friction coefficient `mu` (SPEC §5, paper eq. 18).
+///
+/// Fields are private so that a wall always holds validated values; build with [`Wall::new`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wall {
+    point: [f64; 3],
+    normal: [f64; 3],
+    stiffness: f64,
+    damping: f64,
+    friction: f64,
+    friction_velocity: f64,
+}
+
+impl Wall {
+    /// A frictionless, undamped wall through `point` with outward `normal` (normalised) and
+    /// stiffness `k_e ≥ 0`. Errors name the field: `point` or `normal` not finite, `normal`
+    /// zero, `stiffness` negative or not finite.
+    pub fn new(point: [f64; 3], normal: [f64; 3], stiffness: f64) -> Result<Self> {
+        if point.iter().any(|x| !x.is_finite()) {
+            return Err(Error::input(
+                "point",
+                format!("must be finite, got {point:?}"),
+            ));
+        }
+        let n = Vector3::from(normal);
+        let norm = n.norm();
+        if !norm.is_finite() {
+            return Err(Error::input(
+                "normal",
+                format!("must be finite, got {normal:?}"),
+            ));
+        }
+        if norm < 1e-12 {
+            return Err(Error::input(
+                "normal",
+                format!("must be non-zero, got {normal:?}"),
+            ));
+        }
+        non_negative("stiffness", stiffness)?;
+        Ok(Wall {
+            point,
+            normal: (n / norm).into(),
+            stiffness,
+            damping: 0.0,
+            friction: 0.0,
+            friction_velocity: DEFAULT_FRICTION_VELOCITY,
+        })
+    }
+
+    /// The paper's wall: plane `x = x_wall` facing −x (the vehicle approaches from smaller x),
+    /// k_e = 100 N/m.
+    pub fn paper(x_wall: f64) -> Result<Self> {
+        Wall::new([x_wall, 0.0, 0.0], [-1.0, 0.0, 0.0], PAPER_WALL_STIFFNESS)
+    }
+
+    /// The same wall with normal damping `d ≥ 0` (N·s/m).
+    pub fn with_damping(mut self, damping: f64) -> Result<Self> {
+        non_negative("damping", damping)?;
+        self.damping = damping;
+        Ok(self)
+    }
+
+    /// The same wall with Coulomb friction coefficient `mu ≥ 0`, regularised below the
+    /// tangential speed `v_eps > 0` (m/s; [`DEFAULT_FRICTION_VELOCITY`] is a sensible choice).
+    pub fn with_friction(mut self, mu: f64, v_eps: f64) -> Result<Self> {
+        non_negative("friction", mu)?;
+        if !(v_eps.is_finite() && v_eps > 0.0) {
+            return Err(Error::input(
+                "friction_velocity",
+                format!("must be finite and > 0, got {v_eps}"),
+            ));
+        }
+        self.friction = mu;
+        self.friction_velocity = v_eps;
+        Ok(self)
+    }
+
+    /// A point on the wall (world, m).
+    pub fn point(&self) -> [f64; 3] {
+        self.point
+    }
+    /// Unit normal out of the wall into free space (world).
+    pub fn normal(&self) -> [f64; 3] {
+        self.normal
+    }
+    /// Stiffness k_e (N/m).
+    pub fn stiffness(&self) -> f64 {
+        self.stiffness
+    }
+    /// Normal damping d (N·s/m).
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+    /// Coulomb friction coefficient mu.
+    pub fn friction(&self) -> f64 {
+        self.friction
+    }
+    /// Friction regularisation speed v_eps (m/s).
+    pub fn friction_velocity(&self) -> f64 {
+        self.friction_velocity
+    }
+
+    /// Penetration depth `(point − tip) · n` (m): positive inside the wall, for any scalar.
+    pub fn penetration<T: Scalar>(&self, tip: &Vector3<T>) -> T {
+        (0..3)
+            .map(|k| (T::c(self.point[k]) - tip[k]) * self.normal[k])
+            .fold(T::zero(), |acc, x| acc + x)
+    }
+
+    /// Event function for the integrator: the penetration depth of the tip (m); contact
+    /// begins and ends where it crosses zero.
+    pub fn depth(&self, tip: &[f64; 3]) -> f64 {
+        self.penetration(&Vector3::from(*tip))
+    }
+}
+
+fn non_negative(field: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            field,
+            format!("must be finite and >= 0, got {x}"),
+        ))
+    }
+}

@@ -1,0 +1,134 @@
+//! Rotor allocation with saturation (SPEC §4.7), generic over the scalar type.
+
+use nalgebra::Vector3;
+
+use super::rotor_set::{MAX_ROTORS, RotorSet};
+use crate::scalar::Scalar;
+
+/// Result of allocating a commanded wrench to the rotors: rotor forces and speeds after
+/// saturation, and the wrench they actually produce. Fixed capacity, no heap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Allocation<T: Scalar> {
+    /// Number of rotors n; entries beyond `n` of the arrays are zero.
+    pub n: usize,
+    /// Rotor forces before the clamp, `B⁺ [U1, tau]` (N).
+    pub force_unclamped: [T; MAX_ROTORS],
+    /// Rotor forces after the clamp `0 ≤ F_i ≤ k_T w_max²` (N).
+    pub force: [T; MAX_ROTORS],
+    /// Rotor speeds `w_i = sqrt(F_i / k_T)` (rad/s).
+    pub speed: [T; MAX_ROTORS],
+    /// Whether rotor i hit a limit (its force then carries no derivative).
+    pub saturated: [bool; MAX_ROTORS],
+    /// Produced body force `Σ F_i a_i` (N, body axes).
+    pub body_force: Vector3<T>,
+    /// Produced body torque about the centre of mass (N·m, body axes).
+    pub body_torque: Vector3<T>,
+}
+
+impl<T: Scalar> Allocation<T> {
+    /// The produced wrench `[U1, tau_x, tau_y, tau_z]`, U1 the thrust along body z.
+    pub fn wrench(&self) -> [T; 4] {
+        [
+            self.body_force.z,
+            self.body_torque.x,
+            self.body_torque.y,
+            self.body_torque.z,
+        ]
+    }
+    /// The saturated rotor forces `F_1 … F_n`.
+    pub fn forces(&self) -> &[T] {
+        &self.force[..self.n]
+    }
+    /// The rotor speeds `w_1 … w_n`.
+    pub fn speeds(&self) -> &[T] {
+        &self.speed[..self.n]
+    }
+    /// Whether any rotor is at a limit.
+    pub fn any_saturated(&self) -> bool {
+        self.saturated[..self.n].iter().any(|&s| s)
+    }
+}
+
+impl RotorSet {
+    /// Rotor forces (no clamp) that produce the wrench `[U1, tau_x, tau_y, tau_z]`:
+    /// `F = B⁺ wrench` (the exact inverse of eq. (4) for the paper's quad, least-norm for
+    /// more rotors). Entries beyond n are zero.
+    pub fn forces_for_wrench<T: Scalar>(&self, wrench: &[T; 4]) -> [T; MAX_ROTORS] {
+        let mut f = [T::zero(); MAX_ROTORS];
+        for (fi, row) in f.iter_mut().zip(self.b_pinv.iter()).take(self.len()) {
+            *fi = wrench[0] * row[0] + wrench[1] * row[1] + wrench[2] * row[2] + wrench[3] * row[3];
+        }
+        f
+    }
+
+    /// Body force and torque (body axes, about the centre of mass) of rotor forces
+    /// `forces[..n]`: `Σ F_i a_i` and `Σ F_i (r_i × a_i + s_i (k_Q/k_T) a_i)`.
+    pub fn wrench_of_forces<T: Scalar>(&self, forces: &[T]) -> (Vector3<T>, Vector3<T>) {
+        let mut force = Vector3::zeros();
+        let mut torque = Vector3::zeros();
+        for ((&fi, dir), arm) in forces
+            .iter()
+            .zip(self.force_dir.iter())
+            .zip(self.torque_arm.iter())
+            .take(self.len())
+        {
+            force += dir.map(T::c) * fi;
+            torque += arm.map(T::c) * fi;
+        }
+        (force, torque)
+    }
+
+    /// Body force and torque produced by rotors turning at `speeds[..n]`: `F_i = k_T w_i²`
+    /// (used with the motor lag, where the speeds are states).
+    pub fn wrench_of_speeds<T: Scalar>(&self, speeds: &[T]) -> (Vector3<T>, Vector3<T>) {
+        let mut f = [T::zero(); MAX_ROTORS];
+        for (fi, &w) in f.iter_mut().zip(speeds.iter()).take(self.len()) {
+            *fi = w * w * self.k_t();
+        }
+        self.wrench_of_forces(&f[..self.len()])
+    }
+
+    /// Allocation with saturation (SPEC §4.7): from the commanded thrust `u1` along body z and
+    /// body torque `tau`, the rotor forces `F = B⁺ [u1, tau]`, clamped to
+    /// `0 ≤ F_i ≤ k_T w_max²`, the speeds `w_i = sqrt(F_i / k_T)` and the wrench actually
+    /// produced.
+    ///
+    /// For dual numbers the clamp compares real parts; a clamped force is a constant (zero
+    /// derivative). A zero force gives `w = 0` with zero derivative (never the infinite slope
+    /// of `sqrt` at 0).
+    pub fn allocate<T: Scalar>(&self, u1: T, tau: &Vector3<T>) -> Allocation<T> {
+        let n = self.len();
+        let f_max = self.f_max();
+        let force_unclamped = self.forces_for_wrench(&[u1, tau.x, tau.y, tau.z]);
+        let mut force = [T::zero(); MAX_ROTORS];
+        let mut speed = [T::zero(); MAX_ROTORS];
+        let mut saturated = [false; MAX_ROTORS];
+        for i in 0..n {
+            let f = force_unclamped[i];
+            let (fc, sat) = if f.val() <= 0.0 {
+                (T::zero(), f.val() < 0.0)
+            } else if f.val() >= f_max {
+                (T::c(f_max), f.val() > f_max)
+            } else {
+                (f, false)
+            };
+            force[i] = fc;
+            saturated[i] = sat;
+            speed[i] = if fc.val() > 0.0 {
+                (fc / self.k_t()).sqrt()
+            } else {
+                T::zero()
+            };
+        }
+        let (body_force, body_torque) = self.wrench_of_forces(&force[..n]);
+        Allocation {
+            n,
+            force_unclamped,
+            force,
+            speed,
+            saturated,
+            body_force,
+            body_torque,
+        }
+    }
+}
