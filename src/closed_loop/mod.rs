@@ -1,1 +1,20 @@
-//! (under construction)
+//! The closed loop: plant (multibody dynamics, rotors, wall) + controllers (SPEC §4) as ONE
+//! right-hand side, generic over the scalar, shared by simulation, linearization and the
+//! Lyapunov analysis.
+//!
+//! State layout (SPEC §4.8; [`StateLayout`] gives offsets and names): the plant state of
+//! paper eq. (8), then the integrals of the position errors (x, y, z), of the attitude errors
+//! (φ, θ, ψ) and of the joint error(s), then the impedance filter (c, ċ), then, with motor
+//! lag on, the rotor speeds: 23 states for the default model.
+
+mod config;
+mod jacobian;
+mod layout;
+mod rhs;
+mod signals;
+
+pub use config::{ClosedLoop, ControllerOptions, ImpedanceMode, JointReferenceMode, References};
+pub use jacobian::ClosedLoopJacobian;
+pub use layout::StateLayout;
+pub use rhs::ClosedLoopWorkspace;
+pub use signals::Signals;

@@ -61,7 +61,7 @@ mod tests {
     #[test]
     fn euler_rates_reproduce_body_rates() {
         // finite-difference the rotation along the Euler-rate direction: R^T Ṙ = [ω]×
-        let (phi, theta, psi) = (0.3, -0.4, 0.9);
+        let (phi, theta, psi): (f64, f64, f64) = (0.3, -0.4, 0.9);
         let om = Vec3::new(0.2, -0.5, 0.7);
         let w = euler_rate_matrix(phi, theta).unwrap();
         let rate = w * om;

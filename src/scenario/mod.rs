@@ -1,1 +1,16 @@
-//! (under construction)
+//! The paper's scenarios (SPEC §6) and their simulation: a [`Scenario`] carries every
+//! parameter (model, rotors, wall, gains, options, references, initial state, tolerances,
+//! duration, output rate); [`simulate`] runs it with the Dormand–Prince integrator, locating
+//! wall contact onset and exit as events, sampling the dense output at a fixed rate and
+//! computing the summary of SPEC §8.
+
+mod builtin;
+mod definition;
+mod metrics;
+mod run;
+mod summary;
+
+pub use builtin::{BUILTIN, builtin, builtin_names};
+pub use definition::{InitialState, Scenario, SolverSettings};
+pub use run::{RunResult, SampleSink, TimeSeries, simulate, timeseries_columns};
+pub use summary::Summary;

@@ -1,0 +1,297 @@
+//! The one closed-loop right-hand side (SPEC §4), generic over the scalar.
+
+use super::{ClosedLoop, ImpedanceMode, JointReferenceMode, Signals};
+use crate::control::attitude::attitude_torque;
+use crate::control::impedance::correction_acceleration;
+use crate::control::joint::{inverse_kinematics, joint_torque};
+use crate::control::position::{commanded_acceleration, thrust_and_attitude};
+use crate::dynamics::{
+    Workspace, coupling_wrench, euler_rate_matrix, frame_jacobian, frame_position, frame_velocity,
+    joint_transforms, state_derivative, velocities,
+};
+use crate::error::Result;
+use crate::scalar::Scalar;
+use crate::spatial::Vec3;
+use crate::vehicle::{MAX_ROTORS, mixer};
+
+/// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
+#[derive(Clone, Debug)]
+pub struct ClosedLoopWorkspace<T: Scalar> {
+    /// The multibody workspace.
+    pub dynamics: Workspace<T>,
+    jac: Vec<T>,
+    tau: Vec<T>,
+    nudot_ref: Vec<T>,
+    /// The signals of the last evaluation.
+    pub signals: Signals,
+}
+
+impl<T: Scalar> ClosedLoopWorkspace<T> {
+    /// Allocates the buffers for `sys`.
+    pub fn new(sys: &ClosedLoop) -> Self {
+        let nv = sys.model.nv();
+        Self {
+            dynamics: Workspace::new(&sys.model),
+            jac: vec![T::zero(); 6 * nv],
+            tau: vec![T::zero(); nv],
+            nudot_ref: vec![T::zero(); nv],
+            signals: Signals::default(),
+        }
+    }
+}
+
+fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
+    Vec3::new(s[0], s[1], s[2])
+}
+
+impl ClosedLoop {
+    /// The closed-loop state derivative `ẋ = F(t, x)`: references, wall contact, impedance
+    /// filter, joint reference (IK or direct) and joint PID (eq. 22), position loop with
+    /// eq. (24), attitude loop, optional coupling and contact feed-forward, rotor allocation
+    /// with saturation, and the multibody dynamics with the contact force mapped through the
+    /// tip Jacobian. Fills `ws.signals`. Allocation-free.
+    pub fn rhs<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        dx: &mut [T],
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) -> Result<()> {
+        let m = &self.model;
+        let lay = &self.layout;
+        let n = m.n_joints();
+        let nv = 6 + n;
+        let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
+        let g = m.gravity;
+        let mass = m.total_mass();
+        let (phi, theta) = (q[0], q[1]);
+        let eta = v3(&q[..3]);
+        let pos = v3(&q[3..6]);
+        let omega = v3(&nu[..3]);
+        let v_body = v3(&nu[3..6]);
+
+        // plant kinematics
+        let d = &mut ws.dynamics;
+        joint_transforms(m, d, q);
+        velocities(m, d, nu);
+        let rot = d.rotation();
+        let v_world = rot * v_body;
+        let eta_dot = euler_rate_matrix(phi, theta)? * omega;
+        let tip = frame_position(m, d, &pos, self.tip_frame);
+        let tip_v = frame_velocity(m, d, self.tip_frame);
+
+        // wall contact (SPEC §5)
+        let (f_world, f_meas, n_wall, depth) = match &self.wall {
+            Some(w) => {
+                let c = w.contact(&tip, &tip_v);
+                let nw = w.normal();
+                (
+                    c.force,
+                    c.normal_force,
+                    Vec3::new(nw[0], nw[1], nw[2]),
+                    c.depth.val(),
+                )
+            }
+            None => (Vec3::zeros(), T::zero(), Vec3::zeros(), 0.0),
+        };
+
+        // references
+        let pr = self.references.position.map(|s| s.eval(t));
+        let p_ref = Vec3::new(pr[0][0], pr[1][0], pr[2][0]);
+        let v_ref = Vec3::new(pr[0][1], pr[1][1], pr[2][1]);
+        let psi_r = self.references.yaw;
+        let [xr, xr_d, xr_dd] = self.references.tip_x.eval(t);
+
+        // impedance filter (eqs. 17–21, 25)
+        let (c, c_dot) = (x[lay.impedance], x[lay.impedance + 1]);
+        let e_imp = match self.options.impedance {
+            ImpedanceMode::Trajectory => -f_meas,
+            ImpedanceMode::Force { f_d } => T::c(f_d) - f_meas,
+        };
+        let c_ddot = correction_acceleration(&self.gains.impedance, c, c_dot, e_imp);
+        let x_d = c + xr;
+        let x_d_dot = c_dot + xr_d;
+
+        // joint reference and joint loop (eq. 22)
+        let tau = &mut ws.tau;
+        let nudot_ref = &mut ws.nudot_ref;
+        nudot_ref.iter_mut().for_each(|v| *v = T::zero());
+        let mut joint_ref0 = 0.0;
+        let mut joint_torque0 = 0.0;
+        for k in 0..n {
+            let (a_d, a_d_dot, a_dd) = match &self.options.joint_reference {
+                JointReferenceMode::InverseKinematics => {
+                    let x_t = x_d + p_ref[0];
+                    let x_t_dot = x_d_dot + v_ref[0];
+                    let r = inverse_kinematics(
+                        self.arm_length,
+                        theta,
+                        eta_dot[1],
+                        x_t,
+                        x_t_dot,
+                        T::c(xr_dd),
+                        pos[0],
+                        v_world[0],
+                    );
+                    (r.angle, r.rate, r.accel_ref)
+                }
+                JointReferenceMode::Direct(sig) => {
+                    let [a, ad, add] = sig[k].eval(t);
+                    (T::c(a), T::c(ad), T::c(add))
+                }
+            };
+            let e = a_d - q[6 + k];
+            dx[lay.int_joint + k] = e;
+            let ta = joint_torque(
+                &self.gains.joint,
+                e,
+                x[lay.int_joint + k],
+                a_d_dot - nu[6 + k],
+            );
+            tau[6 + k] = ta;
+            nudot_ref[6 + k] = a_dd;
+            if k == 0 {
+                joint_ref0 = a_d.val();
+                joint_torque0 = ta.val();
+            }
+        }
+
+        // position loop (SPEC §4.1) with contact-wrench feed-forward (§4.6)
+        let e_pos = p_ref.map(T::c) - pos;
+        let ie_pos = v3(&x[lay.int_position..]);
+        let accel_ff = if self.options.contact_feedforward {
+            -(n_wall.map(T::c) * (f_meas / mass))
+        } else {
+            Vec3::zeros()
+        };
+        let gains_pos = [
+            self.gains.position(0),
+            self.gains.position(1),
+            self.gains.position(2),
+        ];
+        let accel = commanded_acceleration(
+            gains_pos,
+            &e_pos,
+            &ie_pos,
+            &(v_ref.map(T::c) - v_world),
+            &accel_ff,
+        );
+        let cmd = thrust_and_attitude(accel, mass, g, phi, theta, psi_r);
+        dx[lay.int_position..lay.int_position + 3].copy_from_slice(e_pos.as_slice());
+
+        // attitude loop (SPEC §4.2)
+        let eta_r = Vec3::new(cmd.phi_r, cmd.theta_r, T::c(psi_r));
+        let e_att = eta_r - eta;
+        let ie_att = v3(&x[lay.int_attitude..]);
+        let mut tau_b = attitude_torque(
+            &self.gains.attitude,
+            &m.base.inertia,
+            &e_att,
+            &ie_att,
+            &eta_dot,
+            &omega,
+        );
+        dx[lay.int_attitude..lay.int_attitude + 3].copy_from_slice(e_att.as_slice());
+
+        // coupling compensation (SPEC §4.3)
+        let tilt = phi.cos() * theta.cos();
+        let mut coupling = [0.0; 6];
+        let u1 = if self.options.coupling_compensation {
+            let cw = coupling_wrench(m, d, q, nu, nudot_ref);
+            tau_b -= cw.ang;
+            for k in 0..3 {
+                coupling[k] = cw.ang[k].val();
+                coupling[3 + k] = cw.lin[k].val();
+            }
+            (accel[2] + g) * m.base.mass / tilt - cw.lin[2]
+        } else {
+            cmd.thrust
+        };
+
+        // contact-torque feed-forward (SPEC §4.6): τ_b −= r_tip × F (body axes)
+        let f_body = rot.tr_mul(&f_world);
+        if self.options.contact_feedforward && self.wall.is_some() {
+            let r_tip = rot.tr_mul(&(tip - pos));
+            tau_b -= r_tip.cross(&f_body);
+        }
+
+        // rotor allocation with saturation (SPEC §4.7), optional motor lag
+        let alloc = self.rotors.allocate(u1, &tau_b);
+        let nr = self.rotors.len();
+        let (body_force, body_torque) = if lay.n_rotor_states > 0 {
+            let w = &x[lay.rotor_speeds..lay.rotor_speeds + nr];
+            self.rotors.lag_derivative(
+                w,
+                alloc.speeds(),
+                &mut dx[lay.rotor_speeds..lay.rotor_speeds + nr],
+            );
+            self.rotors.wrench_of_speeds(w)
+        } else {
+            (alloc.body_force, alloc.body_torque)
+        };
+
+        // generalized force: rotors, joint torques, contact through the tip Jacobian (eq. 19)
+        for k in 0..3 {
+            tau[k] = body_torque[k];
+            tau[3 + k] = body_force[k];
+        }
+        if self.wall.is_some() && f_meas.val() > 0.0 {
+            frame_jacobian(m, d, self.tip_frame, &mut ws.jac);
+            for (col, tk) in tau.iter_mut().enumerate() {
+                let mut s = T::zero();
+                for i in 0..3 {
+                    s += ws.jac[(3 + i) * nv + col] * f_world[i];
+                }
+                *tk += s;
+            }
+        }
+
+        // impedance filter derivative, then the plant
+        dx[lay.impedance] = c_dot;
+        dx[lay.impedance + 1] = c_ddot;
+        state_derivative(m, d, &x[..lay.n_plant], tau, &mut dx[..lay.n_plant])?;
+
+        // signals for output
+        let s = &mut ws.signals;
+        s.position_ref = [p_ref[0], p_ref[1], p_ref[2]];
+        s.attitude_ref = [cmd.phi_r.val(), cmd.theta_r.val(), psi_r];
+        let produced: [f64; MAX_ROTORS] = if lay.n_rotor_states > 0 {
+            let mut f = [0.0; MAX_ROTORS];
+            for i in 0..nr {
+                let w = x[lay.rotor_speeds + i].val();
+                f[i] = self.rotors.k_t() * w * w;
+                s.rotor_speeds[i] = w;
+            }
+            f
+        } else {
+            let mut f = [0.0; MAX_ROTORS];
+            for i in 0..nr {
+                f[i] = alloc.force[i].val();
+                s.rotor_speeds[i] = alloc.speed[i].val();
+            }
+            f
+        };
+        s.n_rotors = nr;
+        s.u = if nr == 4 {
+            mixer::u_from_forces(&[produced[0], produced[1], produced[2], produced[3]])
+        } else {
+            [
+                body_force[2].val(),
+                body_torque[0].val(),
+                body_torque[1].val(),
+                body_torque[2].val(),
+            ]
+        };
+        s.joint_ref = joint_ref0;
+        s.tip_ref = xr;
+        s.tip_desired = x_d.val();
+        s.tip = tip[0].val() - p_ref[0];
+        s.tip_world = [tip[0].val(), tip[1].val(), tip[2].val()];
+        s.contact_force = f_meas.val();
+        s.depth = depth;
+        s.joint_torque = joint_torque0;
+        s.coupling = coupling;
+        s.saturated = alloc.any_saturated();
+        Ok(())
+    }
+}

@@ -1,0 +1,113 @@
+//! Controller gains, with the defaults of SPEC §4 (checked by an independent implementation:
+//! every scenario settles within 20 s).
+
+use serde::{Deserialize, Serialize};
+
+/// Proportional, integral and derivative gains of one loop.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pid {
+    /// Proportional gain K_p.
+    pub kp: f64,
+    /// Integral gain K_i.
+    pub ki: f64,
+    /// Derivative gain K_d.
+    pub kd: f64,
+}
+
+impl Pid {
+    /// A PID gain triple.
+    pub const fn new(kp: f64, ki: f64, kd: f64) -> Self {
+        Self { kp, ki, kd }
+    }
+}
+
+/// The impedance model `M_d c'' + B_d c' + K_d c = E` of paper eqs. (17)–(21).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpedanceGains {
+    /// Desired inertia M_d.
+    pub m_d: f64,
+    /// Desired damping B_d.
+    pub b_d: f64,
+    /// Desired stiffness K_d.
+    pub k_d: f64,
+}
+
+/// All loop gains of the controller (SPEC §4 table).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    /// Position loop, world x and y.
+    pub position_xy: Pid,
+    /// Position loop, height z.
+    pub position_z: Pid,
+    /// Attitude loop, roll φ, pitch θ and yaw ψ.
+    pub attitude: [Pid; 3],
+    /// Joint loop, paper eq. (22).
+    pub joint: Pid,
+    /// Impedance filter, paper eqs. (17)–(21).
+    pub impedance: ImpedanceGains,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        let att = Pid::new(200.0, 100.0, 21.6);
+        Self {
+            position_xy: Pid::new(6.25, 1.5, 4.5),
+            position_z: Pid::new(9.0, 3.0, 6.0),
+            attitude: [att; 3],
+            joint: Pid::new(2.14, 5.0, 0.154),
+            impedance: ImpedanceGains {
+                m_d: 1.0,
+                b_d: 50.0,
+                k_d: 625.0,
+            },
+        }
+    }
+}
+
+impl Gains {
+    /// The position-loop gains of world axis `j` (0 = x, 1 = y, 2 = z).
+    pub fn position(&self, j: usize) -> Pid {
+        if j == 2 {
+            self.position_z
+        } else {
+            self.position_xy
+        }
+    }
+
+    /// Checks every gain is finite and non-negative and `M_d > 0`; the error names the field.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        let mut all: Vec<(String, f64)> = Vec::new();
+        let mut pid = |name: &str, p: &Pid| {
+            all.push((format!("{name}.kp"), p.kp));
+            all.push((format!("{name}.ki"), p.ki));
+            all.push((format!("{name}.kd"), p.kd));
+        };
+        pid("gains.position_xy", &self.position_xy);
+        pid("gains.position_z", &self.position_z);
+        for (k, p) in self.attitude.iter().enumerate() {
+            pid(&format!("gains.attitude[{k}]"), p);
+        }
+        pid("gains.joint", &self.joint);
+        all.push(("gains.impedance.m_d".into(), self.impedance.m_d));
+        all.push(("gains.impedance.b_d".into(), self.impedance.b_d));
+        all.push(("gains.impedance.k_d".into(), self.impedance.k_d));
+        for (name, v) in all {
+            if !v.is_finite() || v < 0.0 {
+                return Err(crate::error::Error::input(
+                    &name,
+                    format!("must be finite and non-negative (got {v})"),
+                ));
+            }
+        }
+        if self.impedance.m_d <= 0.0 {
+            return Err(crate::error::Error::input(
+                "gains.impedance.m_d",
+                "must be positive",
+            ));
+        }
+        Ok(())
+    }
+}

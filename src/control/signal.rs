@@ -1,0 +1,160 @@
+//! Reference signals with their first two time derivatives.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// A scalar reference signal r(t).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Signal {
+    /// r(t) = value.
+    Constant {
+        /// The value.
+        value: f64,
+    },
+    /// A quintic (minimum-jerk) ramp from `from` to `to` over `[start, start + duration]`,
+    /// constant outside, with zero velocity and acceleration at both ends.
+    QuinticRamp {
+        /// Value before the ramp.
+        from: f64,
+        /// Value after the ramp.
+        to: f64,
+        /// Start time (s).
+        start: f64,
+        /// Duration (s), positive.
+        duration: f64,
+    },
+    /// r(t) = offset + amplitude · sin(2π · frequency · t + phase).
+    Sine {
+        /// Amplitude.
+        amplitude: f64,
+        /// Frequency (Hz).
+        frequency: f64,
+        /// Phase (rad).
+        #[serde(default)]
+        phase: f64,
+        /// Offset.
+        #[serde(default)]
+        offset: f64,
+    },
+}
+
+impl Signal {
+    /// A constant signal.
+    pub const fn constant(value: f64) -> Self {
+        Signal::Constant { value }
+    }
+
+    /// `(r, r', r'')` at time t.
+    pub fn eval(&self, t: f64) -> [f64; 3] {
+        match *self {
+            Signal::Constant { value } => [value, 0.0, 0.0],
+            Signal::QuinticRamp {
+                from,
+                to,
+                start,
+                duration,
+            } => {
+                let s = ((t - start) / duration).clamp(0.0, 1.0);
+                if t <= start || t >= start + duration {
+                    return [if t <= start { from } else { to }, 0.0, 0.0];
+                }
+                let d = to - from;
+                let (s2, s3) = (s * s, s * s * s);
+                let p = s3 * (10.0 - 15.0 * s + 6.0 * s2);
+                let dp = 30.0 * s2 * (1.0 - s) * (1.0 - s);
+                let ddp = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s);
+                [
+                    from + d * p,
+                    d * dp / duration,
+                    d * ddp / (duration * duration),
+                ]
+            }
+            Signal::Sine {
+                amplitude,
+                frequency,
+                phase,
+                offset,
+            } => {
+                let w = TAU * frequency;
+                let (s, c) = (w * t + phase).sin_cos();
+                [
+                    offset + amplitude * s,
+                    amplitude * w * c,
+                    -amplitude * w * w * s,
+                ]
+            }
+        }
+    }
+
+    /// Checks the parameters are finite (and a ramp's duration positive); names `field`.
+    pub fn validate(&self, field: &str) -> crate::error::Result<()> {
+        let vals: Vec<f64> = match *self {
+            Signal::Constant { value } => vec![value],
+            Signal::QuinticRamp {
+                from,
+                to,
+                start,
+                duration,
+            } => {
+                if !(duration > 0.0) {
+                    return Err(crate::error::Error::input(
+                        &format!("{field}.duration"),
+                        "must be positive",
+                    ));
+                }
+                vec![from, to, start, duration]
+            }
+            Signal::Sine {
+                amplitude,
+                frequency,
+                phase,
+                offset,
+            } => vec![amplitude, frequency, phase, offset],
+        };
+        if vals.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(crate::error::Error::input(
+                field,
+                "parameters must be finite",
+            ))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let sigs = [
+            Signal::QuinticRamp {
+                from: 0.0,
+                to: 0.1,
+                start: 0.0,
+                duration: 0.5,
+            },
+            Signal::Sine {
+                amplitude: 0.5,
+                frequency: 0.5,
+                phase: 0.3,
+                offset: 0.1,
+            },
+        ];
+        for s in sigs {
+            for &t in &[0.1, 0.25, 0.37] {
+                let h = 1e-5;
+                let [_, d, dd] = s.eval(t);
+                let fd = (s.eval(t + h)[0] - s.eval(t - h)[0]) / (2.0 * h);
+                let fdd = (s.eval(t + h)[1] - s.eval(t - h)[1]) / (2.0 * h);
+                assert!((d - fd).abs() < 1e-8 && (dd - fdd).abs() < 1e-6);
+            }
+        }
+        let r = sigs[0];
+        assert_eq!(r.eval(-1.0), [0.0, 0.0, 0.0]);
+        assert_eq!(r.eval(0.5)[0], 0.1);
+        assert!((r.eval(0.25)[0] - 0.05).abs() < 1e-15);
+    }
+}

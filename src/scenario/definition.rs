@@ -1,0 +1,155 @@
+//! The scenario description.
+
+use crate::closed_loop::{ClosedLoop, ControllerOptions, References};
+use crate::control::Gains;
+use crate::environment::Wall;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::vehicle::RotorSet;
+
+/// The initial plant state: at rest, attitude and joint angles given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialState {
+    /// Vehicle position (world, m).
+    pub position: [f64; 3],
+    /// Euler angles (φ, θ, ψ) (rad).
+    pub attitude: [f64; 3],
+    /// Joint angles (one per joint).
+    pub joints: Vec<f64>,
+}
+
+/// Integrator settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Largest number of steps.
+    pub max_steps: usize,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-6,
+            atol: 1e-9,
+            max_steps: 2_000_000,
+        }
+    }
+}
+
+/// A complete, runnable scenario.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Name (built-in name or the file's).
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// The multibody model.
+    pub model: Model,
+    /// The rotors.
+    pub rotors: RotorSet,
+    /// The wall, if any.
+    pub wall: Option<Wall>,
+    /// Controller gains.
+    pub gains: Gains,
+    /// Controller switches.
+    pub options: ControllerOptions,
+    /// References.
+    pub references: References,
+    /// Initial plant state.
+    pub initial: InitialState,
+    /// Duration (s).
+    pub t_end: f64,
+    /// Integrator settings.
+    pub solver: SolverSettings,
+    /// Output sampling rate (Hz).
+    pub output_rate: f64,
+    /// Run twice, without and with coupling compensation, and compare (paper Fig. 7).
+    pub compare_compensation: bool,
+}
+
+impl Scenario {
+    /// Checks the run parameters (the closed loop checks the rest); errors name the field.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return Err(Error::input(
+                "t_end",
+                format!("must be positive (got {})", self.t_end),
+            ));
+        }
+        if !(self.solver.rtol.is_finite() && self.solver.rtol > 0.0 && self.solver.rtol < 1.0) {
+            return Err(Error::input(
+                "solver.rtol",
+                format!("must be in (0, 1) (got {})", self.solver.rtol),
+            ));
+        }
+        if !(self.solver.atol.is_finite() && self.solver.atol > 0.0) {
+            return Err(Error::input(
+                "solver.atol",
+                format!("must be positive (got {})", self.solver.atol),
+            ));
+        }
+        if !(self.output_rate.is_finite() && self.output_rate > 0.0) {
+            return Err(Error::input(
+                "output_rate",
+                format!("must be positive (got {})", self.output_rate),
+            ));
+        }
+        if self.initial.joints.len() != self.model.n_joints() {
+            return Err(Error::input(
+                "initial.joints",
+                format!(
+                    "needs {} entries, one per joint (got {})",
+                    self.model.n_joints(),
+                    self.initial.joints.len()
+                ),
+            ));
+        }
+        let all = self
+            .initial
+            .position
+            .iter()
+            .chain(&self.initial.attitude)
+            .chain(&self.initial.joints);
+        if !all.clone().all(|v| v.is_finite()) {
+            return Err(Error::input("initial", "values must be finite"));
+        }
+        if self.initial.attitude[1].abs() >= 1.5 {
+            return Err(Error::input(
+                "initial.attitude",
+                "pitch must be within ±1.5 rad (Euler angles are singular at ±90°)",
+            ));
+        }
+        self.model.validate()?;
+        Ok(())
+    }
+
+    /// The closed-loop system of this scenario, with `compensation` overriding the option
+    /// when given.
+    pub fn closed_loop(&self, compensation: Option<bool>) -> Result<ClosedLoop> {
+        let mut options = self.options.clone();
+        if let Some(c) = compensation {
+            options.coupling_compensation = c;
+        }
+        ClosedLoop::new(
+            self.model.clone(),
+            self.rotors.clone(),
+            self.wall,
+            self.gains,
+            options,
+            self.references.clone(),
+        )
+    }
+
+    /// The initial plant state of paper eq. (8) (at rest).
+    pub fn initial_plant_state(&self) -> Vec<f64> {
+        let n = self.model.n_joints();
+        let mut x = vec![0.0; 2 * (6 + n)];
+        x[..3].copy_from_slice(&self.initial.attitude);
+        x[3..6].copy_from_slice(&self.initial.position);
+        x[6..6 + n].copy_from_slice(&self.initial.joints);
+        x
+    }
+}

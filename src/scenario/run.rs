@@ -1,0 +1,343 @@
+//! Running a scenario: integration with contact events, fixed-rate sampling, summary.
+
+use super::Scenario;
+use super::metrics::Metrics;
+use super::summary::Summary;
+use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, ImpedanceMode};
+use crate::control::impedance::steady_contact_force;
+use crate::dynamics::{Workspace, frame_position, joint_transforms};
+use crate::error::{Error, Result};
+use crate::ode::{
+    Control, Direction, Dopri5, Event, EventAction, OdeError, Options, Sampler, StepView, Tolerance,
+};
+use crate::spatial::Vec3;
+use std::time::Instant;
+
+/// Receives the sampled rows of a run (see [`timeseries_columns`]).
+pub trait SampleSink {
+    /// Takes one row.
+    fn push(&mut self, row: &[f64]) -> Result<()>;
+}
+
+/// An in-memory table of sampled rows.
+#[derive(Clone, Debug, Default)]
+pub struct TimeSeries {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Row-major values.
+    pub data: Vec<f64>,
+}
+
+impl TimeSeries {
+    /// An empty table with these columns.
+    pub fn new(columns: Vec<String>) -> Self {
+        Self {
+            columns,
+            data: Vec::new(),
+        }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        if self.columns.is_empty() {
+            0
+        } else {
+            self.data.len() / self.columns.len()
+        }
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The values of column `name` (empty if there is no such column).
+    pub fn column(&self, name: &str) -> Vec<f64> {
+        let nc = self.columns.len();
+        match self.columns.iter().position(|c| c == name) {
+            Some(k) => self.data.iter().skip(k).step_by(nc).copied().collect(),
+            None => Vec::new(),
+        }
+    }
+}
+
+impl SampleSink for TimeSeries {
+    fn push(&mut self, row: &[f64]) -> Result<()> {
+        self.data.extend_from_slice(row);
+        Ok(())
+    }
+}
+
+/// The columns of `timeseries.csv` (SPEC §8): `t`, the plant state, references, U1–U4,
+/// rotor speeds, joint reference, tip reference/desired/actual, contact force, joint torque.
+pub fn timeseries_columns(sys: &ClosedLoop) -> Vec<String> {
+    let mut c = vec!["t".to_string()];
+    c.extend(sys.model.state_names());
+    for s in [
+        "x_ref",
+        "y_ref",
+        "z_ref",
+        "phi_ref",
+        "theta_ref",
+        "psi_ref",
+        "U1",
+        "U2",
+        "U3",
+        "U4",
+    ] {
+        c.push(s.into());
+    }
+    for k in 0..sys.rotors.len() {
+        c.push(format!("w{}", k + 1));
+    }
+    for s in [
+        "a_ref",
+        "tip_x_ref",
+        "tip_x_des",
+        "tip_x",
+        "contact_force",
+        "joint_torque",
+    ] {
+        c.push(s.into());
+    }
+    c
+}
+
+/// The outcome of a completed run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// The summary.
+    pub summary: Summary,
+    /// The final closed-loop state.
+    pub final_state: Vec<f64>,
+    /// The closed-loop state names.
+    pub state_names: Vec<String>,
+}
+
+fn describe_state(names: &[String], y: &[f64]) -> String {
+    names
+        .iter()
+        .zip(y)
+        .map(|(n, v)| format!("{n}={v:.6e}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Largest distance from the position reference, or |roll|/|pitch|, before a run counts as
+/// diverged.
+const DIVERGED_POSITION: f64 = 100.0;
+const DIVERGED_TILT: f64 = 1.45;
+
+/// Simulates the scenario (with coupling compensation overridden by `compensation` when
+/// given), streaming sampled rows into `sink` when given. A diverging run stops with an
+/// [`Error::Diverged`] naming the time and state; what the sink received stays written.
+pub fn simulate(
+    sc: &Scenario,
+    compensation: Option<bool>,
+    mut sink: Option<&mut dyn SampleSink>,
+) -> Result<RunResult> {
+    sc.validate()?;
+    let sys = sc.closed_loop(compensation)?;
+    let started = Instant::now();
+    let n = sys.dim();
+    let names = sys.state_names();
+    let mut x = sys.initial_state(&sc.initial_plant_state());
+    let options = Options {
+        rtol: Tolerance::Scalar(sc.solver.rtol),
+        atol: Tolerance::Scalar(sc.solver.atol),
+        max_steps: sc.solver.max_steps,
+        ..Options::default()
+    };
+    let mut solver = Dopri5::new(n, options);
+    let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
+    let mut saturated = false;
+    let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+        let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
+        saturated |= ws.signals.saturated;
+        r
+    };
+
+    // contact onset and exit: zero crossings of the wall penetration depth
+    let mut kin = Workspace::<f64>::new(&sys.model);
+    let nv = sys.model.nv();
+    let tip = sys.tip_frame();
+    let model = &sys.model;
+    let wall = sys.wall;
+    let mut depth = move |y: &[f64]| -> f64 {
+        match &wall {
+            Some(w) => {
+                joint_transforms(model, &mut kin, &y[..nv]);
+                let p = frame_position(model, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
+                w.depth(&[p[0], p[1], p[2]])
+            }
+            None => -1.0,
+        }
+    };
+    let depth0 = depth(&x);
+    let mut events = Vec::new();
+    if sys.wall.is_some() {
+        events.push(Event::new(
+            move |_t, y| depth(y),
+            Direction::Either,
+            EventAction::Restart,
+        ));
+    }
+
+    // observer: summary metrics on every step, fixed-rate samples into the sink
+    let mut metrics = Metrics::default();
+    let mut sampler =
+        Sampler::new(0.0, 1.0 / sc.output_rate).map_err(|e| Error::input("output_rate", e))?;
+    let mut sample_ws = ClosedLoopWorkspace::<f64>::new(&sys);
+    let mut dbuf = vec![0.0; n];
+    let columns = timeseries_columns(&sys);
+    let mut row = Vec::with_capacity(columns.len());
+    let mut sink_error: Option<Error> = None;
+    let mut diverged: Option<(f64, String, Vec<f64>)> = None;
+    let has_joint = sys.model.n_joints() > 0;
+    let refs = sys.references.position;
+    let nr = sys.rotors.len();
+    let mut observer = |s: &StepView| -> Control {
+        metrics.step(
+            s.t_old,
+            s.t_new,
+            |t, i| s.eval_component(i, t),
+            has_joint,
+            &refs,
+        );
+        let y = s.y_new;
+        let e: f64 = (0..3)
+            .map(|k| (refs[k].eval(s.t_new)[0] - y[3 + k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if e > DIVERGED_POSITION || y[0].abs() > DIVERGED_TILT || y[1].abs() > DIVERGED_TILT {
+            let why = if e > DIVERGED_POSITION {
+                format!("position error {e:.3e} m exceeds {DIVERGED_POSITION} m")
+            } else {
+                format!("tilt beyond {DIVERGED_TILT} rad")
+            };
+            diverged = Some((s.t_new, why, y.to_vec()));
+            return Control::Stop;
+        }
+        if let Some(sink) = sink.as_deref_mut() {
+            let r = sampler.try_sample(s, |t, ys| {
+                sys.rhs(t, ys, &mut dbuf, &mut sample_ws)?;
+                let sg = &sample_ws.signals;
+                row.clear();
+                row.push(t);
+                row.extend_from_slice(&ys[..sys.layout().n_plant]);
+                row.extend_from_slice(&sg.position_ref);
+                row.extend_from_slice(&sg.attitude_ref);
+                row.extend_from_slice(&sg.u);
+                row.extend_from_slice(&sg.rotor_speeds[..nr]);
+                row.extend_from_slice(&[
+                    sg.joint_ref,
+                    sg.tip_ref,
+                    sg.tip_desired,
+                    sg.tip,
+                    sg.contact_force,
+                    sg.joint_torque,
+                ]);
+                sink.push(&row)
+            });
+            if let Err(e) = r {
+                sink_error = Some(e);
+                return Control::Stop;
+            }
+        }
+        Control::Continue
+    };
+    let outcome = solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer);
+    drop(events);
+    if let Some(e) = sink_error {
+        return Err(e);
+    }
+    if let Some((t, why, y)) = diverged {
+        return Err(Error::Diverged(format!(
+            "simulation diverged at t = {t:.6} s ({why}); state: {}",
+            describe_state(&names, &y)
+        )));
+    }
+    let outcome = outcome.map_err(|e| {
+        let t = e
+            .time()
+            .map(|t| format!("{t:.6}"))
+            .unwrap_or_else(|| "?".into());
+        let state = match &e {
+            OdeError::NonFinite { y, .. }
+            | OdeError::StepSizeTooSmall { y, .. }
+            | OdeError::TooManySteps { y, .. } => describe_state(&names, y),
+            _ => describe_state(&names, &x),
+        };
+        Error::Diverged(format!(
+            "simulation failed at t = {t} s: {e}; state: {state}"
+        ))
+    })?;
+
+    // final signals
+    let mut ws_final = ClosedLoopWorkspace::<f64>::new(&sys);
+    sys.rhs(sc.t_end, &x, &mut dbuf, &mut ws_final)?;
+    let sg = ws_final.signals;
+    let fired: Vec<f64> = outcome.fired.iter().map(|&(_, t)| t).collect();
+    let onset = if depth0 > 0.0 {
+        None
+    } else {
+        fired.first().copied()
+    };
+    let stats = solver.stats();
+    let p_ref = sg.position_ref;
+    let pos_err = (0..3)
+        .map(|k| (p_ref[k] - x[3 + k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let mass = sys.model.total_mass();
+    let (expected_f, expected_pitch) = match (&sys.wall, sys.options.impedance) {
+        (Some(w), mode) => {
+            let f_d = if let ImpedanceMode::Force { f_d } = mode {
+                f_d
+            } else {
+                0.0
+            };
+            let [xr, _, _] = sys.references.tip_x.eval(sc.t_end);
+            // wall distance along the normal from the reference point, in the tip-x frame
+            let nw = w.normal();
+            let wp = w.point();
+            let dist = -((wp[0] - p_ref[0]) * nw[0]
+                + (wp[1] - p_ref[1]) * nw[1]
+                + (wp[2] - p_ref[2]) * nw[2]);
+            let f = steady_contact_force(&sys.gains.impedance, w.stiffness(), xr - dist.abs(), f_d)
+                .max(0.0);
+            (
+                Some(f),
+                Some((sg.contact_force / (mass * sys.model.gravity)).atan()),
+            )
+        }
+        _ => (None, None),
+    };
+    let summary = Summary {
+        scenario: sc.name.clone(),
+        t_end: outcome.t,
+        steps_accepted: stats.accepted,
+        steps_rejected: stats.rejected,
+        rhs_evals: stats.rhs_evals,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        contact_onset_s: onset,
+        contact_events_s: fired,
+        contact_force_final: sg.contact_force,
+        pitch_final: x[1],
+        position_error_final: pos_err,
+        max_position_error: metrics.max_position_error,
+        max_joint_angle: metrics.max_joint_angle,
+        pitch_rms: (metrics.pitch_sq_integral / outcome.t).sqrt(),
+        max_abs_pitch: metrics.max_abs_pitch,
+        saturated,
+        contact_force_expected: expected_f,
+        pitch_expected: expected_pitch,
+        pitch_rms_uncompensated: None,
+        pitch_rms_compensated: None,
+    };
+    Ok(RunResult {
+        summary,
+        final_state: x,
+        state_names: names,
+    })
+}

@@ -1,0 +1,52 @@
+//! The run summary of SPEC §8 (`summary.json`).
+
+use serde::Serialize;
+
+/// What a simulation run measured. Angles in rad, forces in N, lengths in m.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Simulated duration (s).
+    pub t_end: f64,
+    /// Accepted integrator steps.
+    pub steps_accepted: usize,
+    /// Rejected integrator steps.
+    pub steps_rejected: usize,
+    /// Right-hand-side evaluations of the integrator.
+    pub rhs_evals: usize,
+    /// Wall-clock time of the run (s).
+    pub wall_time_s: f64,
+    /// First wall contact (s), located as an integrator event; null without contact.
+    pub contact_onset_s: Option<f64>,
+    /// Every contact onset and exit time (s), in order.
+    pub contact_events_s: Vec<f64>,
+    /// Contact force at t_end.
+    pub contact_force_final: f64,
+    /// Pitch θ at t_end.
+    pub pitch_final: f64,
+    /// Distance of the vehicle from its position reference at t_end.
+    pub position_error_final: f64,
+    /// Largest distance from the position reference over the run.
+    pub max_position_error: f64,
+    /// Largest |joint angle| (first joint).
+    pub max_joint_angle: f64,
+    /// Time-weighted RMS of the pitch over the whole run.
+    pub pitch_rms: f64,
+    /// Largest |pitch|.
+    pub max_abs_pitch: f64,
+    /// Whether any rotor hit its speed limits.
+    pub saturated: bool,
+    /// The contact force the impedance law predicts at steady state (SPEC §6), if a wall.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_force_expected: Option<f64>,
+    /// The steady pitch `atan(f / (m g))` for the final contact force, if a wall.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_expected: Option<f64>,
+    /// `coupling` only: pitch RMS without compensation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_rms_uncompensated: Option<f64>,
+    /// `coupling` only: pitch RMS with compensation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pitch_rms_compensated: Option<f64>,
+}
