@@ -1,1 +1,32 @@
-//! (under construction)
+//! # Output layer (SPEC §8)
+//!
+//! Everything `muav simulate`, `muav lyapunov` and `muav sweep` write to disk:
+//!
+//! - [`TimeSeriesWriter`] streams a run to CSV (`timeseries.csv`, sweep grids) one row at a
+//!   time, flushing regularly so that a run failing midway keeps what it wrote; values keep
+//!   full round-trip precision, and a non-finite value is refused with its column and time.
+//! - [`write_json`] writes summaries and spectra (`summary.json`, `spectrum.json`) as pretty
+//!   JSON.
+//! - [`plot_panels`] draws figures of line plots (time responses, convergence of Lyapunov
+//!   exponents), [`plot_heatmap`] a parameter sweep's maximal Lyapunov exponent as a colour
+//!   map with colour bar and zero level; both to PNG or SVG.
+//!
+//! Plots need no system library: the bitmap and SVG backends are pure Rust and the font
+//! (DejaVu Sans, `assets/fonts/`) is embedded in the binary. Every failure is a
+//! [`crate::error::Error`] naming the file.
+
+mod axis;
+mod colormap;
+mod contour;
+mod figure;
+mod files;
+mod font;
+pub mod heatmap;
+pub mod json;
+pub mod plot;
+pub mod timeseries;
+
+pub use heatmap::{Heatmap, plot_heatmap, render_heatmap_rgb};
+pub use json::write_json;
+pub use plot::{Line, LineStyle, Panel, plot_panels, render_panels_rgb};
+pub use timeseries::TimeSeriesWriter;
