@@ -208,7 +208,7 @@ impl Heatmap {
     ) -> DrawResult<DB> {
         let (lo, hi) = scale.range();
         let fmt = |v: &f64| format.format(*v);
-        let (w, h) = area.dim_in_pixel();
+        let (_, h) = area.dim_in_pixel();
         let label_area = fonts.y_label_area(format, (lo, hi));
         let bar_left: i32 = 14;
         let mut chart = ChartBuilder::on(area)
@@ -253,7 +253,6 @@ impl Heatmap {
                 FontSizes::font(fonts.tick),
             ))?;
         }
-        let _ = w;
         Ok(())
     }
 }
