@@ -1,0 +1,189 @@
+//! Hairer's step-size control for DOPRI5 (Hairer I, Sec. II.4, eqs. (4.11)–(4.13), and
+//! the PI / "Lund" stabilisation of Sec. IV.2 used by `dopri5`), and the initial step-size
+//! guess `hinit` (Sec. II.4, "Starting step size").
+
+use super::options::Options;
+
+/// Unit round-off used by the step-size underflow test (`dopri5` `UROUND`).
+pub(crate) const UROUND: f64 = 2.3e-16;
+
+/// An error scale, with 0 (both tolerances zero at a zero state) replaced by the smallest
+/// positive normal number so that quotients stay defined.
+fn scale(sk: f64) -> f64 {
+    if sk == 0.0 { f64::MIN_POSITIVE } else { sk }
+}
+
+/// Scaled RMS norm `sqrt(mean((v_i / sk_i)^2))`, `sk_i = atol_i + rtol_i max(|y0_i|, |y1_i|)`
+/// (Hairer I, eq. (4.11)). A zero scale (both tolerances zero and both states zero) is
+/// replaced by the smallest positive normal number, so the norm stays defined.
+pub(crate) fn scaled_norm<I: Iterator<Item = f64>>(
+    v: I,
+    y0: &[f64],
+    y1: &[f64],
+    rtol: &[f64],
+    atol: &[f64],
+) -> f64 {
+    let mut sum = 0.0;
+    for (i, vi) in v.enumerate() {
+        let sk = scale(atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs()));
+        sum += (vi / sk) * (vi / sk);
+    }
+    (sum / y0.len() as f64).sqrt()
+}
+
+/// The PI step-size controller of `dopri5`: with `err` the scaled error of a step of size
+/// `h`, `fac = err^(1/5 - 0.75 beta) / err_old^beta / safety`, clipped to
+/// `[1/fac_max, 1/fac_min]`, and `h_new = h / fac`; after a rejection the rejected step is
+/// retried with `h / min(1/fac_min, err^(1/5 - 0.75 beta) / safety)` and the step following
+/// it may not grow.
+#[derive(Debug, Clone)]
+pub(crate) struct Controller {
+    expo1: f64,
+    beta: f64,
+    safety: f64,
+    /// 1 / fac_min
+    facc1: f64,
+    /// 1 / fac_max
+    facc2: f64,
+    /// Error of the last accepted step (at least 1e-4).
+    err_old: f64,
+    /// Whether the last attempt was rejected.
+    rejected: bool,
+}
+
+impl Controller {
+    /// A fresh controller (`err_old = 1e-4`, as `dopri5`).
+    pub(crate) fn new(o: &Options) -> Self {
+        Controller {
+            expo1: 0.2 - o.beta * 0.75,
+            beta: o.beta,
+            safety: o.safety,
+            facc1: 1.0 / o.fac_min,
+            facc2: 1.0 / o.fac_max,
+            err_old: 1e-4,
+            rejected: false,
+        }
+    }
+
+    /// Step size proposed after accepting a step of size `h` with error `err <= 1` (not yet
+    /// limited by `h_max` or the no-growth-after-rejection rule; see [`Controller::limit`]).
+    pub(crate) fn accept(&mut self, err: f64, h: f64) -> f64 {
+        let fac11 = err.powf(self.expo1);
+        let fac = fac11 / self.err_old.powf(self.beta);
+        let fac = self.facc2.max(self.facc1.min(fac / self.safety));
+        self.err_old = err.max(1e-4);
+        h / fac
+    }
+
+    /// Applies `|h_new| <= h_max` and, right after a rejection, `|h_new| <= |h|`.
+    pub(crate) fn limit(&mut self, h_new: f64, h: f64, h_max: f64) -> f64 {
+        let sign = h_new.signum();
+        let mut mag = h_new.abs().min(h_max);
+        if self.rejected {
+            mag = mag.min(h.abs());
+        }
+        self.rejected = false;
+        sign * mag
+    }
+
+    /// Step size for retrying a rejected step of size `h` with error `err > 1`.
+    pub(crate) fn reject(&mut self, err: f64, h: f64) -> f64 {
+        let fac11 = err.powf(self.expo1);
+        self.rejected = true;
+        h / self.facc1.min(fac11 / self.safety)
+    }
+}
+
+/// Inputs of the initial step-size guess.
+pub(crate) struct HinitInput<'a> {
+    pub y0: &'a [f64],
+    pub f0: &'a [f64],
+    pub rtol: &'a [f64],
+    pub atol: &'a [f64],
+    pub h_max: f64,
+    pub direction: f64,
+}
+
+/// First half of `hinit`: the explicit-Euler trial step `h = 0.01 ||y0|| / ||f0||`
+/// (1e-6 when either norm is negligible), limited by `h_max`, signed.
+/// Norms here are the plain (not mean) weighted 2-norms with `sk_i = atol_i + rtol_i |y0_i|`,
+/// exactly as in `dopri5`.
+pub(crate) fn hinit_trial(inp: &HinitInput) -> (f64, f64) {
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..inp.y0.len() {
+        let sk = scale(inp.atol[i] + inp.rtol[i] * inp.y0[i].abs());
+        dnf += (inp.f0[i] / sk).powi(2);
+        dny += (inp.y0[i] / sk).powi(2);
+    }
+    let h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1.0e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    let h = if h.is_finite() && h > 0.0 { h } else { 1.0e-6 };
+    (h.min(inp.h_max) * inp.direction, dnf)
+}
+
+/// Second half of `hinit`: from `f1 = f(t0 + h, y0 + h f0)` estimate the second derivative
+/// and choose `h` with `h^5 max(||f0||, ||y''||) = 0.01`, then `min(100 |h|, that, h_max)`.
+pub(crate) fn hinit_final(inp: &HinitInput, h: f64, dnf: f64, f1: &[f64]) -> f64 {
+    let mut der2 = 0.0;
+    for (i, f1i) in f1.iter().enumerate() {
+        let sk = scale(inp.atol[i] + inp.rtol[i] * inp.y0[i].abs());
+        der2 += ((f1i - inp.f0[i]) / sk).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        1.0e-6_f64.max(h.abs() * 1e-3)
+    } else {
+        (0.01 / der12).powf(1.0 / 5.0)
+    };
+    let h = (100.0 * h.abs()).min(h1).min(inp.h_max);
+    // Degenerate scales (a zero tolerance at a zero component) can make the guess 0 or
+    // non-finite; fall back to dopri5's default of 1e-6 then.
+    let h = if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1.0e-6_f64.min(inp.h_max)
+    };
+    h * inp.direction
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn controller_bounds_and_rejection_rule() {
+        let mut c = Controller::new(&Options::default());
+        // Zero error: maximal growth fac_max.
+        let h = c.accept(0.0, 1.0);
+        assert!((h - 10.0).abs() < 1e-12);
+        // Huge error: maximal shrink fac_min.
+        assert!((c.reject(1e10, 1.0) - 0.2).abs() < 1e-12);
+        // After a rejection the next accepted step may not grow.
+        let h_new = c.accept(1e-3, 0.2);
+        assert!(h_new > 0.2);
+        assert_eq!(c.limit(h_new, 0.2, 100.0), 0.2);
+        // ... but the one after may.
+        assert_eq!(c.limit(h_new, 0.2, 100.0), h_new);
+        assert_eq!(c.limit(-50.0, 0.2, 3.0), -3.0);
+    }
+
+    #[test]
+    fn norm_is_rms_of_scaled_values() {
+        let n = scaled_norm(
+            [3.0, 4.0].into_iter(),
+            &[0.0, 10.0],
+            &[0.0, -20.0],
+            &[0.1, 0.1],
+            &[1.0, 0.0],
+        );
+        // sk = [1, 2] -> sqrt((9 + 4) / 2)
+        assert!((n - (6.5f64).sqrt()).abs() < 1e-15);
+        // A zero scale with a zero value contributes nothing (no 0/0).
+        let n = scaled_norm([0.0].into_iter(), &[0.0], &[0.0], &[1e-6], &[0.0]);
+        assert_eq!(n, 0.0);
+    }
+}
