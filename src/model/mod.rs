@@ -7,11 +7,19 @@
 //! per-evaluation buffers live in [`crate::dynamics::Workspace`].
 
 mod body;
+mod file;
 mod paper;
+mod urdf;
 mod validate;
 
 pub use body::{Body, Frame, Joint, JointKind, Link};
+pub use file::{
+    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, ModelSpec,
+    default_model_toml, describe_toml_error, load_model_file, load_model_toml, load_model_toml_in,
+    parse_toml,
+};
 pub use paper::PaperParameters;
+pub use urdf::{RootMass, UrdfArm, UrdfOptions, load_urdf_arm};
 pub use validate::Warning;
 
 use crate::spatial::Vec3;

@@ -1,0 +1,236 @@
+//! Property tests: model specs and models round-trip through TOML text exactly.
+
+use muav::model::{
+    ArmSpec, BaseSpec, Body, Frame, FrameSpec, InertiaSpec, Joint, JointKind, JointKindSpec, Link,
+    LinkSpec, Model, ModelSpec, RootMass, load_model_toml,
+};
+use muav::spatial::{Mat3, Transform, Vec3, euler_zyx};
+use proptest::prelude::*;
+
+/// Any float TOML can hold and compare: finite of every magnitude (subnormal to huge), ±inf.
+fn float() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => -10.0..10.0f64,
+        4 => prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+    ]
+}
+
+fn triple() -> impl Strategy<Value = [f64; 3]> {
+    [float(), float(), float()]
+}
+
+fn name() -> impl Strategy<Value = String> {
+    "[a-zA-Z_][a-zA-Z0-9_ .\"'\\\\é-]{0,8}"
+}
+
+fn inertia() -> impl Strategy<Value = InertiaSpec> {
+    prop_oneof![
+        triple().prop_map(InertiaSpec::Principal),
+        [triple(), triple(), triple()].prop_map(InertiaSpec::Full),
+    ]
+}
+
+fn link() -> impl Strategy<Value = LinkSpec> {
+    (
+        (
+            name(),
+            name(),
+            prop_oneof![
+                Just(JointKindSpec::Revolute),
+                Just(JointKindSpec::Prismatic)
+            ],
+        ),
+        (prop::option::of(name()), triple(), triple()),
+        (
+            prop::option::of(triple()),
+            prop::option::of([triple(), triple(), triple()]),
+        ),
+        (float(), prop::option::of(triple()), inertia()),
+    )
+        .prop_map(
+            |(
+                (name, parent, joint),
+                (joint_name, axis, origin),
+                (rpy, rotation),
+                (mass, com, inertia),
+            )| LinkSpec {
+                name,
+                parent,
+                joint,
+                joint_name,
+                axis,
+                origin,
+                rpy,
+                rotation,
+                mass,
+                com,
+                inertia,
+            },
+        )
+}
+
+fn spec() -> impl Strategy<Value = ModelSpec> {
+    let base = (name(), float(), inertia(), prop::option::of(triple())).prop_map(
+        |(name, mass, inertia, com)| BaseSpec {
+            name,
+            mass,
+            inertia,
+            com,
+        },
+    );
+    let frame = (name(), name(), triple()).prop_map(|(name, body, position)| FrameSpec {
+        name,
+        body,
+        position,
+    });
+    let arm = (
+        name(),
+        prop::option::of(prop::collection::vec(name(), 0..3)),
+        prop::option::of(prop_oneof![Just(RootMass::Ignore), Just(RootMass::Add)]),
+    )
+        .prop_map(|(urdf, frames, root_mass)| ArmSpec {
+            urdf,
+            frames,
+            root_mass,
+        });
+    let rotors = prop::option::of((float(), name()).prop_map(|(x, s)| {
+        let mut t = toml::Table::new();
+        t.insert("arm_length".into(), toml::Value::Float(x));
+        t.insert("layout".into(), toml::Value::String(s));
+        t.insert("count".into(), toml::Value::Integer(4));
+        toml::Value::Table(t)
+    }));
+    (
+        float(),
+        base,
+        prop::collection::vec(link(), 0..4),
+        prop::option::of(arm),
+        prop::collection::vec(frame, 0..3),
+        rotors,
+    )
+        .prop_map(|(gravity, base, link, arm, frame, rotors)| ModelSpec {
+            gravity,
+            base,
+            link,
+            arm,
+            frame,
+            rotors,
+        })
+}
+
+fn unit() -> impl Strategy<Value = Vec3<f64>> {
+    [-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64]
+        .prop_filter("non-zero", |v| Vec3::from(*v).norm() > 0.1)
+        .prop_map(|v| Vec3::from(v).normalize())
+}
+
+/// A positive semi-definite symmetric matrix `A Aᵀ` (exactly symmetric) plus `d 1`.
+fn psd(d: f64) -> impl Strategy<Value = Mat3<f64>> {
+    prop::array::uniform9(-0.1..0.1f64).prop_map(move |a| {
+        let a = Mat3::from_row_slice(&a);
+        let m = a * a.transpose() + Mat3::identity() * d;
+        (m + m.transpose()) * 0.5
+    })
+}
+
+fn vec3(r: f64) -> impl Strategy<Value = Vec3<f64>> {
+    [-r..r, -r..r, -r..r].prop_map(Vec3::from)
+}
+
+fn valid_model() -> impl Strategy<Value = Model> {
+    let link = (
+        any::<prop::sample::Index>(),
+        any::<bool>(),
+        unit(),
+        (vec3(0.5), prop::option::of(vec3(3.2))),
+        (0.0..2.0f64, vec3(0.3), psd(0.0)),
+    );
+    (
+        0.1..5.0f64,
+        vec3(0.01),
+        psd(1e-3),
+        prop::collection::vec(link, 0..5),
+        prop::collection::vec((any::<prop::sample::Index>(), vec3(0.5)), 0..3),
+        0.0..20.0f64,
+    )
+        .prop_map(|(m0, c0, i0, links, frames, gravity)| {
+            let links: Vec<Link> = links
+                .into_iter()
+                .enumerate()
+                .map(
+                    |(k, (parent, prismatic, axis, (origin, angles), (mass, com, inertia)))| Link {
+                        parent: parent.index(k + 1),
+                        joint: Joint {
+                            name: format!("j{k}"),
+                            kind: if prismatic {
+                                JointKind::Prismatic
+                            } else {
+                                JointKind::Revolute
+                            },
+                            axis,
+                            placement: match angles {
+                                Some(a) => {
+                                    Transform::from_pose(euler_zyx(a[0], a[1], a[2]), origin)
+                                }
+                                None => Transform::from_pose(Mat3::identity(), origin),
+                            },
+                        },
+                        body: Body {
+                            name: format!("b{k}"),
+                            mass,
+                            com,
+                            inertia,
+                        },
+                    },
+                )
+                .collect();
+            let n = links.len() + 1;
+            Model {
+                base: Body {
+                    name: "vehicle".into(),
+                    mass: m0,
+                    com: c0,
+                    inertia: i0,
+                },
+                frames: frames
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, (b, p))| Frame {
+                        name: format!("f{k}"),
+                        body: b.index(n),
+                        position: p,
+                    })
+                    .collect(),
+                links,
+                gravity,
+            }
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn specs_round_trip_through_serialized_toml(s in spec()) {
+        let text = toml::to_string(&s).unwrap();
+        let back = ModelSpec::from_toml(&text, "p.toml").unwrap();
+        prop_assert_eq!(back, s, "{}", text);
+    }
+
+    #[test]
+    fn specs_round_trip_through_commented_toml(s in spec()) {
+        let text = s.to_toml_commented();
+        let back = ModelSpec::from_toml(&text, "p.toml").unwrap();
+        prop_assert_eq!(back, s, "{}", text);
+    }
+
+    #[test]
+    fn valid_models_round_trip_exactly(m in valid_model()) {
+        prop_assert!(m.validate().is_ok());
+        let text = ModelSpec::from_model(&m).to_toml_commented();
+        let (back, _, _) = load_model_toml(&text, "p.toml").unwrap();
+        prop_assert_eq!(back, m);
+    }
+}
