@@ -104,3 +104,47 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
     ));
     res
 }
+
+/// The closed-loop figures: `closed_loop_rhs_ns` (one evaluation of the 23-state right-hand
+/// side of `trajectory-tracking` in contact) and `scenario_trajectory_tracking_ms` (the whole
+/// 20-s run at rtol 1e-6, no file output).
+pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
+    use crate::closed_loop::ClosedLoopWorkspace;
+    use crate::scenario::{builtin, simulate};
+    let sc = builtin("trajectory-tracking")?;
+    let sys = sc.closed_loop(None)?;
+    let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
+    // a state in contact with the wall, arm swung forward
+    let mut x = sys.initial_state(&sc.initial_plant_state());
+    x[6] = 0.55;
+    x[1] = 0.05;
+    x[7] = 0.01;
+    x[13] = 0.02;
+    let mut dx = vec![0.0; x.len()];
+    let rhs = median_ns(51, 20_000, || {
+        sys.rhs(black_box(1.0), black_box(&x), &mut dx, &mut ws)
+            .unwrap();
+        black_box(&dx);
+    });
+    let mut run_ms = Vec::new();
+    for _ in 0..15 {
+        let s = Instant::now();
+        black_box(simulate(&sc, None, None)?);
+        run_ms.push(s.elapsed().as_secs_f64() * 1e3);
+    }
+    run_ms.sort_by(f64::total_cmp);
+    Ok(vec![
+        ("closed_loop_rhs_ns".into(), rhs),
+        (
+            "scenario_trajectory_tracking_ms".into(),
+            run_ms[run_ms.len() / 2],
+        ),
+    ])
+}
+
+/// Every figure of `muav bench`, in a fixed order.
+pub fn all_figures() -> crate::error::Result<Vec<(String, f64)>> {
+    let mut v = dynamics_figures();
+    v.extend(closed_loop_figures()?);
+    Ok(v)
+}

@@ -3,7 +3,7 @@
 use super::{ClosedLoop, ImpedanceMode, JointReferenceMode, Signals};
 use crate::control::attitude::attitude_torque;
 use crate::control::impedance::correction_acceleration;
-use crate::control::joint::{inverse_kinematics, joint_torque};
+use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
 use crate::control::position::{commanded_acceleration, thrust_and_attitude};
 use crate::dynamics::{
     Workspace, coupling_wrench, euler_rate_matrix, frame_jacobian, frame_position, frame_velocity,
@@ -123,16 +123,14 @@ impl ClosedLoop {
                 JointReferenceMode::InverseKinematics => {
                     let x_t = x_d + p_ref[0];
                     let x_t_dot = x_d_dot + v_ref[0];
-                    let r = inverse_kinematics(
-                        self.arm_length,
+                    let vehicle = PlanarMotion {
                         theta,
-                        eta_dot[1],
-                        x_t,
-                        x_t_dot,
-                        T::c(xr_dd),
-                        pos[0],
-                        v_world[0],
-                    );
+                        theta_dot: eta_dot[1],
+                        x: pos[0],
+                        x_dot: v_world[0],
+                    };
+                    let r =
+                        inverse_kinematics(self.arm_length, &vehicle, [x_t, x_t_dot, T::c(xr_dd)]);
                     (r.angle, r.rate, r.accel_ref)
                 }
                 JointReferenceMode::Direct(sig) => {
@@ -257,16 +255,16 @@ impl ClosedLoop {
         s.attitude_ref = [cmd.phi_r.val(), cmd.theta_r.val(), psi_r];
         let produced: [f64; MAX_ROTORS] = if lay.n_rotor_states > 0 {
             let mut f = [0.0; MAX_ROTORS];
-            for i in 0..nr {
+            for (i, fi) in f.iter_mut().enumerate().take(nr) {
                 let w = x[lay.rotor_speeds + i].val();
-                f[i] = self.rotors.k_t() * w * w;
+                *fi = self.rotors.k_t() * w * w;
                 s.rotor_speeds[i] = w;
             }
             f
         } else {
             let mut f = [0.0; MAX_ROTORS];
-            for i in 0..nr {
-                f[i] = alloc.force[i].val();
+            for (i, fi) in f.iter_mut().enumerate().take(nr) {
+                *fi = alloc.force[i].val();
                 s.rotor_speeds[i] = alloc.speed[i].val();
             }
             f

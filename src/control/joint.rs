@@ -25,19 +25,35 @@ pub struct JointReference<T: Scalar> {
     pub accel_ref: T,
 }
 
-/// `a_d = θ + asin(clamp((X_T − x)/S, ±0.99))`, with `X_T` the desired tip's world x and `x`
-/// the vehicle's; `rate` follows through θ̇, ẋ and Ẋ_T (zero through the clamped part while
-/// clamped); `accel_ref` is `d²/dt² asin(s)` along `X_T` alone.
+/// The measured motion of the vehicle in the arm's plane that the inverse kinematics uses.
+#[derive(Clone, Copy, Debug)]
+pub struct PlanarMotion<T: Scalar> {
+    /// Pitch θ.
+    pub theta: T,
+    /// Pitch rate θ̇ (from the Euler rates).
+    pub theta_dot: T,
+    /// World x of the vehicle.
+    pub x: T,
+    /// World x velocity.
+    pub x_dot: T,
+}
+
+/// `a_d = θ + asin(clamp((X_T − x)/S, ±0.99))`, with `X_T` the desired tip's world x
+/// (`target = [X_T, Ẋ_T, Ẍ_T]`) and `x` the vehicle's; `rate` follows through θ̇, ẋ and Ẋ_T
+/// (zero through the clamped part while clamped); `accel_ref` is `d²/dt² asin(s)` along
+/// `X_T` alone.
 pub fn inverse_kinematics<T: Scalar>(
     s_len: f64,
-    theta: T,
-    theta_dot: T,
-    x_t: T,
-    x_t_dot: T,
-    x_t_ddot: T,
-    x: T,
-    x_dot: T,
+    vehicle: &PlanarMotion<T>,
+    target: [T; 3],
 ) -> JointReference<T> {
+    let PlanarMotion {
+        theta,
+        theta_dot,
+        x,
+        x_dot,
+    } = *vehicle;
+    let [x_t, x_t_dot, x_t_ddot] = target;
     let s = (x_t - x) / s_len;
     let sc = clamp(s, -IK_CLAMP, IK_CLAMP);
     let angle = theta + sc.asin();
@@ -67,7 +83,13 @@ mod tests {
 
     #[test]
     fn paper_reference_tip_gives_thirty_degrees() {
-        let r = inverse_kinematics(0.2, 0.0, 0.0, 1.1, 0.0, 0.0, 1.0, 0.0);
+        let v = PlanarMotion {
+            theta: 0.0,
+            theta_dot: 0.0,
+            x: 1.0,
+            x_dot: 0.0,
+        };
+        let r = inverse_kinematics(0.2, &v, [1.1, 0.0, 0.0]);
         assert!((r.angle - std::f64::consts::FRAC_PI_6).abs() < 1e-15);
     }
 
@@ -86,12 +108,30 @@ mod tests {
         let t = 0.4;
         let (th, x, _, xt) = path(t);
         let (thd, xd, _, xtd) = d(t);
-        let _ = path(t).2;
-        let r = inverse_kinematics(0.2, th, thd, xt, xtd, 0.0, x, xd);
+        let r = inverse_kinematics(
+            0.2,
+            &PlanarMotion {
+                theta: th,
+                theta_dot: thd,
+                x,
+                x_dot: xd,
+            },
+            [xt, xtd, 0.0],
+        );
         let h = 1e-6;
         let ang = |t: f64| {
             let (th, x, _, xt) = path(t);
-            inverse_kinematics(0.2, th, 0.0, xt, 0.0, 0.0, x, 0.0).angle
+            inverse_kinematics(
+                0.2,
+                &PlanarMotion {
+                    theta: th,
+                    theta_dot: 0.0,
+                    x,
+                    x_dot: 0.0,
+                },
+                [xt, 0.0, 0.0],
+            )
+            .angle
         };
         assert!((r.rate - (ang(t + h) - ang(t - h)) / (2.0 * h)).abs() < 1e-7);
     }

@@ -97,7 +97,7 @@ impl Signal {
                 start,
                 duration,
             } => {
-                if !(duration > 0.0) {
+                if duration.is_nan() || duration <= 0.0 {
                     return Err(crate::error::Error::input(
                         &format!("{field}.duration"),
                         "must be positive",

@@ -47,8 +47,8 @@ pub fn forward_dynamics_crba<T: Scalar>(
             "mass matrix is not positive definite".into(),
         ));
     }
-    for k in 0..nv {
-        ws.nudot[k] = tau[k] - ws.bias[k];
+    for ((a, t), h) in ws.nudot.iter_mut().zip(tau).zip(&ws.bias) {
+        *a = *t - *h;
     }
     cholesky_solve(&ws.chol, nv, &mut ws.nudot);
     Ok(())

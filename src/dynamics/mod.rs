@@ -27,6 +27,7 @@ mod forward;
 mod frames;
 mod jacobian;
 mod kinematics;
+mod report;
 mod rnea;
 mod workspace;
 
@@ -39,5 +40,6 @@ pub use forward::{forward_dynamics, forward_dynamics_crba, nonlinear_effects, st
 pub use frames::{frame_jacobian, frame_position, frame_velocity};
 pub use jacobian::{StateJacobian, state_jacobian_fd};
 pub use kinematics::{joint_transforms, velocities};
+pub use report::{DynamicsInput, DynamicsReport, dynamics_report};
 pub use rnea::rnea;
 pub use workspace::Workspace;

@@ -6,11 +6,17 @@
 
 mod builtin;
 mod definition;
+mod file;
 mod metrics;
+mod outputs;
 mod run;
 mod summary;
 
 pub use builtin::{BUILTIN, builtin, builtin_names};
 pub use definition::{InitialState, Scenario, SolverSettings};
+pub use file::{
+    ScenarioSpec, SignalSpec, default_model_file, load_model_file, load_scenario, scenario_file,
+};
+pub use outputs::{Written, run_to_dir, write_figures};
 pub use run::{RunResult, SampleSink, TimeSeries, simulate, timeseries_columns};
 pub use summary::Summary;

@@ -11,11 +11,13 @@
 //! so that the Lyapunov analysis can differentiate it with dual numbers.
 
 mod allocation;
+mod file;
 pub mod mixer;
 mod motor_lag;
 mod rotor;
 mod rotor_set;
 
 pub use allocation::Allocation;
+pub use file::{RotorEntry, RotorsSpec, default_rotors_toml};
 pub use rotor::{Aero, Rotor, Spin};
 pub use rotor_set::{DEFAULT_W_MAX, MAX_ROTORS, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};

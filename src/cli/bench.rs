@@ -1,0 +1,29 @@
+//! `muav bench`.
+
+use clap::Args;
+use muav::error::Result;
+
+/// Flags of `muav bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Print one flat JSON object of `*_ns` / `*_ms` medians.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `muav bench`.
+pub fn run(a: BenchArgs) -> Result<()> {
+    let figures = muav::bench::all_figures()?;
+    if a.json {
+        let map: serde_json::Map<String, serde_json::Value> = figures
+            .iter()
+            .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+            .collect();
+        println!("{}", serde_json::Value::Object(map));
+    } else {
+        for (k, v) in figures {
+            println!("{k:<36} {v:>12.1}");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! `muav simulate`.
+
+use clap::Args;
+use muav::error::{Error, Result};
+use muav::scenario::{Scenario, builtin, run_to_dir};
+use std::path::PathBuf;
+
+/// Flags of `muav simulate`.
+#[derive(Args, Debug, Default)]
+pub struct SimulateArgs {
+    /// Built-in scenario (see `muav scenarios`); default trajectory-tracking.
+    #[arg(long, conflicts_with = "config")]
+    scenario: Option<String>,
+    /// Scenario file (TOML; `muav config default --scenario NAME` prints one).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output directory; default ./out/<scenario>/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Duration (s), overriding the scenario's.
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, allow_negative_numbers = true)]
+    rtol: Option<f64>,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, allow_negative_numbers = true)]
+    atol: Option<f64>,
+    /// Output sampling rate (Hz), overriding the scenario's.
+    #[arg(long, allow_negative_numbers = true)]
+    rate: Option<f64>,
+    /// Skip the PNG figures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// Loads the scenario of `--scenario`/`--config` with the overrides applied.
+pub fn load(scenario: &Option<String>, config: &Option<PathBuf>) -> Result<Scenario> {
+    match (scenario, config) {
+        (_, Some(path)) => super::config::load_scenario_file(path),
+        (Some(name), None) => builtin(name),
+        (None, None) => builtin("trajectory-tracking"),
+    }
+}
+
+fn check(flag: &str, v: Option<f64>) -> Result<Option<f64>> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(Error::input(
+            flag,
+            format!("must be a positive number (got {x})"),
+        )),
+        v => Ok(v),
+    }
+}
+
+/// Runs `muav simulate`.
+pub fn run(a: SimulateArgs) -> Result<()> {
+    let mut sc = load(&a.scenario, &a.config)?;
+    if let Some(t) = check("--t-end", a.t_end)? {
+        sc.t_end = t;
+    }
+    if let Some(r) = check("--rtol", a.rtol)? {
+        sc.solver.rtol = r;
+    }
+    if let Some(x) = check("--atol", a.atol)? {
+        sc.solver.atol = x;
+    }
+    if let Some(x) = check("--rate", a.rate)? {
+        sc.output_rate = x;
+    }
+    let dir = a.out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
+    let w = run_to_dir(&sc, &dir, !a.no_plots)?;
+    let s = &w.summary;
+    println!(
+        "{}: {} s simulated in {:.3} s ({} steps, {} rejected, {} RHS evaluations)",
+        s.scenario, s.t_end, s.wall_time_s, s.steps_accepted, s.steps_rejected, s.rhs_evals
+    );
+    if let Some(t) = s.contact_onset_s {
+        println!(
+            "  contact onset {t:.4} s, final contact force {:.4} N",
+            s.contact_force_final
+        );
+    }
+    println!(
+        "  final pitch {:.5} rad, position error {:.2e} m (max {:.2e} m), max joint angle {:.4} rad",
+        s.pitch_final, s.position_error_final, s.max_position_error, s.max_joint_angle
+    );
+    if let (Some(u), Some(c)) = (s.pitch_rms_uncompensated, s.pitch_rms_compensated) {
+        println!(
+            "  pitch RMS {u:.5} rad without compensation, {c:.5} rad with ({:.0}%)",
+            100.0 * c / u
+        );
+    }
+    println!("  wrote {} files to {}", w.files.len(), dir.display());
+    Ok(())
+}

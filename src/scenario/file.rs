@@ -1,0 +1,527 @@
+//! Scenario files (TOML): every parameter of a run, the model included.
+//!
+//! A scenario file has the scenario's own keys (`name`, `t_end`, `output_rate`, `[solver]`,
+//! `[initial]`, `[references]`, `[controller]`, `[gains]`, `[wall]`) and the model either
+//! inline as a `[model]` table (a model file's content, `[model.base]`, `[[model.link]]`,
+//! `[model.rotors]`, …) or by reference, `model_file = "vehicle.toml"` (relative to the
+//! scenario file). Without either, the paper's model. `muav config default --scenario NAME`
+//! prints a complete commented file for each built-in.
+//!
+//! Signals (references) are a number (constant) or a table with a `kind`:
+//! `{ kind = "constant", value = 1.0 }`,
+//! `{ kind = "quintic-ramp", from = 0.0, to = 0.1, start = 0.0, duration = 0.5 }`,
+//! `{ kind = "sine", amplitude = 0.5, frequency = 0.5, phase = 0.0, offset = 0.0 }` (Hz).
+
+use super::{InitialState, Scenario, SolverSettings};
+use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, References};
+use crate::control::{Gains, Signal};
+use crate::environment::Wall;
+use crate::error::{Error, Result};
+use crate::model::{Model, ModelSpec, Warning, default_model_toml, parse_toml};
+use crate::vehicle::{RotorSet, RotorsSpec};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A signal given as a plain number (constant) or a signal table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SignalSpec {
+    /// A constant.
+    Value(f64),
+    /// A signal table.
+    Signal(Signal),
+}
+
+impl SignalSpec {
+    fn signal(&self) -> Signal {
+        match *self {
+            SignalSpec::Value(v) => Signal::constant(v),
+            SignalSpec::Signal(s) => s,
+        }
+    }
+}
+
+/// `[solver]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Relative tolerance.
+    pub rtol: Option<f64>,
+    /// Absolute tolerance.
+    pub atol: Option<f64>,
+    /// Largest number of steps.
+    pub max_steps: Option<usize>,
+}
+
+/// `[initial]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Vehicle position (m).
+    pub position: [f64; 3],
+    /// Euler angles φ, θ, ψ (rad), default level.
+    pub attitude: Option<[f64; 3]>,
+    /// Joint angles (rad), default zero.
+    pub joints: Option<Vec<f64>>,
+}
+
+/// `[references]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferencesSpec {
+    /// Position reference per world axis.
+    pub position: [SignalSpec; 3],
+    /// Yaw reference (rad).
+    pub yaw: Option<f64>,
+    /// Tip reference x_r (world x from the position reference), default 0.
+    pub tip_x: Option<SignalSpec>,
+}
+
+/// The joint reference: `"inverse-kinematics"` or a list of signals (one per joint).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum JointReferenceSpec {
+    /// `"inverse-kinematics"`.
+    Named(String),
+    /// Direct references a_d(t).
+    Signals(Vec<SignalSpec>),
+}
+
+/// `[controller]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Newton–Euler coupling feed-forward (SPEC §4.3).
+    pub coupling_compensation: Option<bool>,
+    /// Contact-wrench feed-forward (SPEC §4.6), default on.
+    pub contact_feedforward: Option<bool>,
+    /// Joint reference source.
+    pub joint_reference: JointReferenceSpec,
+    /// Desired contact force F_d (N): force tracking (eq. 25); absent: trajectory tracking.
+    pub force_reference: Option<f64>,
+}
+
+/// `[wall]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// A point on the wall (world, m).
+    pub point: [f64; 3],
+    /// Normal out of the wall into free space.
+    pub normal: [f64; 3],
+    /// Stiffness k_e (N/m).
+    pub stiffness: f64,
+    /// Damping (N·s/m), default 0.
+    pub damping: Option<f64>,
+    /// Coulomb friction coefficient, default 0.
+    pub friction: Option<f64>,
+    /// Regularisation speed of the friction (m/s).
+    pub friction_velocity: Option<f64>,
+}
+
+/// A scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Name of the scenario (names the default output folder).
+    pub name: String,
+    /// One-line description.
+    pub description: Option<String>,
+    /// Duration (s).
+    pub t_end: f64,
+    /// Output sampling rate (Hz), default 1000.
+    pub output_rate: Option<f64>,
+    /// Run without and with coupling compensation and compare (paper Fig. 7).
+    pub compare_compensation: Option<bool>,
+    /// Integrator settings.
+    pub solver: Option<SolverSpec>,
+    /// Initial state.
+    pub initial: InitialSpec,
+    /// References.
+    pub references: ReferencesSpec,
+    /// Controller switches.
+    pub controller: ControllerSpec,
+    /// Gains (default: SPEC §4).
+    pub gains: Option<Gains>,
+    /// The wall, if any.
+    pub wall: Option<WallSpec>,
+    /// A model file, relative to the scenario file.
+    pub model_file: Option<String>,
+    /// The model inline.
+    pub model: Option<toml::Value>,
+}
+
+fn prefixed(e: Error, prefix: &str) -> Error {
+    match e {
+        Error::Input(m) => Error::Input(format!("{prefix}{m}")),
+        e => e,
+    }
+}
+
+/// Reads a model file's text: multibody model, rotors and warnings.
+pub fn load_model_file(text: &str, path: &Path) -> Result<(Model, RotorSet, Vec<Warning>)> {
+    let source = path.display().to_string();
+    let (model, warnings, rotors) = crate::model::load_model_toml_in(text, &source, path.parent())?;
+    let rotors = RotorsSpec::from_value(rotors)
+        .and_then(|r| r.to_rotor_set())
+        .map_err(|e| prefixed(e, &format!("{source}: ")))?;
+    Ok((model, rotors, warnings))
+}
+
+/// Reads a scenario file's text (`path` names it in messages and anchors relative paths).
+pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)> {
+    let source = path.display().to_string();
+    let spec: ScenarioSpec = parse_toml(text, &source)?;
+    let pre = |e: Error| prefixed(e, &format!("{source}: "));
+    let (model, rotors, warnings) = match (&spec.model_file, &spec.model) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Input(format!(
+                "{source}: model_file: give either model_file or a [model] table, not both"
+            )));
+        }
+        (Some(f), None) => {
+            let p = path.parent().unwrap_or(Path::new(".")).join(f);
+            let t = std::fs::read_to_string(&p).map_err(|e| Error::Io {
+                path: p.display().to_string(),
+                source: e,
+            })?;
+            load_model_file(&t, &p)?
+        }
+        (None, Some(v)) => {
+            let m: ModelSpec = v.clone().try_into().map_err(|e: toml::de::Error| {
+                Error::Input(format!("{source}: model: {}", e.message().trim()))
+            })?;
+            let (model, w) = m.build(path.parent(), &format!("{source}: model"))?;
+            let r = RotorsSpec::from_value(m.rotors.clone())
+                .and_then(|r| r.to_rotor_set())
+                .map_err(|e| prefixed(e, &format!("{source}: model.")))?;
+            (model, r, w)
+        }
+        (None, None) => (Model::paper(), RotorSet::paper_default(), Vec::new()),
+    };
+    let wall = match &spec.wall {
+        None => None,
+        Some(w) => {
+            let mut wall = Wall::new(w.point, w.normal, w.stiffness)
+                .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
+            if let Some(d) = w.damping {
+                wall = wall
+                    .with_damping(d)
+                    .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
+            }
+            if let Some(mu) = w.friction {
+                let v = w
+                    .friction_velocity
+                    .unwrap_or(crate::environment::DEFAULT_FRICTION_VELOCITY);
+                wall = wall
+                    .with_friction(mu, v)
+                    .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
+            }
+            Some(wall)
+        }
+    };
+    let joint_reference = match &spec.controller.joint_reference {
+        JointReferenceSpec::Named(s) if s == "inverse-kinematics" => {
+            JointReferenceMode::InverseKinematics
+        }
+        JointReferenceSpec::Named(s) => {
+            return Err(Error::Input(format!(
+                "{source}: controller.joint_reference: \"{s}\" is neither \"inverse-kinematics\" nor a list of signals"
+            )));
+        }
+        JointReferenceSpec::Signals(v) => {
+            JointReferenceMode::Direct(v.iter().map(SignalSpec::signal).collect())
+        }
+    };
+    let impedance = match spec.controller.force_reference {
+        Some(f_d) => ImpedanceMode::Force { f_d },
+        None => ImpedanceMode::Trajectory,
+    };
+    let solver = spec.solver.clone().unwrap_or(SolverSpec {
+        rtol: None,
+        atol: None,
+        max_steps: None,
+    });
+    let defaults = SolverSettings::default();
+    let n = model.n_joints();
+    let sc = Scenario {
+        name: spec.name.clone(),
+        description: spec.description.clone().unwrap_or_default(),
+        model,
+        rotors,
+        wall,
+        gains: spec.gains.unwrap_or_default(),
+        options: ControllerOptions {
+            coupling_compensation: spec.controller.coupling_compensation.unwrap_or(false),
+            contact_feedforward: spec.controller.contact_feedforward.unwrap_or(true),
+            joint_reference,
+            impedance,
+        },
+        references: References {
+            position: [
+                spec.references.position[0].signal(),
+                spec.references.position[1].signal(),
+                spec.references.position[2].signal(),
+            ],
+            yaw: spec.references.yaw.unwrap_or(0.0),
+            tip_x: spec
+                .references
+                .tip_x
+                .as_ref()
+                .map(SignalSpec::signal)
+                .unwrap_or(Signal::constant(0.0)),
+        },
+        initial: InitialState {
+            position: spec.initial.position,
+            attitude: spec.initial.attitude.unwrap_or([0.0; 3]),
+            joints: spec.initial.joints.clone().unwrap_or_else(|| vec![0.0; n]),
+        },
+        t_end: spec.t_end,
+        solver: SolverSettings {
+            rtol: solver.rtol.unwrap_or(defaults.rtol),
+            atol: solver.atol.unwrap_or(defaults.atol),
+            max_steps: solver.max_steps.unwrap_or(defaults.max_steps),
+        },
+        output_rate: spec.output_rate.unwrap_or(1000.0),
+        compare_compensation: spec.compare_compensation.unwrap_or(false),
+    };
+    sc.validate().map_err(pre)?;
+    sc.closed_loop(None).map_err(pre)?;
+    Ok((sc, warnings))
+}
+
+/// The default model file: the paper's multibody model and rotors, every field commented.
+pub fn default_model_file() -> String {
+    format!(
+        "{}\n{}",
+        default_model_toml(),
+        crate::vehicle::default_rotors_toml()
+    )
+}
+
+/// Moves a model file's tables under `[model]` (headers and commented-out headers alike).
+fn nest_model(text: &str) -> String {
+    let mut out = String::from("[model]\n");
+    for line in text.lines() {
+        let (lead, rest) = match line.strip_prefix("# ") {
+            Some(r) if r.starts_with('[') => ("# ", r),
+            _ => ("", line),
+        };
+        let nested = if let Some(r) = rest.strip_prefix("[[") {
+            format!("{lead}[[model.{r}")
+        } else if rest.starts_with('[') && !rest.starts_with("[0") && rest.ends_with(']')
+            || rest.starts_with('[')
+                && rest.contains("] ")
+                && rest.find(']') == rest.rfind(']')
+                && !rest.contains(',')
+        {
+            format!("{lead}[model.{}", &rest[1..])
+        } else {
+            line.to_string()
+        };
+        out.push_str(&nested);
+        out.push('\n');
+    }
+    out
+}
+
+fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn signal_toml(s: &Signal) -> String {
+    match *s {
+        Signal::Constant { value } => num(value),
+        Signal::QuinticRamp {
+            from,
+            to,
+            start,
+            duration,
+        } => format!(
+            "{{ kind = \"quintic-ramp\", from = {}, to = {}, start = {}, duration = {} }}",
+            num(from),
+            num(to),
+            num(start),
+            num(duration)
+        ),
+        Signal::Sine {
+            amplitude,
+            frequency,
+            phase,
+            offset,
+        } => format!(
+            "{{ kind = \"sine\", amplitude = {}, frequency = {}, phase = {}, offset = {} }}",
+            num(amplitude),
+            num(frequency),
+            num(phase),
+            num(offset)
+        ),
+    }
+}
+
+fn pid(p: &crate::control::Pid) -> String {
+    format!(
+        "{{ kp = {}, ki = {}, kd = {} }}",
+        num(p.kp),
+        num(p.ki),
+        num(p.kd)
+    )
+}
+
+/// A complete, commented scenario file for `sc` that loads back to the same scenario.
+pub fn scenario_file(sc: &Scenario) -> String {
+    let mut s = String::new();
+    let r = &sc.references;
+    s += &format!(
+        "# muav scenario file: {}\n# {}\n\n",
+        sc.name, sc.description
+    );
+    s += &format!("name = {}\n", toml::Value::String(sc.name.clone()));
+    s += &format!(
+        "description = {}\n",
+        toml::Value::String(sc.description.clone())
+    );
+    s += &format!("t_end = {}              # duration (s)\n", num(sc.t_end));
+    s += &format!(
+        "output_rate = {}      # timeseries.csv sampling rate (Hz), from the dense output\n",
+        num(sc.output_rate)
+    );
+    s += &format!(
+        "compare_compensation = {} # run without and with coupling compensation (paper Fig. 7)\n\n",
+        sc.compare_compensation
+    );
+    s += "[solver]                   # Dormand-Prince 5(4) with Hairer's step control (like ode45)\n";
+    s += &format!(
+        "rtol = {}\natol = {}\nmax_steps = {}\n\n",
+        num(sc.solver.rtol),
+        num(sc.solver.atol),
+        sc.solver.max_steps
+    );
+    s += "[initial]                  # the vehicle starts at rest\n";
+    let i = &sc.initial;
+    s += &format!(
+        "position = [{}, {}, {}]   # world (m), z up\n",
+        num(i.position[0]),
+        num(i.position[1]),
+        num(i.position[2])
+    );
+    s += &format!(
+        "attitude = [{}, {}, {}]   # Euler angles phi, theta, psi (rad), ZYX\n",
+        num(i.attitude[0]),
+        num(i.attitude[1]),
+        num(i.attitude[2])
+    );
+    s += &format!(
+        "joints = [{}]            # joint angles (rad)\n\n",
+        i.joints
+            .iter()
+            .map(|v| num(*v))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    s += "# A signal is a number (constant) or a table: { kind = \"constant\", value = .. },\n";
+    s += "# { kind = \"quintic-ramp\", from, to, start, duration }, { kind = \"sine\", amplitude, frequency (Hz), phase, offset }\n";
+    s += "[references]\n";
+    s += &format!(
+        "position = [{}, {}, {}]   # vehicle position reference per world axis (m)\n",
+        signal_toml(&r.position[0]),
+        signal_toml(&r.position[1]),
+        signal_toml(&r.position[2])
+    );
+    s += &format!("yaw = {}                  # psi_r (rad)\n", num(r.yaw));
+    s += &format!(
+        "tip_x = {}   # tip reference x_r along world x from the position reference (m)\n\n",
+        signal_toml(&r.tip_x)
+    );
+    s += "[controller]\n";
+    s += &format!(
+        "coupling_compensation = {}   # Newton-Euler coupling feed-forward (SPEC §4.3)\n",
+        sc.options.coupling_compensation
+    );
+    s += &format!(
+        "contact_feedforward = {}     # cancel the measured wall force and torque (SPEC §4.6); false = the paper's plain controller\n",
+        sc.options.contact_feedforward
+    );
+    match &sc.options.joint_reference {
+        JointReferenceMode::InverseKinematics => {
+            s += "joint_reference = \"inverse-kinematics\"   # IK of the desired tip (SPEC §4.4), or a list of signals a_d(t), one per joint\n"
+        }
+        JointReferenceMode::Direct(v) => {
+            s += &format!(
+                "joint_reference = [{}]   # a_d(t) per joint, or \"inverse-kinematics\"\n",
+                v.iter().map(signal_toml).collect::<Vec<_>>().join(", ")
+            )
+        }
+    }
+    match sc.options.impedance {
+        ImpedanceMode::Force { f_d } => {
+            s += &format!(
+                "force_reference = {}   # F_d (N): force tracking, E = F_d - f (eq. 25)\n\n",
+                num(f_d)
+            )
+        }
+        ImpedanceMode::Trajectory => {
+            s += "# force_reference = 1.0   # F_d (N): force tracking (eq. 25); absent = trajectory tracking, E = -f\n\n"
+        }
+    }
+    let g = &sc.gains;
+    s += "[gains]                    # SPEC §4 defaults; a = Kp e + Ki ∫e + Kd ė per loop\n";
+    s += &format!(
+        "position_xy = {}\nposition_z = {}\n",
+        pid(&g.position_xy),
+        pid(&g.position_z)
+    );
+    s += &format!(
+        "attitude = [{}, {}, {}]   # phi, theta, psi\n",
+        pid(&g.attitude[0]),
+        pid(&g.attitude[1]),
+        pid(&g.attitude[2])
+    );
+    s += &format!("joint = {}   # paper eq. (22)\n", pid(&g.joint));
+    s += &format!(
+        "impedance = {{ m_d = {}, b_d = {}, k_d = {} }}   # M_d c'' + B_d c' + K_d c = E (eqs. 17-21)\n\n",
+        num(g.impedance.m_d),
+        num(g.impedance.b_d),
+        num(g.impedance.k_d)
+    );
+    match &sc.wall {
+        Some(w) => {
+            let (p, n) = (w.point(), w.normal());
+            s += "[wall]                     # a plane fixed in the world (SPEC §5): F = k_e depth n while the tip is inside\n";
+            s += &format!(
+                "point = [{}, {}, {}]\nnormal = [{}, {}, {}]   # out of the wall, into free space\n",
+                num(p[0]),
+                num(p[1]),
+                num(p[2]),
+                num(n[0]),
+                num(n[1]),
+                num(n[2])
+            );
+            s += &format!(
+                "stiffness = {}   # k_e (N/m)\ndamping = {}\nfriction = {}\n",
+                num(w.stiffness()),
+                num(w.damping()),
+                num(w.friction())
+            );
+            if w.friction() > 0.0 {
+                s += &format!("friction_velocity = {}\n", num(w.friction_velocity()));
+            }
+            s += "\n";
+        }
+        None => {
+            s += "# [wall]   # absent: free flight. point = [..], normal = [..], stiffness = 100.0\n\n"
+        }
+    }
+    s += "# The model (a model file's content under [model]; or model_file = \"vehicle.toml\")\n";
+    let model_text = if sc.model == Model::paper() {
+        default_model_toml()
+    } else {
+        ModelSpec::from_model(&sc.model).to_toml_commented()
+    };
+    s += &nest_model(&format!(
+        "{}\n{}",
+        model_text,
+        RotorsSpec::from_rotor_set(&sc.rotors).to_toml()
+    ));
+    s
+}

@@ -1,0 +1,206 @@
+//! Writing a scenario's results: `timeseries.csv`, `summary.json` and the paper's figures.
+
+use super::{Scenario, Summary, TimeSeries, run::SampleSink, simulate};
+use crate::error::Result;
+use crate::output::{Line, LineStyle, Panel, TimeSeriesWriter, plot_panels, write_json};
+use std::path::{Path, PathBuf};
+
+impl SampleSink for TimeSeriesWriter {
+    fn push(&mut self, row: &[f64]) -> Result<()> {
+        TimeSeriesWriter::push(self, row)
+    }
+}
+
+/// Streams rows to a CSV file and keeps them in memory for the plots.
+struct Tee {
+    csv: TimeSeriesWriter,
+    mem: TimeSeries,
+}
+
+impl SampleSink for Tee {
+    fn push(&mut self, row: &[f64]) -> Result<()> {
+        self.csv.push(row)?;
+        self.mem.push(row)
+    }
+}
+
+/// What [`run_to_dir`] wrote.
+#[derive(Clone, Debug)]
+pub struct Written {
+    /// The summary (also in `summary.json`).
+    pub summary: Summary,
+    /// Every file written.
+    pub files: Vec<PathBuf>,
+}
+
+fn run_one(sc: &Scenario, compensation: Option<bool>, csv: &Path) -> Result<(Summary, TimeSeries)> {
+    let sys = sc.closed_loop(compensation)?;
+    let columns = super::timeseries_columns(&sys);
+    let mut tee = Tee {
+        csv: TimeSeriesWriter::create(csv, &columns)?,
+        mem: TimeSeries::new(columns),
+    };
+    let r = simulate(sc, compensation, Some(&mut tee));
+    tee.csv.flush()?;
+    Ok((r?.summary, tee.mem))
+}
+
+/// Runs `sc` and writes `timeseries.csv`, `summary.json` and (with `plots`) the PNG figures
+/// into `dir`. The `coupling` comparison (paper Fig. 7) runs twice: `timeseries.csv` holds the
+/// compensated run, `timeseries_uncompensated.csv` the other. A failing run keeps the CSV rows
+/// written up to the failure.
+pub fn run_to_dir(sc: &Scenario, dir: &Path, plots: bool) -> Result<Written> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::error::Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let mut files = vec![dir.join("timeseries.csv")];
+    let (summary, ts) = if sc.compare_compensation {
+        let unc_path = dir.join("timeseries_uncompensated.csv");
+        let (s_off, ts_off) = run_one(sc, Some(false), &unc_path)?;
+        files.push(unc_path);
+        let (mut s_on, ts_on) = run_one(sc, Some(true), &files[0])?;
+        s_on.pitch_rms_uncompensated = Some(s_off.pitch_rms);
+        s_on.pitch_rms_compensated = Some(s_on.pitch_rms);
+        s_on.wall_time_s += s_off.wall_time_s;
+        if plots {
+            let p = dir.join("pitch_compensation.png");
+            let panel = Panel::new(
+                "pitch with and without coupling compensation",
+                "t [s]",
+                "θ [rad]",
+            )
+            .with_line(Line::new(
+                "without compensation",
+                ts_off.column("t"),
+                ts_off.column("theta"),
+            ))
+            .with_line(Line::new(
+                "with compensation",
+                ts_on.column("t"),
+                ts_on.column("theta"),
+            ));
+            plot_panels(
+                &p,
+                &format!("{}: pitch (paper Fig. 7)", sc.name),
+                &[panel],
+                1,
+                (1200, 600),
+            )?;
+            files.push(p);
+        }
+        (s_on, ts_on)
+    } else {
+        run_one(sc, None, &files[0])?
+    };
+    let sp = dir.join("summary.json");
+    write_json(&sp, &summary)?;
+    files.push(sp);
+    if plots {
+        files.extend(write_figures(sc, &ts, dir)?);
+    }
+    Ok(Written { summary, files })
+}
+
+fn line(ts: &TimeSeries, col: &str, label: &str) -> Line {
+    Line::new(label, ts.column("t"), ts.column(col))
+}
+
+fn dashed(ts: &TimeSeries, col: &str, label: &str) -> Line {
+    line(ts, col, label).styled(LineStyle::Dashed)
+}
+
+/// Draws the paper's figures from a run's samples; returns the files written.
+pub fn write_figures(sc: &Scenario, ts: &TimeSeries, dir: &Path) -> Result<Vec<PathBuf>> {
+    let name = &sc.name;
+    let t = "t [s]";
+    let mut out = Vec::new();
+    let mut fig = |file: &str, title: &str, panels: Vec<Panel>, size: (u32, u32)| -> Result<()> {
+        let p = dir.join(file);
+        plot_panels(&p, &format!("{name}: {title}"), &panels, 1, size)?;
+        out.push(p);
+        Ok(())
+    };
+    let pos = ["x", "y", "z"]
+        .iter()
+        .map(|&c| {
+            Panel::new(c, t, format!("{c} [m]"))
+                .with_line(line(ts, c, c))
+                .with_line(dashed(ts, &format!("{c}_ref"), &format!("{c} reference")))
+        })
+        .collect();
+    fig(
+        "position.png",
+        "vehicle position (paper Figs. 10/17)",
+        pos,
+        (1200, 1000),
+    )?;
+    let att = [("phi", "φ"), ("theta", "θ"), ("psi", "ψ")]
+        .iter()
+        .map(|&(c, g)| {
+            Panel::new(g, t, format!("{g} [rad]"))
+                .with_line(line(ts, c, g))
+                .with_line(dashed(ts, &format!("{c}_ref"), &format!("{g} reference")))
+        })
+        .collect();
+    fig(
+        "attitude.png",
+        "attitude (paper Figs. 11/18)",
+        att,
+        (1200, 1000),
+    )?;
+    let thrust = vec![
+        Panel::new("total thrust U1", t, "U1 [N]").with_line(line(ts, "U1", "U1")),
+        Panel::new("mixer outputs U2, U3, U4 (eq. 4)", t, "[N]")
+            .with_line(line(ts, "U2", "U2 = F2 − F4"))
+            .with_line(line(ts, "U3", "U3 = F3 − F1"))
+            .with_line(line(ts, "U4", "U4 = F1 − F2 + F3 − F4")),
+    ];
+    fig(
+        "thrust.png",
+        "thrust and U1–U4 (paper Figs. 12/19)",
+        thrust,
+        (1200, 800),
+    )?;
+    let tip = vec![
+        Panel::new("tip along world x from the position reference", t, "x [m]")
+            .with_line(dashed(ts, "tip_x_ref", "reference x_r"))
+            .with_line(line(ts, "tip_x_des", "desired x_d = x_r + c"))
+            .with_line(line(ts, "tip_x", "actual")),
+    ];
+    fig(
+        "tip.png",
+        "end-effector position (paper Figs. 13/20)",
+        tip,
+        (1200, 600),
+    )?;
+    let joint_col = if sc.model.n_joints() == 1 { "a" } else { "a1" };
+    let joint = vec![
+        Panel::new("joint angle", t, "a [rad]")
+            .with_line(dashed(ts, "a_ref", "desired a_d"))
+            .with_line(line(ts, joint_col, "actual a")),
+    ];
+    fig(
+        "joint.png",
+        "joint angle (paper Figs. 14/21)",
+        joint,
+        (1200, 600),
+    )?;
+    let force =
+        vec![Panel::new("contact force", t, "f [N]").with_line(line(ts, "contact_force", "f"))];
+    fig(
+        "contact_force.png",
+        "contact force (paper Figs. 15/22)",
+        force,
+        (1200, 600),
+    )?;
+    let torque =
+        vec![Panel::new("joint torque", t, "T_a [N·m]").with_line(line(ts, "joint_torque", "T_a"))];
+    fig(
+        "joint_torque.png",
+        "joint torque (paper Figs. 16/23)",
+        torque,
+        (1200, 600),
+    )?;
+    Ok(out)
+}

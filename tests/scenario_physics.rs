@@ -1,0 +1,185 @@
+//! The physics checks of SPEC §6: steady states that follow from the equations, not from
+//! tuning, on the paper's scenarios.
+
+use muav::closed_loop::ImpedanceMode;
+use muav::control::impedance::steady_contact_force;
+use muav::control::{Pid, Signal};
+use muav::error::Error;
+use muav::scenario::{Summary, TimeSeries, builtin, simulate};
+
+fn run(name: &str, edit: impl FnOnce(&mut muav::scenario::Scenario)) -> (Summary, TimeSeries) {
+    let mut sc = builtin(name).unwrap();
+    edit(&mut sc);
+    let mut ts = TimeSeries::new(muav::scenario::timeseries_columns(
+        &sc.closed_loop(None).unwrap(),
+    ));
+    let r = simulate(&sc, None, Some(&mut ts)).unwrap();
+    (r.summary, ts)
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+fn steady_pitch(f: f64) -> f64 {
+    (f / (0.981 * 9.8)).atan()
+}
+
+#[test]
+fn trajectory_tracking_settles_at_the_impedance_law_force_and_leans_against_the_wall() {
+    let (s, _) = run("trajectory-tracking", |_| {});
+    let g = muav::control::Gains::default().impedance;
+    let f = steady_contact_force(&g, 100.0, 0.1 - 0.09, 0.0);
+    assert!((f - 0.862).abs() < 5e-4);
+    assert!(
+        rel(s.contact_force_final, f) < 0.01,
+        "{} vs {f}",
+        s.contact_force_final
+    );
+    assert!(rel(s.pitch_final.tan(), s.contact_force_final / (0.981 * 9.8)) < 0.02);
+    let onset = s.contact_onset_s.unwrap();
+    assert!((0.3..0.5).contains(&onset), "onset {onset}");
+    assert!(s.position_error_final < 0.01);
+    // contact-wrench feed-forward keeps the vehicle near its reference and the joint in reach
+    assert!(s.max_position_error < 0.03, "{}", s.max_position_error);
+    assert!(s.max_joint_angle < 0.7, "{}", s.max_joint_angle);
+}
+
+#[test]
+fn force_tracking_reaches_the_desired_force_only_because_the_paper_numbers_match() {
+    let (s, _) = run("force-tracking", |_| {});
+    assert!(
+        rel(s.contact_force_final, 1.0) < 0.01,
+        "{}",
+        s.contact_force_final
+    );
+    // the pitch cannot return to zero: the vehicle must lean to hold the wall's push
+    assert!(rel(s.pitch_final, steady_pitch(s.contact_force_final)) < 0.02);
+    assert!(s.pitch_final > 0.09);
+    // another F_d is not tracked by the paper's law: 0.5 N gives 0.931 N
+    let (s, _) = run("force-tracking", |sc| {
+        sc.options.impedance = ImpedanceMode::Force { f_d: 0.5 }
+    });
+    assert!(
+        rel(s.contact_force_final, 0.931_034_482_758_620_7) < 0.01,
+        "{}",
+        s.contact_force_final
+    );
+}
+
+#[test]
+fn plain_paper_controller_without_contact_feedforward_settles_to_the_same_force() {
+    let (s, _) = run("trajectory-tracking", |sc| {
+        sc.options.contact_feedforward = false
+    });
+    assert!(
+        rel(s.contact_force_final, 0.862_068_965_517_241_3) < 0.01,
+        "{}",
+        s.contact_force_final
+    );
+    assert!(rel(s.pitch_final, steady_pitch(s.contact_force_final)) < 0.02);
+    // without it the wall shoves the vehicle back and the joint swings far
+    assert!(s.max_position_error > 0.05);
+}
+
+#[test]
+fn coupling_compensation_halves_the_pitch_rms() {
+    let (off, _) = run("coupling", |sc| sc.options.coupling_compensation = false);
+    let (on, _) = run("coupling", |sc| sc.options.coupling_compensation = true);
+    assert!(
+        on.pitch_rms <= 0.5 * off.pitch_rms,
+        "{} vs {}",
+        on.pitch_rms,
+        off.pitch_rms
+    );
+}
+
+#[test]
+fn hover_hold_is_an_equilibrium() {
+    let (s, _) = run("lyapunov-hold", |_| {});
+    assert!(s.max_position_error < 1e-8 && s.max_abs_pitch < 1e-12);
+}
+
+#[test]
+fn saturating_climb_stays_bounded_and_settles() {
+    let (s, ts) = run("trajectory-tracking", |sc| {
+        sc.references.position[2] = Signal::constant(6.0)
+    });
+    assert!(s.saturated);
+    assert!(s.position_error_final < 0.01);
+    let w1 = ts.column("w1");
+    assert!(w1.iter().all(|w| (0.0..=1000.0).contains(w)));
+    assert!(w1.contains(&1000.0), "some rotor at its limit");
+}
+
+#[test]
+fn absurd_gains_diverge_with_time_and_state_and_keep_the_samples() {
+    let mut sc = builtin("trajectory-tracking").unwrap();
+    sc.gains.attitude = [Pid::new(5.0, 0.0, 0.0); 3];
+    sc.gains.position_xy = Pid::new(100.0, 10.0, 1.0);
+    let mut ts = TimeSeries::new(vec![]);
+    let e = simulate(&sc, None, Some(&mut ts)).unwrap_err();
+    let Error::Diverged(msg) = e else {
+        panic!("expected divergence")
+    };
+    assert!(msg.contains("at t = ") && msg.contains("theta="), "{msg}");
+    assert!(!ts.data.is_empty());
+    assert!(ts.data.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn samples_are_at_the_output_rate_with_the_spec_columns() {
+    let sc = builtin("trajectory-tracking").unwrap();
+    let sys = sc.closed_loop(None).unwrap();
+    let cols = muav::scenario::timeseries_columns(&sys);
+    for c in [
+        "t",
+        "phi",
+        "theta",
+        "psi",
+        "x",
+        "y",
+        "z",
+        "a",
+        "p",
+        "q",
+        "r",
+        "u",
+        "v",
+        "w",
+        "b",
+        "x_ref",
+        "y_ref",
+        "z_ref",
+        "phi_ref",
+        "theta_ref",
+        "psi_ref",
+        "U1",
+        "U2",
+        "U3",
+        "U4",
+        "w1",
+        "w2",
+        "w3",
+        "w4",
+        "a_ref",
+        "tip_x_ref",
+        "tip_x_des",
+        "tip_x",
+        "contact_force",
+        "joint_torque",
+    ] {
+        assert!(cols.iter().any(|x| x == c), "missing column {c}");
+    }
+    let (_, ts) = run("trajectory-tracking", |sc| sc.t_end = 1.0);
+    let t = ts.column("t");
+    assert_eq!(t.len(), 1001);
+    for (k, tk) in t.iter().enumerate() {
+        assert_eq!(*tk, k as f64 * 1e-3);
+    }
+    // the CSV's tip columns are consistent: x_d = x_r + c and the tip starts at the vehicle
+    let tip = ts.column("tip_x");
+    assert!(tip[0].abs() < 1e-12);
+    // U1 at the start is the hover thrust (m1 + m2) g, produced by the rotors
+    assert!((ts.column("U1")[0] - 0.981 * 9.8).abs() < 1e-9);
+}
