@@ -1,0 +1,297 @@
+//! Exact Jacobians by forward-mode automatic differentiation (SPEC §7: "J exact, by
+//! forward-mode automatic differentiation of the same right-hand side").
+//!
+//! [`AdSystem`] turns any [`GenericRhs`] into a [`DynamicalSystem`]. Two seeding
+//! strategies ([`AdStrategy`]):
+//!
+//! * **columns** — one pass per state component with the scalar dual `num_dual::Dual64`;
+//!   `n` evaluations of the cheapest dual type;
+//! * **chunks** — one pass per [`CHUNK`] = 8 components with `num_dual::DualSVec64<8>`, so
+//!   `⌈n / 8⌉` evaluations (23 states: 3 passes); the real part, including every
+//!   transcendental function, is computed once per chunk instead of once per column.
+//!
+//! Measured (the `strategy_timing` test, a loaded 2-core machine, so ±30 %): on Lorenz the
+//! two are within noise of each other, and so is a whole Lorenz spectrum run; on a test
+//! system with one `sin` per component, chunks are 1.5–2× faster from `n = 6` and 4–6×
+//! at `n = 23`. [`AdSystem::new`] therefore uses columns only up to [`COLUMNS_UP_TO`] = 3
+//! states and chunks above; [`AdSystem::with_strategy`] overrides the choice. Either way
+//! `f` itself comes from the real parts of the first pass, so `rhs_and_jacobian` costs no
+//! extra evaluation.
+
+use super::system::{DynamicalSystem, GenericRhs};
+use num_dual::{Dual64, DualSVec64};
+
+/// Chunk width of the vector-dual strategy.
+pub const CHUNK: usize = 8;
+
+/// Largest dimension for which [`AdSystem::new`] picks [`AdStrategy::Columns`].
+pub const COLUMNS_UP_TO: usize = 3;
+
+/// How the Jacobian columns are seeded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AdStrategy {
+    /// One `Dual64` pass per column (`n` passes of the cheapest dual number).
+    Columns,
+    /// One `DualSVec64<CHUNK>` pass per chunk of [`CHUNK`] columns (`⌈n / CHUNK⌉` passes).
+    Chunks,
+}
+
+/// A [`GenericRhs`] with its Jacobian by forward-mode automatic differentiation. Holds its
+/// dual-number buffers, so evaluations allocate nothing.
+#[derive(Debug, Clone)]
+pub struct AdSystem<S: GenericRhs> {
+    system: S,
+    strategy: AdStrategy,
+    x_col: Vec<Dual64>,
+    f_col: Vec<Dual64>,
+    x_chunk: Vec<DualSVec64<CHUNK>>,
+    f_chunk: Vec<DualSVec64<CHUNK>>,
+}
+
+impl<S: GenericRhs> AdSystem<S> {
+    /// Wraps `system` with the strategy measured to be faster for its dimension:
+    /// [`AdStrategy::Columns`] up to [`COLUMNS_UP_TO`] states, [`AdStrategy::Chunks`] above.
+    pub fn new(system: S) -> Self {
+        let strategy = if system.dim() <= COLUMNS_UP_TO {
+            AdStrategy::Columns
+        } else {
+            AdStrategy::Chunks
+        };
+        Self::with_strategy(system, strategy)
+    }
+
+    /// Wraps `system` with the given seeding strategy.
+    pub fn with_strategy(system: S, strategy: AdStrategy) -> Self {
+        let n = system.dim();
+        let (nc, nv) = match strategy {
+            AdStrategy::Columns => (n, 0),
+            AdStrategy::Chunks => (0, n),
+        };
+        AdSystem {
+            system,
+            strategy,
+            x_col: vec![Dual64::from_re(0.0); nc],
+            f_col: vec![Dual64::from_re(0.0); nc],
+            x_chunk: vec![DualSVec64::from_re(0.0); nv],
+            f_chunk: vec![DualSVec64::from_re(0.0); nv],
+        }
+    }
+    /// The seeding strategy in use.
+    pub fn strategy(&self) -> AdStrategy {
+        self.strategy
+    }
+    /// The wrapped system.
+    pub fn inner(&self) -> &S {
+        &self.system
+    }
+    /// The wrapped system, mutably (e.g. to change a parameter between runs).
+    pub fn inner_mut(&mut self) -> &mut S {
+        &mut self.system
+    }
+    /// Unwraps the system.
+    pub fn into_inner(self) -> S {
+        self.system
+    }
+
+    /// One `Dual64` pass for column `c`; writes that column and, if given, `f`.
+    fn column_pass(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        c: usize,
+        jac: &mut [f64],
+        dx: Option<&mut [f64]>,
+    ) -> Result<(), String> {
+        let n = x.len();
+        for (j, (xd, &xj)) in self.x_col.iter_mut().zip(x).enumerate() {
+            *xd = Dual64::new(xj, if j == c { 1.0 } else { 0.0 });
+        }
+        self.system.eval(t, &self.x_col, &mut self.f_col)?;
+        for (i, fi) in self.f_col.iter().enumerate() {
+            jac[i * n + c] = fi.eps;
+        }
+        if let Some(dx) = dx {
+            for (d, fi) in dx.iter_mut().zip(&self.f_col) {
+                *d = fi.re;
+            }
+        }
+        Ok(())
+    }
+
+    /// One vector-dual pass over the chunk of columns starting at `c0`.
+    fn chunk_pass(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        c0: usize,
+        jac: &mut [f64],
+        dx: Option<&mut [f64]>,
+    ) -> Result<(), String> {
+        let n = x.len();
+        let width = CHUNK.min(n - c0);
+        for (j, (xd, &xj)) in self.x_chunk.iter_mut().zip(x).enumerate() {
+            let v = DualSVec64::<CHUNK>::from_re(xj);
+            *xd = if j >= c0 && j < c0 + width {
+                v.derivative(j - c0)
+            } else {
+                v
+            };
+        }
+        self.system.eval(t, &self.x_chunk, &mut self.f_chunk)?;
+        for (i, fi) in self.f_chunk.iter().enumerate() {
+            let row = &mut jac[i * n + c0..i * n + c0 + width];
+            match &fi.eps.0 {
+                Some(d) => row.copy_from_slice(&d.as_slice()[..width]),
+                None => row.fill(0.0),
+            }
+        }
+        if let Some(dx) = dx {
+            for (d, fi) in dx.iter_mut().zip(&self.f_chunk) {
+                *d = fi.re;
+            }
+        }
+        Ok(())
+    }
+
+    /// All passes; `f` from the first if `dx` is given.
+    fn passes(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        jac: &mut [f64],
+        mut dx: Option<&mut [f64]>,
+    ) -> Result<(), String> {
+        let n = self.system.dim();
+        if x.len() != n || jac.len() != n * n || dx.as_ref().is_some_and(|d| d.len() != n) {
+            return Err(format!(
+                "Jacobian buffers: expected state of length {n} and matrix of length {}, got {} and {}",
+                n * n,
+                x.len(),
+                jac.len()
+            ));
+        }
+        let step = match self.strategy {
+            AdStrategy::Columns => 1,
+            AdStrategy::Chunks => CHUNK,
+        };
+        for c0 in (0..n).step_by(step) {
+            let d = if c0 == 0 { dx.take() } else { None };
+            match self.strategy {
+                AdStrategy::Columns => self.column_pass(t, x, c0, jac, d)?,
+                AdStrategy::Chunks => self.chunk_pass(t, x, c0, jac, d)?,
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<S: GenericRhs> DynamicalSystem for AdSystem<S> {
+    fn dim(&self) -> usize {
+        self.system.dim()
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.system.state_names()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
+        self.system.eval(t, x, dx)
+    }
+    fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> Result<(), String> {
+        self.passes(t, x, jac, None)
+    }
+    fn rhs_and_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<(), String> {
+        self.passes(t, x, jac, Some(dx))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scalar::Scalar;
+
+    /// A dense nonlinear test system of any dimension: f_i = sin(x_{i+1}) * x_i + x_{i-1}^2.
+    struct Ring(usize);
+    impl GenericRhs for Ring {
+        fn dim(&self) -> usize {
+            self.0
+        }
+        fn eval<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) -> Result<(), String> {
+            let n = self.0;
+            for i in 0..n {
+                let next = x[(i + 1) % n];
+                let prev = x[(i + n - 1) % n];
+                dx[i] = next.sin() * x[i] + prev * prev;
+            }
+            Ok(())
+        }
+    }
+
+    fn analytic(n: usize, x: &[f64]) -> Vec<f64> {
+        let mut j = vec![0.0; n * n];
+        for i in 0..n {
+            let ip = (i + 1) % n;
+            let im = (i + n - 1) % n;
+            j[i * n + i] += x[ip].sin();
+            j[i * n + ip] += x[ip].cos() * x[i];
+            j[i * n + im] += 2.0 * x[im];
+        }
+        j
+    }
+
+    fn check(n: usize, strategy: AdStrategy) {
+        let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let mut sys = AdSystem::with_strategy(Ring(n), strategy);
+        let mut jac = vec![f64::NAN; n * n];
+        let mut f = vec![f64::NAN; n];
+        sys.rhs_and_jacobian(0.0, &x, &mut f, &mut jac).unwrap();
+        let mut f_plain = vec![0.0; n];
+        sys.rhs(0.0, &x, &mut f_plain).unwrap();
+        assert_eq!(f, f_plain);
+        let want = analytic(n, &x);
+        for (a, b) in jac.iter().zip(&want) {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn chunked_jacobian_matches_analytic_for_all_widths() {
+        for n in [3, 4, 5, 8, 9, 23] {
+            check(n, AdStrategy::Columns);
+            check(n, AdStrategy::Chunks);
+        }
+    }
+
+    fn time_per_jacobian<S: GenericRhs>(system: S, strategy: AdStrategy) -> f64 {
+        let n = system.dim();
+        let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let mut sys = AdSystem::with_strategy(system, strategy);
+        let mut jac = vec![0.0; n * n];
+        let mut f = vec![0.0; n];
+        let reps = 20_000;
+        let start = std::time::Instant::now();
+        for _ in 0..reps {
+            sys.rhs_and_jacobian(0.0, &x, &mut f, &mut jac).unwrap();
+            std::hint::black_box(&jac);
+        }
+        start.elapsed().as_secs_f64() / reps as f64 * 1e9
+    }
+
+    /// Prints timings of the strategies (informative only; nothing is asserted on time).
+    #[test]
+    fn strategy_timing() {
+        use crate::lyapunov::Lorenz;
+        let cols = time_per_jacobian(Lorenz::default(), AdStrategy::Columns);
+        let chunks = time_per_jacobian(Lorenz::default(), AdStrategy::Chunks);
+        println!("Lorenz: ns per f+J: columns {cols:.0}, chunks {chunks:.0}");
+        for n in [3, 6, 8, 12, 23] {
+            let cols = time_per_jacobian(Ring(n), AdStrategy::Columns);
+            let chunks = time_per_jacobian(Ring(n), AdStrategy::Chunks);
+            println!("ring n = {n}: ns per f+J: columns {cols:.0}, chunks {chunks:.0}");
+        }
+    }
+}

@@ -1,0 +1,280 @@
+//! The Benettin/QR spectrum engine (SPEC §7; paper Sec. 3, eq. (6) made rigorous).
+//!
+//! The augmented system `[x; Y; q]` (see [`variational`](super::variational)) is integrated
+//! with the project's Dormand–Prince 5(4) integrator, `Y` started orthonormal (fixed
+//! pseudo-random columns). At every QR point `t_i = t0 + i Δt` the tangent vectors are factored,
+//! `Y = Q R`, and after the transient the `ln R_jj` are accumulated; the exponents are the sums
+//! divided by the elapsed averaging time, `λ_j = Σ ln R_jj / (t_N − t_{N_tr})`. The QR points
+//! are read from the integrator's dense output, so Δt does not cap the step size; the
+//! integrated `Y` is replaced by its `Q` whenever it has grown or shrunk by `e^2` (see
+//! [`tracker`](super::tracker) for why this gives the same `R_i` as restarting every Δt).
+//! The transient and the whole run end exactly on a QR point (the integrator stops there).
+//!
+//! **Error control.** The state and the tangent vectors are both error-controlled with the
+//! same tolerances (the tangent columns are kept within a factor `e^2` of unit length, see
+//! [`tracker`](super::tracker), so their entries are O(1) and a common absolute tolerance
+//! fits them). Controlling the state alone would let the
+//! step size follow only `x`, leaving the tangent dynamics, which carry the quantity being
+//! measured, unchecked. Measured on Lorenz (T = 300, rtol = atol = 1e-7, the test
+//! `tangent_error_control_pays_for_itself`): controlling state and tangent vectors gives
+//! `|sum − trace| = 1.8e-6` for 163 000 evaluations, the state alone 4.0e-5 for 116 000 —
+//! 40 % more work for a 20 times smaller error. [`LyapunovOptions::control_tangent_error`]
+//! switches to the state-only variant.
+//!
+//! **Trace.** `q' = tr J` is an extra quadrature state (reset at each renormalisation, read
+//! at each QR point), so
+//! `trace_average` is integrated to the same accuracy as the rest; with `k = n`,
+//! Liouville's formula `d ln det Y / dt = tr J` makes `sum == trace_average` up to the
+//! integration error — the engine's built-in consistency check.
+//!
+//! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
+//! are allocated once per run, and the integrator's own buffers once in `Dopri5::new`.
+//! The variational right-hand side calls `rhs_and_jacobian` once per stage.
+
+use super::clv::{ClvRecorder, SplitMix};
+use super::finite_difference::FiniteDifference;
+use super::options::{JacobianMethod, LyapunovOptions};
+use super::qr::gram_schmidt;
+use super::spectrum::{
+    Attribution, AttributionMethod, Spectrum, StateWeight, kaplan_yorke_dimension,
+};
+use super::system::DynamicalSystem;
+use super::tracker::{Schedule, Tracker};
+use super::variational::{augmented_dim, tangent_rhs};
+use crate::error::{Error, Result};
+use crate::ode::{Dopri5, OdeError, Options, Tolerance};
+
+/// The Lyapunov spectrum of `system` along the trajectory from `x0` (SPEC §7).
+pub fn lyapunov_spectrum<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    x0: &[f64],
+    options: &LyapunovOptions,
+) -> Result<Spectrum> {
+    lyapunov_spectrum_with_progress(system, x0, options, &mut |_| {})
+}
+
+/// [`lyapunov_spectrum`], reporting the fraction of the run done (0 to 1, at most about a
+/// thousand calls) to `progress`, e.g. to drive a progress bar.
+pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    x0: &[f64],
+    options: &LyapunovOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Spectrum> {
+    let n = system.dim();
+    let k = options.check(n)?;
+    if x0.len() != n {
+        return Err(Error::input(
+            "initial state",
+            format!("has {} entries, the system has dimension {n}", x0.len()),
+        ));
+    }
+    if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
+        return Err(Error::input(
+            "initial state",
+            format!("entry {i} is not finite"),
+        ));
+    }
+    let names = system.state_names();
+    if names.len() != n {
+        return Err(Error::input(
+            "state names",
+            format!("{} names for dimension {n}", names.len()),
+        ));
+    }
+
+    // QR schedule: t_i = t0 + i dt for i = 0..=total (the last point clipped to t_end).
+    let span = options.t_end - options.t0;
+    let total = ((span / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize;
+    let transient = ((options.transient / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize;
+    let schedule = Schedule {
+        t0: options.t0,
+        dt: options.dt_qr,
+        t_end: options.t_end,
+        total,
+        transient,
+    };
+    let avg_steps = total - transient;
+
+    let dim = augmented_dim(n, k);
+    let mut z = vec![0.0; dim];
+    z[..n].copy_from_slice(x0);
+    random_orthonormal(n, k, &mut z[n..n + n * k]);
+    let mut jac = vec![0.0; n * n];
+    let mut fd = FiniteDifference::new(n);
+    let clv = if options.clv {
+        ClvRecorder::plan(
+            n,
+            k,
+            transient,
+            total,
+            options.clv_steps,
+            options.clv_convergence_steps,
+        )
+    } else {
+        None
+    };
+    let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, progress);
+
+    let tolerance = |value: f64| {
+        if options.control_tangent_error {
+            Tolerance::Scalar(value)
+        } else {
+            let mut v = vec![1e6; dim];
+            v[..n].fill(value);
+            Tolerance::PerComponent(v)
+        }
+    };
+    let mut dopri = Dopri5::new(
+        dim,
+        Options {
+            rtol: tolerance(options.rtol),
+            atol: tolerance(options.atol),
+            max_steps: options.max_steps,
+            ..Options::default()
+        },
+    );
+    let method = options.jacobian;
+    let mut rhs = |t: f64, z: &[f64], dz: &mut [f64]| -> std::result::Result<(), String> {
+        let (x, yq) = z.split_at(n);
+        let (dx, dyq) = dz.split_at_mut(n);
+        match method {
+            JacobianMethod::Ad => system.rhs_and_jacobian(t, x, dx, &mut jac)?,
+            JacobianMethod::FiniteDifference => {
+                system.rhs(t, x, dx)?;
+                fd.jacobian(system, t, x, &mut jac)?;
+            }
+        }
+        tangent_rhs(n, k, &jac, &yq[..n * k], dyq);
+        Ok(())
+    };
+
+    tracker.report(0.0);
+    // Two legs, each ending exactly on a QR point: the transient, then the averaging window.
+    let mut t = options.t0;
+    for leg_end in [schedule.time(transient), options.t_end] {
+        while t < leg_end {
+            let outcome = dopri
+                .integrate(&mut rhs, t, &mut z, leg_end, &mut [], &mut tracker)
+                .map_err(|e| integration_error(e, n))?;
+            if let Some(e) = tracker.error.take() {
+                return Err(e);
+            }
+            t = outcome.t;
+            dopri.set_initial_step(Some(dopri.last_step_size()));
+            if t < options.t_end {
+                tracker.renormalise(&mut z, t)?;
+            }
+        }
+    }
+    tracker.report(1.0);
+
+    let averaging_time = options.t_end - schedule.time(transient);
+    let raw: Vec<f64> = tracker
+        .log_sums
+        .iter()
+        .map(|s| s / averaging_time)
+        .collect();
+    let (weights, attribution_method) = match &tracker.clv {
+        Some(c) => (c.weights(), AttributionMethod::Covariant),
+        None => {
+            let inv = 1.0 / avg_steps as f64;
+            (
+                tracker.gs_weights.iter().map(|w| w * inv).collect(),
+                AttributionMethod::GramSchmidt,
+            )
+        }
+    };
+    let trace_sum = tracker.trace_sum;
+    let mut history = std::mem::take(&mut tracker.history);
+
+    // Descending order; the history and attribution follow the same permutation.
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&a, &b| raw[b].total_cmp(&raw[a]));
+    let exponents: Vec<f64> = order.iter().map(|&j| raw[j]).collect();
+    for row in history.exponents.iter_mut() {
+        *row = order.iter().map(|&j| row[j]).collect();
+    }
+    let attribution = order
+        .iter()
+        .map(|&j| attribution_of(raw[j], &weights[j * n..(j + 1) * n], &names))
+        .collect();
+    let stats = dopri.stats();
+    Ok(Spectrum {
+        sum: exponents.iter().sum(),
+        trace_average: trace_sum / averaging_time,
+        kaplan_yorke_dimension: kaplan_yorke_dimension(&exponents),
+        exponents,
+        history,
+        attribution,
+        attribution_method,
+        state_names: names,
+        averaging_time,
+        qr_steps: avg_steps,
+        steps_accepted: stats.accepted,
+        steps_rejected: stats.rejected,
+        rhs_evals: stats.rhs_evals,
+    })
+}
+
+/// Fills the `n × k` column-major `y` with fixed pseudo-random orthonormal columns. A generic
+/// start matters: from the unit vectors, a system whose eigenvectors are the axes (a diagonal
+/// one) would keep the Gram–Schmidt columns in state order rather than in exponent order,
+/// and the covariant-vector iteration (which needs that order) would fail.
+fn random_orthonormal(n: usize, k: usize, y: &mut [f64]) {
+    let mut rng = SplitMix(0x5eed_1a9a_0b0e_2007);
+    let mut r = vec![0.0; k * k];
+    for _attempt in 0..8 {
+        y.iter_mut().for_each(|v| *v = rng.unit() - 0.5);
+        if gram_schmidt(n, k, y, &mut r).is_ok() {
+            return;
+        }
+    }
+    // Practically unreachable (eight dependent random draws): fall back to unit vectors.
+    y.fill(0.0);
+    (0..k).for_each(|j| y[j * n + j] = 1.0);
+}
+
+/// The attribution of one exponent from its weights (one per state coordinate).
+fn attribution_of(exponent: f64, weights: &[f64], names: &[String]) -> Attribution {
+    let total: f64 = weights.iter().sum();
+    let scale = if total > 0.0 { 1.0 / total } else { 0.0 };
+    let mut list: Vec<StateWeight> = weights
+        .iter()
+        .zip(names)
+        .map(|(w, name)| StateWeight {
+            state: name.clone(),
+            weight: w * scale,
+        })
+        .collect();
+    list.sort_by(|a, b| b.weight.total_cmp(&a.weight));
+    Attribution {
+        exponent,
+        dominant: list.first().map(|w| w.state.clone()).unwrap_or_default(),
+        weights: list,
+    }
+}
+
+/// A failed integration as a library error naming the time and the (physical) state.
+fn integration_error(e: OdeError, n: usize) -> Error {
+    let state = |y: &[f64]| format!("{:?}", &y[..n.min(y.len())]);
+    match e {
+        OdeError::Rhs { t, message } => Error::Diverged(format!(
+            "Lyapunov: right-hand side failed at t = {t}: {message}"
+        )),
+        OdeError::NonFinite { t, y } => Error::Diverged(format!(
+            "Lyapunov: non-finite state or tangent vector in the step from t = {t}; state {}",
+            state(&y)
+        )),
+        OdeError::StepSizeTooSmall { t, h, y } => Error::Diverged(format!(
+            "Lyapunov: step size too small (h = {h:e}) at t = {t}; state {}",
+            state(&y)
+        )),
+        OdeError::TooManySteps { t, y } => Error::Diverged(format!(
+            "Lyapunov: too many steps at t = {t} (raise max_steps); state {}",
+            state(&y)
+        )),
+        OdeError::InvalidInput { message } => Error::Input(format!("Lyapunov: {message}")),
+        other => Error::Diverged(format!("Lyapunov: {other}")),
+    }
+}

@@ -1,0 +1,145 @@
+//! Settings of the spectrum computation (SPEC §7).
+
+use crate::error::{Error, Result};
+
+/// How the engine gets the Jacobian of the system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum JacobianMethod {
+    /// The system's own [`jacobian`](super::DynamicalSystem::jacobian) (exact for an
+    /// [`AdSystem`](super::AdSystem): forward-mode automatic differentiation).
+    #[default]
+    Ad,
+    /// Central differences of the system's right-hand side (the fallback; `2n` extra
+    /// evaluations per stage and about 1e-10 relative error in `J`).
+    FiniteDifference,
+}
+
+/// Settings of [`lyapunov_spectrum`](super::lyapunov_spectrum).
+///
+/// The run integrates from `t0` to `t_end`, re-orthonormalising every `dt_qr`; the QR steps
+/// that end within the first `transient` seconds only align the tangent vectors, and the
+/// exponents are averaged over the rest (`t_end − t0 − transient`, rounded to whole QR
+/// intervals).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct LyapunovOptions {
+    /// Start time (default 0).
+    pub t0: f64,
+    /// End time of the integration (default 1100: 1000 averaged after the transient).
+    pub t_end: f64,
+    /// Interval Δt between re-orthonormalisations (default 0.01). Keep
+    /// `(λ1 − λk) Δt` well below ~30 so the tangent vectors stay numerically independent.
+    pub dt_qr: f64,
+    /// Time discarded before averaging (default 100).
+    pub transient: f64,
+    /// Number of exponents `k ≤ n` (default all, `None`).
+    pub k: Option<usize>,
+    /// Relative tolerance of the integrator, on state and tangent vectors alike (default 1e-9).
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator (default 1e-9).
+    pub atol: f64,
+    /// Error-control the tangent vectors and the trace quadrature as well as the state
+    /// (default `true`). `false` controls the state alone (the tangent part gets
+    /// tolerances of 1e6, i.e. none), which is cheaper but leaves the accuracy of the
+    /// exponents to chance; kept for the comparison in `tests/lyapunov_engine.rs`.
+    pub control_tangent_error: bool,
+    /// Source of the Jacobian (default [`JacobianMethod::Ad`]).
+    pub jacobian: JacobianMethod,
+    /// Attribute the exponents through covariant Lyapunov vectors (Ginelli's method,
+    /// default `true`) instead of the Gram–Schmidt vectors.
+    pub clv: bool,
+    /// QR points at which covariant vectors are sampled (default 2000; the last part of the
+    /// run, just before the convergence stretch).
+    pub clv_steps: usize,
+    /// QR intervals at the end of the run over which the backward iteration converges
+    /// before sampling starts (default 1000).
+    pub clv_convergence_steps: usize,
+    /// Most points kept in the convergence history (default 10 000; the QR steps are
+    /// decimated evenly to fit, the last one always kept).
+    pub history_max: usize,
+    /// Largest number of integrator steps between two renormalisations of the tangent
+    /// vectors (default 1 000 000).
+    pub max_steps: usize,
+}
+
+impl Default for LyapunovOptions {
+    fn default() -> Self {
+        LyapunovOptions {
+            t0: 0.0,
+            t_end: 1100.0,
+            dt_qr: 0.01,
+            transient: 100.0,
+            k: None,
+            rtol: 1e-9,
+            atol: 1e-9,
+            control_tangent_error: true,
+            jacobian: JacobianMethod::Ad,
+            clv: true,
+            clv_steps: 2000,
+            clv_convergence_steps: 1000,
+            history_max: 10_000,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+impl LyapunovOptions {
+    /// Checks the settings for a system of dimension `n`; returns the number of exponents `k`.
+    pub fn check(&self, n: usize) -> Result<usize> {
+        let finite = |name: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::input(name, format!("{v} is not finite")))
+            }
+        };
+        finite("t0", self.t0)?;
+        finite("t_end", self.t_end)?;
+        finite("dt_qr", self.dt_qr)?;
+        finite("transient", self.transient)?;
+        if self.dt_qr <= 0.0 {
+            return Err(Error::input(
+                "dt_qr",
+                format!("{} must be positive", self.dt_qr),
+            ));
+        }
+        if self.transient < 0.0 {
+            return Err(Error::input(
+                "transient",
+                format!("{} must not be negative", self.transient),
+            ));
+        }
+        if self.t_end - self.t0 - self.transient < self.dt_qr {
+            return Err(Error::input(
+                "t_end",
+                format!(
+                    "{} leaves less than one QR interval ({}) after t0 = {} and the transient {}",
+                    self.t_end, self.dt_qr, self.t0, self.transient
+                ),
+            ));
+        }
+        for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(
+                    name,
+                    format!("{v} must be finite and positive"),
+                ));
+            }
+        }
+        if n == 0 {
+            return Err(Error::input("system", "dimension is 0"));
+        }
+        let k = self.k.unwrap_or(n);
+        if k == 0 || k > n {
+            return Err(Error::input(
+                "k",
+                format!("{k} exponents requested; must be between 1 and the dimension {n}"),
+            ));
+        }
+        if self.max_steps == 0 {
+            return Err(Error::input("max_steps", "must be at least 1"));
+        }
+        Ok(k)
+    }
+}

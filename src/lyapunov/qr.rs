@@ -1,0 +1,137 @@
+//! Re-orthonormalisation of the tangent vectors: modified Gram–Schmidt with a
+//! re-orthogonalisation pass where cancellation calls for it ("twice is enough"), so `Q` stays orthonormal to rounding level
+//! even when the columns of `Y` are far from orthogonal; the diagonal of `R` is positive, so
+//! `Q` varies continuously along the trajectory (needed by the covariant vectors).
+
+/// Factors the `n × k` matrix `y` (column-major: column `j` is `y[j*n..(j+1)*n]`) as
+/// `Y = Q R` in place: `y` becomes `Q`, `r` (row-major `k × k`, `r[i*k + j]`) becomes the upper
+/// triangular `R` with `R_jj > 0`. Fails, naming the column, if a column is (numerically)
+/// dependent on the previous ones or not finite.
+pub(super) fn gram_schmidt(n: usize, k: usize, y: &mut [f64], r: &mut [f64]) -> Result<(), String> {
+    r.fill(0.0);
+    for j in 0..k {
+        let (done, rest) = y.split_at_mut(j * n);
+        let col = &mut rest[..n];
+        let norm0 = dot(col, col).sqrt();
+        for pass in 0..2 {
+            // The second pass is needed only if the first removed most of the column
+            // (Kahan–Parlett criterion: the norm fell below 1/√2 of its start).
+            if pass == 1 && dot(col, col) > 0.5 * norm0 * norm0 {
+                break;
+            }
+            for i in 0..j {
+                let qi = &done[i * n..(i + 1) * n];
+                let c = dot(qi, col);
+                for (v, q) in col.iter_mut().zip(qi) {
+                    *v -= c * q;
+                }
+                r[i * k + j] += c;
+            }
+        }
+        let norm = dot(col, col).sqrt();
+        if !(norm.is_finite() && norm > 0.0 && norm > 1e-300 * norm0.max(f64::MIN_POSITIVE)) {
+            return Err(format!(
+                "tangent vector {} has become dependent on the previous ones or not finite \
+                 (norm {norm:e}); reduce dt_qr",
+                j + 1
+            ));
+        }
+        r[j * k + j] = norm;
+        let inv = 1.0 / norm;
+        for v in col.iter_mut() {
+            *v *= inv;
+        }
+    }
+    Ok(())
+}
+
+/// `out = a · b⁻¹` for upper-triangular `k × k` matrices (row-major; `out` may not alias),
+/// by forward substitution along each row: `out[r, c] = (a[r, c] − Σ_{l<c} out[r, l] b[l, c]) / b[c, c]`.
+pub(super) fn right_divide_upper(k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+    for r in 0..k {
+        for c in 0..k {
+            if c < r {
+                out[r * k + c] = 0.0;
+                continue;
+            }
+            let mut s = a[r * k + c];
+            for l in r..c {
+                s -= out[r * k + l] * b[l * k + c];
+            }
+            out[r * k + c] = s / b[c * k + c];
+        }
+    }
+}
+
+/// Dot product of equal-length slices.
+#[inline]
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn factors_an_ill_conditioned_matrix() {
+        let (n, k) = (4, 3);
+        // Columns nearly parallel: condition number ~1e10.
+        let y0: Vec<f64> = vec![
+            1.0,
+            2.0,
+            3.0,
+            4.0, //
+            1.0,
+            2.0,
+            3.0,
+            4.0 + 1e-10, //
+            -1.0,
+            0.5,
+            2.0,
+            1.0,
+        ];
+        let mut q = y0.clone();
+        let mut r = vec![0.0; k * k];
+        gram_schmidt(n, k, &mut q, &mut r).unwrap();
+        for a in 0..k {
+            for b in 0..k {
+                let d = dot(&q[a * n..(a + 1) * n], &q[b * n..(b + 1) * n]);
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!((d - want).abs() < 1e-14, "Q^T Q [{a},{b}] = {d}");
+            }
+        }
+        for j in 0..k {
+            assert!(r[j * k + j] > 0.0);
+            for i in 0..n {
+                let qr: f64 = (0..=j).map(|l| q[l * n + i] * r[l * k + j]).sum();
+                assert!((qr - y0[j * n + i]).abs() < 1e-13);
+            }
+        }
+    }
+
+    #[test]
+    fn right_division_inverts_the_product() {
+        let k = 3;
+        let a = [2.0, 1.0, -1.0, 0.0, 3.0, 0.5, 0.0, 0.0, 4.0];
+        let b = [1.5, -0.5, 2.0, 0.0, 0.7, 1.0, 0.0, 0.0, 2.5];
+        let mut ab = [0.0; 9];
+        for r in 0..k {
+            for c in 0..k {
+                ab[r * k + c] = (0..k).map(|l| a[r * k + l] * b[l * k + c]).sum();
+            }
+        }
+        let mut out = [f64::NAN; 9];
+        right_divide_upper(k, &ab, &b, &mut out);
+        for (o, w) in out.iter().zip(&a) {
+            assert!((o - w).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn dependent_columns_are_an_error() {
+        let mut y = vec![1.0, 2.0, 2.0, 4.0];
+        let mut r = vec![0.0; 4];
+        assert!(gram_schmidt(2, 2, &mut y, &mut r).is_err());
+    }
+}

@@ -1,0 +1,225 @@
+//! The QR bookkeeping of the engine, run as the integrator's observer: at every QR point
+//! `t_i` inside an accepted step it reads the augmented state from the dense output,
+//! factors the tangent vectors and accumulates the exponents, the trace, the Gram–Schmidt
+//! weights, the history and the covariant-vector record.
+//!
+//! The tangent vectors inside the integrator are *not* replaced by `Q` at every QR point
+//! (that would restart the integrator every Δt and cap its step at Δt). Instead, since the
+//! variational flow is linear, the integrated `Y(t) = Φ(t, t_r) Q_r` since the last
+//! renormalisation `t_r` is factored at each `t_i` as `Y(t_i) = Q_i R̃_i`, and the QR factor of
+//! the interval is `R_i = R̃_i R̃_{i−1}⁻¹` — the same `Q_i`, `R_i` as re-orthonormalising every
+//! Δt, in exact arithmetic. When the column growth since `t_r` exceeds `e^RENORMALISE_SPREAD`
+//! the observer stops the integrator at the end of the step, the engine replaces `Y` by its
+//! `Q` there and carries the factor over ([`Tracker::renormalise`]), so `Y` stays well
+//! conditioned. The accumulated `ln R_jj` telescope within a block, so the exponents are
+//! set by the states at step ends, not by the interpolant.
+
+use super::clv::ClvRecorder;
+use super::qr::{gram_schmidt, right_divide_upper};
+use super::spectrum::History;
+use crate::error::Error;
+use crate::ode::{Control, Observer, StepView};
+
+/// Largest `|ln R̃_jj|` (column growth or decay since the last renormalisation) tolerated
+/// before the tangent vectors in the integrator are renormalised. With `e^2`, `cond Y`
+/// stays below about 55 and a decaying column keeps at least `e^-2` of its norm, so the
+/// absolute tolerance does not dominate its error control. Measured on Lorenz (rtol =
+/// atol = 1e-6, T = 1000): spread 5 needs 12 % fewer evaluations than 2 but makes
+/// `|sum − trace_average|` 4 times larger (7.6e-5 against 1.9e-5); 0.5 gives 7.5e-6 for
+/// 10 % more evaluations.
+pub(super) const RENORMALISE_SPREAD: f64 = 2.0;
+
+/// The QR schedule `t_i = t0 + i Δt`, `i = 0..=total`, the last point clipped to `t_end`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Schedule {
+    pub t0: f64,
+    pub dt: f64,
+    pub t_end: f64,
+    pub total: usize,
+    pub transient: usize,
+}
+
+impl Schedule {
+    /// Time of QR point `i`.
+    pub fn time(&self, i: usize) -> f64 {
+        if i >= self.total {
+            self.t_end
+        } else {
+            self.t0 + i as f64 * self.dt
+        }
+    }
+}
+
+/// Accumulators and buffers of the QR iteration (all allocated in [`Tracker::new`]).
+pub(super) struct Tracker<'p> {
+    n: usize,
+    k: usize,
+    pub schedule: Schedule,
+    /// Next QR point to process.
+    next: usize,
+    /// Dense-output buffer (augmented dimension).
+    z_at: Vec<f64>,
+    /// Tangent vectors at the QR point, factored into `Q_i`.
+    q: Vec<f64>,
+    /// `R̃_i` at the current QR point.
+    r_cum: Vec<f64>,
+    /// `R̃` of the previous QR point in the current block's basis.
+    r_prev: Vec<f64>,
+    /// Scratch `k × k`.
+    r_tmp: Vec<f64>,
+    /// Trace quadrature at the previous QR point, in the current block.
+    q_prev: f64,
+    /// Largest `|ln R̃_jj|` at the last QR point.
+    spread: f64,
+    pub log_sums: Vec<f64>,
+    pub trace_sum: f64,
+    pub gs_weights: Vec<f64>,
+    pub history: History,
+    stride: usize,
+    pub clv: Option<ClvRecorder>,
+    pub error: Option<Error>,
+    progress: &'p mut dyn FnMut(f64),
+    progress_every: usize,
+}
+
+impl<'p> Tracker<'p> {
+    /// A tracker for `n` states and `k` tangent vectors, keeping at most `history_max`
+    /// history points; `clv` is the covariant-vector recorder, if wanted.
+    pub fn new(
+        n: usize,
+        k: usize,
+        schedule: Schedule,
+        history_max: usize,
+        clv: Option<ClvRecorder>,
+        progress: &'p mut dyn FnMut(f64),
+    ) -> Self {
+        let dim = super::variational::augmented_dim(n, k);
+        let avg = schedule.total - schedule.transient;
+        let stride = avg.div_ceil(history_max.max(1)).max(1);
+        let mut identity = vec![0.0; k * k];
+        (0..k).for_each(|j| identity[j * k + j] = 1.0);
+        Tracker {
+            n,
+            k,
+            schedule,
+            next: 1,
+            z_at: vec![0.0; dim],
+            q: vec![0.0; n * k],
+            r_cum: vec![0.0; k * k],
+            r_prev: identity,
+            r_tmp: vec![0.0; k * k],
+            q_prev: 0.0,
+            spread: 0.0,
+            log_sums: vec![0.0; k],
+            trace_sum: 0.0,
+            gs_weights: vec![0.0; k * n],
+            history: History {
+                t: Vec::with_capacity(avg / stride + 1),
+                exponents: Vec::with_capacity(avg / stride + 1),
+            },
+            stride,
+            clv,
+            error: None,
+            progress,
+            progress_every: schedule.total.div_ceil(1000).max(1),
+        }
+    }
+
+    /// Reports the fraction of the run done to the progress callback.
+    pub fn report(&mut self, fraction: f64) {
+        (self.progress)(fraction);
+    }
+
+    /// Processes QR point `i` from the augmented state `z` at its time.
+    fn process(&mut self, i: usize, z: &[f64]) -> Result<(), Error> {
+        let (n, k) = (self.n, self.k);
+        let t = self.schedule.time(i);
+        self.q.copy_from_slice(&z[n..n + n * k]);
+        gram_schmidt(n, k, &mut self.q, &mut self.r_cum).map_err(|m| {
+            Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {:?}", &z[..n]))
+        })?;
+        let averaging = i > self.schedule.transient;
+        self.spread = 0.0;
+        for j in 0..k {
+            let log_cum = self.r_cum[j * k + j].ln();
+            self.spread = self.spread.max(log_cum.abs());
+            if averaging {
+                self.log_sums[j] += log_cum - self.r_prev[j * k + j].ln();
+            }
+        }
+        if let Some(c) = self.clv.as_mut()
+            && c.wants(i)
+        {
+            right_divide_upper(k, &self.r_cum, &self.r_prev, &mut self.r_tmp);
+            c.record(i, &self.q, &self.r_tmp);
+        }
+        self.r_prev.copy_from_slice(&self.r_cum);
+        let q_now = z[n + n * k];
+        if averaging {
+            self.trace_sum += q_now - self.q_prev;
+            for (w, v) in self.gs_weights.iter_mut().zip(&self.q) {
+                *w += v * v;
+            }
+            let done = i - self.schedule.transient;
+            if done.is_multiple_of(self.stride) || i == self.schedule.total {
+                let elapsed = t - self.schedule.time(self.schedule.transient);
+                self.history.t.push(t);
+                self.history
+                    .exponents
+                    .push(self.log_sums.iter().map(|s| s / elapsed).collect());
+            }
+        }
+        self.q_prev = q_now;
+        if i.is_multiple_of(self.progress_every) {
+            (self.progress)(i as f64 / self.schedule.total as f64);
+        }
+        Ok(())
+    }
+
+    /// Replaces the tangent vectors of the augmented state `z` (at a step end) by their
+    /// orthonormal factor, carrying the triangular factor and the trace quadrature over to
+    /// the new block.
+    pub fn renormalise(&mut self, z: &mut [f64], t: f64) -> Result<(), Error> {
+        let (n, k) = (self.n, self.k);
+        let (x, yq) = z.split_at_mut(n);
+        gram_schmidt(n, k, &mut yq[..n * k], &mut self.r_cum)
+            .map_err(|m| Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {x:?}")))?;
+        right_divide_upper(k, &self.r_prev, &self.r_cum, &mut self.r_tmp);
+        self.r_prev.copy_from_slice(&self.r_tmp);
+        self.q_prev -= yq[n * k];
+        yq[n * k] = 0.0;
+        self.spread = 0.0;
+        Ok(())
+    }
+}
+
+impl Observer for Tracker<'_> {
+    fn step(&mut self, step: &StepView) -> Control {
+        while self.next <= self.schedule.total {
+            let i = self.next;
+            let t = self.schedule.time(i);
+            if t > step.t_new {
+                break;
+            }
+            // The dense-output buffer is moved out while `process` borrows `self`.
+            let mut buf = std::mem::take(&mut self.z_at);
+            let result = if t == step.t_new {
+                self.process(i, step.y_new)
+            } else {
+                step.eval(t, &mut buf);
+                self.process(i, &buf)
+            };
+            self.z_at = buf;
+            if let Err(e) = result {
+                self.error = Some(e);
+                return Control::Stop;
+            }
+            self.next += 1;
+        }
+        if self.spread > RENORMALISE_SPREAD {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+}

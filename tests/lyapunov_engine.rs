@@ -1,0 +1,309 @@
+//! The spectrum engine against known answers (SPEC §7).
+
+use muav::lyapunov::*;
+
+fn opts(t_end: f64, transient: f64, dt_qr: f64, tol: f64) -> LyapunovOptions {
+    LyapunovOptions {
+        t_end,
+        transient,
+        dt_qr,
+        rtol: tol,
+        atol: tol,
+        ..LyapunovOptions::default()
+    }
+}
+
+fn lorenz_spectrum(o: &LyapunovOptions) -> Spectrum {
+    let lorenz = Lorenz::default();
+    let x0 = lorenz.initial_state();
+    lyapunov_spectrum(&mut AdSystem::new(lorenz), &x0, o).unwrap()
+}
+
+#[test]
+fn lorenz_spectrum_matches_the_literature() {
+    // T = 1000 averaged after a transient of 100, QR every 0.01.
+    let s = lorenz_spectrum(&opts(1100.0, 100.0, 0.01, 1e-9));
+    let want = [0.9056, 0.0, -14.5723];
+    println!(
+        "Lorenz: {:?}, D_KY = {}",
+        s.exponents, s.kaplan_yorke_dimension
+    );
+    assert!(
+        (s.exponents[0] - want[0]).abs() < 0.01 * want[0],
+        "{:?}",
+        s.exponents
+    );
+    assert!(s.exponents[1].abs() < 0.01, "{:?}", s.exponents);
+    assert!(
+        (s.exponents[2] - want[2]).abs() < 0.01 * want[2].abs(),
+        "{:?}",
+        s.exponents
+    );
+    assert!((s.averaging_time - 1000.0).abs() < 1e-9);
+    assert_eq!(s.qr_steps, 100_000);
+    // D_KY = 2 + λ1/|λ3| ≈ 2.062.
+    assert!((s.kaplan_yorke_dimension - 2.062).abs() < 0.002);
+    // The history ends on the final estimates (same descending order).
+    assert_eq!(s.history.t.last().copied(), Some(1100.0));
+    assert_eq!(s.history.exponents.last().unwrap(), &s.exponents);
+    assert!(s.history.t.len() <= LyapunovOptions::default().history_max + 1);
+}
+
+#[test]
+fn lorenz_sum_equals_the_constant_trace() {
+    let lorenz = Lorenz::default();
+    let s = lorenz_spectrum(&opts(1100.0, 100.0, 0.01, 1e-9));
+    let trace = lorenz.trace();
+    println!(
+        "sum {:.10}, trace_average {:.10}, -(σ+1+β) {:.10}",
+        s.sum, s.trace_average, trace
+    );
+    assert!((trace + 13.666_666_666_7).abs() < 1e-9);
+    assert!((s.sum - trace).abs() < 1e-6, "sum {} vs {trace}", s.sum);
+    assert!((s.trace_average - trace).abs() < 1e-9);
+}
+
+#[test]
+fn tangent_error_control_pays_for_itself() {
+    // Same run with the tangent part error-controlled (default) and not: the error in the
+    // sum of exponents (the trace is constant, so the deviation is pure integration error).
+    let base = opts(300.0, 0.0, 0.01, 1e-7);
+    let controlled = lorenz_spectrum(&base);
+    let state_only = lorenz_spectrum(&LyapunovOptions {
+        control_tangent_error: false,
+        ..base.clone()
+    });
+    let trace = Lorenz::default().trace();
+    let (e_c, e_s) = (
+        (controlled.sum - trace).abs(),
+        (state_only.sum - trace).abs(),
+    );
+    println!(
+        "|sum - trace|: tangent controlled {e_c:.2e} ({} evals), state only {e_s:.2e} ({} evals)",
+        controlled.rhs_evals, state_only.rhs_evals
+    );
+    assert!(e_c < 1e-5);
+    assert!(
+        e_c < e_s,
+        "controlling the tangent error should not lose accuracy"
+    );
+}
+
+fn linear(n: usize, a: Vec<f64>, k: Option<usize>, clv: bool) -> Spectrum {
+    let sys = LinearSystem::new(n, a).unwrap();
+    let o = LyapunovOptions {
+        k,
+        clv,
+        ..opts(200.0, 20.0, 0.05, 1e-10)
+    };
+    // x0 = 0 is an equilibrium: only the tangent vectors evolve, Y' = A Y.
+    lyapunov_spectrum(&mut AdSystem::new(sys), &vec![0.0; n], &o).unwrap()
+}
+
+#[test]
+fn diagonal_system_gives_its_entries_and_axes() {
+    let s = linear(
+        3,
+        vec![-1.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -3.0],
+        None,
+        true,
+    );
+    let want = [0.5, -1.0, -3.0];
+    for (l, w) in s.exponents.iter().zip(want) {
+        assert!((l - w).abs() < 1e-9, "{:?}", s.exponents);
+    }
+    assert!((s.sum - s.trace_average).abs() < 1e-9);
+    // Covariant vectors are the eigenvectors: the coordinate axes.
+    let dominant: Vec<&str> = s.attribution.iter().map(|a| a.dominant.as_str()).collect();
+    assert_eq!(dominant, ["x1", "x0", "x2"]);
+    for a in &s.attribution {
+        assert!((a.weights[0].weight - 1.0).abs() < 1e-9);
+        let total: f64 = a.weights.iter().map(|w| w.weight).sum();
+        assert!((total - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn non_normal_system_gives_eigenvalues_and_covariant_vectors() {
+    // A = [[-1, 5], [0, -2]]: eigenvalues -1 (vector e0) and -2 (vector (5, -1)/√26).
+    let a = vec![-1.0, 5.0, 0.0, -2.0];
+    let s = linear(2, a.clone(), None, true);
+    assert!((s.exponents[0] + 1.0).abs() < 1e-3, "{:?}", s.exponents);
+    assert!((s.exponents[1] + 2.0).abs() < 1e-3, "{:?}", s.exponents);
+    assert_eq!(s.attribution_method, AttributionMethod::Covariant);
+    let w = &s.attribution[1].weights;
+    assert_eq!(w[0].state, "x0");
+    assert!((w[0].weight - 25.0 / 26.0).abs() < 1e-6, "{w:?}");
+    // The Gram–Schmidt vectors are orthogonal instead: the second one is e1.
+    let g = linear(2, a, None, false);
+    assert_eq!(g.attribution_method, AttributionMethod::GramSchmidt);
+    assert_eq!(g.attribution[1].dominant, "x1");
+    assert!((g.attribution[1].weights[0].weight - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn rotation_block_gives_the_real_parts() {
+    // Complex pair -0.5 ± 2i and a real eigenvalue -3 (in a non-diagonal basis).
+    let a = vec![-0.5, 2.0, 1.0, -2.0, -0.5, 0.0, 0.0, 0.0, -3.0];
+    let s = linear(3, a, None, true);
+    println!("rotation block: {:?}", s.exponents);
+    // The block -0.5 I + 2 (rotation generator) is normal: column norms decay exactly at 0.5.
+    assert!((s.exponents[0] + 0.5).abs() < 1e-6, "{:?}", s.exponents);
+    assert!((s.exponents[1] + 0.5).abs() < 1e-6, "{:?}", s.exponents);
+    assert!((s.exponents[0] + s.exponents[1] + 1.0).abs() < 1e-8);
+    assert!((s.exponents[2] + 3.0).abs() < 1e-3, "{:?}", s.exponents);
+    assert!((s.sum + 4.0).abs() < 1e-8);
+}
+
+#[test]
+fn fewer_exponents_than_states() {
+    let s = linear(
+        3,
+        vec![-1.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -3.0],
+        Some(2),
+        true,
+    );
+    assert_eq!(s.exponents.len(), 2);
+    assert!((s.exponents[0] - 0.5).abs() < 1e-9 && (s.exponents[1] + 1.0).abs() < 1e-9);
+    assert_eq!(s.attribution.len(), 2);
+    assert_eq!(s.attribution[0].weights.len(), 3);
+}
+
+#[test]
+fn rossler_largest_exponent() {
+    let r = Rossler::default();
+    let x0 = r.initial_state();
+    let s = lyapunov_spectrum(&mut AdSystem::new(r), &x0, &opts(5200.0, 200.0, 0.1, 1e-9)).unwrap();
+    println!("Rössler: {:?}", s.exponents);
+    assert!(
+        (s.exponents[0] - 0.0714).abs() < 0.05 * 0.0714,
+        "{:?}",
+        s.exponents
+    );
+    assert!(s.exponents[1].abs() < 0.005, "{:?}", s.exponents);
+    assert!((s.sum - s.trace_average).abs() < 1e-6);
+}
+
+#[test]
+fn finite_difference_jacobian_gives_the_same_spectrum() {
+    // Van der Pol (μ = 1), a limit cycle: (0, negative). Not chaotic, so the two runs'
+    // slightly different step sequences do not drift apart.
+    let text = "[parameters]\nmu = 1\n[variables]\nx = 2\ny = 0\n[equations]\nx' = y\ny' = mu*(1 - x^2)*y - x\n";
+    let eqs = EquationSystem::parse(text).unwrap();
+    let x0 = eqs.initial_state();
+    let o = opts(220.0, 20.0, 0.01, 1e-10);
+    let ad = lyapunov_spectrum(&mut AdSystem::new(eqs.clone()), &x0, &o).unwrap();
+    let fd = lyapunov_spectrum(
+        &mut AdSystem::new(eqs),
+        &x0,
+        &LyapunovOptions {
+            jacobian: JacobianMethod::FiniteDifference,
+            ..o
+        },
+    )
+    .unwrap();
+    println!("Van der Pol: AD {:?}, FD {:?}", ad.exponents, fd.exponents);
+    assert!(ad.exponents[0].abs() < 5e-3, "{:?}", ad.exponents);
+    for (a, f) in ad.exponents.iter().zip(&fd.exponents) {
+        assert!((a - f).abs() < 1e-10, "{a} vs {f}");
+    }
+}
+
+#[test]
+fn progress_is_monotone_from_zero_to_one() {
+    let lorenz = Lorenz::default();
+    let mut seen = Vec::new();
+    lyapunov_spectrum_with_progress(
+        &mut AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &opts(20.0, 5.0, 0.01, 1e-8),
+        &mut |f| seen.push(f),
+    )
+    .unwrap();
+    assert_eq!(seen.first(), Some(&0.0));
+    assert_eq!(seen.last(), Some(&1.0));
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]));
+    assert!(seen.len() <= 1003);
+}
+
+#[test]
+fn bad_options_are_input_errors() {
+    let lorenz = Lorenz::default();
+    let x0 = lorenz.initial_state();
+    let mut sys = AdSystem::new(lorenz);
+    let cases = [
+        (
+            LyapunovOptions {
+                dt_qr: 0.0,
+                ..Default::default()
+            },
+            "dt_qr",
+        ),
+        (
+            LyapunovOptions {
+                t_end: 50.0,
+                ..Default::default()
+            },
+            "t_end",
+        ),
+        (
+            LyapunovOptions {
+                k: Some(4),
+                ..Default::default()
+            },
+            "k",
+        ),
+        (
+            LyapunovOptions {
+                rtol: -1.0,
+                ..Default::default()
+            },
+            "rtol",
+        ),
+        (
+            LyapunovOptions {
+                transient: f64::NAN,
+                ..Default::default()
+            },
+            "transient",
+        ),
+    ];
+    for (o, field) in cases {
+        match lyapunov_spectrum(&mut sys, &x0, &o) {
+            Err(muav::error::Error::Input(m)) => assert!(m.starts_with(field), "{m}"),
+            other => panic!("{field}: expected an input error, got {other:?}"),
+        }
+    }
+    let short = lyapunov_spectrum(&mut sys, &[1.0, 2.0], &LyapunovOptions::default());
+    assert!(matches!(short, Err(muav::error::Error::Input(_))));
+}
+
+#[test]
+fn blow_up_is_reported_with_time_not_nan() {
+    // x' = x² blows up at t = 1 from x0 = 1.
+    let text = "[variables]\nx = 1\n[equations]\nx' = x^2\n";
+    let eqs = EquationSystem::parse(text).unwrap();
+    let r = lyapunov_spectrum(&mut AdSystem::new(eqs), &[1.0], &opts(3.0, 0.0, 0.01, 1e-8));
+    match r {
+        Err(muav::error::Error::Diverged(m)) => assert!(m.contains("t = "), "{m}"),
+        other => panic!("expected divergence, got {other:?}"),
+    }
+}
+
+#[test]
+fn spectrum_serialises_to_json() {
+    let s = lorenz_spectrum(&opts(2.0, 1.0, 0.1, 1e-6));
+    let v: serde_json::Value = serde_json::to_value(&s).unwrap();
+    for key in [
+        "exponents",
+        "sum",
+        "trace_average",
+        "kaplan_yorke_dimension",
+        "history",
+        "attribution",
+    ] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    assert!(v["history"]["t"].is_array() && v["history"]["exponents"].is_array());
+    assert!(v["attribution"][0]["weights"][0]["state"].is_string());
+}
