@@ -307,3 +307,85 @@ fn spectrum_serialises_to_json() {
     assert!(v["history"]["t"].is_array() && v["history"]["exponents"].is_array());
     assert!(v["attribution"][0]["weights"][0]["state"].is_string());
 }
+
+#[test]
+fn covariant_vector_of_the_zero_exponent_is_the_flow_direction() {
+    // Van der Pol (x, y) with an unstable linear mode z (z' = z/2, z = 0), written in the
+    // skewed coordinates u = (x, y, z + x). Covariant vectors: (0, 0, 1) for λ = 1/2, the
+    // flow direction f(u) for λ = 0 (not orthogonal to the first, so the Gram–Schmidt
+    // vector differs), and the limit cycle's stable direction.
+    let text = "[parameters]\nmu = 1\n[variables]\nu1 = 2\nu2 = 0\nu3 = 2\n[equations]\n\
+                u1' = u2\nu2' = mu*(1 - u1^2)*u2 - u1\nu3' = 0.5*(u3 - u1) + u2\n";
+    let eqs = EquationSystem::parse(text).unwrap();
+    let x0 = eqs.initial_state();
+    let o = LyapunovOptions {
+        clv_steps: 2000,
+        clv_convergence_steps: 4000,
+        ..opts(250.0, 20.0, 0.01, 1e-10)
+    };
+    let s = lyapunov_spectrum(&mut AdSystem::new(eqs.clone()), &x0, &o).unwrap();
+    println!("skewed Van der Pol: {:?}", s.exponents);
+    assert!((s.exponents[0] - 0.5).abs() < 1e-6);
+    assert!(s.exponents[1].abs() < 5e-3);
+
+    // Reference: the time average of (f_c / |f|)² at the sampled QR points, QR indices
+    // total − conv − samples + 1 ..= total − conv, i.e. t = 190.01 ..= 210.00.
+    let mut f_rhs = {
+        let eqs = eqs.clone();
+        move |t: f64, u: &[f64], du: &mut [f64]| eqs.eval(t, u, du)
+    };
+    let mut dopri = muav::ode::Dopri5::new(3, muav::ode::Options::with_tolerance(1e-12));
+    let mut u = x0.clone();
+    let (first, last) = (25_000 - 4000 - 2000 + 1, 25_000 - 4000);
+    let mut t = 0.0;
+    let mut want = [0.0; 3];
+    let mut f = [0.0; 3];
+    for j in first..=last {
+        let tj = j as f64 * 0.01;
+        dopri
+            .integrate(&mut f_rhs, t, &mut u, tj, &mut [], &mut ())
+            .unwrap();
+        t = tj;
+        eqs.eval(t, &u, &mut f).unwrap();
+        let norm2: f64 = f.iter().map(|v| v * v).sum();
+        for c in 0..3 {
+            want[c] += f[c] * f[c] / norm2 / 2000.0;
+        }
+    }
+    let got = &s.attribution[1].weights;
+    println!("CLV weights {got:?}\nflow direction {want:?}");
+    for w in got {
+        let c = ["u1", "u2", "u3"]
+            .iter()
+            .position(|n| *n == w.state)
+            .unwrap();
+        assert!(
+            (w.weight - want[c]).abs() < 1e-8,
+            "{} {} vs {}",
+            w.state,
+            w.weight,
+            want[c]
+        );
+    }
+    // The first covariant vector is (0, 0, 1).
+    assert_eq!(s.attribution[0].dominant, "u3");
+    assert!((s.attribution[0].weights[0].weight - 1.0).abs() < 1e-6);
+    // Gram–Schmidt vector 2 is orthogonal to (0, 0, 1): no u3 weight at all.
+    let g = lyapunov_spectrum(
+        &mut AdSystem::new(eqs),
+        &x0,
+        &LyapunovOptions { clv: false, ..o },
+    )
+    .unwrap();
+    let u3 = g.attribution[1]
+        .weights
+        .iter()
+        .find(|w| w.state == "u3")
+        .unwrap();
+    assert!(
+        u3.weight < 1e-6 && want[2] > 0.1,
+        "{} vs {}",
+        u3.weight,
+        want[2]
+    );
+}
