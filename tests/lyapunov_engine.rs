@@ -332,7 +332,7 @@ fn covariant_vector_of_the_zero_exponent_is_the_flow_direction() {
     // total − conv − samples + 1 ..= total − conv, i.e. t = 190.01 ..= 210.00.
     let mut f_rhs = {
         let eqs = eqs.clone();
-        move |t: f64, u: &[f64], du: &mut [f64]| eqs.eval(t, u, du)
+        move |t: f64, u: &[f64], du: &mut [f64]| eqs.eval(t, u, du, &mut ())
     };
     let mut dopri = muav::ode::Dopri5::new(3, muav::ode::Options::with_tolerance(1e-12));
     let mut u = x0.clone();
@@ -346,7 +346,7 @@ fn covariant_vector_of_the_zero_exponent_is_the_flow_direction() {
             .integrate(&mut f_rhs, t, &mut u, tj, &mut [], &mut ())
             .unwrap();
         t = tj;
-        eqs.eval(t, &u, &mut f).unwrap();
+        eqs.eval(t, &u, &mut f, &mut ()).unwrap();
         let norm2: f64 = f.iter().map(|v| v * v).sum();
         for c in 0..3 {
             want[c] += f[c] * f[c] / norm2 / 2000.0;

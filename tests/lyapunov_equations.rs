@@ -50,7 +50,7 @@ fn changing_a_parameter_changes_the_system() {
     let mut eqs = EquationSystem::parse(LORENZ_FILE).unwrap();
     eqs.set_parameter("rho", 10.0).unwrap();
     let mut dx = [0.0; 3];
-    eqs.eval(0.0, &[1.0, 0.0, 0.0], &mut dx).unwrap();
+    eqs.eval(0.0, &[1.0, 0.0, 0.0], &mut dx, &mut ()).unwrap();
     assert_eq!(dx, [-10.0, 10.0, 0.0]);
 }
 
@@ -215,6 +215,6 @@ fn comments_blank_lines_and_any_equation_order() {
     let text = "\n# a comment\n[variables]   # trailing comment\nx = 1\ny = 2\n\n[equations]\ny' = -x   # oscillator\nx' = y\n";
     let eqs = EquationSystem::parse(text).unwrap();
     let mut dx = [0.0; 2];
-    eqs.eval(0.0, &[1.0, 2.0], &mut dx).unwrap();
+    eqs.eval(0.0, &[1.0, 2.0], &mut dx, &mut ()).unwrap();
     assert_eq!(dx, [2.0, -1.0]);
 }

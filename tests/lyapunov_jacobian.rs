@@ -125,3 +125,58 @@ fn wrong_buffer_sizes_are_errors() {
             .is_err()
     );
 }
+
+/// A system whose evaluation needs a scratch buffer, like the closed loop: f = A (x ∘ x)
+/// computed through the workspace.
+#[derive(Clone)]
+struct WithWorkspace {
+    created: std::rc::Rc<std::cell::Cell<usize>>,
+}
+
+impl GenericRhs for WithWorkspace {
+    type Workspace<T: muav::scalar::Scalar> = Vec<T>;
+    fn workspace<T: muav::scalar::Scalar>(&self) -> Vec<T> {
+        self.created.set(self.created.get() + 1);
+        vec![T::c(0.0); 2]
+    }
+    fn dim(&self) -> usize {
+        2
+    }
+    fn eval<T: muav::scalar::Scalar>(
+        &self,
+        _t: f64,
+        x: &[T],
+        dx: &mut [T],
+        ws: &mut Vec<T>,
+    ) -> Result<(), String> {
+        ws[0] = x[0] * x[0];
+        ws[1] = x[1] * x[1];
+        dx[0] = ws[0] - ws[1] * 2.0;
+        dx[1] = ws[0] * 3.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn workspaces_are_created_once_and_used() {
+    for strategy in [AdStrategy::Columns, AdStrategy::Chunks] {
+        let created = std::rc::Rc::new(std::cell::Cell::new(0));
+        let mut sys = AdSystem::with_strategy(
+            WithWorkspace {
+                created: created.clone(),
+            },
+            strategy,
+        );
+        let mut jac = [0.0; 4];
+        let mut f = [0.0; 2];
+        for _ in 0..10 {
+            sys.rhs_and_jacobian(0.0, &[1.5, -2.0], &mut f, &mut jac)
+                .unwrap();
+            sys.rhs(0.0, &[1.5, -2.0], &mut f).unwrap();
+        }
+        assert_eq!(f, [2.25 - 8.0, 6.75]);
+        assert_eq!(jac, [3.0, 8.0, 9.0, 0.0]);
+        // One for f64 values, one for the dual type of the strategy.
+        assert_eq!(created.get(), 2);
+    }
+}

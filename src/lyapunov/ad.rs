@@ -37,15 +37,34 @@ pub enum AdStrategy {
 }
 
 /// A [`GenericRhs`] with its Jacobian by forward-mode automatic differentiation. Holds its
-/// dual-number buffers, so evaluations allocate nothing.
-#[derive(Debug, Clone)]
+/// dual-number buffers and the system's workspaces (one per scalar type used), so
+/// evaluations allocate nothing.
 pub struct AdSystem<S: GenericRhs> {
     system: S,
     strategy: AdStrategy,
+    ws_value: S::Workspace<f64>,
+    ws_col: Option<S::Workspace<Dual64>>,
+    ws_chunk: Option<S::Workspace<DualSVec64<CHUNK>>>,
     x_col: Vec<Dual64>,
     f_col: Vec<Dual64>,
     x_chunk: Vec<DualSVec64<CHUNK>>,
     f_chunk: Vec<DualSVec64<CHUNK>>,
+}
+
+impl<S: GenericRhs + Clone> Clone for AdSystem<S> {
+    /// A copy of the system with fresh workspaces.
+    fn clone(&self) -> Self {
+        AdSystem::with_strategy(self.system.clone(), self.strategy)
+    }
+}
+
+impl<S: GenericRhs + std::fmt::Debug> std::fmt::Debug for AdSystem<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AdSystem")
+            .field("system", &self.system)
+            .field("strategy", &self.strategy)
+            .finish_non_exhaustive()
+    }
 }
 
 impl<S: GenericRhs> AdSystem<S> {
@@ -68,6 +87,9 @@ impl<S: GenericRhs> AdSystem<S> {
             AdStrategy::Chunks => (0, n),
         };
         AdSystem {
+            ws_value: system.workspace(),
+            ws_col: (strategy == AdStrategy::Columns).then(|| system.workspace()),
+            ws_chunk: (strategy == AdStrategy::Chunks).then(|| system.workspace()),
             system,
             strategy,
             x_col: vec![Dual64::from_re(0.0); nc],
@@ -106,7 +128,8 @@ impl<S: GenericRhs> AdSystem<S> {
         for (j, (xd, &xj)) in self.x_col.iter_mut().zip(x).enumerate() {
             *xd = Dual64::new(xj, if j == c { 1.0 } else { 0.0 });
         }
-        self.system.eval(t, &self.x_col, &mut self.f_col)?;
+        let ws = self.ws_col.get_or_insert_with(|| self.system.workspace());
+        self.system.eval(t, &self.x_col, &mut self.f_col, ws)?;
         for (i, fi) in self.f_col.iter().enumerate() {
             jac[i * n + c] = fi.eps;
         }
@@ -137,7 +160,8 @@ impl<S: GenericRhs> AdSystem<S> {
                 v
             };
         }
-        self.system.eval(t, &self.x_chunk, &mut self.f_chunk)?;
+        let ws = self.ws_chunk.get_or_insert_with(|| self.system.workspace());
+        self.system.eval(t, &self.x_chunk, &mut self.f_chunk, ws)?;
         for (i, fi) in self.f_chunk.iter().enumerate() {
             let row = &mut jac[i * n + c0..i * n + c0 + width];
             match &fi.eps.0 {
@@ -193,7 +217,7 @@ impl<S: GenericRhs> DynamicalSystem for AdSystem<S> {
         self.system.state_names()
     }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
-        self.system.eval(t, x, dx)
+        self.system.eval(t, x, dx, &mut self.ws_value)
     }
     fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> Result<(), String> {
         self.passes(t, x, jac, None)
@@ -217,10 +241,18 @@ mod tests {
     /// A dense nonlinear test system of any dimension: f_i = sin(x_{i+1}) * x_i + x_{i-1}^2.
     struct Ring(usize);
     impl GenericRhs for Ring {
+        type Workspace<T: Scalar> = ();
+        fn workspace<T: Scalar>(&self) {}
         fn dim(&self) -> usize {
             self.0
         }
-        fn eval<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) -> Result<(), String> {
+        fn eval<T: Scalar>(
+            &self,
+            _t: f64,
+            x: &[T],
+            dx: &mut [T],
+            _ws: &mut (),
+        ) -> Result<(), String> {
             let n = self.0;
             for i in 0..n {
                 let next = x[(i + 1) % n];

@@ -35,9 +35,11 @@ pub struct LyapunovOptions {
     pub transient: f64,
     /// Number of exponents `k ≤ n` (default all, `None`).
     pub k: Option<usize>,
-    /// Relative tolerance of the integrator, on state and tangent vectors alike (default 1e-9).
+    /// Relative tolerance of the integrator, on state and tangent vectors alike (default
+    /// 1e-8; on Lorenz, 1e-6 already gives the exponents to well within their statistical
+    /// spread at T = 1000, and `|sum − trace|` ≈ 2e-5, at less than half the cost).
     pub rtol: f64,
-    /// Absolute tolerance of the integrator (default 1e-9).
+    /// Absolute tolerance of the integrator (default 1e-8).
     pub atol: f64,
     /// Error-control the tangent vectors and the trace quadrature as well as the state
     /// (default `true`). `false` controls the state alone (the tangent part gets
@@ -71,8 +73,8 @@ impl Default for LyapunovOptions {
             dt_qr: 0.01,
             transient: 100.0,
             k: None,
-            rtol: 1e-9,
-            atol: 1e-9,
+            rtol: 1e-8,
+            atol: 1e-8,
             control_tangent_error: true,
             jacobian: JacobianMethod::Ad,
             clv: true,

@@ -12,11 +12,12 @@ pub(super) fn gram_schmidt(n: usize, k: usize, y: &mut [f64], r: &mut [f64]) -> 
     for j in 0..k {
         let (done, rest) = y.split_at_mut(j * n);
         let col = &mut rest[..n];
-        let norm0 = dot(col, col).sqrt();
+        let start_sq = dot(col, col);
+        let mut norm_sq = start_sq;
         for pass in 0..2 {
             // The second pass is needed only if the first removed most of the column
             // (Kahan–Parlett criterion: the norm fell below 1/√2 of its start).
-            if pass == 1 && dot(col, col) > 0.5 * norm0 * norm0 {
+            if pass == 1 && norm_sq > 0.5 * start_sq {
                 break;
             }
             for i in 0..j {
@@ -27,15 +28,17 @@ pub(super) fn gram_schmidt(n: usize, k: usize, y: &mut [f64], r: &mut [f64]) -> 
                 }
                 r[i * k + j] += c;
             }
+            norm_sq = dot(col, col);
         }
-        let norm = dot(col, col).sqrt();
-        if !(norm.is_finite() && norm > 0.0 && norm > 1e-300 * norm0.max(f64::MIN_POSITIVE)) {
+        if !(norm_sq.is_finite() && norm_sq > 0.0 && norm_sq > 1e-300 * start_sq) {
             return Err(format!(
                 "tangent vector {} has become dependent on the previous ones or not finite \
-                 (norm {norm:e}); reduce dt_qr",
-                j + 1
+                 (norm {:e}); reduce dt_qr",
+                j + 1,
+                norm_sq.sqrt()
             ));
         }
+        let norm = norm_sq.sqrt();
         r[j * k + j] = norm;
         let inv = 1.0 / norm;
         for v in col.iter_mut() {

@@ -37,13 +37,47 @@ pub trait DynamicalSystem {
 /// values (`T = f64`) and exact derivatives (`T` = a dual number).
 ///
 /// Time `t` is a plain `f64`: the Jacobian is taken with respect to the state only.
+///
+/// A system that needs scratch buffers per evaluation (the closed loop's dynamics workspace)
+/// names them in [`Workspace`](Self::Workspace): [`AdSystem`](super::AdSystem) creates one
+/// per scalar type it uses, once, and passes it to every [`eval`](Self::eval), so the
+/// evaluations allocate nothing. Systems without scratch space use `()`:
+///
+/// ```
+/// use muav::lyapunov::GenericRhs;
+/// use muav::scalar::Scalar;
+/// /// x' = -k x
+/// struct Decay(f64);
+/// impl GenericRhs for Decay {
+///     type Workspace<T: Scalar> = ();
+///     fn workspace<T: Scalar>(&self) {}
+///     fn dim(&self) -> usize { 1 }
+///     fn eval<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T], _ws: &mut ()) -> Result<(), String> {
+///         dx[0] = -x[0] * self.0;
+///         Ok(())
+///     }
+/// }
+/// let mut dx = [0.0];
+/// Decay(2.0).eval(0.0, &[3.0], &mut dx, &mut ()).unwrap();
+/// assert_eq!(dx, [-6.0]);
+/// ```
 pub trait GenericRhs {
+    /// Scratch space of one evaluation with scalar type `T`.
+    type Workspace<T: Scalar>;
+    /// A fresh workspace for scalar type `T`.
+    fn workspace<T: Scalar>(&self) -> Self::Workspace<T>;
     /// Number of state variables `n`.
     fn dim(&self) -> usize;
     /// Names of the state variables (default `x0, x1, …`).
     fn state_names(&self) -> Vec<String> {
         (0..self.dim()).map(|i| format!("x{i}")).collect()
     }
-    /// Evaluates `dx = f(t, x)` for any scalar type.
-    fn eval<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> Result<(), String>;
+    /// Evaluates `dx = f(t, x)` for any scalar type, using the scratch space `ws`.
+    fn eval<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        dx: &mut [T],
+        ws: &mut Self::Workspace<T>,
+    ) -> Result<(), String>;
 }

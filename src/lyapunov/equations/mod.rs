@@ -71,7 +71,7 @@ mod tests {
         let text = format!("[parameters]\nk = 3\n[variables]\nx = 0\n[equations]\nx' = {rhs}\n");
         let sys = EquationSystem::parse(&text).unwrap_or_else(|e| panic!("{rhs}: {e}"));
         let mut dx = [0.0];
-        sys.eval(t, &[x], &mut dx).unwrap();
+        sys.eval(t, &[x], &mut dx, &mut ()).unwrap();
         dx[0]
     }
 
@@ -129,7 +129,7 @@ mod tests {
         assert_eq!(sys.parameter("w"), Some(w));
         sys.set_parameter("w", 1.0).unwrap();
         let mut dx = [0.0];
-        sys.eval(0.0, &[3.0], &mut dx).unwrap();
+        sys.eval(0.0, &[3.0], &mut dx, &mut ()).unwrap();
         assert_eq!(dx[0], -3.0);
         assert!(sys.set_parameter("nope", 1.0).is_err());
         assert!(sys.set_parameter("w", f64::NAN).is_err());

@@ -88,13 +88,21 @@ impl EquationSystem {
 }
 
 impl GenericRhs for EquationSystem {
+    type Workspace<T: Scalar> = ();
+    fn workspace<T: Scalar>(&self) {}
     fn dim(&self) -> usize {
         self.variables.len()
     }
     fn state_names(&self) -> Vec<String> {
         self.variables.clone()
     }
-    fn eval<T: Scalar>(&self, t: f64, x: &[T], dx: &mut [T]) -> std::result::Result<(), String> {
+    fn eval<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        dx: &mut [T],
+        _ws: &mut (),
+    ) -> std::result::Result<(), String> {
         for (d, e) in dx.iter_mut().zip(&self.equations) {
             *d = e.eval(t, x, &self.values);
         }

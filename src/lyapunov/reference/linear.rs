@@ -37,10 +37,18 @@ impl LinearSystem {
 }
 
 impl GenericRhs for LinearSystem {
+    type Workspace<T: Scalar> = ();
+    fn workspace<T: Scalar>(&self) {}
     fn dim(&self) -> usize {
         self.n
     }
-    fn eval<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T]) -> std::result::Result<(), String> {
+    fn eval<T: Scalar>(
+        &self,
+        _t: f64,
+        x: &[T],
+        dx: &mut [T],
+        _ws: &mut (),
+    ) -> std::result::Result<(), String> {
         for (row, d) in self.a.chunks_exact(self.n).zip(dx.iter_mut()) {
             let mut acc = T::c(0.0);
             for (&aij, &xj) in row.iter().zip(x) {

@@ -37,13 +37,15 @@ impl Rossler {
 }
 
 impl GenericRhs for Rossler {
+    type Workspace<T: Scalar> = ();
+    fn workspace<T: Scalar>(&self) {}
     fn dim(&self) -> usize {
         3
     }
     fn state_names(&self) -> Vec<String> {
         ["x", "y", "z"].map(String::from).to_vec()
     }
-    fn eval<T: Scalar>(&self, _t: f64, s: &[T], ds: &mut [T]) -> Result<(), String> {
+    fn eval<T: Scalar>(&self, _t: f64, s: &[T], ds: &mut [T], _ws: &mut ()) -> Result<(), String> {
         let (x, y, z) = (s[0], s[1], s[2]);
         ds[0] = -y - z;
         ds[1] = x + y * self.a;
