@@ -8,13 +8,11 @@
 //! lag on, the rotor speeds: 23 states for the default model.
 
 mod config;
-mod jacobian;
 mod layout;
 mod rhs;
 mod signals;
 
 pub use config::{ClosedLoop, ControllerOptions, ImpedanceMode, JointReferenceMode, References};
-pub use jacobian::ClosedLoopJacobian;
 pub use layout::StateLayout;
 pub use rhs::ClosedLoopWorkspace;
 pub use signals::Signals;

@@ -38,6 +38,7 @@ mod spectrum;
 mod system;
 mod tracker;
 mod variational;
+mod vehicle;
 
 pub use ad::{AdStrategy, AdSystem, CHUNK, COLUMNS_UP_TO};
 pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress};
@@ -49,3 +50,4 @@ pub use spectrum::{
     Attribution, AttributionMethod, History, Spectrum, StateWeight, kaplan_yorke_dimension,
 };
 pub use system::{DynamicalSystem, GenericRhs};
+pub use vehicle::{Linearization, OpenLoopPlant, PlantWorkspace, closed_loop_system, linearize};
