@@ -5,11 +5,11 @@
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// Bad input: a file, field, flag or value. The message names the field and the problem.
-    #[error("{0}")]
+    #[error("{}", words_for_nan(.0))]
     Input(String),
     /// A computation that could not go on (divergence, singularity); the message gives
     /// the time and state where it stopped.
-    #[error("{0}")]
+    #[error("{}", words_for_nan(.0))]
     Diverged(String),
     /// An I/O failure, with the path involved.
     #[error("{path}: {source}")]
@@ -19,6 +19,11 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+}
+
+/// Messages never show a bare `NaN`: a value that is not a number is said in words.
+fn words_for_nan(msg: &str) -> String {
+    msg.replace("NaN", "not-a-number")
 }
 
 impl Error {

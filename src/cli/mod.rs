@@ -3,7 +3,10 @@
 mod bench;
 mod config;
 mod dynamics;
+mod lyapunov;
+mod progress;
 mod simulate;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use muav::error::Error;
@@ -27,6 +30,12 @@ enum Command {
     Config(config::ConfigArgs),
     /// Dynamics of one state from a JSON file: mass matrix, bias, accelerations, coupling.
     Dynamics(dynamics::DynamicsArgs),
+    /// Lyapunov spectrum: exponents, convergence, attribution to states (spectrum.json + plots).
+    Lyapunov(lyapunov::LyapunovArgs),
+    /// The exact closed-loop Jacobian at the initial state and its eigenvalues (JSON).
+    Linearize(lyapunov::LinearizeArgs),
+    /// Stability map: maximal Lyapunov exponent over a grid of two parameters (CSV + heatmap).
+    Sweep(sweep::SweepArgs),
     /// Time the hot paths (medians over many calls).
     Bench(bench::BenchArgs),
 }
@@ -44,6 +53,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Some(Command::Config(a)) => config::run(a),
         Some(Command::Dynamics(a)) => dynamics::run(a),
+        Some(Command::Lyapunov(a)) => lyapunov::run(a),
+        Some(Command::Linearize(a)) => lyapunov::run_linearize(a),
+        Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Bench(a)) => bench::run(a),
     }
 }

@@ -34,8 +34,11 @@ mod finite_difference;
 mod options;
 mod qr;
 pub mod reference;
+mod report;
 mod spectrum;
+pub mod sweep;
 mod system;
+mod target;
 mod tracker;
 mod variational;
 mod vehicle;
@@ -46,8 +49,10 @@ pub use equations::{EquationSystem, SyntaxError};
 pub use finite_difference::{FiniteDifference, jacobian_discrepancy};
 pub use options::{JacobianMethod, LyapunovOptions};
 pub use reference::{LinearSystem, Lorenz, Rossler};
+pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
 pub use spectrum::{
     Attribution, AttributionMethod, History, Spectrum, StateWeight, kaplan_yorke_dimension,
 };
 pub use system::{DynamicalSystem, GenericRhs};
+pub use target::Target;
 pub use vehicle::{Linearization, OpenLoopPlant, PlantWorkspace, closed_loop_system, linearize};

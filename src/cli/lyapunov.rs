@@ -1,0 +1,207 @@
+//! `muav lyapunov` and `muav linearize`.
+
+use super::progress::bar;
+use clap::Args;
+use muav::error::{Error, Result};
+use muav::lyapunov::{
+    AdSystem, EquationSystem, JacobianMethod, LyapunovOptions, Target, linearize, write_spectrum,
+};
+use std::path::PathBuf;
+
+/// Where the system comes from (shared by `lyapunov` and `linearize`).
+#[derive(Args, Debug, Default, Clone)]
+pub struct Source {
+    /// Built-in scenario (default lyapunov-hold).
+    #[arg(long, conflicts_with_all = ["config", "system", "equations"])]
+    scenario: Option<String>,
+    /// Scenario file (TOML).
+    #[arg(long, conflicts_with_all = ["system", "equations"])]
+    config: Option<PathBuf>,
+    /// Built-in reference system: lorenz or rossler.
+    #[arg(long, conflicts_with = "equations")]
+    system: Option<String>,
+    /// User-defined ODE system (see `muav::lyapunov::equations` for the format).
+    #[arg(long)]
+    equations: Option<PathBuf>,
+    /// Analyse the open-loop plant (hover thrust, joint loop only) instead of the closed loop.
+    #[arg(long)]
+    plant: bool,
+}
+
+impl Source {
+    fn target(&self) -> Result<Target> {
+        if let Some(s) = &self.system {
+            return Target::reference(s);
+        }
+        if let Some(p) = &self.equations {
+            let e = EquationSystem::from_file(p)?;
+            return Ok(Target::Equations(Box::new(e), p.display().to_string()));
+        }
+        let sc = if self.scenario.is_none() && self.config.is_none() {
+            muav::scenario::builtin("lyapunov-hold")?
+        } else {
+            super::simulate::load(&self.scenario, &self.config)?
+        };
+        Ok(if self.plant {
+            Target::Plant(Box::new(sc))
+        } else {
+            Target::ClosedLoop(Box::new(sc))
+        })
+    }
+}
+
+/// Flags of `muav lyapunov`.
+#[derive(Args, Debug)]
+pub struct LyapunovArgs {
+    #[command(flatten)]
+    source: Source,
+    /// End time of the integration (s).
+    #[arg(long, allow_negative_numbers = true)]
+    t_end: Option<f64>,
+    /// Re-orthonormalisation interval Δt (s).
+    #[arg(long, allow_negative_numbers = true)]
+    dt_qr: Option<f64>,
+    /// Transient discarded before averaging (s).
+    #[arg(long, allow_negative_numbers = true)]
+    transient: Option<f64>,
+    /// Number of exponents (default all).
+    #[arg(long)]
+    k: Option<usize>,
+    /// Relative tolerance.
+    #[arg(long, allow_negative_numbers = true)]
+    rtol: Option<f64>,
+    /// Absolute tolerance.
+    #[arg(long, allow_negative_numbers = true)]
+    atol: Option<f64>,
+    /// Jacobian by central finite differences instead of automatic differentiation.
+    #[arg(long)]
+    fd: bool,
+    /// Attribute by Gram–Schmidt vectors instead of covariant Lyapunov vectors.
+    #[arg(long)]
+    no_clv: bool,
+    /// Output directory; default ./out/lyapunov-<name>/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Skip the PNG figures.
+    #[arg(long)]
+    no_plots: bool,
+}
+
+fn positive(flag: &str, v: Option<f64>, allow_zero: bool) -> Result<Option<f64>> {
+    match v {
+        Some(x) if !x.is_finite() || x < 0.0 || (!allow_zero && x == 0.0) => Err(Error::input(
+            flag,
+            format!("must be a positive number (got {x})"),
+        )),
+        v => Ok(v),
+    }
+}
+
+/// Applies the flags over the target's defaults.
+fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
+    let mut o = target.default_options();
+    if let Some(v) = positive("--t-end", a.t_end, false)? {
+        o.t_end = v;
+    }
+    if let Some(v) = positive("--dt-qr", a.dt_qr, false)? {
+        o.dt_qr = v;
+    }
+    if let Some(v) = positive("--transient", a.transient, true)? {
+        o.transient = v;
+    }
+    if let Some(v) = positive("--rtol", a.rtol, false)? {
+        o.rtol = v;
+    }
+    if let Some(v) = positive("--atol", a.atol, false)? {
+        o.atol = v;
+    }
+    o.k = a.k;
+    if a.fd {
+        o.jacobian = JacobianMethod::FiniteDifference;
+    }
+    if a.no_clv {
+        o.clv = false;
+    }
+    Ok(o)
+}
+
+/// Runs `muav lyapunov`.
+pub fn run(a: LyapunovArgs) -> Result<()> {
+    let target = a.source.target()?;
+    let o = options(&a, &target)?;
+    let name = target.name();
+    let pb = bar(1000, &format!("lyapunov {name}"));
+    let s = target.spectrum(&o, &mut |f| pb.set_position((f * 1000.0) as u64))?;
+    pb.finish_and_clear();
+    let dir = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from("out").join(format!(
+            "lyapunov-{}",
+            name.split(' ').next().unwrap_or("run")
+        ))
+    });
+    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let files = write_spectrum(&dir, &name, &s, &o, !a.no_plots)?;
+    println!(
+        "{name}: {} exponents over {} s ({} steps, {} evaluations)",
+        s.exponents.len(),
+        s.averaging_time,
+        s.steps_accepted,
+        s.rhs_evals
+    );
+    for (i, (l, at)) in s.exponents.iter().zip(&s.attribution).enumerate() {
+        let top: Vec<String> = at
+            .weights
+            .iter()
+            .take(3)
+            .map(|w| format!("{} {:.2}", w.state, w.weight))
+            .collect();
+        println!("  λ{:<2} = {l:>12.6}   {}", i + 1, top.join(", "));
+    }
+    println!(
+        "  sum {:.6}, time-averaged trace {:.6}, Kaplan–Yorke dimension {:.4}",
+        s.sum, s.trace_average, s.kaplan_yorke_dimension
+    );
+    println!("  wrote {} files to {}", files.len(), dir.display());
+    Ok(())
+}
+
+/// Flags of `muav linearize`.
+#[derive(Args, Debug)]
+pub struct LinearizeArgs {
+    #[command(flatten)]
+    source: Source,
+}
+
+/// Runs `muav linearize`: the exact Jacobian at the initial state and its eigenvalues, JSON.
+pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
+    let lin = match a.source.target()? {
+        Target::ClosedLoop(sc) => {
+            let sys = sc.closed_loop(None)?;
+            let x0 = sys.initial_state(&sc.initial_plant_state());
+            linearize(&mut AdSystem::new(sys), 0.0, &x0)?
+        }
+        Target::Lorenz => {
+            let l = muav::lyapunov::Lorenz::default();
+            linearize(&mut AdSystem::new(l), 0.0, &l.initial_state())?
+        }
+        Target::Rossler => {
+            let r = muav::lyapunov::Rossler::default();
+            linearize(&mut AdSystem::new(r), 0.0, &r.initial_state())?
+        }
+        Target::Equations(e, _) => {
+            linearize(&mut AdSystem::new((*e).clone()), 0.0, &e.initial_state())?
+        }
+        Target::Plant(_) => {
+            return Err(Error::input(
+                "--plant",
+                "linearize the closed loop (drop --plant)",
+            ));
+        }
+    };
+    let s = serde_json::to_string(&lin).map_err(|e| Error::Input(e.to_string()))?;
+    println!("{s}");
+    Ok(())
+}

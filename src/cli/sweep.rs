@@ -1,0 +1,301 @@
+//! `muav sweep`: stability maps over two parameters.
+
+use super::progress::bar;
+use clap::{Args, Subcommand};
+use muav::error::{Error, Result};
+use muav::lyapunov::sweep::{Axis, Sweep, csv_columns, merge_shards};
+use muav::output::{Heatmap, TimeSeriesWriter, plot_heatmap};
+use std::path::{Path, PathBuf};
+
+/// Flags of `muav sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    merge: Option<SweepCommand>,
+    /// Base scenario (default lyapunov-sine).
+    #[arg(long, conflicts_with = "config")]
+    scenario: Option<String>,
+    /// Base scenario file.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Horizontal axis `name:min:max:count` (parameters: `muav sweep --list`).
+    #[arg(
+        long,
+        default_value = "amplitude:0:1.5:40",
+        allow_negative_numbers = true
+    )]
+    x: String,
+    /// Vertical axis `name:min:max:count`.
+    #[arg(
+        long,
+        default_value = "frequency:0.2:8:40",
+        allow_negative_numbers = true
+    )]
+    y: String,
+    /// Duration of each run (s).
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    t_end: f64,
+    /// Transient discarded (s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    transient: f64,
+    /// QR interval (s).
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    dt_qr: f64,
+    /// Exponents per cell (1 = the maximal exponent).
+    #[arg(long, default_value_t = 1)]
+    k: usize,
+    /// Compute shard i of N (`i/N`, 0-based) for a cluster job array; merge with `muav sweep merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Output directory; default ./out/sweep/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// List the parameters a sweep can vary.
+    #[arg(long)]
+    list: bool,
+}
+
+#[derive(Subcommand, Debug)]
+enum SweepCommand {
+    /// Merge shard CSVs into sweep.csv and heatmap.png.
+    Merge {
+        /// The shard files.
+        files: Vec<PathBuf>,
+        /// Output directory; default ./out/sweep/.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn parse_shard(s: &Option<String>) -> Result<(usize, usize)> {
+    match s {
+        None => Ok((0, 1)),
+        Some(s) => {
+            let p: Vec<&str> = s.split('/').collect();
+            let bad = || Error::input("--shard", format!("expected i/N with 0 ≤ i < N, got '{s}'"));
+            if p.len() != 2 {
+                return Err(bad());
+            }
+            let (i, n) = (
+                p[0].parse::<usize>().map_err(|_| bad())?,
+                p[1].parse::<usize>().map_err(|_| bad())?,
+            );
+            if n == 0 || i >= n {
+                return Err(bad());
+            }
+            Ok((i, n))
+        }
+    }
+}
+
+fn heatmap(
+    dir: &Path,
+    xname: &str,
+    yname: &str,
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    values: Vec<f64>,
+) -> Result<PathBuf> {
+    let h = Heatmap {
+        title: format!("maximal Lyapunov exponent over {xname} × {yname}"),
+        x_label: xname.to_string(),
+        y_label: yname.to_string(),
+        value_label: "λ1 [1/s]".into(),
+        x: xs,
+        y: ys,
+        values,
+        contour_zero: true,
+    };
+    let p = dir.join("heatmap.png");
+    plot_heatmap(&p, &h, (1200, 1000))?;
+    Ok(p)
+}
+
+fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let mut r = csv::Reader::from_path(path)
+        .map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| Error::Input(format!("{}: {e}", path.display())))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let mut rows = Vec::new();
+    for (k, rec) in r.records().enumerate() {
+        let rec =
+            rec.map_err(|e| Error::Input(format!("{}: row {}: {e}", path.display(), k + 1)))?;
+        let row: std::result::Result<Vec<f64>, _> = rec
+            .iter()
+            .map(|v| {
+                if v.is_empty() {
+                    Ok(f64::NAN)
+                } else {
+                    v.parse::<f64>()
+                }
+            })
+            .collect();
+        rows.push(row.map_err(|_| {
+            Error::Input(format!("{}: row {}: not a number", path.display(), k + 1))
+        })?);
+    }
+    Ok((header, rows))
+}
+
+/// Runs `muav sweep`.
+pub fn run(a: SweepArgs) -> Result<()> {
+    if a.list {
+        for (n, d) in muav::lyapunov::sweep::PARAMETERS {
+            println!("{n:<16} {d}");
+        }
+        return Ok(());
+    }
+    if let Some(SweepCommand::Merge { files, out }) = &a.merge {
+        return merge(files, out);
+    }
+    let base = match (&a.scenario, &a.config) {
+        (None, None) => muav::scenario::builtin("lyapunov-sine")?,
+        (s, c) => super::simulate::load(s, c)?,
+    };
+    let (shard, shards) = parse_shard(&a.shard)?;
+    let x = Axis::parse(&a.x, "--x")?;
+    let y = Axis::parse(&a.y, "--y")?;
+    let options = muav::lyapunov::LyapunovOptions {
+        t_end: a.t_end,
+        transient: a.transient,
+        dt_qr: a.dt_qr,
+        k: Some(a.k),
+        rtol: 1e-6,
+        atol: 1e-9,
+        clv: false,
+        history_max: 2,
+        ..Default::default()
+    };
+    let sweep = Sweep {
+        base,
+        x: x.clone(),
+        y: y.clone(),
+        options,
+    };
+    let total = sweep.shard_cells(shard, shards).len();
+    let pb = bar(total as u64, "sweep");
+    let cells = sweep.run(shard, shards, &|done, _| pb.set_position(done as u64))?;
+    pb.finish_and_clear();
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let file = if shards == 1 {
+        dir.join("sweep.csv")
+    } else {
+        dir.join(format!("sweep_shard_{shard}_of_{shards}.csv"))
+    };
+    let mut w = TimeSeriesWriter::create(&file, &csv_columns(&x.name, &y.name, a.k))?;
+    let mut failed = 0;
+    for c in &cells {
+        if c.exponents.is_empty() {
+            failed += 1;
+            continue;
+        }
+        let mut row = vec![c.i as f64, c.j as f64, c.x, c.y];
+        row.extend(&c.exponents);
+        w.push(&row)?;
+    }
+    w.finish()?;
+    let meta = serde_json::json!({
+        "x": {"name": x.name, "min": x.min, "max": x.max, "count": x.count},
+        "y": {"name": y.name, "min": y.min, "max": y.max, "count": y.count},
+        "shard": shard, "shards": shards, "t_end": a.t_end, "k": a.k,
+    });
+    muav::output::write_json(file.with_extension("json"), &meta)?;
+    println!(
+        "{} cells ({failed} diverged and left out) → {}",
+        cells.len(),
+        file.display()
+    );
+    if shards == 1 {
+        let mut values = vec![f64::NAN; x.count * y.count];
+        for c in &cells {
+            if let Some(l) = c.exponents.first() {
+                values[c.j * x.count + c.i] = *l;
+            }
+        }
+        let xs = (0..x.count).map(|i| x.value(i)).collect();
+        let ys = (0..y.count).map(|j| y.value(j)).collect();
+        let p = heatmap(&dir, &x.name, &y.name, xs, ys, values)?;
+        println!("heatmap → {}", p.display());
+    }
+    Ok(())
+}
+
+fn merge(files: &[PathBuf], out: &Option<PathBuf>) -> Result<()> {
+    if files.is_empty() {
+        return Err(Error::input("merge", "name the shard CSV files"));
+    }
+    let mut header: Option<Vec<String>> = None;
+    let mut rows = Vec::new();
+    for f in files {
+        let (h, r) = read_rows(f)?;
+        if let Some(h0) = &header
+            && *h0 != h
+        {
+            return Err(Error::Input(format!(
+                "{}: columns differ from the first shard's",
+                f.display()
+            )));
+        }
+        header = Some(h);
+        rows.extend(r);
+    }
+    let header = header.unwrap_or_default();
+    // the grid size comes from the shards' metadata (written beside each CSV)
+    let mut dims: Option<(usize, usize)> = None;
+    for f in files {
+        let m = f.with_extension("json");
+        let text = super::read_file(&m)?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| Error::Input(format!("{}: {e}", m.display())))?;
+        let count = |axis: &str| {
+            v[axis]["count"]
+                .as_u64()
+                .map(|c| c as usize)
+                .ok_or_else(|| Error::Input(format!("{}: {axis}.count missing", m.display())))
+        };
+        let d = (count("x")?, count("y")?);
+        if dims.is_some_and(|d0| d0 != d) {
+            return Err(Error::Input(format!(
+                "{}: grid differs from the first shard's",
+                m.display()
+            )));
+        }
+        dims = Some(d);
+    }
+    let (nx, ny) = dims.unwrap_or((0, 0));
+    let grid = merge_shards(&rows, nx, ny)?;
+    let dir = out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let mut w = TimeSeriesWriter::create(dir.join("sweep.csv"), &header)?;
+    for r in &grid {
+        w.push(r)?;
+    }
+    w.finish()?;
+    let xs: Vec<f64> = (0..nx).map(|i| grid[i][2]).collect();
+    let ys: Vec<f64> = (0..ny).map(|j| grid[j * nx][3]).collect();
+    let values = grid.iter().map(|r| r[4]).collect();
+    let p = heatmap(&dir, &header[2], &header[3], xs, ys, values)?;
+    println!(
+        "merged {} cells ({nx} × {ny}) → {} and {}",
+        grid.len(),
+        dir.join("sweep.csv").display(),
+        p.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,318 @@
+//! Stability maps: the maximal Lyapunov exponent (or the full spectrum) of a scenario's closed
+//! loop over a grid of two parameters, in parallel (rayon), in shards that a cluster job
+//! array can compute separately and [`merge_shards`] combines.
+//!
+//! The default map is the paper's question made quantitative: arm-motion amplitude A (rad)
+//! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
+
+use super::{AdSystem, LyapunovOptions, lyapunov_spectrum};
+use crate::closed_loop::JointReferenceMode;
+use crate::control::Signal;
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A parameter a sweep can vary, by name.
+pub const PARAMETERS: [(&str, &str); 9] = [
+    (
+        "amplitude",
+        "amplitude A (rad) of the joint reference a_d = A sin(Ω t) + offset",
+    ),
+    (
+        "frequency",
+        "angular frequency Ω (rad/s) of the joint reference",
+    ),
+    ("arm_mass", "arm link mass m2 (kg)"),
+    (
+        "attitude_kp",
+        "attitude-loop proportional gain (all three angles)",
+    ),
+    (
+        "attitude_kd",
+        "attitude-loop derivative gain (all three angles)",
+    ),
+    ("joint_kp", "joint-loop proportional gain"),
+    ("joint_kd", "joint-loop derivative gain"),
+    ("position_kp", "horizontal position-loop proportional gain"),
+    ("wall_stiffness", "wall stiffness k_e (N/m)"),
+];
+
+/// The first joint's sine reference (made a sine if it is another signal).
+fn joint_sine<'a>(sc: &'a mut Scenario, name: &str) -> Result<&'a mut Signal> {
+    match &mut sc.options.joint_reference {
+        JointReferenceMode::Direct(v) if !v.is_empty() => {
+            if !matches!(v[0], Signal::Sine { .. }) {
+                v[0] = Signal::Sine {
+                    amplitude: 0.0,
+                    frequency: 0.0,
+                    phase: 0.0,
+                    offset: 0.0,
+                };
+            }
+            Ok(&mut v[0])
+        }
+        _ => Err(Error::input(
+            name,
+            "needs a scenario with a direct joint reference (e.g. lyapunov-sine)",
+        )),
+    }
+}
+
+/// Sets the named parameter of `sc` to `value`.
+pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::input(name, "value must be finite"));
+    }
+    match name {
+        "amplitude" => {
+            if let Signal::Sine { amplitude, .. } = joint_sine(sc, name)? {
+                *amplitude = value;
+            }
+        }
+        "frequency" => {
+            if let Signal::Sine { frequency, .. } = joint_sine(sc, name)? {
+                *frequency = value / std::f64::consts::TAU;
+            }
+        }
+        "arm_mass" => {
+            let l = sc
+                .model
+                .links
+                .first_mut()
+                .ok_or_else(|| Error::input(name, "the model has no arm"))?;
+            l.body.mass = value;
+        }
+        "attitude_kp" => sc.gains.attitude.iter_mut().for_each(|p| p.kp = value),
+        "attitude_kd" => sc.gains.attitude.iter_mut().for_each(|p| p.kd = value),
+        "joint_kp" => sc.gains.joint.kp = value,
+        "joint_kd" => sc.gains.joint.kd = value,
+        "position_kp" => sc.gains.position_xy.kp = value,
+        "wall_stiffness" => {
+            let w = sc
+                .wall
+                .ok_or_else(|| Error::input(name, "the scenario has no wall"))?;
+            sc.wall = Some(crate::environment::Wall::new(w.point(), w.normal(), value)?);
+        }
+        _ => {
+            return Err(Error::input(
+                "parameter",
+                format!(
+                    "unknown parameter '{name}' (known: {})",
+                    PARAMETERS
+                        .iter()
+                        .map(|p| p.0)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One axis of the grid: `count` values evenly spaced from `min` to `max`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Parameter name (see [`PARAMETERS`]).
+    pub name: String,
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (≥ 1).
+    pub count: usize,
+}
+
+impl Axis {
+    /// Parses `name:min:max:count`.
+    pub fn parse(s: &str, flag: &str) -> Result<Self> {
+        let p: Vec<&str> = s.split(':').collect();
+        if p.len() != 4 {
+            return Err(Error::input(
+                flag,
+                format!("expected name:min:max:count, got '{s}'"),
+            ));
+        }
+        let num = |v: &str, what: &str| {
+            v.parse::<f64>()
+                .map_err(|_| Error::input(flag, format!("{what} '{v}' is not a number")))
+        };
+        let count = p[3]
+            .parse::<usize>()
+            .map_err(|_| Error::input(flag, format!("count '{}' is not a whole number", p[3])))?;
+        let a = Axis {
+            name: p[0].to_string(),
+            min: num(p[1], "min")?,
+            max: num(p[2], "max")?,
+            count,
+        };
+        if a.count == 0 || !a.min.is_finite() || !a.max.is_finite() {
+            return Err(Error::input(flag, "needs finite bounds and count ≥ 1"));
+        }
+        Ok(a)
+    }
+
+    /// The k-th value.
+    pub fn value(&self, k: usize) -> f64 {
+        if self.count == 1 {
+            self.min
+        } else {
+            self.min + (self.max - self.min) * k as f64 / (self.count - 1) as f64
+        }
+    }
+}
+
+/// A sweep: base scenario, two axes, Lyapunov settings.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    /// The scenario whose closed loop is analysed at every grid point.
+    pub base: Scenario,
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
+    /// Lyapunov settings (`k = Some(1)` for the maximal exponent).
+    pub options: LyapunovOptions,
+}
+
+/// The result at one grid point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    /// Column index.
+    pub i: usize,
+    /// Row index.
+    pub j: usize,
+    /// Parameter values.
+    pub x: f64,
+    /// Parameter values.
+    pub y: f64,
+    /// The exponents (descending); empty when the run failed.
+    pub exponents: Vec<f64>,
+}
+
+impl Sweep {
+    /// Grid cell indices of shard `shard` of `shards` (interleaved, for balance).
+    pub fn shard_cells(&self, shard: usize, shards: usize) -> Vec<(usize, usize)> {
+        let mut v = Vec::new();
+        for j in 0..self.y.count {
+            for i in 0..self.x.count {
+                if (j * self.x.count + i) % shards == shard {
+                    v.push((i, j));
+                }
+            }
+        }
+        v
+    }
+
+    /// Computes one cell: the spectrum of the closed loop with both parameters set. A run
+    /// that fails (diverges) gives no exponents rather than stopping the sweep.
+    pub fn cell(&self, i: usize, j: usize) -> Result<Cell> {
+        let (xv, yv) = (self.x.value(i), self.y.value(j));
+        let mut sc = self.base.clone();
+        apply_parameter(&mut sc, &self.x.name, xv)?;
+        apply_parameter(&mut sc, &self.y.name, yv)?;
+        let sys = sc.closed_loop(None)?;
+        let x0 = sys.initial_state(&sc.initial_plant_state());
+        let mut ad = AdSystem::new(sys);
+        let exponents = match lyapunov_spectrum(&mut ad, &x0, &self.options) {
+            Ok(s) => s.exponents,
+            Err(Error::Input(m)) => return Err(Error::Input(m)),
+            Err(_) => Vec::new(),
+        };
+        Ok(Cell {
+            i,
+            j,
+            x: xv,
+            y: yv,
+            exponents,
+        })
+    }
+
+    /// Computes the cells of shard `shard`/`shards` in parallel; `progress(done, total)` is
+    /// called as cells finish (from worker threads).
+    pub fn run(
+        &self,
+        shard: usize,
+        shards: usize,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Vec<Cell>> {
+        if shards == 0 || shard >= shards {
+            return Err(Error::input(
+                "--shard",
+                format!("needs i/N with 0 ≤ i < N (got {shard}/{shards})"),
+            ));
+        }
+        // check the parameters once before the parallel run
+        let mut probe = self.base.clone();
+        apply_parameter(&mut probe, &self.x.name, self.x.min)?;
+        apply_parameter(&mut probe, &self.y.name, self.y.min)?;
+        self.options.check(probe.closed_loop(None)?.dim())?;
+        let cells = self.shard_cells(shard, shards);
+        let total = cells.len();
+        let done = AtomicUsize::new(0);
+        let mut out: Vec<Cell> = cells
+            .par_iter()
+            .map(|&(i, j)| {
+                let c = self.cell(i, j);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                c
+            })
+            .collect::<Result<Vec<_>>>()?;
+        out.sort_by_key(|c| (c.j, c.i));
+        Ok(out)
+    }
+}
+
+/// Column names of a sweep CSV with `k` exponents.
+pub fn csv_columns(x: &str, y: &str, k: usize) -> Vec<String> {
+    let mut c = vec![
+        "i".to_string(),
+        "j".to_string(),
+        x.to_string(),
+        y.to_string(),
+    ];
+    c.extend((1..=k).map(|m| format!("lambda{m}")));
+    c
+}
+
+/// Merges shard tables (rows `i, j, x, y, λ…`, any order) into one complete grid of
+/// `nx × ny` cells; missing or duplicate cells are errors.
+pub fn merge_shards(rows: &[Vec<f64>], nx: usize, ny: usize) -> Result<Vec<Vec<f64>>> {
+    let mut grid: Vec<Option<Vec<f64>>> = vec![None; nx * ny];
+    for r in rows {
+        if r.len() < 4 {
+            return Err(Error::input("shard", "row has fewer than 4 columns"));
+        }
+        let (i, j) = (r[0] as usize, r[1] as usize);
+        if r[0] != i as f64 || r[1] != j as f64 || i >= nx || j >= ny {
+            return Err(Error::input(
+                "shard",
+                format!("cell ({}, {}) is outside the {nx}×{ny} grid", r[0], r[1]),
+            ));
+        }
+        let slot = &mut grid[j * nx + i];
+        if slot.is_some() {
+            return Err(Error::input(
+                "shard",
+                format!("cell ({i}, {j}) appears twice"),
+            ));
+        }
+        *slot = Some(r.clone());
+    }
+    grid.into_iter()
+        .enumerate()
+        .map(|(k, c)| {
+            c.ok_or_else(|| {
+                Error::input(
+                    "shard",
+                    format!(
+                        "cell ({}, {}) is missing: merge every shard",
+                        k % nx,
+                        k / nx
+                    ),
+                )
+            })
+        })
+        .collect()
+}

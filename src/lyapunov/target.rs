@@ -1,0 +1,126 @@
+//! What `muav lyapunov` analyses: a scenario's closed loop or open-loop plant, a built-in
+//! reference system, or a user's equation file — with sensible default settings for each.
+
+use super::{
+    AdSystem, DynamicalSystem, EquationSystem, Lorenz, LyapunovOptions, OpenLoopPlant, Rossler,
+    Spectrum, lyapunov_spectrum_with_progress,
+};
+use crate::closed_loop::JointReferenceMode;
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+
+/// A system to analyse.
+#[derive(Clone, Debug)]
+pub enum Target {
+    /// The closed loop of a scenario (plant + controller states).
+    ClosedLoop(Box<Scenario>),
+    /// The open-loop plant of a scenario: constant hover thrust, the joint driven by its
+    /// own loop towards the scenario's direct joint reference.
+    Plant(Box<Scenario>),
+    /// Lorenz (σ = 10, ρ = 28, β = 8/3).
+    Lorenz,
+    /// Rössler (a = b = 0.2, c = 5.7).
+    Rossler,
+    /// A user-defined system from an equation file.
+    Equations(Box<EquationSystem>, String),
+}
+
+impl Target {
+    /// A built-in reference system by name.
+    pub fn reference(name: &str) -> Result<Self> {
+        match name {
+            "lorenz" => Ok(Target::Lorenz),
+            "rossler" => Ok(Target::Rossler),
+            _ => Err(Error::input(
+                "--system",
+                format!("unknown system '{name}' (built-in: lorenz, rossler)"),
+            )),
+        }
+    }
+
+    /// A name for messages and files.
+    pub fn name(&self) -> String {
+        match self {
+            Target::ClosedLoop(s) => s.name.clone(),
+            Target::Plant(s) => format!("{} (open-loop plant)", s.name),
+            Target::Lorenz => "lorenz".into(),
+            Target::Rossler => "rossler".into(),
+            Target::Equations(_, n) => n.clone(),
+        }
+    }
+
+    /// Default settings: for the vehicle the scenario's duration from t = 0 with no transient
+    /// (the paper's Figs. 3–6 start at hover), QR every 0.01 s, tolerances 1e-6/1e-9; for the
+    /// other systems [`LyapunovOptions::default`] (T = 1000 after a transient of 100).
+    pub fn default_options(&self) -> LyapunovOptions {
+        match self {
+            Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
+                t_end: s.t_end,
+                transient: 0.0,
+                dt_qr: 0.01,
+                rtol: 1e-6,
+                atol: 1e-9,
+                ..LyapunovOptions::default()
+            },
+            _ => LyapunovOptions::default(),
+        }
+    }
+
+    /// Computes the spectrum; `progress(fraction)` is called along the way.
+    pub fn spectrum(
+        &self,
+        options: &LyapunovOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Spectrum> {
+        fn go<S: DynamicalSystem>(
+            mut s: S,
+            x0: &[f64],
+            o: &LyapunovOptions,
+            p: &mut dyn FnMut(f64),
+        ) -> Result<Spectrum> {
+            lyapunov_spectrum_with_progress(&mut s, x0, o, p)
+        }
+        match self {
+            Target::ClosedLoop(sc) => {
+                sc.validate()?;
+                let sys = sc.closed_loop(None)?;
+                let x0 = sys.initial_state(&sc.initial_plant_state());
+                go(AdSystem::new(sys), &x0, options, progress)
+            }
+            Target::Plant(sc) => {
+                sc.validate()?;
+                let joint_reference = match &sc.options.joint_reference {
+                    JointReferenceMode::Direct(v) => v.clone(),
+                    JointReferenceMode::InverseKinematics => {
+                        return Err(Error::input(
+                            "--plant",
+                            "the open-loop plant needs a scenario with a direct joint reference (lyapunov-hold, lyapunov-sine, coupling)",
+                        ));
+                    }
+                };
+                let plant = OpenLoopPlant {
+                    model: sc.model.clone(),
+                    joint_gains: sc.gains.joint,
+                    joint_reference,
+                };
+                let mut x0 = sc.initial_plant_state();
+                x0.extend(vec![0.0; sc.model.n_joints()]);
+                go(AdSystem::new(plant), &x0, options, progress)
+            }
+            Target::Lorenz => {
+                let l = Lorenz::default();
+                go(AdSystem::new(l), &l.initial_state(), options, progress)
+            }
+            Target::Rossler => {
+                let r = Rossler::default();
+                go(AdSystem::new(r), &r.initial_state(), options, progress)
+            }
+            Target::Equations(e, _) => go(
+                AdSystem::new((**e).clone()),
+                &e.initial_state(),
+                options,
+                progress,
+            ),
+        }
+    }
+}

@@ -1,0 +1,361 @@
+//! The command line as a user meets it: outputs written, bad input is one line with exit
+//! code 2, divergence exit code 1 with the partial CSV kept.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn muav(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_muav"))
+        .args(args)
+        .env("CI", "true")
+        .output()
+        .unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("muav-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+fn assert_input_error(o: &Output, needle: &str) {
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(o));
+    let e = stderr(o);
+    let lines: Vec<&str> = e.lines().filter(|l| !l.starts_with("warning:")).collect();
+    assert_eq!(lines.len(), 1, "one line: {e}");
+    assert!(lines[0].contains(needle), "'{needle}' in {e}");
+    assert!(!e.contains("panicked") && !e.contains("NaN"));
+}
+
+#[test]
+fn simulate_writes_csv_summary_and_figures() {
+    let d = tmp("sim");
+    let o = muav(&["simulate", "--out", d.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "timeseries.csv",
+        "summary.json",
+        "position.png",
+        "attitude.png",
+        "thrust.png",
+        "tip.png",
+        "joint.png",
+        "contact_force.png",
+        "joint_torque.png",
+    ] {
+        let p = d.join(f);
+        assert!(
+            p.exists() && std::fs::metadata(&p).unwrap().len() > 100,
+            "{f}"
+        );
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "scenario",
+        "t_end",
+        "steps_accepted",
+        "steps_rejected",
+        "rhs_evals",
+        "wall_time_s",
+        "contact_onset_s",
+        "contact_force_final",
+        "pitch_final",
+        "position_error_final",
+        "max_position_error",
+        "max_joint_angle",
+        "pitch_rms",
+        "max_abs_pitch",
+    ] {
+        assert!(s.get(k).is_some(), "summary has {k}");
+    }
+    let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        20_002,
+        "header + 20001 samples at 1 kHz"
+    );
+}
+
+#[test]
+fn coupling_writes_both_runs_and_the_comparison() {
+    let d = tmp("coupling");
+    let o = muav(&[
+        "simulate",
+        "--scenario",
+        "coupling",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        d.join("timeseries_uncompensated.csv").exists()
+            && d.join("pitch_compensation.png").exists()
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    let (u, c) = (
+        s["pitch_rms_uncompensated"].as_f64().unwrap(),
+        s["pitch_rms_compensated"].as_f64().unwrap(),
+    );
+    assert!(c < 0.5 * u, "{c} vs {u}");
+}
+
+#[test]
+fn scenario_file_round_trips_through_config_default() {
+    let d = tmp("cfg");
+    for name in [
+        "trajectory-tracking",
+        "force-tracking",
+        "coupling",
+        "lyapunov-sine",
+    ] {
+        let o = muav(&["config", "default", "--scenario", name]);
+        assert!(o.status.success());
+        let f = d.join(format!("{name}.toml"));
+        std::fs::write(&f, &o.stdout).unwrap();
+        let text = String::from_utf8(o.stdout).unwrap();
+        let (sc, _) = muav::scenario::load_scenario(&text, &f).unwrap();
+        let b = muav::scenario::builtin(name).unwrap();
+        assert_eq!(sc.model, b.model);
+        assert_eq!(sc.rotors, b.rotors);
+        assert_eq!(sc.gains, b.gains);
+        assert_eq!(sc.options, b.options);
+        assert_eq!(sc.references, b.references);
+        assert_eq!(sc.initial, b.initial);
+        assert_eq!(sc.wall, b.wall);
+        assert_eq!(
+            (sc.t_end, sc.output_rate, sc.compare_compensation),
+            (b.t_end, b.output_rate, b.compare_compensation)
+        );
+    }
+    let m = muav(&["config", "default"]);
+    let f = d.join("model.toml");
+    std::fs::write(&f, &m.stdout).unwrap();
+    let (model, rotors, _) =
+        muav::scenario::load_model_file(&String::from_utf8(m.stdout).unwrap(), &f).unwrap();
+    assert_eq!(model, muav::model::Model::paper());
+    assert_eq!(rotors, muav::vehicle::RotorSet::paper_default());
+}
+
+#[test]
+fn dynamics_prints_the_spec_fields_and_rejects_bad_json() {
+    let d = tmp("dyn");
+    let f = d.join("in.json");
+    std::fs::write(
+        &f,
+        r#"{"state": [0,0.1,0,1,1,1,0.3,0,0,0,0,0,0,0], "tau": [0,0,0,0,0,9.6138,0]}"#,
+    )
+    .unwrap();
+    let o = muav(&["dynamics", "--input", f.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["mass_matrix"].as_array().unwrap().len(), 7);
+    for k in [
+        "bias",
+        "nudot",
+        "state_derivative",
+        "coupling_force",
+        "coupling_torque",
+    ] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+    for (text, needle) in [
+        (
+            r#"{"state": [0,0,0], "tau": [0,0,0,0,0,0,0]}"#,
+            "state: expected 14 numbers, got 3",
+        ),
+        (
+            r#"{"state": [0,0,0,0,0,0,0,0,0,0,0,0,0,0], "tau": [1]}"#,
+            "tau: expected 7 numbers, got 1",
+        ),
+        (
+            r#"{"state": [0,0,0,0,0,0,0,0,0,0,0,0,0,0], "tau": [0,0,0,0,0,0,"x"]}"#,
+            "line 1",
+        ),
+        (
+            r#"{"state": [0,1.5707963267948966,0,0,0,0,0,0,0,0,0,0,0,0], "tau": [0,0,0,0,0,0,0]}"#,
+            "state[1]",
+        ),
+        (r#"{"stat": []}"#, "unknown field"),
+        ("not json", "line 1, column"),
+    ] {
+        std::fs::write(&f, text).unwrap();
+        assert_input_error(&muav(&["dynamics", "--input", f.to_str().unwrap()]), needle);
+    }
+    assert_input_error(
+        &muav(&["dynamics", "--input", "/nonexistent/x.json"]),
+        "/nonexistent/x.json",
+    );
+}
+
+#[test]
+fn bad_flags_values_and_files_are_one_line_with_exit_code_2() {
+    assert_input_error(
+        &muav(&["simulate", "--scenario", "nope"]),
+        "unknown scenario 'nope'",
+    );
+    assert_input_error(&muav(&["simulate", "--rtol", "-1"]), "--rtol");
+    assert_input_error(&muav(&["simulate", "--t-end", "abc"]), "--t-end");
+    assert_input_error(&muav(&["simulate", "--bogus"]), "--bogus");
+    assert_input_error(&muav(&["lyapunov", "--system", "henon"]), "unknown system");
+    assert_input_error(&muav(&["sweep", "--x", "mass:0:1"]), "--x");
+    assert_input_error(&muav(&["sweep", "--shard", "3/2"]), "--shard");
+    let d = tmp("bad");
+    let good =
+        String::from_utf8(muav(&["config", "default", "--scenario", "trajectory-tracking"]).stdout)
+            .unwrap();
+    for (edit, needle) in [
+        (good.replace("t_end = 20.0", "t_end = -1.0"), "t_end"),
+        (
+            good.replace("stiffness = 100.0", "stiffness = -5.0"),
+            "stiffness",
+        ),
+        (good.replace("mass = 0.106", "mass = -0.1"), "mass"),
+        (
+            good.replace("rtol = 1e-6", "rtol = \"tight\""),
+            "solver.rtol",
+        ),
+        (good.replace("[solver]", "[solver]\nfoo = 1"), "foo"),
+        (good.replace("kp = 6.25", "kp = nan"), "position_xy.kp"),
+        (
+            good.replace(
+                "joint_reference = \"inverse-kinematics\"",
+                "joint_reference = \"magic\"",
+            ),
+            "joint_reference",
+        ),
+        (good.replace("w_max = 1000.0", "w_max = 0.0"), "w_max"),
+        ("t_end = [".to_string(), "1:"),
+    ] {
+        let f = d.join("bad.toml");
+        std::fs::write(&f, edit).unwrap();
+        assert_input_error(
+            &muav(&[
+                "simulate",
+                "--config",
+                f.to_str().unwrap(),
+                "--out",
+                d.to_str().unwrap(),
+            ]),
+            needle,
+        );
+    }
+}
+
+#[test]
+fn diverging_run_exits_1_with_time_and_state_and_keeps_the_csv() {
+    let d = tmp("div");
+    let good =
+        String::from_utf8(muav(&["config", "default", "--scenario", "trajectory-tracking"]).stdout)
+            .unwrap();
+    let bad = good
+        .replace(
+            "attitude = [{ kp = 200.0, ki = 100.0, kd = 21.6 }, { kp = 200.0, ki = 100.0, kd = 21.6 }, { kp = 200.0, ki = 100.0, kd = 21.6 }]",
+            "attitude = [{ kp = 5.0, ki = 0.0, kd = 0.0 }, { kp = 5.0, ki = 0.0, kd = 0.0 }, { kp = 5.0, ki = 0.0, kd = 0.0 }]",
+        )
+        .replace("position_xy = { kp = 6.25, ki = 1.5, kd = 4.5 }", "position_xy = { kp = 100.0, ki = 10.0, kd = 1.0 }");
+    assert_ne!(bad, good);
+    let f = d.join("absurd.toml");
+    std::fs::write(&f, bad).unwrap();
+    let o = muav(&[
+        "simulate",
+        "--config",
+        f.to_str().unwrap(),
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("diverged at t = ") && e.contains("theta="),
+        "{e}"
+    );
+    let csv = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    assert!(
+        csv.lines().count() > 100,
+        "the samples up to the failure stay written"
+    );
+    assert!(!csv.contains("NaN"));
+}
+
+#[test]
+fn lyapunov_linearize_and_sweep_write_their_outputs() {
+    let d = tmp("ly");
+    let o = muav(&[
+        "lyapunov",
+        "--system",
+        "lorenz",
+        "--t-end",
+        "60",
+        "--transient",
+        "10",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("spectrum.json")).unwrap()).unwrap();
+    for k in [
+        "exponents",
+        "sum",
+        "kaplan_yorke_dimension",
+        "history",
+        "attribution",
+    ] {
+        assert!(s.get(k).is_some(), "{k}");
+    }
+    assert!(d.join("convergence.png").exists() && d.join("attribution.png").exists());
+    let o = muav(&["linearize", "--scenario", "lyapunov-hold"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["state_names"].as_array().unwrap().len(), 23);
+    assert_eq!(v["eigenvalues"].as_array().unwrap().len(), 23);
+    // a sharded sweep merges to the same grid as the whole
+    let whole = d.join("whole");
+    let args = [
+        "--x",
+        "amplitude:0:1:2",
+        "--y",
+        "frequency:0.5:2:2",
+        "--t-end",
+        "2",
+    ];
+    let mut a = vec!["sweep", "--out", whole.to_str().unwrap()];
+    a.extend(args);
+    assert!(muav(&a).status.success());
+    let parts = d.join("parts");
+    for s in ["0/2", "1/2"] {
+        let mut a = vec!["sweep", "--shard", s, "--out", parts.to_str().unwrap()];
+        a.extend(args);
+        assert!(muav(&a).status.success());
+    }
+    let merged = d.join("merged");
+    let o = muav(&[
+        "sweep",
+        "merge",
+        parts.join("sweep_shard_0_of_2.csv").to_str().unwrap(),
+        parts.join("sweep_shard_1_of_2.csv").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(whole.join("sweep.csv")).unwrap(),
+        std::fs::read_to_string(merged.join("sweep.csv")).unwrap()
+    );
+    assert!(merged.join("heatmap.png").exists());
+    // a missing shard is an error naming the missing cell
+    let o = muav(&[
+        "sweep",
+        "merge",
+        parts.join("sweep_shard_0_of_2.csv").to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, "missing");
+}
