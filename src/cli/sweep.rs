@@ -21,14 +21,14 @@ pub struct SweepArgs {
     /// Horizontal axis `name:min:max:count` (parameters: `muav sweep --list`).
     #[arg(
         long,
-        default_value = "amplitude:0:1.5:40",
+        default_value = "amplitude:0:3:40",
         allow_negative_numbers = true
     )]
     x: String,
     /// Vertical axis `name:min:max:count`.
     #[arg(
         long,
-        default_value = "frequency:0.2:8:40",
+        default_value = "frequency:0.5:30:40",
         allow_negative_numbers = true
     )]
     y: String,
