@@ -183,3 +183,30 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
     // U1 at the start is the hover thrust (m1 + m2) g, produced by the rotors
     assert!((ts.column("U1")[0] - 0.981 * 9.8).abs() < 1e-9);
 }
+
+#[test]
+fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
+    use muav::vehicle::{PAPER_K_Q, PAPER_K_T, RotorSet};
+    let expected = 0.862_068_965_517_241_3;
+    for rotors in [
+        RotorSet::hexa(0.225, PAPER_K_T, PAPER_K_Q, 1000.0).unwrap(),
+        RotorSet::quad_x(0.225, PAPER_K_T, PAPER_K_Q, 1000.0).unwrap(),
+        RotorSet::paper_default()
+            .with_motor_lag(Some(0.02))
+            .unwrap(),
+    ] {
+        let lag = rotors.motor_time_constant().is_some();
+        let (s, ts) = run("trajectory-tracking", |sc| sc.rotors = rotors.clone());
+        assert!(
+            rel(s.contact_force_final, expected) < 0.01,
+            "{}",
+            s.contact_force_final
+        );
+        assert!(rel(s.pitch_final, steady_pitch(s.contact_force_final)) < 0.02);
+        if lag {
+            // rotor speeds are states: they start at hover and stay continuous
+            let w = ts.column("w1");
+            assert!((w[0] - 471.918).abs() < 0.01, "{}", w[0]);
+        }
+    }
+}
