@@ -21,6 +21,7 @@
 //! | output | [`output`] | CSV, JSON and PNG plots |
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod closed_loop;
 pub mod control;
 pub mod dynamics;

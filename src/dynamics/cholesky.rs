@@ -52,10 +52,10 @@ mod tests {
 
     #[test]
     fn solves_spd_system() {
-        let a0 = [4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0];
+        let a0: [f64; 9] = [4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0];
         let mut a = a0;
         assert!(cholesky_factor(&mut a, 3));
-        let x = [0.3, -1.2, 2.5];
+        let x: [f64; 3] = [0.3, -1.2, 2.5];
         let mut b = [0.0; 3];
         for i in 0..3 {
             for j in 0..3 {

@@ -3,6 +3,7 @@
 use super::{Workspace, joint_transforms};
 use crate::model::Model;
 use crate::scalar::Scalar;
+use crate::spatial::SpatialInertia;
 
 /// The joint-space mass matrix M(q) of paper eq. (5) into [`Workspace::mass`] (row-major,
 /// symmetric, both triangles filled), by Featherstone's composite rigid body algorithm
@@ -11,6 +12,25 @@ use crate::scalar::Scalar;
 pub fn crba<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T]) {
     joint_transforms(model, ws, q);
     crba_passes(ws);
+}
+
+/// Writes the 6×6 matrix `[[Ī, [h]×], [[h]×ᵀ, m 1]]` of `i` into the top-left block of the
+/// row-major `nv × nv` matrix `out`.
+#[inline(always)]
+fn write_base_block<T: Scalar>(i: &SpatialInertia<T>, nv: usize, out: &mut [T]) {
+    let z = T::zero();
+    let (h, r, m) = (&i.h, &i.rot, i.mass);
+    let rows = [
+        [r[(0, 0)], r[(0, 1)], r[(0, 2)], z, -h[2], h[1]],
+        [r[(1, 0)], r[(1, 1)], r[(1, 2)], h[2], z, -h[0]],
+        [r[(2, 0)], r[(2, 1)], r[(2, 2)], -h[1], h[0], z],
+        [z, h[2], -h[1], m, z, z],
+        [-h[2], z, h[0], z, m, z],
+        [h[1], -h[0], z, z, z, m],
+    ];
+    for (k, row) in rows.iter().enumerate() {
+        out[k * nv..k * nv + 6].copy_from_slice(row);
+    }
 }
 
 /// [`crba`] for joint transforms already computed.
@@ -22,16 +42,11 @@ pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
         let p = ws.parent[i];
         ws.ic[p] += up;
     }
-    let m0 = ws.ic[0].matrix();
-    for r in 0..6 {
-        for c in 0..6 {
-            ws.mass[r * nv + c] = m0[(r, c)];
-        }
-    }
+    write_base_block(&ws.ic[0], nv, &mut ws.mass);
     for i in 1..ws.nb {
         let di = 5 + i;
         let mut f = ws.ic[i].mul_motion(&ws.s[i]);
-        ws.mass[di * nv + di] = ws.s[i].dot(&f);
+        ws.mass[di * nv + di] = ws.joint_force(i, &f);
         let mut j = i;
         while j != 0 {
             f = ws.xup[j].inv_apply_force(&f);
@@ -44,7 +59,7 @@ pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
                 }
             } else {
                 let dj = 5 + j;
-                let m = ws.s[j].dot(&f);
+                let m = ws.joint_force(j, &f);
                 ws.mass[dj * nv + di] = m;
                 ws.mass[di * nv + dj] = m;
             }

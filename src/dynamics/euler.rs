@@ -13,13 +13,27 @@ pub const GIMBAL_LOCK_COS: f64 = 1e-6;
 pub fn euler_rate_matrix<T: Scalar>(phi: T, theta: T) -> Result<Mat3<T>> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
+    rate_matrix_from_sin_cos([sf, cf], [st, ct], theta.val())
+}
+
+/// [`euler_rate_matrix`] from `[sin, cos]` of φ and θ already at hand (`theta` only names the
+/// pitch in the error).
+#[inline(always)]
+pub(crate) fn rate_matrix_from_sin_cos<T: Scalar>(
+    phi: [T; 2],
+    pitch: [T; 2],
+    theta: f64,
+) -> Result<Mat3<T>> {
+    let [sf, cf] = phi;
+    let [st, ct] = pitch;
     if ct.val().abs() < GIMBAL_LOCK_COS {
         return Err(Error::Diverged(format!(
             "Euler angles singular: pitch theta = {} rad is at ±90°",
-            theta.val()
+            theta
         )));
     }
-    let tt = st / ct;
+    let sec = ct.recip();
+    let tt = st * sec;
     let z = T::zero();
     Ok(Mat3::new(
         T::one(),
@@ -29,8 +43,8 @@ pub fn euler_rate_matrix<T: Scalar>(phi: T, theta: T) -> Result<Mat3<T>> {
         cf,
         -sf,
         z,
-        sf / ct,
-        cf / ct,
+        sf * sec,
+        cf * sec,
     ))
 }
 
@@ -61,7 +75,7 @@ mod tests {
     #[test]
     fn euler_rates_reproduce_body_rates() {
         // finite-difference the rotation along the Euler-rate direction: R^T Ṙ = [ω]×
-        let (phi, theta, psi) = (0.3, -0.4, 0.9);
+        let (phi, theta, psi): (f64, f64, f64) = (0.3, -0.4, 0.9);
         let om = Vec3::new(0.2, -0.5, 0.7);
         let w = euler_rate_matrix(phi, theta).unwrap();
         let rate = w * om;

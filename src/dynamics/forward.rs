@@ -2,14 +2,13 @@
 
 use super::crba::crba_passes;
 use super::rnea::rnea_passes;
-use super::{
-    Workspace, aba, cholesky_factor, cholesky_solve, euler_rate_matrix, joint_transforms,
-    velocities,
-};
+use super::euler::rate_matrix_from_sin_cos;
+use super::{Workspace, aba, joint_transforms, velocities};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+use crate::spatial::products::mat_vec;
 
 /// The bias `h(q, ν)` (Coriolis, centrifugal and gravity terms, Pinocchio's "non-linear
 /// effects") into [`Workspace::bias`]: inverse dynamics at zero acceleration.
@@ -27,8 +26,9 @@ fn bias_pass<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     ws.bias = bias;
 }
 
-/// Forward dynamics by CRBA + Cholesky: `M ν̇ = τ − h`, with M from [`super::crba`] and h from
-/// RNEA; results in [`Workspace::mass`], [`Workspace::bias`] and [`Workspace::nudot`].
+/// Forward dynamics by CRBA: `M ν̇ = τ − h`, with M from [`super::crba`] and h from RNEA,
+/// solved by the floating-base block structure of M (the base block's explicit rigid-body
+/// inverse and the Cholesky factor of the joints' Schur complement); results in [`Workspace::mass`], [`Workspace::bias`] and [`Workspace::nudot`].
 pub fn forward_dynamics_crba<T: Scalar>(
     model: &Model,
     ws: &mut Workspace<T>,
@@ -41,8 +41,7 @@ pub fn forward_dynamics_crba<T: Scalar>(
     bias_pass(model, ws, nu);
     crba_passes(ws);
     let nv = ws.nv;
-    ws.chol.copy_from_slice(&ws.mass);
-    if !cholesky_factor(&mut ws.chol, nv) {
+    if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
         return Err(Error::Diverged(
             "mass matrix is not positive definite".into(),
         ));
@@ -50,7 +49,7 @@ pub fn forward_dynamics_crba<T: Scalar>(
     for k in 0..nv {
         ws.nudot[k] = tau[k] - ws.bias[k];
     }
-    cholesky_solve(&ws.chol, nv, &mut ws.nudot);
+    ws.mass_factor.solve(&mut ws.nudot);
     Ok(())
 }
 
@@ -86,12 +85,13 @@ pub fn state_derivative<T: Scalar>(
 ) -> Result<()> {
     let nv = ws.nv;
     let (q, nu) = x.split_at(nv);
-    let w = euler_rate_matrix(q[0], q[1])?;
     forward_dynamics(model, ws, q, nu, tau)?;
+    let [phi, pitch] = ws.euler_sin_cos;
+    let w = rate_matrix_from_sin_cos(phi, pitch, q[1].val())?;
     let om = Vec3::new(nu[0], nu[1], nu[2]);
     let v = Vec3::new(nu[3], nu[4], nu[5]);
-    let eta_dot = w * om;
-    let p_dot = ws.rot * v;
+    let eta_dot = mat_vec(&w, &om);
+    let p_dot = mat_vec(&ws.rot, &v);
     dx[..3].copy_from_slice(eta_dot.as_slice());
     dx[3..6].copy_from_slice(p_dot.as_slice());
     dx[6..nv].copy_from_slice(&nu[6..]);

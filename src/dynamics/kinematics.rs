@@ -1,26 +1,50 @@
 //! Forward kinematics passes: joint transforms and body twists.
 
 use super::Workspace;
+use super::workspace::AxisKind;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
-use crate::spatial::{Motion, Transform, axis_angle, euler_zyx};
+use crate::spatial::products::{mat_mul, mat_tr_vec, scale_f64};
+use crate::spatial::{
+    Motion, Transform, axis_angle, coordinate_rotation_tr, euler_zyx_from_sin_cos,
+};
 
 /// Position pass: the vehicle rotation R(φ, θ, ψ), every `i_X_parent` and `i_X_0` from the
 /// configuration `q = [φ, θ, ψ, x, y, z, a…]`.
 pub fn joint_transforms<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, q: &[T]) {
-    ws.rot = euler_zyx(q[0], q[1], q[2]);
+    let (sf, cf) = q[0].sin_cos();
+    let (st, ct) = q[1].sin_cos();
+    let (sp, cp) = q[2].sin_cos();
+    ws.euler_sin_cos = [[sf, cf], [st, ct]];
+    ws.rot = euler_zyx_from_sin_cos([sf, cf], [st, ct], [sp, cp]);
     for i in 1..ws.nb {
         let qi = q[5 + i];
         let tree = ws.tree[i];
         let xj = match ws.kind[i] {
             // child frame turned by +q about the axis: E_J = R(k, q)ᵀ
-            JointKind::Revolute => Transform::new(
-                axis_angle(&ws.axis[i], qi).transpose() * tree.rot,
-                tree.trans,
-            ),
+            JointKind::Revolute => {
+                let ej = match ws.axis_kind[i] {
+                    AxisKind::Coordinate(k, sign) => {
+                        let (s, c) = qi.sin_cos();
+                        coordinate_rotation_tr(k, sign, [s, c])
+                    }
+                    AxisKind::General => axis_angle(&ws.axis[i], qi).transpose(),
+                };
+                let rot = if ws.tree_rot_identity[i] {
+                    ej
+                } else {
+                    mat_mul(&ej, &tree.rot)
+                };
+                Transform::new(rot, tree.trans)
+            }
             JointKind::Prismatic => {
-                let d = ws.axis[i].map(T::c) * qi;
-                Transform::new(tree.rot, tree.trans + tree.rot.tr_mul(&d))
+                let d = scale_f64(&ws.axis[i], qi);
+                let shift = if ws.tree_rot_identity[i] {
+                    d
+                } else {
+                    mat_tr_vec(&tree.rot, &d)
+                };
+                Transform::new(tree.rot, tree.trans + shift)
             }
         };
         ws.xup[i] = xj;
@@ -35,6 +59,6 @@ pub fn velocities<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     ws.v[0] = Motion::from_slice(&nu[..6]);
     for i in 1..ws.nb {
         let vp = ws.v[ws.parent[i]];
-        ws.v[i] = ws.xup[i].apply_motion(&vp) + ws.s[i] * nu[5 + i];
+        ws.v[i] = ws.xup[i].apply_motion(&vp) + ws.joint_motion(i, nu[5 + i]);
     }
 }

@@ -27,6 +27,7 @@ mod forward;
 mod frames;
 mod jacobian;
 mod kinematics;
+mod mass_factor;
 mod rnea;
 mod workspace;
 

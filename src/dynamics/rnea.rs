@@ -8,8 +8,12 @@ use crate::spatial::{Motion, Vec3};
 /// Gravity as a spatial acceleration in vehicle coordinates: `(0, Rᵀ (0, 0, −g))`.
 #[inline(always)]
 pub(crate) fn gravity_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>) -> Motion<T> {
-    let g = Vec3::new(T::zero(), T::zero(), T::c(-model.gravity));
-    Motion::new(Vec3::zeros(), ws.rot.tr_mul(&g))
+    let g = -model.gravity;
+    let r = &ws.rot;
+    Motion::new(
+        Vec3::zeros(),
+        Vec3::new(r[(2, 0)] * g, r[(2, 1)] * g, r[(2, 2)] * g),
+    )
 }
 
 /// Inverse dynamics: the generalized force `τ = M(q) ν̇ + h(q, ν)` that produces the
@@ -44,13 +48,13 @@ pub(crate) fn rnea_passes<T: Scalar>(
     for i in 1..ws.nb {
         let ap = ws.a[ws.parent[i]];
         let vi = ws.v[i];
-        let sq = ws.s[i] * nu[5 + i];
-        ws.a[i] = ws.xup[i].apply_motion(&ap) + ws.s[i] * nudot[5 + i] + vi.cross_motion(&sq);
+        let sq = ws.joint_motion(i, nu[5 + i]);
+        ws.a[i] = ws.xup[i].apply_motion(&ap) + ws.joint_motion(i, nudot[5 + i]) + vi.cross_motion(&sq);
         let ii = ws.inertia[i];
         ws.f[i] = ii.mul_motion(&ws.a[i]) + vi.cross_force(&ii.mul_motion(&vi));
     }
     for i in (1..ws.nb).rev() {
-        tau[5 + i] = ws.s[i].dot(&ws.f[i]);
+        tau[5 + i] = ws.joint_force(i, &ws.f[i]);
         let fp = ws.xup[i].inv_apply_force(&ws.f[i]);
         let p = ws.parent[i];
         ws.f[p] += fp;

@@ -1,9 +1,32 @@
 //! Per-evaluation buffers of the dynamics algorithms, allocated once per model.
 
+use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use nalgebra::Matrix6;
+
+/// How a joint's axis sits in its frame, detected once when the workspace is built so that
+/// the kinematics can skip products by zero axis components.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum AxisKind {
+    /// The coordinate axis `sign · e_k`.
+    Coordinate(usize, f64),
+    /// Any other unit axis.
+    General,
+}
+
+impl AxisKind {
+    fn of(axis: &Vec3<f64>) -> Self {
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            if axis[i] == 0.0 && axis[j] == 0.0 && axis[k].abs() == 1.0 {
+                return AxisKind::Coordinate(k, axis[k]);
+            }
+        }
+        AxisKind::General
+    }
+}
 
 /// Preallocated buffers for every algorithm of [`crate::dynamics`], for one model and one
 /// scalar type. Creating it is the only allocation; the algorithms themselves allocate nothing.
@@ -20,6 +43,10 @@ pub struct Workspace<T: Scalar> {
     /// Joint motion subspaces S (constant), index = body.
     pub(crate) s: Vec<Motion<T>>,
     pub(crate) axis: Vec<Vec3<f64>>,
+    /// Whether each joint axis is a signed coordinate axis.
+    pub(crate) axis_kind: Vec<AxisKind>,
+    /// Whether each joint placement's rotation is exactly the identity.
+    pub(crate) tree_rot_identity: Vec<bool>,
     pub(crate) kind: Vec<JointKind>,
     pub(crate) parent: Vec<usize>,
     /// `i_X_parent(i)` for each body (entry 0 unused).
@@ -28,6 +55,8 @@ pub struct Workspace<T: Scalar> {
     pub(crate) x0: Vec<Transform<T>>,
     /// Body-to-world rotation of the vehicle, R(φ, θ, ψ).
     pub(crate) rot: Mat3<T>,
+    /// `[sin, cos]` of the roll φ and the pitch θ from the last kinematics pass.
+    pub(crate) euler_sin_cos: [[T; 2]; 2],
     pub(crate) v: Vec<Motion<T>>,
     pub(crate) a: Vec<Motion<T>>,
     pub(crate) f: Vec<Force<T>>,
@@ -45,7 +74,8 @@ pub struct Workspace<T: Scalar> {
     /// Generalized acceleration ν̇ (after forward dynamics).
     pub nudot: Vec<T>,
     pub(crate) zero: Vec<T>,
-    pub(crate) chol: Vec<T>,
+    /// Block factorisation of the mass matrix (after forward dynamics by CRBA).
+    pub(crate) mass_factor: MassFactor<T>,
     pub(crate) scratch: Vec<T>,
 }
 
@@ -58,6 +88,8 @@ impl<T: Scalar> Workspace<T> {
         let mut tree = vec![Transform::identity()];
         let mut s = vec![Motion::zero()];
         let mut axis = vec![Vec3::zeros()];
+        let mut axis_kind = vec![AxisKind::General];
+        let mut tree_rot_identity = vec![true];
         let mut kind = vec![JointKind::Revolute];
         let mut parent = vec![0];
         for l in &model.links {
@@ -69,6 +101,8 @@ impl<T: Scalar> Workspace<T> {
                 JointKind::Prismatic => Motion::new(Vec3::zeros(), k),
             });
             axis.push(l.joint.axis);
+            axis_kind.push(AxisKind::of(&l.joint.axis));
+            tree_rot_identity.push(l.joint.placement.rot == Mat3::identity());
             kind.push(l.joint.kind);
             parent.push(l.parent);
         }
@@ -80,11 +114,14 @@ impl<T: Scalar> Workspace<T> {
             tree,
             s,
             axis,
+            axis_kind,
+            tree_rot_identity,
             kind,
             parent,
             xup: vec![Transform::identity(); nb],
             x0: vec![Transform::identity(); nb],
             rot: Mat3::identity(),
+            euler_sin_cos: [[zero, T::one()]; 2],
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],
@@ -99,7 +136,7 @@ impl<T: Scalar> Workspace<T> {
             bias: vec![zero; nv],
             nudot: vec![zero; nv],
             zero: vec![zero; nv],
-            chol: vec![zero; nv * nv],
+            mass_factor: MassFactor::new(nb - 1),
             scratch: vec![zero; nv],
         }
     }
@@ -132,5 +169,47 @@ impl<T: Scalar> Workspace<T> {
     /// Mass-matrix entry (row, column).
     pub fn mass_entry(&self, r: usize, c: usize) -> T {
         self.mass[r * self.nv + c]
+    }
+}
+
+impl<T: Scalar> Workspace<T> {
+    /// `S_i q̇` for joint `i` with rate (or acceleration) `qd`, from the constant `f64` axis.
+    #[inline(always)]
+    pub(crate) fn joint_motion(&self, i: usize, qd: T) -> Motion<T> {
+        let z = Vec3::zeros();
+        let along = match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => {
+                let mut e = Vec3::zeros();
+                e[k] = if sign < 0.0 { -qd } else { qd };
+                e
+            }
+            AxisKind::General => crate::spatial::products::scale_f64(&self.axis[i], qd),
+        };
+        match self.kind[i] {
+            JointKind::Revolute => Motion::new(along, z),
+            JointKind::Prismatic => Motion::new(z, along),
+        }
+    }
+
+    /// `S_iᵀ f`: the component of the wrench `f` along joint `i`'s motion subspace.
+    #[inline(always)]
+    pub(crate) fn joint_force(&self, i: usize, f: &Force<T>) -> T {
+        let part = match self.kind[i] {
+            JointKind::Revolute => &f.ang,
+            JointKind::Prismatic => &f.lin,
+        };
+        match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => {
+                if sign < 0.0 {
+                    -part[k]
+                } else {
+                    part[k]
+                }
+            }
+            AxisKind::General => {
+                let a = &self.axis[i];
+                part[0] * a[0] + part[1] * a[1] + part[2] * a[2]
+            }
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! Spatial force vectors: wrenches.
 
 use super::Vec3;
+use super::products::cross;
 use crate::scalar::Scalar;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
@@ -36,7 +37,7 @@ impl<T: Scalar> Force<T> {
     /// A pure force `f` applied at the point `r` (moment `r × f` about the origin).
     #[inline(always)]
     pub fn at_point(r: &Vec3<T>, f: &Vec3<T>) -> Self {
-        Self::new(r.cross(f), *f)
+        Self::new(cross(r, f), *f)
     }
 
     /// Writes `[n, f]` into the first six entries of `out`.

@@ -1,5 +1,6 @@
 //! Rigid-body spatial inertia.
 
+use super::products::{cross, dot, mat_mul, mat_tr_vec, mat_vec, scale};
 use super::{Force, Mat3, Motion, Transform, Vec3, skew};
 use crate::scalar::Scalar;
 use nalgebra::Matrix6;
@@ -52,24 +53,44 @@ impl<T: Scalar> SpatialInertia<T> {
     #[inline(always)]
     pub fn mul_motion(&self, v: &Motion<T>) -> Force<T> {
         Force::new(
-            self.rot * v.ang + self.h.cross(&v.lin),
-            v.lin * self.mass - self.h.cross(&v.ang),
+            mat_vec(&self.rot, &v.ang) + cross(&self.h, &v.lin),
+            v.lin * self.mass - cross(&self.h, &v.ang),
         )
     }
 
     /// This inertia, given in child coordinates, expressed in parent coordinates, where
-    /// `x = child_X_parent`: `Xᵀ I X` (Featherstone eq. 2.66).
+    /// `x = child_X_parent = (E, r)`: `Xᵀ I X` (Featherstone eq. 2.66), evaluated in the
+    /// efficient form `h' = Eᵀ h + m r`, `Ī' = Eᵀ Ī E + 2 (r·w) 1 − w rᵀ − r wᵀ` with
+    /// `w = Eᵀ h + m r / 2` (the expansion of `− [r]× [Eᵀh]× − [Eᵀh]× [r]× − m [r]×²`).
+    /// The rotational part is symmetrised (upper triangle mirrored).
     #[inline(always)]
     pub fn to_parent(&self, x: &Transform<T>) -> SpatialInertia<T> {
-        let r = x.rot.transpose();
-        let p = x.trans;
-        let hr = r * self.h;
-        let px = skew(&p);
-        let hx = skew(&hr);
+        let hr = mat_tr_vec(&x.rot, &self.h);
+        let r = x.trans;
+        let mr = r * self.mass;
+        let w = hr + scale(&mr, 0.5);
+        let d = dot(&r, &w) * 2.0;
+        let a = mat_mul(&self.rot, &x.rot);
+        let e = &x.rot;
+        let b = |i: usize, j: usize| {
+            e[(0, i)] * a[(0, j)] + e[(1, i)] * a[(1, j)] + e[(2, i)] * a[(2, j)]
+                - (w[i] * r[j] + r[i] * w[j])
+        };
+        let (b01, b02, b12) = (b(0, 1), b(0, 2), b(1, 2));
         SpatialInertia {
             mass: self.mass,
-            h: hr + p * self.mass,
-            rot: r * self.rot * x.rot - px * px * self.mass - px * hx - hx * px,
+            h: hr + mr,
+            rot: Mat3::new(
+                b(0, 0) + d,
+                b01,
+                b02,
+                b01,
+                b(1, 1) + d,
+                b12,
+                b02,
+                b12,
+                b(2, 2) + d,
+            ),
         }
     }
 
@@ -98,6 +119,7 @@ impl<T: Scalar> SpatialInertia<T> {
 
 impl<T: Scalar> Add for SpatialInertia<T> {
     type Output = Self;
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         SpatialInertia {
             mass: self.mass + o.mass,
@@ -108,6 +130,7 @@ impl<T: Scalar> Add for SpatialInertia<T> {
 }
 
 impl<T: Scalar> AddAssign for SpatialInertia<T> {
+    #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         self.mass += o.mass;
         self.h += o.h;

@@ -1,5 +1,6 @@
 //! Spatial motion vectors: twists and spatial accelerations.
 
+use super::products::{cross, dot};
 use super::{Force, Vec3};
 use crate::scalar::Scalar;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};
@@ -50,8 +51,8 @@ impl<T: Scalar> Motion<T> {
     #[inline(always)]
     pub fn cross_motion(&self, m: &Motion<T>) -> Motion<T> {
         Motion::new(
-            self.ang.cross(&m.ang),
-            self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
+            cross(&self.ang, &m.ang),
+            cross(&self.ang, &m.lin) + cross(&self.lin, &m.ang),
         )
     }
 
@@ -59,15 +60,15 @@ impl<T: Scalar> Motion<T> {
     #[inline(always)]
     pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
         Force::new(
-            self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
-            self.ang.cross(&f.lin),
+            cross(&self.ang, &f.ang) + cross(&self.lin, &f.lin),
+            cross(&self.ang, &f.lin),
         )
     }
 
     /// The scalar product with a force (power).
     #[inline(always)]
     pub fn dot(&self, f: &Force<T>) -> T {
-        self.ang.dot(&f.ang) + self.lin.dot(&f.lin)
+        dot(&self.ang, &f.ang) + dot(&self.lin, &f.lin)
     }
 }
 

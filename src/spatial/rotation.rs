@@ -36,17 +36,43 @@ pub fn euler_zyx<T: Scalar>(phi: T, theta: T, psi: T) -> Mat3<T> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
     let (sp, cp) = psi.sin_cos();
+    euler_zyx_from_sin_cos([sf, cf], [st, ct], [sp, cp])
+}
+
+/// [`euler_zyx`] from the sines and cosines `[sin, cos]` of φ, θ and ψ already at hand.
+#[inline(always)]
+pub fn euler_zyx_from_sin_cos<T: Scalar>(phi: [T; 2], theta: [T; 2], psi: [T; 2]) -> Mat3<T> {
+    let [sf, cf] = phi;
+    let [st, ct] = theta;
+    let [sp, cp] = psi;
+    let (cp_st, sp_st) = (cp * st, sp * st);
     Mat3::new(
         cp * ct,
-        cp * st * sf - sp * cf,
-        cp * st * cf + sp * sf,
+        cp_st * sf - sp * cf,
+        cp_st * cf + sp * sf,
         sp * ct,
-        sp * st * sf + cp * cf,
-        sp * st * cf - cp * sf,
+        sp_st * sf + cp * cf,
+        sp_st * cf - cp * sf,
         -st,
         ct * sf,
         ct * cf,
     )
+}
+
+/// The passive rotation `R(s e_k, q)ᵀ` for a joint turning by `q` about the coordinate axis
+/// `s e_k` (`s = ±1`), given `[sin q, cos q]`: [`axis_angle`] transposed, without the
+/// products by the axis' zero components.
+#[inline(always)]
+pub fn coordinate_rotation_tr<T: Scalar>(k: usize, sign: f64, sin_cos: [T; 2]) -> Mat3<T> {
+    let [s, c] = sin_cos;
+    let s = if sign < 0.0 { -s } else { s };
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let mut e = Mat3::identity();
+    e[(i, i)] = c;
+    e[(j, j)] = c;
+    e[(i, j)] = s;
+    e[(j, i)] = -s;
+    e
 }
 
 #[cfg(test)]
@@ -62,6 +88,18 @@ mod tests {
         let r = euler_zyx(phi, theta, psi);
         assert!((r - rz * ry * rx).norm() < 1e-15);
         assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn coordinate_rotation_is_axis_angle_transposed() {
+        let q: f64 = 0.83;
+        for k in 0..3 {
+            for sign in [1.0, -1.0] {
+                let axis = Vec3::ith(k, sign);
+                let e = coordinate_rotation_tr(k, sign, [q.sin(), q.cos()]);
+                assert!((e - axis_angle(&axis, q).transpose()).norm() < 1e-15);
+            }
+        }
     }
 
     #[test]

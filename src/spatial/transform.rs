@@ -1,5 +1,6 @@
 //! Plücker coordinate transforms between frames.
 
+use super::products::{cross, mat_mul, mat_tr_vec, mat_vec};
 use super::{Force, Mat3, Motion, Vec3};
 use crate::scalar::Scalar;
 use nalgebra::Matrix6;
@@ -48,8 +49,8 @@ impl<T: Scalar> Transform<T> {
     #[inline(always)]
     pub fn apply_motion(&self, m: &Motion<T>) -> Motion<T> {
         Motion::new(
-            self.rot * m.ang,
-            self.rot * (m.lin - self.trans.cross(&m.ang)),
+            mat_vec(&self.rot, &m.ang),
+            mat_vec(&self.rot, &(m.lin - cross(&self.trans, &m.ang))),
         )
     }
 
@@ -57,44 +58,44 @@ impl<T: Scalar> Transform<T> {
     #[inline(always)]
     pub fn apply_force(&self, f: &Force<T>) -> Force<T> {
         Force::new(
-            self.rot * (f.ang - self.trans.cross(&f.lin)),
-            self.rot * f.lin,
+            mat_vec(&self.rot, &(f.ang - cross(&self.trans, &f.lin))),
+            mat_vec(&self.rot, &f.lin),
         )
     }
 
     /// Motion in B back to A (`A_X_B m`).
     #[inline(always)]
     pub fn inv_apply_motion(&self, m: &Motion<T>) -> Motion<T> {
-        let ang = self.rot.tr_mul(&m.ang);
-        Motion::new(ang, self.rot.tr_mul(&m.lin) + self.trans.cross(&ang))
+        let ang = mat_tr_vec(&self.rot, &m.ang);
+        Motion::new(ang, mat_tr_vec(&self.rot, &m.lin) + cross(&self.trans, &ang))
     }
 
     /// Force in B back to A (`B_X_Aᵀ f = A_X*_B f`), as used in the backward passes.
     #[inline(always)]
     pub fn inv_apply_force(&self, f: &Force<T>) -> Force<T> {
-        let lin = self.rot.tr_mul(&f.lin);
-        Force::new(self.rot.tr_mul(&f.ang) + self.trans.cross(&lin), lin)
+        let lin = mat_tr_vec(&self.rot, &f.lin);
+        Force::new(mat_tr_vec(&self.rot, &f.ang) + cross(&self.trans, &lin), lin)
     }
 
     /// Composition `C_X_A = self · other` with `self = C_X_B`, `other = B_X_A`.
     #[inline(always)]
     pub fn compose(&self, other: &Transform<T>) -> Transform<T> {
         Transform::new(
-            self.rot * other.rot,
-            other.trans + other.rot.tr_mul(&self.trans),
+            mat_mul(&self.rot, &other.rot),
+            other.trans + mat_tr_vec(&other.rot, &self.trans),
         )
     }
 
     /// The inverse transform `A_X_B`.
     #[inline(always)]
     pub fn inverse(&self) -> Transform<T> {
-        Transform::new(self.rot.transpose(), -(self.rot * self.trans))
+        Transform::new(self.rot.transpose(), -mat_vec(&self.rot, &self.trans))
     }
 
     /// A point given in B coordinates, expressed in A coordinates.
     #[inline(always)]
     pub fn point_to_parent(&self, p: &Vec3<T>) -> Vec3<T> {
-        self.trans + self.rot.tr_mul(p)
+        self.trans + mat_tr_vec(&self.rot, p)
     }
 
     /// The 6×6 motion-transform matrix `[[E, 0], [−E [r]×, E]]`.

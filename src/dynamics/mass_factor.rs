@@ -1,0 +1,130 @@
+//! Solving `M x = b` for the floating-base mass matrix by its block structure.
+//!
+//! `M = [[M_b, B], [Bᵀ, M_j]]` where the 6×6 base block `M_b` is the composite rigid-body
+//! inertia of the whole system (mass m, centre of mass c, rotational inertia `I_c` about c), so
+//! `M_b⁻¹` is explicit: `M_b (ω, v) = (n, f)` gives `ω = I_c⁻¹ (n − c × f)`,
+//! `v = f / m + c × ω`. The joints then need only the Cholesky factor of the n × n Schur
+//! complement `S = M_j − Bᵀ M_b⁻¹ B`; `M` is positive definite exactly when m > 0, `I_c` is and
+//! `S` is.
+
+use super::{cholesky_factor, cholesky_solve};
+use crate::scalar::Scalar;
+use crate::spatial::products::{cross, mat_vec};
+use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Vec3};
+
+/// The factorisation of one mass matrix, sized once for a model with `n` joints.
+#[derive(Clone, Debug)]
+pub(crate) struct MassFactor<T: Scalar> {
+    nj: usize,
+    ic_inv: Mat3<T>,
+    com: Vec3<T>,
+    inv_mass: T,
+    /// Columns of B as wrenches on the base.
+    b: Vec<Force<T>>,
+    /// Columns of `M_b⁻¹ B`.
+    y: Vec<Motion<T>>,
+    /// Cholesky factor of S (row-major n × n).
+    schur: Vec<T>,
+    /// The joint part of a right-hand side.
+    rhs: Vec<T>,
+}
+
+/// The inverse of a symmetric 3×3 matrix by cofactors, `None` unless it is positive definite
+/// (Sylvester's criterion on the leading minors).
+#[inline(always)]
+fn spd_inverse<T: Scalar>(a: &Mat3<T>) -> Option<Mat3<T>> {
+    let c00 = a[(1, 1)] * a[(2, 2)] - a[(1, 2)] * a[(1, 2)];
+    let c01 = a[(0, 2)] * a[(1, 2)] - a[(0, 1)] * a[(2, 2)];
+    let c02 = a[(0, 1)] * a[(1, 2)] - a[(0, 2)] * a[(1, 1)];
+    let minor2 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(0, 1)];
+    let det = a[(0, 0)] * c00 + a[(0, 1)] * c01 + a[(0, 2)] * c02;
+    if !(a[(0, 0)].val() > 0.0 && minor2.val() > 0.0 && det.val() > 0.0) {
+        return None;
+    }
+    let c11 = a[(0, 0)] * a[(2, 2)] - a[(0, 2)] * a[(0, 2)];
+    let c12 = a[(0, 1)] * a[(0, 2)] - a[(0, 0)] * a[(1, 2)];
+    let inv = det.recip();
+    let (c00, c01, c02, c11, c12, c22) = (c00 * inv, c01 * inv, c02 * inv, c11 * inv, c12 * inv, minor2 * inv);
+    Some(Mat3::new(c00, c01, c02, c01, c11, c12, c02, c12, c22))
+}
+
+impl<T: Scalar> MassFactor<T> {
+    /// Buffers for `nj` joints.
+    pub(crate) fn new(nj: usize) -> Self {
+        let z = T::zero();
+        Self {
+            nj,
+            ic_inv: Mat3::zeros(),
+            com: Vec3::zeros(),
+            inv_mass: z,
+            b: vec![Force::zero(); nj],
+            y: vec![Motion::zero(); nj],
+            schur: vec![z; nj * nj],
+            rhs: vec![z; nj],
+        }
+    }
+
+    /// `M_b⁻¹ f`.
+    #[inline(always)]
+    fn base_solve(&self, f: &Force<T>) -> Motion<T> {
+        let ang = mat_vec(&self.ic_inv, &(f.ang - cross(&self.com, &f.lin)));
+        Motion::new(ang, f.lin * self.inv_mass + cross(&self.com, &ang))
+    }
+
+    /// Factors the row-major `nv × nv` matrix `mass` whose base block is the composite inertia
+    /// `base`. Returns `false` if the matrix is not positive definite.
+    pub(crate) fn factor(&mut self, base: &SpatialInertia<T>, mass: &[T]) -> bool {
+        let nj = self.nj;
+        let nv = nj + 6;
+        if !(base.mass.val() > 0.0) {
+            return false;
+        }
+        self.inv_mass = base.mass.recip();
+        self.com = base.h * self.inv_mass;
+        // I_c = Ī − m ((c·c) 1 − c cᵀ) = Ī − (h·c) 1 + h cᵀ
+        let (h, c) = (&base.h, &self.com);
+        let hc = h[0] * c[0] + h[1] * c[1] + h[2] * c[2];
+        let mut ic = base.rot;
+        for r in 0..3 {
+            for k in 0..3 {
+                ic[(r, k)] += h[r] * c[k];
+            }
+            ic[(r, r)] -= hc;
+        }
+        match spd_inverse(&ic) {
+            Some(inv) => self.ic_inv = inv,
+            None => return false,
+        }
+        for a in 0..nj {
+            let col = |k: usize| mass[k * nv + 6 + a];
+            self.b[a] = Force::new(
+                Vec3::new(col(0), col(1), col(2)),
+                Vec3::new(col(3), col(4), col(5)),
+            );
+            self.y[a] = self.base_solve(&self.b[a]);
+        }
+        for a in 0..nj {
+            for b in 0..=a {
+                let s = mass[(6 + a) * nv + 6 + b] - self.y[b].dot(&self.b[a]);
+                self.schur[a * nj + b] = s;
+                self.schur[b * nj + a] = s;
+            }
+        }
+        cholesky_factor(&mut self.schur, nj)
+    }
+
+    /// Solves `M x = b` in place (`b` becomes x, length nv) with the last [`Self::factor`].
+    pub(crate) fn solve(&mut self, b: &mut [T]) {
+        let yb = self.base_solve(&Force::from_slice(&b[..6]));
+        for a in 0..self.nj {
+            self.rhs[a] = b[6 + a] - yb.dot(&self.b[a]);
+        }
+        cholesky_solve(&self.schur, self.nj, &mut self.rhs);
+        let mut ab = yb;
+        for a in 0..self.nj {
+            ab = ab - self.y[a] * self.rhs[a];
+        }
+        ab.write_to(b);
+        b[6..].copy_from_slice(&self.rhs);
+    }
+}

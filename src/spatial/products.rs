@@ -1,0 +1,116 @@
+//! Hand-unrolled 3-vector and 3×3 products.
+//!
+//! nalgebra's generic kernels loop over columns with copies of the scalar, which is slow when
+//! the scalar is a large dual number; these write every entry out, so that `f64` and duals
+//! both get straight-line code. Mixed forms take a constant `f64` operand, which is cheaper
+//! than a dual–dual product (`T * f64` scales the derivative once instead of twice).
+
+use super::{Mat3, Vec3};
+use crate::scalar::Scalar;
+
+/// `a × b`.
+#[inline(always)]
+pub fn cross<T: Scalar>(a: &Vec3<T>, b: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    )
+}
+
+/// `a · b`.
+#[inline(always)]
+pub fn dot<T: Scalar>(a: &Vec3<T>, b: &Vec3<T>) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `m v`.
+#[inline(always)]
+pub fn mat_vec<T: Scalar>(m: &Mat3<T>, v: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        m[(0, 0)] * v[0] + m[(0, 1)] * v[1] + m[(0, 2)] * v[2],
+        m[(1, 0)] * v[0] + m[(1, 1)] * v[1] + m[(1, 2)] * v[2],
+        m[(2, 0)] * v[0] + m[(2, 1)] * v[1] + m[(2, 2)] * v[2],
+    )
+}
+
+/// `mᵀ v`.
+#[inline(always)]
+pub fn mat_tr_vec<T: Scalar>(m: &Mat3<T>, v: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        m[(0, 0)] * v[0] + m[(1, 0)] * v[1] + m[(2, 0)] * v[2],
+        m[(0, 1)] * v[0] + m[(1, 1)] * v[1] + m[(2, 1)] * v[2],
+        m[(0, 2)] * v[0] + m[(1, 2)] * v[1] + m[(2, 2)] * v[2],
+    )
+}
+
+/// `a b`.
+#[inline(always)]
+pub fn mat_mul<T: Scalar>(a: &Mat3<T>, b: &Mat3<T>) -> Mat3<T> {
+    let e = |r: usize, c: usize| a[(r, 0)] * b[(0, c)] + a[(r, 1)] * b[(1, c)] + a[(r, 2)] * b[(2, c)];
+    Mat3::new(
+        e(0, 0),
+        e(0, 1),
+        e(0, 2),
+        e(1, 0),
+        e(1, 1),
+        e(1, 2),
+        e(2, 0),
+        e(2, 1),
+        e(2, 2),
+    )
+}
+
+/// `v s` for a constant scalar `s`.
+#[inline(always)]
+pub fn scale<T: Scalar>(v: &Vec3<T>, s: f64) -> Vec3<T> {
+    Vec3::new(v[0] * s, v[1] * s, v[2] * s)
+}
+
+/// `v s` for a constant vector `v` and a scalar `s`.
+#[inline(always)]
+pub fn scale_f64<T: Scalar>(v: &Vec3<f64>, s: T) -> Vec3<T> {
+    Vec3::new(s * v[0], s * v[1], s * v[2])
+}
+
+/// `m v` for a constant matrix `m`.
+#[inline(always)]
+pub fn mat_f64_vec<T: Scalar>(m: &Mat3<f64>, v: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        v[0] * m[(0, 0)] + v[1] * m[(0, 1)] + v[2] * m[(0, 2)],
+        v[0] * m[(1, 0)] + v[1] * m[(1, 1)] + v[2] * m[(1, 2)],
+        v[0] * m[(2, 0)] + v[1] * m[(2, 1)] + v[2] * m[(2, 2)],
+    )
+}
+
+/// `c × v` for a constant vector `c`.
+#[inline(always)]
+pub fn cross_f64<T: Scalar>(c: &Vec3<f64>, v: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        v[2] * c[1] - v[1] * c[2],
+        v[0] * c[2] - v[2] * c[0],
+        v[1] * c[0] - v[0] * c[1],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agree_with_nalgebra() {
+        let a = Mat3::new(0.3, -1.2, 0.7, 2.0, 0.1, -0.4, 0.9, 0.5, -1.5);
+        let b = Mat3::new(-0.2, 0.8, 1.1, 0.6, -0.9, 0.3, 1.4, 0.2, -0.7);
+        let u: Vec3<f64> = Vec3::new(0.4, -0.3, 1.2);
+        let v = Vec3::new(-1.1, 0.25, 0.6);
+        assert!((cross(&u, &v) - u.cross(&v)).norm() < 1e-15);
+        assert!((dot(&u, &v) - u.dot(&v)).abs() < 1e-15);
+        assert!((mat_vec(&a, &u) - a * u).norm() < 1e-15);
+        assert!((mat_tr_vec(&a, &u) - a.transpose() * u).norm() < 1e-15);
+        assert!((mat_mul(&a, &b) - a * b).norm() < 1e-15);
+        assert!((scale(&u, 2.5) - u * 2.5).norm() < 1e-15);
+        assert!((scale_f64(&u, 2.5) - u * 2.5).norm() < 1e-15);
+        assert!((mat_f64_vec(&a, &u) - a * u).norm() < 1e-15);
+        assert!((cross_f64(&u, &v) - u.cross(&v)).norm() < 1e-15);
+    }
+}
