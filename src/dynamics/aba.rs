@@ -53,7 +53,7 @@ pub fn aba<T: Scalar>(
         let p = ws.parent[i];
         let up = x.transpose() * ia * x;
         ws.ia[p] += up;
-        let fp = ws.xup[i].inv_apply_force(&pa);
+        let fp = ws.xup_tr_force(i, &pa);
         ws.pa[p] += fp;
     }
     // base: I^A_0 a_0 = τ_0 − p^A_0
@@ -76,7 +76,7 @@ pub fn aba<T: Scalar>(
     (ws.a[0] + ag).write_to(&mut ws.nudot);
     for i in 1..ws.nb {
         let ap = ws.a[ws.parent[i]];
-        let ai = ws.xup[i].apply_motion(&ap) + ws.c[i];
+        let ai = ws.xup_motion(i, &ap) + ws.c[i];
         let qdd = (ws.u[i] - ai.dot(&ws.uf[i])) * ws.d[i];
         ws.a[i] = ai + ws.s[i] * qdd;
         ws.nudot[5 + i] = qdd;

@@ -28,7 +28,7 @@ pub fn coupling_wrench<T: Scalar>(
     ws.scratch = scratch;
     let a0 = Motion::from_slice(&nudot[..6]) - gravity_in_base(model, ws);
     let v0 = ws.v[0];
-    let i0 = ws.inertia[0];
-    let own = i0.mul_motion(&a0) + v0.cross_force(&i0.mul_motion(&v0));
+    let i0 = &ws.inertia_re[0];
+    let own = i0.mul_motion_of(&a0) + v0.cross_force(&i0.mul_motion_of(&v0));
     own - ws.f[0]
 }

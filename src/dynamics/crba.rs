@@ -38,7 +38,7 @@ pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
     let nv = ws.nv;
     ws.ic.copy_from_slice(&ws.inertia);
     for i in (1..ws.nb).rev() {
-        let up = ws.ic[i].to_parent(&ws.xup[i]);
+        let up = ws.inertia_to_parent(i, &ws.ic[i]);
         let p = ws.parent[i];
         ws.ic[p] += up;
     }
@@ -49,7 +49,7 @@ pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
         ws.mass[di * nv + di] = ws.joint_force(i, &f);
         let mut j = i;
         while j != 0 {
-            f = ws.xup[j].inv_apply_force(&f);
+            f = ws.xup_tr_force(j, &f);
             j = ws.parent[j];
             if j == 0 {
                 for k in 0..6 {

@@ -5,28 +5,37 @@ use super::workspace::AxisKind;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::spatial::products::{mat_mul, mat_tr_vec, scale_f64};
-use crate::spatial::{
-    Motion, Transform, axis_angle, coordinate_rotation_tr, euler_zyx_from_sin_cos,
-};
+use crate::spatial::trig::sin_cos;
+use crate::spatial::{CoordinateRotation, Motion, Transform, Vec3, axis_angle, euler_zyx_from_sin_cos};
 
 /// Position pass: the vehicle rotation R(φ, θ, ψ), every `i_X_parent` and `i_X_0` from the
 /// configuration `q = [φ, θ, ψ, x, y, z, a…]`.
 pub fn joint_transforms<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, q: &[T]) {
-    let (sf, cf) = q[0].sin_cos();
-    let (st, ct) = q[1].sin_cos();
-    let (sp, cp) = q[2].sin_cos();
+    let (sf, cf) = sin_cos(q[0]);
+    let (st, ct) = sin_cos(q[1]);
+    let (sp, cp) = sin_cos(q[2]);
     ws.euler_sin_cos = [[sf, cf], [st, ct]];
     ws.rot = euler_zyx_from_sin_cos([sf, cf], [st, ct], [sp, cp]);
     for i in 1..ws.nb {
         let qi = q[5 + i];
+        if let Some((k, sign)) = ws.pure_axis[i] {
+            let (s, c) = sin_cos(qi);
+            let r = CoordinateRotation::new(k, sign, [s, c]);
+            ws.coord_rot[i] = Some(r);
+            let xj = Transform::new(r.matrix(), Vec3::zeros());
+            ws.xup[i] = xj;
+            let p = ws.parent[i];
+            ws.x0[i] = if p == 0 { xj } else { xj.compose(&ws.x0[p]) };
+            continue;
+        }
         let tree = ws.tree[i];
         let xj = match ws.kind[i] {
             // child frame turned by +q about the axis: E_J = R(k, q)ᵀ
             JointKind::Revolute => {
                 let ej = match ws.axis_kind[i] {
                     AxisKind::Coordinate(k, sign) => {
-                        let (s, c) = qi.sin_cos();
-                        coordinate_rotation_tr(k, sign, [s, c])
+                        let (s, c) = sin_cos(qi);
+                        CoordinateRotation::new(k, sign, [s, c]).matrix()
                     }
                     AxisKind::General => axis_angle(&ws.axis[i], qi).transpose(),
                 };
@@ -59,6 +68,6 @@ pub fn velocities<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     ws.v[0] = Motion::from_slice(&nu[..6]);
     for i in 1..ws.nb {
         let vp = ws.v[ws.parent[i]];
-        ws.v[i] = ws.xup[i].apply_motion(&vp) + ws.joint_motion(i, nu[5 + i]);
+        ws.v[i] = ws.xup_motion(i, &vp) + ws.joint_motion(i, nu[5 + i]);
     }
 }

@@ -44,18 +44,19 @@ pub(crate) fn rnea_passes<T: Scalar>(
     let ag = gravity_in_base(model, ws);
     ws.a[0] = Motion::from_slice(&nudot[..6]) - ag;
     let v0 = ws.v[0];
-    ws.f[0] = ws.inertia[0].mul_motion(&ws.a[0]) + v0.cross_force(&ws.inertia[0].mul_motion(&v0));
+    let i0 = &ws.inertia_re[0];
+    ws.f[0] = i0.mul_motion_of(&ws.a[0]) + v0.cross_force(&i0.mul_motion_of(&v0));
     for i in 1..ws.nb {
         let ap = ws.a[ws.parent[i]];
         let vi = ws.v[i];
         let sq = ws.joint_motion(i, nu[5 + i]);
-        ws.a[i] = ws.xup[i].apply_motion(&ap) + ws.joint_motion(i, nudot[5 + i]) + vi.cross_motion(&sq);
-        let ii = ws.inertia[i];
-        ws.f[i] = ii.mul_motion(&ws.a[i]) + vi.cross_force(&ii.mul_motion(&vi));
+        ws.a[i] = ws.xup_motion(i, &ap) + ws.joint_motion(i, nudot[5 + i]) + vi.cross_motion(&sq);
+        let ii = &ws.inertia_re[i];
+        ws.f[i] = ii.mul_motion_of(&ws.a[i]) + vi.cross_force(&ii.mul_motion_of(&vi));
     }
     for i in (1..ws.nb).rev() {
         tau[5 + i] = ws.joint_force(i, &ws.f[i]);
-        let fp = ws.xup[i].inv_apply_force(&ws.f[i]);
+        let fp = ws.xup_tr_force(i, &ws.f[i]);
         let p = ws.parent[i];
         ws.f[p] += fp;
     }

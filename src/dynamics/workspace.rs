@@ -3,7 +3,7 @@
 use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
+use crate::spatial::{CoordinateRotation, Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use nalgebra::Matrix6;
 
 /// How a joint's axis sits in its frame, detected once when the workspace is built so that
@@ -38,6 +38,8 @@ pub struct Workspace<T: Scalar> {
     pub(crate) nv: usize,
     /// Body inertias (constant, converted once to `T`).
     pub(crate) inertia: Vec<SpatialInertia<T>>,
+    /// The same body inertias in `f64`, for `T × f64` products.
+    pub(crate) inertia_re: Vec<SpatialInertia<f64>>,
     /// Joint placements `X_tree` (constant).
     pub(crate) tree: Vec<Transform<T>>,
     /// Joint motion subspaces S (constant), index = body.
@@ -47,6 +49,11 @@ pub struct Workspace<T: Scalar> {
     pub(crate) axis_kind: Vec<AxisKind>,
     /// Whether each joint placement's rotation is exactly the identity.
     pub(crate) tree_rot_identity: Vec<bool>,
+    /// Revolute joints about a signed coordinate axis `(k, sign)` with an identity placement:
+    /// their `i_X_parent` is a pure [`CoordinateRotation`].
+    pub(crate) pure_axis: Vec<Option<(usize, f64)>>,
+    /// That rotation from the last kinematics pass (for the joints in `pure_axis`).
+    pub(crate) coord_rot: Vec<Option<CoordinateRotation<T>>>,
     pub(crate) kind: Vec<JointKind>,
     pub(crate) parent: Vec<usize>,
     /// `i_X_parent(i)` for each body (entry 0 unused).
@@ -84,16 +91,17 @@ impl<T: Scalar> Workspace<T> {
     pub fn new(model: &Model) -> Self {
         let nb = model.n_bodies();
         let nv = model.nv();
-        let mut inertia = vec![SpatialInertia::from_f64(&model.base.spatial_inertia())];
+        let mut inertia_re = vec![model.base.spatial_inertia()];
         let mut tree = vec![Transform::identity()];
         let mut s = vec![Motion::zero()];
         let mut axis = vec![Vec3::zeros()];
         let mut axis_kind = vec![AxisKind::General];
         let mut tree_rot_identity = vec![true];
+        let mut pure_axis = vec![None];
         let mut kind = vec![JointKind::Revolute];
         let mut parent = vec![0];
         for l in &model.links {
-            inertia.push(SpatialInertia::from_f64(&l.body.spatial_inertia()));
+            inertia_re.push(l.body.spatial_inertia());
             tree.push(Transform::from_f64(&l.joint.placement));
             let k = l.joint.axis.map(T::c);
             s.push(match l.joint.kind {
@@ -102,7 +110,16 @@ impl<T: Scalar> Workspace<T> {
             });
             axis.push(l.joint.axis);
             axis_kind.push(AxisKind::of(&l.joint.axis));
-            tree_rot_identity.push(l.joint.placement.rot == Mat3::identity());
+            let rot_identity = l.joint.placement.rot == Mat3::identity();
+            tree_rot_identity.push(rot_identity);
+            pure_axis.push(match (l.joint.kind, AxisKind::of(&l.joint.axis)) {
+                (JointKind::Revolute, AxisKind::Coordinate(k, sign))
+                    if rot_identity && l.joint.placement.trans == Vec3::zeros() =>
+                {
+                    Some((k, sign))
+                }
+                _ => None,
+            });
             kind.push(l.joint.kind);
             parent.push(l.parent);
         }
@@ -110,12 +127,15 @@ impl<T: Scalar> Workspace<T> {
         Self {
             nb,
             nv,
-            inertia,
+            inertia: inertia_re.iter().map(SpatialInertia::from_f64).collect(),
+            inertia_re,
             tree,
             s,
             axis,
             axis_kind,
             tree_rot_identity,
+            pure_axis,
+            coord_rot: vec![None; nb],
             kind,
             parent,
             xup: vec![Transform::identity(); nb],
@@ -188,6 +208,37 @@ impl<T: Scalar> Workspace<T> {
         match self.kind[i] {
             JointKind::Revolute => Motion::new(along, z),
             JointKind::Prismatic => Motion::new(z, along),
+        }
+    }
+
+    /// `i_X_λ(i) m`: a motion of the parent body in body `i` coordinates.
+    #[inline(always)]
+    pub(crate) fn xup_motion(&self, i: usize, m: &Motion<T>) -> Motion<T> {
+        match &self.coord_rot[i] {
+            Some(r) => Motion::new(r.apply(&m.ang), r.apply(&m.lin)),
+            None => self.xup[i].apply_motion(m),
+        }
+    }
+
+    /// `i_X_λ(i)ᵀ f`: a wrench on body `i` in parent coordinates.
+    #[inline(always)]
+    pub(crate) fn xup_tr_force(&self, i: usize, f: &Force<T>) -> Force<T> {
+        match &self.coord_rot[i] {
+            Some(r) => Force::new(r.apply_tr(&f.ang), r.apply_tr(&f.lin)),
+            None => self.xup[i].inv_apply_force(f),
+        }
+    }
+
+    /// `i_X_λ(i)ᵀ I i_X_λ(i)`: an inertia of body `i` in parent coordinates.
+    #[inline(always)]
+    pub(crate) fn inertia_to_parent(&self, i: usize, inertia: &SpatialInertia<T>) -> SpatialInertia<T> {
+        match &self.coord_rot[i] {
+            Some(r) => SpatialInertia {
+                mass: inertia.mass,
+                h: r.apply_tr(&inertia.h),
+                rot: r.congruence_tr(&inertia.rot),
+            },
+            None => inertia.to_parent(&self.xup[i]),
         }
     }
 

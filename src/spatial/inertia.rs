@@ -1,6 +1,6 @@
 //! Rigid-body spatial inertia.
 
-use super::products::{cross, dot, mat_mul, mat_tr_vec, mat_vec, scale};
+use super::products::{cross, cross_f64, dot, mat_f64_vec, mat_mul, mat_tr_vec, mat_vec, scale};
 use super::{Force, Mat3, Motion, Transform, Vec3, skew};
 use crate::scalar::Scalar;
 use nalgebra::Matrix6;
@@ -117,6 +117,18 @@ impl<T: Scalar> SpatialInertia<T> {
     }
 }
 
+impl SpatialInertia<f64> {
+    /// The momentum `I v` of a twist of any scalar type under this constant inertia (the same
+    /// as [`SpatialInertia::mul_motion`], with `T × f64` products, cheaper for duals).
+    #[inline(always)]
+    pub fn mul_motion_of<T: Scalar>(&self, v: &Motion<T>) -> Force<T> {
+        Force::new(
+            mat_f64_vec(&self.rot, &v.ang) + cross_f64(&self.h, &v.lin),
+            scale(&v.lin, self.mass) - cross_f64(&self.h, &v.ang),
+        )
+    }
+}
+
 impl<T: Scalar> Add for SpatialInertia<T> {
     type Output = Self;
     #[inline(always)]
@@ -163,5 +175,6 @@ mod tests {
         let v = Motion::new(Vec3::new(0.0, 0.0, 3.0), Vec3::zeros());
         let e: f64 = 0.5 * v.dot(&i.mul_motion(&v));
         assert!((e - 9.0).abs() < 1e-14);
+        assert_eq!(i.mul_motion_of(&v), i.mul_motion(&v));
     }
 }

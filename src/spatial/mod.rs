@@ -13,11 +13,12 @@ mod motion;
 pub mod products;
 mod rotation;
 mod transform;
+pub mod trig;
 
 pub use force::Force;
 pub use inertia::SpatialInertia;
 pub use motion::Motion;
-pub use rotation::{axis_angle, coordinate_rotation_tr, euler_zyx, euler_zyx_from_sin_cos, skew};
+pub use rotation::{CoordinateRotation, axis_angle, euler_zyx, euler_zyx_from_sin_cos, skew};
 pub use transform::Transform;
 
 /// 3-vector of scalars.

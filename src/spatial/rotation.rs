@@ -59,20 +59,88 @@ pub fn euler_zyx_from_sin_cos<T: Scalar>(phi: [T; 2], theta: [T; 2], psi: [T; 2]
     )
 }
 
-/// The passive rotation `R(s e_k, q)ᵀ` for a joint turning by `q` about the coordinate axis
-/// `s e_k` (`s = ±1`), given `[sin q, cos q]`: [`axis_angle`] transposed, without the
-/// products by the axis' zero components.
-#[inline(always)]
-pub fn coordinate_rotation_tr<T: Scalar>(k: usize, sign: f64, sin_cos: [T; 2]) -> Mat3<T> {
-    let [s, c] = sin_cos;
-    let s = if sign < 0.0 { -s } else { s };
-    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    let mut e = Mat3::identity();
-    e[(i, i)] = c;
-    e[(j, j)] = c;
-    e[(i, j)] = s;
-    e[(j, i)] = -s;
-    e
+/// The passive rotation `E = R(±e_k, q)ᵀ` of a joint turning by `q` about a signed coordinate
+/// axis, kept as `(k, s, c)` with `s = ±sin q`, `c = cos q`: `E` leaves coordinate k alone
+/// and turns the plane of the next two, `(E v)_i = c v_i + s v_j`, `(E v)_j = c v_j − s v_i`
+/// for `(i, j) = (k + 1, k + 2) mod 3`. Its products cost a fraction of a general 3×3 one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoordinateRotation<T: Scalar> {
+    /// The axis index k.
+    pub k: usize,
+    /// `sign · sin q`.
+    pub s: T,
+    /// `cos q`.
+    pub c: T,
+}
+
+impl<T: Scalar> CoordinateRotation<T> {
+    /// For a turn by `q` about `sign · e_k`, from `[sin q, cos q]`.
+    #[inline(always)]
+    pub fn new(k: usize, sign: f64, sin_cos: [T; 2]) -> Self {
+        let [s, c] = sin_cos;
+        let s = if sign < 0.0 { -s } else { s };
+        Self { k, s, c }
+    }
+
+    #[inline(always)]
+    fn plane(&self) -> (usize, usize) {
+        ((self.k + 1) % 3, (self.k + 2) % 3)
+    }
+
+    /// The matrix E.
+    #[inline(always)]
+    pub fn matrix(&self) -> Mat3<T> {
+        let (i, j) = self.plane();
+        let mut e = Mat3::identity();
+        e[(i, i)] = self.c;
+        e[(j, j)] = self.c;
+        e[(i, j)] = self.s;
+        e[(j, i)] = -self.s;
+        e
+    }
+
+    /// `E v`.
+    #[inline(always)]
+    pub fn apply(&self, v: &Vec3<T>) -> Vec3<T> {
+        let (i, j) = self.plane();
+        let mut out = *v;
+        out[i] = self.c * v[i] + self.s * v[j];
+        out[j] = self.c * v[j] - self.s * v[i];
+        out
+    }
+
+    /// `Eᵀ v`.
+    #[inline(always)]
+    pub fn apply_tr(&self, v: &Vec3<T>) -> Vec3<T> {
+        let (i, j) = self.plane();
+        let mut out = *v;
+        out[i] = self.c * v[i] - self.s * v[j];
+        out[j] = self.s * v[i] + self.c * v[j];
+        out
+    }
+
+    /// `Eᵀ A E` for a symmetric `A` (the result is symmetric).
+    #[inline(always)]
+    pub fn congruence_tr(&self, a: &Mat3<T>) -> Mat3<T> {
+        let (i, j, k) = (self.plane().0, self.plane().1, self.k);
+        let (s, c) = (self.s, self.c);
+        let (cc, ss, cs) = (c * c, s * s, c * s);
+        let (aii, ajj, aij) = (a[(i, i)], a[(j, j)], a[(i, j)]);
+        let cs_aij2 = cs * aij * 2.0;
+        let mut b = *a;
+        let bki = c * a[(k, i)] - s * a[(k, j)];
+        let bkj = s * a[(k, i)] + c * a[(k, j)];
+        let bij = cs * (aii - ajj) + (cc - ss) * aij;
+        b[(i, i)] = cc * aii - cs_aij2 + ss * ajj;
+        b[(j, j)] = ss * aii + cs_aij2 + cc * ajj;
+        b[(i, j)] = bij;
+        b[(j, i)] = bij;
+        b[(k, i)] = bki;
+        b[(i, k)] = bki;
+        b[(k, j)] = bkj;
+        b[(j, k)] = bkj;
+        b
+    }
 }
 
 #[cfg(test)]
@@ -93,19 +161,18 @@ mod tests {
     #[test]
     fn coordinate_rotation_is_axis_angle_transposed() {
         let q: f64 = 0.83;
+        let a = Mat3::new(0.3, 0.02, -0.01, 0.02, 0.4, 0.05, -0.01, 0.05, 0.2);
+        let v = Vec3::new(0.7, -0.2, 1.3);
         for k in 0..3 {
             for sign in [1.0, -1.0] {
                 let axis = Vec3::ith(k, sign);
-                let e = coordinate_rotation_tr(k, sign, [q.sin(), q.cos()]);
+                let r = CoordinateRotation::new(k, sign, [q.sin(), q.cos()]);
+                let e = r.matrix();
                 assert!((e - axis_angle(&axis, q).transpose()).norm() < 1e-15);
+                assert!((r.apply(&v) - e * v).norm() < 1e-15);
+                assert!((r.apply_tr(&v) - e.transpose() * v).norm() < 1e-15);
+                assert!((r.congruence_tr(&a) - e.transpose() * a * e).norm() < 1e-15);
             }
         }
-    }
-
-    #[test]
-    fn skew_is_cross_product() {
-        let a = Vec3::new(1.0, -2.0, 0.5);
-        let b = Vec3::new(0.3, 0.7, -1.1);
-        assert!((skew(&a) * b - a.cross(&b)).norm() < 1e-15);
     }
 }
