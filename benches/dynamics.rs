@@ -4,8 +4,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use muav::dynamics::{
-    StateJacobian, Workspace, aba, coupling_wrench, crba, forward_dynamics, rnea,
-    state_derivative,
+    StateJacobian, Workspace, aba, coupling_wrench, crba, forward_dynamics, rnea, state_derivative,
 };
 use muav::model::Model;
 use std::hint::black_box;
@@ -46,12 +45,27 @@ fn dynamics(c: &mut Criterion) {
     });
     c.bench_function("inverse_dynamics", |b| {
         b.iter(|| {
-            rnea(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau), &mut out);
+            rnea(
+                &m,
+                &mut ws,
+                black_box(q),
+                black_box(nu),
+                black_box(&tau),
+                &mut out,
+            );
             black_box(out[0])
         })
     });
     c.bench_function("coupling", |b| {
-        b.iter(|| black_box(coupling_wrench(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau))))
+        b.iter(|| {
+            black_box(coupling_wrench(
+                &m,
+                &mut ws,
+                black_box(q),
+                black_box(nu),
+                black_box(&tau),
+            ))
+        })
     });
     let mut dx = vec![0.0; n];
     c.bench_function("state_derivative", |b| {
@@ -65,7 +79,8 @@ fn dynamics(c: &mut Criterion) {
     let mut j = vec![0.0; n * n];
     c.bench_function("jacobian_ad", |b| {
         b.iter(|| {
-            jac.compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j).unwrap();
+            jac.compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j)
+                .unwrap();
             black_box(j[0])
         })
     });

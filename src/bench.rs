@@ -53,7 +53,8 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
     res.push((
         "forward_dynamics_aba_ns".to_string(),
         median_ns(51, 20_000, || {
-            crate::dynamics::aba(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)).unwrap();
+            crate::dynamics::aba(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau))
+                .unwrap();
             black_box(&ws.nudot);
         }),
     ));
@@ -67,14 +68,27 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
     res.push((
         "inverse_dynamics_ns".to_string(),
         median_ns(51, 20_000, || {
-            rnea(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau), &mut out);
+            rnea(
+                &m,
+                &mut ws,
+                black_box(q),
+                black_box(nu),
+                black_box(&tau),
+                &mut out,
+            );
             black_box(&out);
         }),
     ));
     res.push((
         "coupling_ns".to_string(),
         median_ns(51, 20_000, || {
-            black_box(coupling_wrench(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)));
+            black_box(coupling_wrench(
+                &m,
+                &mut ws,
+                black_box(q),
+                black_box(nu),
+                black_box(&tau),
+            ));
         }),
     ));
     let mut jac = StateJacobian::<14>::new(&m);
@@ -83,7 +97,8 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
     res.push((
         "jacobian_ad_ns".to_string(),
         median_ns(31, 2_000, || {
-            jac.compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j).unwrap();
+            jac.compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j)
+                .unwrap();
             black_box(&j);
         }),
     ));

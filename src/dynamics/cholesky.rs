@@ -11,7 +11,7 @@ pub fn cholesky_factor<T: Scalar>(a: &mut [T], n: usize) -> bool {
         for k in 0..j {
             d -= a[j * n + k] * a[j * n + k];
         }
-        if !(d.val() > 0.0) {
+        if d.val().is_nan() || d.val() <= 0.0 {
             return false;
         }
         let d = d.sqrt();

@@ -1,8 +1,8 @@
 //! Forward dynamics and the state derivative of paper eqs. (7)–(9).
 
 use super::crba::crba_passes;
-use super::rnea::rnea_passes;
 use super::euler::rate_matrix_from_sin_cos;
+use super::rnea::rnea_passes;
 use super::{Workspace, aba, joint_transforms, velocities};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -40,14 +40,13 @@ pub fn forward_dynamics_crba<T: Scalar>(
     velocities(model, ws, nu);
     bias_pass(model, ws, nu);
     crba_passes(ws);
-    let nv = ws.nv;
     if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
         return Err(Error::Diverged(
             "mass matrix is not positive definite".into(),
         ));
     }
-    for k in 0..nv {
-        ws.nudot[k] = tau[k] - ws.bias[k];
+    for ((a, &t), &h) in ws.nudot.iter_mut().zip(tau).zip(&ws.bias) {
+        *a = t - h;
     }
     ws.mass_factor.solve(&mut ws.nudot);
     Ok(())

@@ -98,10 +98,15 @@ impl<const W: usize> StateJacobian<W> {
             }
             // dynamic rows: −M⁻¹ ∂ID/∂X, one solve per direction
             for k in 0..width {
+                let mut zero = true;
                 for (c, d) in self.col.iter_mut().zip(&self.id) {
                     *c = -eps(d, k);
+                    zero &= *c == 0.0;
                 }
-                self.re.mass_factor.solve(&mut self.col);
+                // a direction inverse dynamics does not see (the vehicle's position, its yaw)
+                if !zero {
+                    self.re.mass_factor.solve(&mut self.col);
+                }
                 for (r, &c) in self.col.iter().enumerate() {
                     jac[(nv + r) * n + start + k] = c;
                 }

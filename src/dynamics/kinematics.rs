@@ -6,7 +6,9 @@ use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::spatial::products::{mat_mul, mat_tr_vec, scale_f64};
 use crate::spatial::trig::sin_cos;
-use crate::spatial::{CoordinateRotation, Motion, Transform, Vec3, axis_angle, euler_zyx_from_sin_cos};
+use crate::spatial::{
+    CoordinateRotation, Motion, Transform, Vec3, axis_angle, euler_zyx_from_sin_cos,
+};
 
 /// Position pass: the vehicle rotation R(φ, θ, ψ), every `i_X_parent` and `i_X_0` from the
 /// configuration `q = [φ, θ, ψ, x, y, z, a…]`.

@@ -44,7 +44,14 @@ fn spd_inverse<T: Scalar>(a: &Mat3<T>) -> Option<Mat3<T>> {
     let c11 = a[(0, 0)] * a[(2, 2)] - a[(0, 2)] * a[(0, 2)];
     let c12 = a[(0, 1)] * a[(0, 2)] - a[(0, 0)] * a[(1, 2)];
     let inv = det.recip();
-    let (c00, c01, c02, c11, c12, c22) = (c00 * inv, c01 * inv, c02 * inv, c11 * inv, c12 * inv, minor2 * inv);
+    let (c00, c01, c02, c11, c12, c22) = (
+        c00 * inv,
+        c01 * inv,
+        c02 * inv,
+        c11 * inv,
+        c12 * inv,
+        minor2 * inv,
+    );
     Some(Mat3::new(c00, c01, c02, c01, c11, c12, c02, c12, c22))
 }
 
@@ -76,7 +83,7 @@ impl<T: Scalar> MassFactor<T> {
     pub(crate) fn factor(&mut self, base: &SpatialInertia<T>, mass: &[T]) -> bool {
         let nj = self.nj;
         let nv = nj + 6;
-        if !(base.mass.val() > 0.0) {
+        if base.mass.val().is_nan() || base.mass.val() <= 0.0 {
             return false;
         }
         self.inv_mass = base.mass.recip();
@@ -84,13 +91,18 @@ impl<T: Scalar> MassFactor<T> {
         // I_c = Ī − m ((c·c) 1 − c cᵀ) = Ī − (h·c) 1 + h cᵀ
         let (h, c) = (&base.h, &self.com);
         let hc = h[0] * c[0] + h[1] * c[1] + h[2] * c[2];
-        let mut ic = base.rot;
-        for r in 0..3 {
-            for k in 0..3 {
-                ic[(r, k)] += h[r] * c[k];
-            }
-            ic[(r, r)] -= hc;
-        }
+        let r = &base.rot;
+        let ic = Mat3::new(
+            r[(0, 0)] + h[0] * c[0] - hc,
+            r[(0, 1)] + h[0] * c[1],
+            r[(0, 2)] + h[0] * c[2],
+            r[(1, 0)] + h[1] * c[0],
+            r[(1, 1)] + h[1] * c[1] - hc,
+            r[(1, 2)] + h[1] * c[2],
+            r[(2, 0)] + h[2] * c[0],
+            r[(2, 1)] + h[2] * c[1],
+            r[(2, 2)] + h[2] * c[2] - hc,
+        );
         match spd_inverse(&ic) {
             Some(inv) => self.ic_inv = inv,
             None => return false,
@@ -115,16 +127,17 @@ impl<T: Scalar> MassFactor<T> {
 
     /// Solves `M x = b` in place (`b` becomes x, length nv) with the last [`Self::factor`].
     pub(crate) fn solve(&mut self, b: &mut [T]) {
-        let yb = self.base_solve(&Force::from_slice(&b[..6]));
-        for a in 0..self.nj {
-            self.rhs[a] = b[6 + a] - yb.dot(&self.b[a]);
+        let (base, joints) = b.split_at_mut(6);
+        let yb = self.base_solve(&Force::from_slice(base));
+        for ((r, &bj), f) in self.rhs.iter_mut().zip(joints.iter()).zip(&self.b) {
+            *r = bj - yb.dot(f);
         }
         cholesky_solve(&self.schur, self.nj, &mut self.rhs);
         let mut ab = yb;
-        for a in 0..self.nj {
-            ab = ab - self.y[a] * self.rhs[a];
+        for (y, &r) in self.y.iter().zip(&self.rhs) {
+            ab = ab - *y * r;
         }
-        ab.write_to(b);
-        b[6..].copy_from_slice(&self.rhs);
+        ab.write_to(base);
+        joints.copy_from_slice(&self.rhs);
     }
 }

@@ -231,7 +231,11 @@ impl<T: Scalar> Workspace<T> {
 
     /// `i_X_λ(i)ᵀ I i_X_λ(i)`: an inertia of body `i` in parent coordinates.
     #[inline(always)]
-    pub(crate) fn inertia_to_parent(&self, i: usize, inertia: &SpatialInertia<T>) -> SpatialInertia<T> {
+    pub(crate) fn inertia_to_parent(
+        &self,
+        i: usize,
+        inertia: &SpatialInertia<T>,
+    ) -> SpatialInertia<T> {
         match &self.coord_rot[i] {
             Some(r) => SpatialInertia {
                 mass: inertia.mass,

@@ -82,15 +82,50 @@ impl<T: Scalar> CoordinateRotation<T> {
         Self { k, s, c }
     }
 
-    #[inline(always)]
-    fn plane(&self) -> (usize, usize) {
-        ((self.k + 1) % 3, (self.k + 2) % 3)
-    }
-
     /// The matrix E.
     #[inline(always)]
     pub fn matrix(&self) -> Mat3<T> {
-        let (i, j) = self.plane();
+        match self.k {
+            0 => self.matrix_k::<0>(),
+            1 => self.matrix_k::<1>(),
+            _ => self.matrix_k::<2>(),
+        }
+    }
+
+    /// `E v`.
+    #[inline(always)]
+    pub fn apply(&self, v: &Vec3<T>) -> Vec3<T> {
+        match self.k {
+            0 => self.apply_k::<0>(v),
+            1 => self.apply_k::<1>(v),
+            _ => self.apply_k::<2>(v),
+        }
+    }
+
+    /// `Eᵀ v`.
+    #[inline(always)]
+    pub fn apply_tr(&self, v: &Vec3<T>) -> Vec3<T> {
+        match self.k {
+            0 => self.apply_tr_k::<0>(v),
+            1 => self.apply_tr_k::<1>(v),
+            _ => self.apply_tr_k::<2>(v),
+        }
+    }
+
+    /// `Eᵀ A E` for a symmetric `A` (the result is symmetric).
+    #[inline(always)]
+    pub fn congruence_tr(&self, a: &Mat3<T>) -> Mat3<T> {
+        match self.k {
+            0 => self.congruence_tr_k::<0>(a),
+            1 => self.congruence_tr_k::<1>(a),
+            _ => self.congruence_tr_k::<2>(a),
+        }
+    }
+
+    // The axis as a const parameter, so that every index below is a constant.
+    #[inline(always)]
+    fn matrix_k<const K: usize>(&self) -> Mat3<T> {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
         let mut e = Mat3::identity();
         e[(i, i)] = self.c;
         e[(j, j)] = self.c;
@@ -99,30 +134,27 @@ impl<T: Scalar> CoordinateRotation<T> {
         e
     }
 
-    /// `E v`.
     #[inline(always)]
-    pub fn apply(&self, v: &Vec3<T>) -> Vec3<T> {
-        let (i, j) = self.plane();
+    fn apply_k<const K: usize>(&self, v: &Vec3<T>) -> Vec3<T> {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
         let mut out = *v;
         out[i] = self.c * v[i] + self.s * v[j];
         out[j] = self.c * v[j] - self.s * v[i];
         out
     }
 
-    /// `Eᵀ v`.
     #[inline(always)]
-    pub fn apply_tr(&self, v: &Vec3<T>) -> Vec3<T> {
-        let (i, j) = self.plane();
+    fn apply_tr_k<const K: usize>(&self, v: &Vec3<T>) -> Vec3<T> {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
         let mut out = *v;
         out[i] = self.c * v[i] - self.s * v[j];
         out[j] = self.s * v[i] + self.c * v[j];
         out
     }
 
-    /// `Eᵀ A E` for a symmetric `A` (the result is symmetric).
     #[inline(always)]
-    pub fn congruence_tr(&self, a: &Mat3<T>) -> Mat3<T> {
-        let (i, j, k) = (self.plane().0, self.plane().1, self.k);
+    fn congruence_tr_k<const K: usize>(&self, a: &Mat3<T>) -> Mat3<T> {
+        let (i, j, k) = ((K + 1) % 3, (K + 2) % 3, K);
         let (s, c) = (self.s, self.c);
         let (cc, ss, cs) = (c * c, s * s, c * s);
         let (aii, ajj, aij) = (a[(i, i)], a[(j, j)], a[(i, j)]);

@@ -67,14 +67,20 @@ impl<T: Scalar> Transform<T> {
     #[inline(always)]
     pub fn inv_apply_motion(&self, m: &Motion<T>) -> Motion<T> {
         let ang = mat_tr_vec(&self.rot, &m.ang);
-        Motion::new(ang, mat_tr_vec(&self.rot, &m.lin) + cross(&self.trans, &ang))
+        Motion::new(
+            ang,
+            mat_tr_vec(&self.rot, &m.lin) + cross(&self.trans, &ang),
+        )
     }
 
     /// Force in B back to A (`B_X_Aᵀ f = A_X*_B f`), as used in the backward passes.
     #[inline(always)]
     pub fn inv_apply_force(&self, f: &Force<T>) -> Force<T> {
         let lin = mat_tr_vec(&self.rot, &f.lin);
-        Force::new(mat_tr_vec(&self.rot, &f.ang) + cross(&self.trans, &lin), lin)
+        Force::new(
+            mat_tr_vec(&self.rot, &f.ang) + cross(&self.trans, &lin),
+            lin,
+        )
     }
 
     /// Composition `C_X_A = self · other` with `self = C_X_B`, `other = B_X_A`.

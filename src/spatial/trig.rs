@@ -20,7 +20,7 @@ const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// `(sin x, cos x)` for `f64`.
 #[inline(always)]
 pub fn sin_cos_f64(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1.0e5) {
+    if x.is_nan() || x.abs() >= 1.0e5 {
         return x.sin_cos();
     }
     let n = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
@@ -33,14 +33,14 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
                 + z * (1.0 / 362_880.0
                     + z * (-1.0 / 39_916_800.0
                         + z * (1.0 / 6_227_020_800.0
-                            + z * (-1.0 / 1_307_674_368_000.0 + z * (1.0 / 355_687_428_096_000.0)))))));
+                            + z * (-1.0 / 1_307_674_368_000.0
+                                + z * (1.0 / 355_687_428_096_000.0)))))));
     let pc = 1.0 / 24.0
         + z * (-1.0 / 720.0
             + z * (1.0 / 40_320.0
                 + z * (-1.0 / 3_628_800.0
                     + z * (1.0 / 479_001_600.0
-                        + z * (-1.0 / 87_178_291_200.0
-                            + z * (1.0 / 20_922_789_888_000.0))))));
+                        + z * (-1.0 / 87_178_291_200.0 + z * (1.0 / 20_922_789_888_000.0))))));
     let s = r + r * z * ps;
     let c = (1.0 - 0.5 * z) + z * z * pc;
     match (n as i64) & 3 {
@@ -110,8 +110,14 @@ mod tests {
         let (s, c) = sin_cos(x);
         let (s0, c0) = x.sin_cos();
         assert!((s.re - s0.re).abs() < 1e-16 && (c.re - c0.re).abs() < 1e-16);
-        let (ds, ds0) = (s.eps.unwrap_generic(nalgebra::U2, nalgebra::U1), s0.eps.unwrap_generic(nalgebra::U2, nalgebra::U1));
-        let (dc, dc0) = (c.eps.unwrap_generic(nalgebra::U2, nalgebra::U1), c0.eps.unwrap_generic(nalgebra::U2, nalgebra::U1));
+        let (ds, ds0) = (
+            s.eps.unwrap_generic(nalgebra::U2, nalgebra::U1),
+            s0.eps.unwrap_generic(nalgebra::U2, nalgebra::U1),
+        );
+        let (dc, dc0) = (
+            c.eps.unwrap_generic(nalgebra::U2, nalgebra::U1),
+            c0.eps.unwrap_generic(nalgebra::U2, nalgebra::U1),
+        );
         assert!((ds - ds0).norm() < 1e-15 && (dc - dc0).norm() < 1e-15);
         let y = Dual2_64::from_re(0.4).derivative();
         let (s2, _) = sin_cos(y);
