@@ -22,15 +22,32 @@ fn main() {
     let mut dx = vec![0.0; ns];
     for _ in 0..n {
         match which {
-            "fd" => forward_dynamics(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)).unwrap(),
+            "fd" => {
+                forward_dynamics(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)).unwrap()
+            }
             "aba" => aba(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)).unwrap(),
             "crba" => crba(&m, &mut ws, black_box(q)),
-            "rnea" => rnea(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau), &mut out),
+            "rnea" => rnea(
+                &m,
+                &mut ws,
+                black_box(q),
+                black_box(nu),
+                black_box(&tau),
+                &mut out,
+            ),
             "coupling" => {
-                black_box(coupling_wrench(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)));
+                black_box(coupling_wrench(
+                    &m,
+                    &mut ws,
+                    black_box(q),
+                    black_box(nu),
+                    black_box(&tau),
+                ));
             }
             "sd" => state_derivative(&m, &mut ws, black_box(&x), black_box(&tau), &mut dx).unwrap(),
-            "jac" => jac.compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j).unwrap(),
+            "jac" => jac
+                .compute(&m, black_box(&x), black_box(&tau), &mut f, &mut j)
+                .unwrap(),
             _ => panic!("unknown"),
         }
         black_box(&ws.nudot);
