@@ -1,9 +1,32 @@
 //! Per-evaluation buffers of the dynamics algorithms, allocated once per model.
 
+use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
+use crate::spatial::{CoordinateRotation, Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use nalgebra::Matrix6;
+
+/// How a joint's axis sits in its frame, detected once when the workspace is built so that
+/// the kinematics can skip products by zero axis components.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum AxisKind {
+    /// The coordinate axis `sign · e_k`.
+    Coordinate(usize, f64),
+    /// Any other unit axis.
+    General,
+}
+
+impl AxisKind {
+    fn of(axis: &Vec3<f64>) -> Self {
+        for k in 0..3 {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            if axis[i] == 0.0 && axis[j] == 0.0 && axis[k].abs() == 1.0 {
+                return AxisKind::Coordinate(k, axis[k]);
+            }
+        }
+        AxisKind::General
+    }
+}
 
 /// Preallocated buffers for every algorithm of [`crate::dynamics`], for one model and one
 /// scalar type. Creating it is the only allocation; the algorithms themselves allocate nothing.
@@ -15,11 +38,22 @@ pub struct Workspace<T: Scalar> {
     pub(crate) nv: usize,
     /// Body inertias (constant, converted once to `T`).
     pub(crate) inertia: Vec<SpatialInertia<T>>,
+    /// The same body inertias in `f64`, for `T × f64` products.
+    pub(crate) inertia_re: Vec<SpatialInertia<f64>>,
     /// Joint placements `X_tree` (constant).
     pub(crate) tree: Vec<Transform<T>>,
     /// Joint motion subspaces S (constant), index = body.
     pub(crate) s: Vec<Motion<T>>,
     pub(crate) axis: Vec<Vec3<f64>>,
+    /// Whether each joint axis is a signed coordinate axis.
+    pub(crate) axis_kind: Vec<AxisKind>,
+    /// Whether each joint placement's rotation is exactly the identity.
+    pub(crate) tree_rot_identity: Vec<bool>,
+    /// Revolute joints about a signed coordinate axis `(k, sign)` with an identity placement:
+    /// their `i_X_parent` is a pure [`CoordinateRotation`].
+    pub(crate) pure_axis: Vec<Option<(usize, f64)>>,
+    /// That rotation from the last kinematics pass (for the joints in `pure_axis`).
+    pub(crate) coord_rot: Vec<Option<CoordinateRotation<T>>>,
     pub(crate) kind: Vec<JointKind>,
     pub(crate) parent: Vec<usize>,
     /// `i_X_parent(i)` for each body (entry 0 unused).
@@ -28,6 +62,8 @@ pub struct Workspace<T: Scalar> {
     pub(crate) x0: Vec<Transform<T>>,
     /// Body-to-world rotation of the vehicle, R(φ, θ, ψ).
     pub(crate) rot: Mat3<T>,
+    /// `[sin, cos]` of the roll φ and the pitch θ from the last kinematics pass.
+    pub(crate) euler_sin_cos: [[T; 2]; 2],
     pub(crate) v: Vec<Motion<T>>,
     pub(crate) a: Vec<Motion<T>>,
     pub(crate) f: Vec<Force<T>>,
@@ -45,7 +81,8 @@ pub struct Workspace<T: Scalar> {
     /// Generalized acceleration ν̇ (after forward dynamics).
     pub nudot: Vec<T>,
     pub(crate) zero: Vec<T>,
-    pub(crate) chol: Vec<T>,
+    /// Block factorisation of the mass matrix (after forward dynamics by CRBA).
+    pub(crate) mass_factor: MassFactor<T>,
     pub(crate) scratch: Vec<T>,
 }
 
@@ -54,14 +91,17 @@ impl<T: Scalar> Workspace<T> {
     pub fn new(model: &Model) -> Self {
         let nb = model.n_bodies();
         let nv = model.nv();
-        let mut inertia = vec![SpatialInertia::from_f64(&model.base.spatial_inertia())];
+        let mut inertia_re = vec![model.base.spatial_inertia()];
         let mut tree = vec![Transform::identity()];
         let mut s = vec![Motion::zero()];
         let mut axis = vec![Vec3::zeros()];
+        let mut axis_kind = vec![AxisKind::General];
+        let mut tree_rot_identity = vec![true];
+        let mut pure_axis = vec![None];
         let mut kind = vec![JointKind::Revolute];
         let mut parent = vec![0];
         for l in &model.links {
-            inertia.push(SpatialInertia::from_f64(&l.body.spatial_inertia()));
+            inertia_re.push(l.body.spatial_inertia());
             tree.push(Transform::from_f64(&l.joint.placement));
             let k = l.joint.axis.map(T::c);
             s.push(match l.joint.kind {
@@ -69,6 +109,17 @@ impl<T: Scalar> Workspace<T> {
                 JointKind::Prismatic => Motion::new(Vec3::zeros(), k),
             });
             axis.push(l.joint.axis);
+            axis_kind.push(AxisKind::of(&l.joint.axis));
+            let rot_identity = l.joint.placement.rot == Mat3::identity();
+            tree_rot_identity.push(rot_identity);
+            pure_axis.push(match (l.joint.kind, AxisKind::of(&l.joint.axis)) {
+                (JointKind::Revolute, AxisKind::Coordinate(k, sign))
+                    if rot_identity && l.joint.placement.trans == Vec3::zeros() =>
+                {
+                    Some((k, sign))
+                }
+                _ => None,
+            });
             kind.push(l.joint.kind);
             parent.push(l.parent);
         }
@@ -76,15 +127,21 @@ impl<T: Scalar> Workspace<T> {
         Self {
             nb,
             nv,
-            inertia,
+            inertia: inertia_re.iter().map(SpatialInertia::from_f64).collect(),
+            inertia_re,
             tree,
             s,
             axis,
+            axis_kind,
+            tree_rot_identity,
+            pure_axis,
+            coord_rot: vec![None; nb],
             kind,
             parent,
             xup: vec![Transform::identity(); nb],
             x0: vec![Transform::identity(); nb],
             rot: Mat3::identity(),
+            euler_sin_cos: [[zero, T::one()]; 2],
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],
             f: vec![Force::zero(); nb],
@@ -99,7 +156,7 @@ impl<T: Scalar> Workspace<T> {
             bias: vec![zero; nv],
             nudot: vec![zero; nv],
             zero: vec![zero; nv],
-            chol: vec![zero; nv * nv],
+            mass_factor: MassFactor::new(nb - 1),
             scratch: vec![zero; nv],
         }
     }
@@ -132,5 +189,82 @@ impl<T: Scalar> Workspace<T> {
     /// Mass-matrix entry (row, column).
     pub fn mass_entry(&self, r: usize, c: usize) -> T {
         self.mass[r * self.nv + c]
+    }
+}
+
+impl<T: Scalar> Workspace<T> {
+    /// `S_i q̇` for joint `i` with rate (or acceleration) `qd`, from the constant `f64` axis.
+    #[inline(always)]
+    pub(crate) fn joint_motion(&self, i: usize, qd: T) -> Motion<T> {
+        let z = Vec3::zeros();
+        let along = match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => {
+                let mut e = Vec3::zeros();
+                e[k] = if sign < 0.0 { -qd } else { qd };
+                e
+            }
+            AxisKind::General => crate::spatial::products::scale_f64(&self.axis[i], qd),
+        };
+        match self.kind[i] {
+            JointKind::Revolute => Motion::new(along, z),
+            JointKind::Prismatic => Motion::new(z, along),
+        }
+    }
+
+    /// `i_X_λ(i) m`: a motion of the parent body in body `i` coordinates.
+    #[inline(always)]
+    pub(crate) fn xup_motion(&self, i: usize, m: &Motion<T>) -> Motion<T> {
+        match &self.coord_rot[i] {
+            Some(r) => Motion::new(r.apply(&m.ang), r.apply(&m.lin)),
+            None => self.xup[i].apply_motion(m),
+        }
+    }
+
+    /// `i_X_λ(i)ᵀ f`: a wrench on body `i` in parent coordinates.
+    #[inline(always)]
+    pub(crate) fn xup_tr_force(&self, i: usize, f: &Force<T>) -> Force<T> {
+        match &self.coord_rot[i] {
+            Some(r) => Force::new(r.apply_tr(&f.ang), r.apply_tr(&f.lin)),
+            None => self.xup[i].inv_apply_force(f),
+        }
+    }
+
+    /// `i_X_λ(i)ᵀ I i_X_λ(i)`: an inertia of body `i` in parent coordinates.
+    #[inline(always)]
+    pub(crate) fn inertia_to_parent(
+        &self,
+        i: usize,
+        inertia: &SpatialInertia<T>,
+    ) -> SpatialInertia<T> {
+        match &self.coord_rot[i] {
+            Some(r) => SpatialInertia {
+                mass: inertia.mass,
+                h: r.apply_tr(&inertia.h),
+                rot: r.congruence_tr(&inertia.rot),
+            },
+            None => inertia.to_parent(&self.xup[i]),
+        }
+    }
+
+    /// `S_iᵀ f`: the component of the wrench `f` along joint `i`'s motion subspace.
+    #[inline(always)]
+    pub(crate) fn joint_force(&self, i: usize, f: &Force<T>) -> T {
+        let part = match self.kind[i] {
+            JointKind::Revolute => &f.ang,
+            JointKind::Prismatic => &f.lin,
+        };
+        match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => {
+                if sign < 0.0 {
+                    -part[k]
+                } else {
+                    part[k]
+                }
+            }
+            AxisKind::General => {
+                let a = &self.axis[i];
+                part[0] * a[0] + part[1] * a[1] + part[2] * a[2]
+            }
+        }
     }
 }
