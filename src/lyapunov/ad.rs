@@ -115,26 +115,40 @@ impl<S: GenericRhs> AdSystem<S> {
         self.system
     }
 
-    /// One `Dual64` pass for column `c`; writes that column and, if given, `f`.
-    fn column_pass(
+    /// The `n` `Dual64` passes, one per column, with `f` from the real parts. The seed moves
+    /// from one component to the next instead of rebuilding the dual state each pass.
+    #[inline]
+    fn column_passes(
         &mut self,
         t: f64,
         x: &[f64],
-        c: usize,
         jac: &mut [f64],
         dx: Option<&mut [f64]>,
     ) -> Result<(), String> {
         let n = x.len();
-        for (j, (xd, &xj)) in self.x_col.iter_mut().zip(x).enumerate() {
-            *xd = Dual64::new(xj, if j == c { 1.0 } else { 0.0 });
+        let AdSystem {
+            system,
+            ws_col,
+            x_col,
+            f_col,
+            ..
+        } = self;
+        let ws = ws_col.get_or_insert_with(|| system.workspace());
+        for (xd, &xj) in x_col.iter_mut().zip(x) {
+            *xd = Dual64::from_re(xj);
         }
-        let ws = self.ws_col.get_or_insert_with(|| self.system.workspace());
-        self.system.eval(t, &self.x_col, &mut self.f_col, ws)?;
-        for (i, fi) in self.f_col.iter().enumerate() {
-            jac[i * n + c] = fi.eps;
+        for c in 0..n {
+            if c > 0 {
+                x_col[c - 1].eps = 0.0;
+            }
+            x_col[c].eps = 1.0;
+            system.eval(t, x_col, f_col, ws)?;
+            for (row, fi) in jac.chunks_exact_mut(n).zip(f_col.iter()) {
+                row[c] = fi.eps;
+            }
         }
         if let Some(dx) = dx {
-            for (d, fi) in dx.iter_mut().zip(&self.f_col) {
+            for (d, fi) in dx.iter_mut().zip(f_col.iter()) {
                 *d = fi.re;
             }
         }
@@ -194,18 +208,16 @@ impl<S: GenericRhs> AdSystem<S> {
                 jac.len()
             ));
         }
-        let step = match self.strategy {
-            AdStrategy::Columns => 1,
-            AdStrategy::Chunks => CHUNK,
-        };
-        for c0 in (0..n).step_by(step) {
-            let d = if c0 == 0 { dx.take() } else { None };
-            match self.strategy {
-                AdStrategy::Columns => self.column_pass(t, x, c0, jac, d)?,
-                AdStrategy::Chunks => self.chunk_pass(t, x, c0, jac, d)?,
+        match self.strategy {
+            AdStrategy::Columns => self.column_passes(t, x, jac, dx),
+            AdStrategy::Chunks => {
+                for c0 in (0..n).step_by(CHUNK) {
+                    let d = if c0 == 0 { dx.take() } else { None };
+                    self.chunk_pass(t, x, c0, jac, d)?;
+                }
+                Ok(())
             }
         }
-        Ok(())
     }
 }
 

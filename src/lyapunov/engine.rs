@@ -27,6 +27,34 @@
 //! Liouville's formula `d ln det Y / dt = tr J` makes `sum == trace_average` up to the
 //! integration error — the engine's built-in consistency check.
 //!
+//! **Separate tangent tolerances** ([`LyapunovOptions::tangent_rtol`],
+//! [`tangent_atol`](LyapunovOptions::tangent_atol)). The exponents are rates needed to about
+//! 1e-3 relative accuracy, and for a stiff closed loop the tangent block sets the step size:
+//! on the `lyapunov-hold` hover (23 states, fastest eigenvalue ≈ −50, 20 s, state at 1e-6)
+//! the tangent vectors at 1e-6 cost 22 600 evaluations and at 1e-3 9 400, while every
+//! exponent moves by at most 0.13 (0.26 % of the fastest, −50.2), far below the finite-time
+//! bias at 20 s (up to 0.48 against the eigenvalues' real parts, 0.18 at 60 s), and
+//! `|sum − trace|` grows from 1.4e-4 to 0.13 (7e-4 of the trace −181.6); at 1e-4: 10 100
+//! evaluations, 1.5e-2. Renormalising only at a spread of 4 instead of 2 saves a further
+//! 30 % there but triples the Liouville error, so [`RENORMALISE_SPREAD`](super::tracker)
+//! stays 2. (`tests/lyapunov_hover.rs` holds the check.) For chaotic Lorenz the tangent
+//! block binds too (state at 1e-3, tangent 1e-7: the same work and error as both at
+//! 1e-7), and the Liouville check `|sum − trace| < 1e-6` needs 3e-8: the error is the
+//! systematic defect of the Runge–Kutta stability function along the contracting
+//! direction, proportional to the tolerance (1.9e-5 at 1e-6, 1.7e-6 at 1e-7, 5e-7 at
+//! 3e-8, 690 000 evaluations for T = 1000).
+//!
+//! **Where the time goes** (issue 4; [`lorenz_benchmark_run`](super::lorenz_benchmark_run),
+//! [`hold_benchmark_run`](super::hold_benchmark_run)). QR points are factored only where
+//! their factors are used (see [`tracker`](super::tracker)); the tangent product and
+//! Gram–Schmidt use a vectorisable dot product; small systems get an unrolled product and
+//! the column-seeded AD loop is inlined (Lorenz f + J: 49 → 16 ns). Lorenz now costs about
+//! 1 500 instructions per evaluation (callgrind), a third of it the integrator's own stage
+//! arithmetic and error norm. For the hover, one evaluation is about 36 µs, of which the
+//! three `DualSVec64<8>` passes through the multibody dynamics are about 30 µs (the `f64`
+//! right-hand side is 0.65 µs), the 23 × 23 × 23 product 2.5 µs: the dual-number dynamics,
+//! not the engine, bound that run.
+//!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
 //! are allocated once per run, and the integrator's own buffers once in `Dopri5::new`.
 //! The variational right-hand side calls `rhs_and_jacobian` once per stage.
@@ -116,20 +144,26 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     };
     let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, progress);
 
-    let tolerance = |value: f64| {
-        if options.control_tangent_error {
-            Tolerance::Scalar(value)
+    // Per-component tolerances: the state, then the tangent vectors and the trace quadrature.
+    let tolerance = |state: f64, tangent: Option<f64>| {
+        let tangent = if options.control_tangent_error {
+            tangent.unwrap_or(state)
         } else {
-            let mut v = vec![1e6; dim];
-            v[..n].fill(value);
+            1e6
+        };
+        if tangent == state {
+            Tolerance::Scalar(state)
+        } else {
+            let mut v = vec![tangent; dim];
+            v[..n].fill(state);
             Tolerance::PerComponent(v)
         }
     };
     let mut dopri = Dopri5::new(
         dim,
         Options {
-            rtol: tolerance(options.rtol),
-            atol: tolerance(options.atol),
+            rtol: tolerance(options.rtol, options.tangent_rtol),
+            atol: tolerance(options.atol, options.tangent_atol),
             max_steps: options.max_steps,
             ..Options::default()
         },
@@ -178,7 +212,7 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     let (weights, attribution_method) = match &tracker.clv {
         Some(c) => (c.weights(), AttributionMethod::Covariant),
         None => {
-            let inv = 1.0 / avg_steps as f64;
+            let inv = 1.0 / tracker.gs_samples.max(1) as f64;
             (
                 tracker.gs_weights.iter().map(|w| w * inv).collect(),
                 AttributionMethod::GramSchmidt,

@@ -27,6 +27,7 @@
 //! assert!((s.sum - lorenz.trace()).abs() < 1e-6); // Liouville: sum = tr J = -(σ + 1 + β)
 //! ```
 mod ad;
+mod benchmark;
 mod clv;
 mod engine;
 pub mod equations;
@@ -41,6 +42,9 @@ mod variational;
 mod vehicle;
 
 pub use ad::{AdStrategy, AdSystem, CHUNK, COLUMNS_UP_TO};
+pub use benchmark::{
+    hold_benchmark_options, hold_benchmark_run, lorenz_benchmark_options, lorenz_benchmark_run,
+};
 pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress};
 pub use equations::{EquationSystem, SyntaxError};
 pub use finite_difference::{FiniteDifference, jacobian_discrepancy};

@@ -35,12 +35,22 @@ pub struct LyapunovOptions {
     pub transient: f64,
     /// Number of exponents `k ≤ n` (default all, `None`).
     pub k: Option<usize>,
-    /// Relative tolerance of the integrator, on state and tangent vectors alike (default
+    /// Relative tolerance of the integrator, on the state and (unless `tangent_rtol` is
+    /// set) the tangent vectors (default
     /// 1e-8; on Lorenz, 1e-6 already gives the exponents to well within their statistical
     /// spread at T = 1000, and `|sum − trace|` ≈ 2e-5, at less than half the cost).
     pub rtol: f64,
     /// Absolute tolerance of the integrator (default 1e-8).
     pub atol: f64,
+    /// Relative tolerance of the tangent vectors and the trace quadrature (default `None`:
+    /// the same as [`rtol`](Self::rtol)). The exponents are rates, needed to about 1e-3
+    /// relative accuracy, while a chaotic or stiff state may need tighter control; see the
+    /// engine's module docs for the measured trade-off.
+    pub tangent_rtol: Option<f64>,
+    /// Absolute tolerance of the tangent vectors and the trace quadrature (default `None`:
+    /// the same as [`atol`](Self::atol)). The tangent columns are kept within a factor `e^2`
+    /// of unit length, so this is effectively a relative tolerance too.
+    pub tangent_atol: Option<f64>,
     /// Error-control the tangent vectors and the trace quadrature as well as the state
     /// (default `true`). `false` controls the state alone (the tangent part gets
     /// tolerances of 1e6, i.e. none), which is cheaper but leaves the accuracy of the
@@ -75,6 +85,8 @@ impl Default for LyapunovOptions {
             k: None,
             rtol: 1e-8,
             atol: 1e-8,
+            tangent_rtol: None,
+            tangent_atol: None,
             control_tangent_error: true,
             jacobian: JacobianMethod::Ad,
             clv: true,
@@ -121,7 +133,12 @@ impl LyapunovOptions {
                 ),
             ));
         }
-        for (name, v) in [("rtol", self.rtol), ("atol", self.atol)] {
+        for (name, v) in [
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("tangent_rtol", self.tangent_rtol.unwrap_or(self.rtol)),
+            ("tangent_atol", self.tangent_atol.unwrap_or(self.atol)),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::input(
                     name,

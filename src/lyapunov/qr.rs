@@ -66,10 +66,24 @@ pub(super) fn right_divide_upper(k: usize, a: &[f64], b: &[f64], out: &mut [f64]
     }
 }
 
-/// Dot product of equal-length slices.
+/// Dot product of equal-length slices, with four independent partial sums so that the
+/// compiler can vectorise it (a single running sum is a serial chain of additions, which
+/// strict floating-point semantics forbid reordering). Used by Gram–Schmidt and by the
+/// tangent product `J Y`, the engine's two `O(n k²)`/`O(n² k)` kernels.
 #[inline]
 pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let len = a.len().min(b.len());
+    let (a, b) = (&a[..len], &b[..len]);
+    let mut acc = [0.0; 4];
+    let (a4, b4) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (a4.remainder(), b4.remainder());
+    for (x, y) in a4.zip(b4) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
 }
 
 #[cfg(test)]

@@ -13,6 +13,16 @@
 //! `Q` there and carries the factor over ([`Tracker::renormalise`]), so `Y` stays well
 //! conditioned. The accumulated `ln R_jj` telescope within a block, so the exponents are
 //! set by the states at step ends, not by the interpolant.
+//!
+//! **Lazy QR points.** Because the `ln R̃_jj` (and the trace quadrature) telescope within a
+//! block, a QR point contributes nothing of its own to the exponents: skipping it changes
+//! the accumulated sums only by rounding. So only the QR points whose factors are *used*
+//! are factored: the history points (every `stride`-th averaging point), the end of the
+//! transient and of the run, and the covariant-vector window. The renormalisation test
+//! then runs at step ends instead ([`Tracker::spread_at`]). On Lorenz (T = 1000, Δt = 0.01,
+//! 100 000 QR points of which about 13 000 are used) this removes most of the QR cost.
+//! Without covariant vectors the Gram–Schmidt weights are averaged over the processed
+//! points (the history points) rather than over every QR point.
 
 use super::clv::ClvRecorder;
 use super::qr::{gram_schmidt, right_divide_upper};
@@ -71,6 +81,10 @@ pub(super) struct Tracker<'p> {
     q_prev: f64,
     /// Largest `|ln R̃_jj|` at the last QR point.
     spread: f64,
+    /// Time of the last processed QR point.
+    t_processed: f64,
+    /// Number of points accumulated into `gs_weights`.
+    pub gs_samples: usize,
     pub log_sums: Vec<f64>,
     pub trace_sum: f64,
     pub gs_weights: Vec<f64>,
@@ -110,6 +124,8 @@ impl<'p> Tracker<'p> {
             r_tmp: vec![0.0; k * k],
             q_prev: 0.0,
             spread: 0.0,
+            t_processed: f64::NAN,
+            gs_samples: 0,
             log_sums: vec![0.0; k],
             trace_sum: 0.0,
             gs_weights: vec![0.0; k * n],
@@ -160,6 +176,7 @@ impl<'p> Tracker<'p> {
             for (w, v) in self.gs_weights.iter_mut().zip(&self.q) {
                 *w += v * v;
             }
+            self.gs_samples += 1;
             let done = i - self.schedule.transient;
             if done.is_multiple_of(self.stride) || i == self.schedule.total {
                 let elapsed = t - self.schedule.time(self.schedule.transient);
@@ -170,10 +187,38 @@ impl<'p> Tracker<'p> {
             }
         }
         self.q_prev = q_now;
-        if i.is_multiple_of(self.progress_every) {
-            (self.progress)(i as f64 / self.schedule.total as f64);
-        }
+        self.t_processed = t;
         Ok(())
+    }
+
+    /// Whether QR point `i` has to be factored: the end of the transient or of the run, a
+    /// history point, or a point of the covariant-vector window.
+    fn needed(&self, i: usize) -> bool {
+        let tr = self.schedule.transient;
+        i == tr
+            || i == self.schedule.total
+            || (i > tr && (i - tr).is_multiple_of(self.stride))
+            || self.clv.as_ref().is_some_and(|c| c.wants(i))
+    }
+
+    /// Largest `|ln R̃_jj|` of the tangent vectors in the augmented state `z` (the
+    /// renormalisation test at a step end without a processed QR point); `q` and `r_tmp`
+    /// are scratch here.
+    fn spread_at(&mut self, z: &[f64]) -> f64 {
+        let (n, k) = (self.n, self.k);
+        self.q.copy_from_slice(&z[n..n + n * k]);
+        match gram_schmidt(n, k, &mut self.q, &mut self.r_tmp) {
+            // A breakdown is reported by the renormalisation that this forces.
+            Err(_) => f64::INFINITY,
+            // One logarithm: max_j |ln r_jj| = ln max_j max(r_jj, 1/r_jj).
+            Ok(()) => (0..k)
+                .map(|j| {
+                    let r = self.r_tmp[j * k + j];
+                    r.max(1.0 / r)
+                })
+                .fold(1.0, f64::max)
+                .ln(),
+        }
     }
 
     /// Replaces the tangent vectors of the augmented state `z` (at a step end) by their
@@ -201,20 +246,28 @@ impl Observer for Tracker<'_> {
             if t > step.t_new {
                 break;
             }
-            // The dense-output buffer is moved out while `process` borrows `self`.
-            let mut buf = std::mem::take(&mut self.z_at);
-            let result = if t == step.t_new {
-                self.process(i, step.y_new)
-            } else {
-                step.eval(t, &mut buf);
-                self.process(i, &buf)
-            };
-            self.z_at = buf;
-            if let Err(e) = result {
-                self.error = Some(e);
-                return Control::Stop;
+            if self.needed(i) {
+                // The dense-output buffer is moved out while `process` borrows `self`.
+                let mut buf = std::mem::take(&mut self.z_at);
+                let result = if t == step.t_new {
+                    self.process(i, step.y_new)
+                } else {
+                    step.eval(t, &mut buf);
+                    self.process(i, &buf)
+                };
+                self.z_at = buf;
+                if let Err(e) = result {
+                    self.error = Some(e);
+                    return Control::Stop;
+                }
+            }
+            if i.is_multiple_of(self.progress_every) {
+                (self.progress)(i as f64 / self.schedule.total as f64);
             }
             self.next += 1;
+        }
+        if self.t_processed != step.t_new {
+            self.spread = self.spread_at(step.y_new);
         }
         if self.spread > RENORMALISE_SPREAD {
             Control::Stop

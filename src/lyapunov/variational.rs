@@ -5,6 +5,8 @@
 //! Layout of the augmented vector `z` (length `n + n k + 1`): `z[..n] = x`, then the `k`
 //! columns of `Y` one after the other (column `j` at `n + j n`), then `q`.
 
+use super::qr::dot;
+
 /// Dimension of the augmented vector for `n` states and `k` tangent vectors.
 pub(super) fn augmented_dim(n: usize, k: usize) -> usize {
     n + n * k + 1
@@ -16,12 +18,38 @@ pub(super) fn augmented_dim(n: usize, k: usize) -> usize {
 #[inline]
 pub(super) fn tangent_rhs(n: usize, k: usize, jac: &[f64], y: &[f64], dyq: &mut [f64]) {
     let (dy, dq) = dyq.split_at_mut(n * k);
-    for (col, dcol) in y.chunks_exact(n).zip(dy.chunks_exact_mut(n)).take(k) {
-        for (row, d) in jac.chunks_exact(n).zip(dcol.iter_mut()) {
-            *d = row.iter().zip(col).map(|(a, b)| a * b).sum();
+    // Small systems (Lorenz, Rössler) get a kernel unrolled for their dimension.
+    match n {
+        2 => product_fixed::<2>(k, jac, y, dy),
+        3 => product_fixed::<3>(k, jac, y, dy),
+        4 => product_fixed::<4>(k, jac, y, dy),
+        _ => {
+            for (col, dcol) in y.chunks_exact(n).zip(dy.chunks_exact_mut(n)).take(k) {
+                for (row, d) in jac.chunks_exact(n).zip(dcol.iter_mut()) {
+                    *d = dot(row, col);
+                }
+            }
         }
     }
     dq[0] = (0..n).map(|i| jac[i * n + i]).sum();
+}
+
+/// `dY = J Y` for a compile-time dimension `N` (same layout as [`tangent_rhs`]).
+#[inline]
+fn product_fixed<const N: usize>(k: usize, jac: &[f64], y: &[f64], dy: &mut [f64]) {
+    let mut j = [[0.0; N]; N];
+    for (row, src) in j.iter_mut().zip(jac.chunks_exact(N)) {
+        row.copy_from_slice(src);
+    }
+    for (col, dcol) in y.chunks_exact(N).zip(dy.chunks_exact_mut(N)).take(k) {
+        for (d, row) in dcol.iter_mut().zip(&j) {
+            let mut s = 0.0;
+            for l in 0..N {
+                s += row[l] * col[l];
+            }
+            *d = s;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -55,6 +55,7 @@ impl GenericRhs for Lorenz {
     fn state_names(&self) -> Vec<String> {
         ["x", "y", "z"].map(String::from).to_vec()
     }
+    #[inline]
     fn eval<T: Scalar>(&self, _t: f64, s: &[T], ds: &mut [T], _ws: &mut ()) -> Result<(), String> {
         let (x, y, z) = (s[0], s[1], s[2]);
         ds[0] = (y - x) * self.sigma;

@@ -1,0 +1,70 @@
+//! The two whole-run figures of issue 4, as functions a benchmark (`muav bench`) can time
+//! with exactly the settings the engine's module docs report numbers for.
+//!
+//! * [`lorenz_benchmark_run`] — `lyapunov_lorenz_ms`: Lorenz, full spectrum.
+//! * [`hold_benchmark_run`] — `lyapunov_hold_ms`: the `lyapunov-hold` closed loop, all 23
+//!   exponents.
+
+use super::{AdSystem, Lorenz, LyapunovOptions, Spectrum, lyapunov_spectrum};
+use crate::error::Result;
+
+/// Settings of [`lorenz_benchmark_run`]: a transient of 10 (the start `(1, 1, 1)` reaches the
+/// attractor within a few time units; 10 is ample), then T = 1000 averaged, QR every 0.01,
+/// covariant vectors on (the defaults), and `rtol = atol = 3e-8` on state and tangent
+/// vectors alike. That tolerance is what the literature check of `tests/lyapunov_engine.rs`
+/// needs for Liouville's identity: `|sum − trace| ≈ 5e-7 < 1e-6` (at 1e-6 it is 1.9e-5, at
+/// 1e-7 1.7e-6; the error is proportional to the tolerance because it is the systematic
+/// error of the Runge–Kutta stability function in the contracting direction).
+pub fn lorenz_benchmark_options() -> LyapunovOptions {
+    LyapunovOptions {
+        t_end: 1010.0,
+        transient: 10.0,
+        dt_qr: 0.01,
+        rtol: 3e-8,
+        atol: 3e-8,
+        ..LyapunovOptions::default()
+    }
+}
+
+/// `lyapunov_lorenz_ms`: the Lorenz spectrum with [`lorenz_benchmark_options`] from
+/// `(1, 1, 1)`, Jacobian by automatic differentiation. Gives about
+/// (0.90, 0.000, −14.57) with `|sum − trace| < 1e-6`. (The options are valid and the flow
+/// is bounded, so the `Err` case does not occur; it is kept so that nothing can panic.)
+pub fn lorenz_benchmark_run() -> Result<Spectrum> {
+    let lorenz = Lorenz::default();
+    lyapunov_spectrum(
+        &mut AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &lorenz_benchmark_options(),
+    )
+}
+
+/// Settings of [`hold_benchmark_run`]: 20 s from the hover equilibrium, no transient, QR
+/// every 0.01, all 23 exponents, covariant vectors on, the state at `rtol = atol = 1e-6`
+/// and the tangent vectors at `tangent_rtol = tangent_atol = 1e-3` (the convergence study
+/// in the engine's module docs: the exponents move by less than 0.15 % of the fastest one
+/// from the 1e-6 run, far below their finite-time bias at 20 s).
+pub fn hold_benchmark_options() -> LyapunovOptions {
+    LyapunovOptions {
+        t_end: 20.0,
+        transient: 0.0,
+        dt_qr: 0.01,
+        rtol: 1e-6,
+        atol: 1e-6,
+        tangent_rtol: Some(1e-3),
+        tangent_atol: Some(1e-3),
+        ..LyapunovOptions::default()
+    }
+}
+
+/// `lyapunov_hold_ms`: the spectrum of the `lyapunov-hold` scenario's closed loop
+/// (`builtin("lyapunov-hold")`, `closed_loop(None)`, [`AdSystem::new`], from
+/// `initial_state(initial_plant_state())`) with [`hold_benchmark_options`]. The hover is an
+/// equilibrium, so the exponents approach the real parts of the Jacobian's eigenvalues
+/// (`tests/lyapunov_hover.rs`).
+pub fn hold_benchmark_run() -> Result<Spectrum> {
+    let sc = crate::scenario::builtin("lyapunov-hold")?;
+    let sys = sc.closed_loop(None)?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    lyapunov_spectrum(&mut AdSystem::new(sys), &x0, &hold_benchmark_options())
+}
