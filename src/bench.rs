@@ -126,18 +126,40 @@ pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
             .unwrap();
         black_box(&dx);
     });
-    let mut run_ms = Vec::new();
-    for _ in 0..15 {
-        let s = Instant::now();
-        black_box(simulate(&sc, None, None)?);
-        run_ms.push(s.elapsed().as_secs_f64() * 1e3);
-    }
-    run_ms.sort_by(f64::total_cmp);
+    let run = median_ms(15, || simulate(&sc, None, None))?;
     Ok(vec![
         ("closed_loop_rhs_ns".into(), rhs),
+        ("scenario_trajectory_tracking_ms".into(), run),
+    ])
+}
+
+/// Median wall time in milliseconds of `runs` calls of `f`.
+fn median_ms<R>(
+    runs: usize,
+    mut f: impl FnMut() -> crate::error::Result<R>,
+) -> crate::error::Result<f64> {
+    let mut t = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let s = Instant::now();
+        black_box(f()?);
+        t.push(s.elapsed().as_secs_f64() * 1e3);
+    }
+    t.sort_by(f64::total_cmp);
+    Ok(t[t.len() / 2])
+}
+
+/// The Lyapunov figures: `lyapunov_lorenz_ms` (T = 1000, QR every 0.01) and
+/// `lyapunov_hold_ms` (20-s closed loop, all 23 exponents), with the settings of
+/// [`crate::lyapunov::lorenz_benchmark_run`] and [`crate::lyapunov::hold_benchmark_run`].
+pub fn lyapunov_figures() -> crate::error::Result<Vec<(String, f64)>> {
+    Ok(vec![
         (
-            "scenario_trajectory_tracking_ms".into(),
-            run_ms[run_ms.len() / 2],
+            "lyapunov_lorenz_ms".into(),
+            median_ms(5, crate::lyapunov::lorenz_benchmark_run)?,
+        ),
+        (
+            "lyapunov_hold_ms".into(),
+            median_ms(5, crate::lyapunov::hold_benchmark_run)?,
         ),
     ])
 }
@@ -146,5 +168,6 @@ pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
 pub fn all_figures() -> crate::error::Result<Vec<(String, f64)>> {
     let mut v = dynamics_figures();
     v.extend(closed_loop_figures()?);
+    v.extend(lyapunov_figures()?);
     Ok(v)
 }

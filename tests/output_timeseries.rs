@@ -151,7 +151,9 @@ fn non_finite_values_are_refused_naming_column_and_time() {
     let message = e.to_string();
     assert!(matches!(e, Error::Diverged(_)), "{e:?}");
     assert!(
-        message.contains("'theta'") && message.contains("not-a-number") && message.contains("t = 0.5"),
+        message.contains("'theta'")
+            && message.contains("not-a-number")
+            && message.contains("t = 0.5"),
         "{message}"
     );
     assert!(message.contains("nan.csv"), "{message}");

@@ -98,8 +98,8 @@ fn heatmap(
 ) -> Result<PathBuf> {
     let h = Heatmap {
         title: format!("maximal Lyapunov exponent over {xname} × {yname}"),
-        x_label: xname.to_string(),
-        y_label: yname.to_string(),
+        x_label: muav::lyapunov::sweep::parameter_label(xname),
+        y_label: muav::lyapunov::sweep::parameter_label(yname),
         value_label: "λ1 [1/s]".into(),
         x: xs,
         y: ys,
@@ -159,17 +159,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let (shard, shards) = parse_shard(&a.shard)?;
     let x = Axis::parse(&a.x, "--x")?;
     let y = Axis::parse(&a.y, "--y")?;
-    let options = muav::lyapunov::LyapunovOptions {
-        t_end: a.t_end,
-        transient: a.transient,
-        dt_qr: a.dt_qr,
-        k: Some(a.k),
-        rtol: 1e-6,
-        atol: 1e-9,
-        clv: false,
-        history_max: 2,
-        ..Default::default()
-    };
+    let options = muav::lyapunov::sweep::cell_options(a.t_end, a.transient, a.dt_qr, a.k);
     let sweep = Sweep {
         base,
         x: x.clone(),

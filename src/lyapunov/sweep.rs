@@ -38,6 +38,22 @@ pub const PARAMETERS: [(&str, &str); 9] = [
     ("wall_stiffness", "wall stiffness k_e (N/m)"),
 ];
 
+/// An axis label with the unit for a parameter name (the name itself if unknown).
+pub fn parameter_label(name: &str) -> String {
+    match name {
+        "amplitude" => "joint amplitude A [rad]".into(),
+        "frequency" => "joint frequency Ω [rad/s]".into(),
+        "arm_mass" => "arm mass m2 [kg]".into(),
+        "attitude_kp" => "attitude Kp [1/s²]".into(),
+        "attitude_kd" => "attitude Kd [1/s]".into(),
+        "joint_kp" => "joint Kp [N·m/rad]".into(),
+        "joint_kd" => "joint Kd [N·m·s/rad]".into(),
+        "position_kp" => "position Kp [1/s²]".into(),
+        "wall_stiffness" => "wall stiffness k_e [N/m]".into(),
+        other => other.into(),
+    }
+}
+
 /// The first joint's sine reference (made a sine if it is another signal).
 fn joint_sine<'a>(sc: &'a mut Scenario, name: &str) -> Result<&'a mut Signal> {
     match &mut sc.options.joint_reference {
@@ -109,6 +125,22 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
         }
     }
     Ok(())
+}
+
+/// The Lyapunov settings of one sweep cell: those of the vehicle spectra
+/// ([`super::hold_benchmark_options`]: state at 1e-6, tangent vectors at 1e-3, QR every
+/// `dt_qr`) for `k` exponents over `t_end`, without covariant vectors and with a minimal
+/// history (a map needs the exponents only).
+pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
+    LyapunovOptions {
+        t_end,
+        transient,
+        dt_qr,
+        k: Some(k),
+        clv: false,
+        history_max: 2,
+        ..super::hold_benchmark_options()
+    }
 }
 
 /// One axis of the grid: `count` values evenly spaced from `min` to `max`.

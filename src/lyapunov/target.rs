@@ -49,18 +49,15 @@ impl Target {
         }
     }
 
-    /// Default settings: for the vehicle the scenario's duration from t = 0 with no transient
-    /// (the paper's Figs. 3–6 start at hover), QR every 0.01 s, tolerances 1e-6/1e-9; for the
-    /// other systems [`LyapunovOptions::default`] (T = 1000 after a transient of 100).
+    /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
+    /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.01 s; state
+    /// at 1e-6, tangent vectors at 1e-3) over the scenario's duration; for the other systems
+    /// [`LyapunovOptions::default`] (T = 1000 after a transient of 100).
     pub fn default_options(&self) -> LyapunovOptions {
         match self {
             Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
                 t_end: s.t_end,
-                transient: 0.0,
-                dt_qr: 0.01,
-                rtol: 1e-6,
-                atol: 1e-9,
-                ..LyapunovOptions::default()
+                ..super::hold_benchmark_options()
             },
             _ => LyapunovOptions::default(),
         }
