@@ -9,19 +9,11 @@ use muav::dynamics::{
 use muav::model::Model;
 use std::hint::black_box;
 
-/// The same representative moving state and generalized force as `muav::bench`.
-fn sample(model: &Model) -> (Vec<f64>, Vec<f64>) {
-    let nv = model.nv();
-    let x = (0..2 * nv).map(|k| 0.1 + 0.05 * k as f64).collect();
-    let tau = (0..nv).map(|k| 0.2 - 0.03 * k as f64).collect();
-    (x, tau)
-}
-
 fn dynamics(c: &mut Criterion) {
     let m = Model::paper();
     let nv = m.nv();
     let n = m.n_state();
-    let (x, tau) = sample(&m);
+    let (x, tau) = muav::bench::sample(&m);
     let (q, nu) = x.split_at(nv);
     let mut ws = Workspace::<f64>::new(&m);
     let mut out = vec![0.0; nv];

@@ -24,8 +24,9 @@ pub fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut()) -> f64 {
     t[t.len() / 2]
 }
 
-/// A representative moving state of the default model and a generalized force.
-fn sample(model: &Model) -> (Vec<f64>, Vec<f64>) {
+/// A representative moving state of the default model and a generalized force (shared with
+/// the criterion benchmarks).
+pub fn sample(model: &Model) -> (Vec<f64>, Vec<f64>) {
     let nv = model.nv();
     let x: Vec<f64> = (0..2 * nv).map(|k| 0.1 + 0.05 * k as f64).collect();
     let tau: Vec<f64> = (0..nv).map(|k| 0.2 - 0.03 * k as f64).collect();

@@ -67,6 +67,18 @@ enum SweepCommand {
     },
 }
 
+/// The output directory (default ./out/sweep/), created.
+fn out_dir(out: &Option<PathBuf>) -> Result<PathBuf> {
+    let dir = out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    Ok(dir)
+}
+
 fn parse_shard(s: &Option<String>) -> Result<(usize, usize)> {
     match s {
         None => Ok((0, 1)),
@@ -170,14 +182,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let pb = bar(total as u64, "sweep");
     let cells = sweep.run(shard, shards, &|done, _| pb.set_position(done as u64))?;
     pb.finish_and_clear();
-    let dir = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
-        path: dir.display().to_string(),
-        source: e,
-    })?;
+    let dir = out_dir(&a.out)?;
     let file = if shards == 1 {
         dir.join("sweep.csv")
     } else {
@@ -265,13 +270,7 @@ fn merge(files: &[PathBuf], out: &Option<PathBuf>) -> Result<()> {
     }
     let (nx, ny) = dims.unwrap_or((0, 0));
     let grid = merge_shards(&rows, nx, ny)?;
-    let dir = out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::Io {
-        path: dir.display().to_string(),
-        source: e,
-    })?;
+    let dir = out_dir(out)?;
     let mut w = TimeSeriesWriter::create(dir.join("sweep.csv"), &header)?;
     for r in &grid {
         w.push(r)?;

@@ -3,7 +3,7 @@
 
 use muav::lyapunov::*;
 
-const LORENZ_FILE: &str = include_str!("fixtures/lyapunov/lorenz.ode");
+const LORENZ_FILE: &str = include_str!("../fixtures/lyapunov/lorenz.ode");
 
 #[test]
 fn lorenz_file_reproduces_the_built_in_system() {

@@ -2,9 +2,7 @@
 //! ABA vs CRBA + Cholesky, CRBA vs the mass matrix rebuilt from RNEA columns, RNEA inverting
 //! forward dynamics, kinetic energy, frame Jacobian vs finite differences, AD vs FD.
 
-mod common;
-
-use common::{Rng, random_state, random_tree};
+use crate::common::{Rng, random_state, random_tree};
 use muav::dynamics::*;
 use muav::model::Model;
 use muav::spatial::Vec3;

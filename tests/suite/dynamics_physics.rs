@@ -1,9 +1,7 @@
 //! Physics that follows from the equations: free fall, hover, the coupling wrench's
 //! consistency with forward dynamics (SPEC §3).
 
-mod common;
-
-use common::{Rng, random_state, random_tree};
+use crate::common::{Rng, random_state, random_tree};
 use muav::dynamics::*;
 use muav::model::Model;
 use muav::spatial::{Force, Motion, euler_zyx};

@@ -4,9 +4,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
-
-use common::{Rng, random_state};
+use crate::common::{Rng, random_state};
 use muav::dynamics::*;
 use muav::model::{Body, Frame, Joint, JointKind, Link, Model};
 use muav::spatial::{Transform, Vec3, euler_zyx};

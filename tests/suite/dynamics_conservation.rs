@@ -1,9 +1,7 @@
 //! Conservation laws of the passive vehicle, integrated with the project's Dormand–Prince:
 //! energy with gravity, linear and angular momentum without.
 
-mod common;
-
-use common::{Rng, random_tree};
+use crate::common::{Rng, random_tree};
 use muav::dynamics::{Workspace, crba, joint_transforms, state_derivative, velocities};
 use muav::model::Model;
 use muav::ode::{Dopri5, Options};

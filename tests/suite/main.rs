@@ -1,0 +1,28 @@
+//! The integration test suite in one binary (one link instead of twenty): physics
+//! cross-checks, scenario checks, file formats, the command line. The allocation-counting
+//! tests stay separate binaries because they install a global allocator.
+
+mod cli;
+mod common;
+mod dynamics_conservation;
+mod dynamics_crosscheck;
+mod dynamics_fast_paths;
+mod dynamics_physics;
+mod environment_wall;
+mod lyapunov_benchmark;
+mod lyapunov_engine;
+mod lyapunov_equations;
+mod lyapunov_hover;
+mod lyapunov_jacobian;
+mod model_file;
+mod model_roundtrip;
+mod model_urdf;
+mod ode_accuracy;
+mod ode_arenstorf;
+mod ode_events;
+mod ode_robustness;
+mod output_json;
+mod output_plots;
+mod output_timeseries;
+mod scenario_physics;
+mod vehicle_allocation;
