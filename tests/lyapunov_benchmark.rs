@@ -31,3 +31,35 @@ fn hold_benchmark_run_is_stable_and_complete() {
     );
     assert!((s.sum - s.trace_average).abs() < 2e-3 * s.trace_average.abs());
 }
+
+/// DOP853 meets the Liouville check at 1e-7 with about half the evaluations DOPRI5 needs
+/// for it at 3e-8 (the engine's module docs: 338 000 against 690 000).
+#[test]
+fn dop853_halves_the_work_at_equal_liouville_accuracy() {
+    let lorenz = Lorenz::default();
+    let run = |integrator, tol| {
+        let o = LyapunovOptions {
+            integrator,
+            rtol: tol,
+            atol: tol,
+            clv: false,
+            ..lorenz_benchmark_options()
+        };
+        lyapunov_spectrum(&mut AdSystem::new(lorenz), &lorenz.initial_state(), &o).unwrap()
+    };
+    let d5 = run(Integrator::Dopri5, 3e-8);
+    let d8 = run(Integrator::Dop853, 1e-7);
+    let trace = lorenz.trace();
+    println!(
+        "dopri5: {} evaluations, {:.1e}; dop853: {} evaluations, {:.1e}",
+        d5.rhs_evals,
+        (d5.sum - trace).abs(),
+        d8.rhs_evals,
+        (d8.sum - trace).abs()
+    );
+    assert!((d5.sum - trace).abs() < 1e-6 && (d8.sum - trace).abs() < 1e-6);
+    assert!((d8.rhs_evals as f64) < 0.6 * d5.rhs_evals as f64);
+    // At the same tolerance DOP853's Liouville error is smaller, not just its work.
+    let d8_tight = run(Integrator::Dop853, 3e-8);
+    assert!((d8_tight.sum - trace).abs() < 0.5 * (d5.sum - trace).abs());
+}

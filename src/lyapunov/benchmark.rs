@@ -5,30 +5,33 @@
 //! * [`hold_benchmark_run`] — `lyapunov_hold_ms`: the `lyapunov-hold` closed loop, all 23
 //!   exponents.
 
-use super::{AdSystem, Lorenz, LyapunovOptions, Spectrum, lyapunov_spectrum};
+use super::{AdSystem, Integrator, Lorenz, LyapunovOptions, Spectrum, lyapunov_spectrum};
 use crate::error::Result;
 
 /// Settings of [`lorenz_benchmark_run`]: a transient of 10 (the start `(1, 1, 1)` reaches the
 /// attractor within a few time units; 10 is ample), then T = 1000 averaged, QR every 0.01,
-/// covariant vectors on (the defaults), and `rtol = atol = 3e-8` on state and tangent
-/// vectors alike. That tolerance is what the literature check of `tests/lyapunov_engine.rs`
-/// needs for Liouville's identity: `|sum − trace| ≈ 5e-7 < 1e-6` (at 1e-6 it is 1.9e-5, at
-/// 1e-7 1.7e-6; the error is proportional to the tolerance because it is the systematic
-/// error of the Runge–Kutta stability function in the contracting direction).
+/// covariant vectors on (the defaults), the DOP853 integrator and `rtol = atol = 1e-7` on
+/// state and tangent vectors alike. That tolerance is what the literature check of
+/// `tests/lyapunov_engine.rs` needs for Liouville's identity, with margin: `|sum − trace| ≈
+/// 3e-7 < 1e-6` (8.7e-7 at 3e-7, 2.8e-6 at 1e-6: the error is proportional to the
+/// tolerance because it is the systematic error of the Runge–Kutta stability function in
+/// the contracting direction). About 338 000 evaluations, half of DOPRI5's 690 000 at its
+/// required 3e-8 (the engine's module docs have the comparison).
 pub fn lorenz_benchmark_options() -> LyapunovOptions {
     LyapunovOptions {
         t_end: 1010.0,
         transient: 10.0,
         dt_qr: 0.01,
-        rtol: 3e-8,
-        atol: 3e-8,
+        rtol: 1e-7,
+        atol: 1e-7,
+        integrator: Integrator::Dop853,
         ..LyapunovOptions::default()
     }
 }
 
 /// `lyapunov_lorenz_ms`: the Lorenz spectrum with [`lorenz_benchmark_options`] from
 /// `(1, 1, 1)`, Jacobian by automatic differentiation. Gives about
-/// (0.90, 0.000, −14.57) with `|sum − trace| < 1e-6`. (The options are valid and the flow
+/// (0.91, 0.000, −14.58) with `|sum − trace| ≈ 3e-7`. (The options are valid and the flow
 /// is bounded, so the `Err` case does not occur; it is kept so that nothing can panic.)
 pub fn lorenz_benchmark_run() -> Result<Spectrum> {
     let lorenz = Lorenz::default();

@@ -1,7 +1,7 @@
 //! The Benettin/QR spectrum engine (SPEC §7; paper Sec. 3, eq. (6) made rigorous).
 //!
 //! The augmented system `[x; Y; q]` (see [`variational`](super::variational)) is integrated
-//! with the project's Dormand–Prince 5(4) integrator, `Y` started orthonormal (fixed
+//! with the project's Dormand–Prince 5(4) or 8(5,3) integrator (see **Integrator** below), `Y` started orthonormal (fixed
 //! pseudo-random columns). At every QR point `t_i = t0 + i Δt` the tangent vectors are factored,
 //! `Y = Q R`, and after the transient the `ln R_jj` are accumulated; the exponents are the sums
 //! divided by the elapsed averaging time, `λ_j = Σ ln R_jj / (t_N − t_{N_tr})`. The QR points
@@ -44,6 +44,40 @@
 //! direction, proportional to the tolerance (1.9e-5 at 1e-6, 1.7e-6 at 1e-7, 5e-7 at
 //! 3e-8, 690 000 evaluations for T = 1000).
 //!
+//! **Integrator** ([`LyapunovOptions::integrator`]). Because that Liouville error is
+//! proportional to the tolerance, tight tolerances are needed, and there the 8th-order
+//! DOP853 wins. Lorenz, T = 1000 after a transient of 10, QR every 0.01, covariant vectors
+//! on (medians of 3–5 runs on the shared, loaded 2-core machine, load average ≈ 4):
+//!
+//! | integrator, control          | tol  | evaluations | acc / rej      | ms  | λ1, λ2, λ3              | \|sum − trace\| |
+//! |------------------------------|------|-------------|----------------|-----|-------------------------|---------|
+//! | DOPRI5                       | 3e-8 | 690 542     | 109 981 / 3 921 | 104 | 0.9070, 0.0008, −14.5745 | 5.1e-7 |
+//! | DOP853, dop853's control     | 1e-7 | 351 826     | 21 426 / 5 235 | 53  | 0.9056, 0.0005, −14.5728 | 5.1e-7 |
+//! | DOP853, dopri5's control     | 1e-6 | 279 679     | 18 805 / 1 568 | 47  | 0.9087, 0.0003, −14.5757 | 2.8e-6 |
+//! | DOP853, dopri5's control     | 3e-7 | 307 487     | 21 578 / 1 049 | 42  | 0.9156, −0.0004, −14.5819 | 8.7e-7 |
+//! | DOP853, dopri5's control     | 1e-7 | 338 120     | 24 451 / 672   | 38  | 0.9127, −0.0003, −14.5791 | 3.2e-7 |
+//! | DOP853, dopri5's control     | 5e-8 | 360 240     | 26 376 / 554   | 54  | 0.8995, 0.0005, −14.5666 | 1.5e-7 |
+//! | DOP853, dopri5's control     | 3e-8 | 381 780     | 28 131 / 575   | 51  | 0.9108, 0.0003, −14.5778 | 8.5e-8 |
+//!
+//! The DOP853 Liouville error is also proportional to the tolerance, but about 5 times
+//! smaller at equal tolerance, so `|sum − trace| < 1e-6` needs 3e-7 (1e-7 with margin)
+//! instead of 3e-8: half the evaluations, 2.5 times less time. `dop853`'s own control
+//! parameters (β = 0, step ratio in [0.333, 6]) reject a quarter of the steps here —
+//! the run restarts at every renormalisation (about every 0.14 time units, the decay
+//! of the λ3 direction by e^2), and the unstabilised controller oscillates — so the
+//! engine runs DOP853 with `dopri5`'s PI control (β = 0.04, [0.2, 10]): 672 rejections
+//! and 4 % fewer evaluations. The spread of λ1 between these runs (0.8995–0.9156) is the
+//! statistical spread of a T = 1000 average over different (chaotically diverging)
+//! numerical trajectories, not integration error. Of the 338 120 evaluations, 12 per
+//! accepted step are the method's; the rest are the restarts (one evaluation each, no
+//! FSAL across a renormalisation) and the dense-output stages, which DOP853 computes
+//! only for the steps that contain a factored QR point ([`Observer::dense_needed`](crate::ode::Observer::dense_needed) of
+//! the tracker). The ≤ 20 ms goal is not reached: at about 110 ns per evaluation (f, J by
+//! AD, the tangent product and the 12-stage arithmetic on 13 components) 338 000
+//! evaluations cost ~38 ms. DOPRI5 stays the default ([`Integrator::Dopri5`]): for the
+//! stiff vehicle loops with loose tangent tolerances (1e-3) the 5th-order method is the
+//! cheaper one; the reference systems (Lorenz, Rössler) default to DOP853.
+//!
 //! **Where the time goes** (issue 4; [`lorenz_benchmark_run`](super::lorenz_benchmark_run),
 //! [`hold_benchmark_run`](super::hold_benchmark_run)). QR points are factored only where
 //! their factors are used (see [`tracker`](super::tracker)); the tangent product and
@@ -56,12 +90,12 @@
 //! not the engine, bound that run.
 //!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
-//! are allocated once per run, and the integrator's own buffers once in `Dopri5::new`.
+//! are allocated once per run, and the integrator's own buffers once in `Integrator::new`.
 //! The variational right-hand side calls `rhs_and_jacobian` once per stage.
 
 use super::clv::{ClvRecorder, SplitMix};
 use super::finite_difference::FiniteDifference;
-use super::options::{JacobianMethod, LyapunovOptions};
+use super::options::{Integrator, JacobianMethod, LyapunovOptions};
 use super::qr::gram_schmidt;
 use super::spectrum::{
     Attribution, AttributionMethod, Spectrum, StateWeight, kaplan_yorke_dimension,
@@ -70,7 +104,7 @@ use super::system::DynamicalSystem;
 use super::tracker::{Schedule, Tracker};
 use super::variational::{augmented_dim, tangent_rhs};
 use crate::error::{Error, Result};
-use crate::ode::{Dopri5, OdeError, Options, Tolerance};
+use crate::ode::{Dop853, Dopri5, Integrator as Solver, Method, OdeError, Options, Rhs, Tolerance};
 
 /// The Lyapunov spectrum of `system` along the trajectory from `x0` (SPEC §7).
 pub fn lyapunov_spectrum<S: DynamicalSystem + ?Sized>(
@@ -159,15 +193,12 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
             Tolerance::PerComponent(v)
         }
     };
-    let mut dopri = Dopri5::new(
-        dim,
-        Options {
-            rtol: tolerance(options.rtol, options.tangent_rtol),
-            atol: tolerance(options.atol, options.tangent_atol),
-            max_steps: options.max_steps,
-            ..Options::default()
-        },
-    );
+    let ode_options = Options {
+        rtol: tolerance(options.rtol, options.tangent_rtol),
+        atol: tolerance(options.atol, options.tangent_atol),
+        max_steps: options.max_steps,
+        ..Options::default()
+    };
     let method = options.jacobian;
     let mut rhs = |t: f64, z: &[f64], dz: &mut [f64]| -> std::result::Result<(), String> {
         let (x, yq) = z.split_at(n);
@@ -184,23 +215,36 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     };
 
     tracker.report(0.0);
-    // Two legs, each ending exactly on a QR point: the transient, then the averaging window.
-    let mut t = options.t0;
-    for leg_end in [schedule.time(transient), options.t_end] {
-        while t < leg_end {
-            let outcome = dopri
-                .integrate(&mut rhs, t, &mut z, leg_end, &mut [], &mut tracker)
-                .map_err(|e| integration_error(e, n))?;
-            if let Some(e) = tracker.error.take() {
-                return Err(e);
-            }
-            t = outcome.t;
-            dopri.set_initial_step(Some(dopri.last_step_size()));
-            if t < options.t_end {
-                tracker.renormalise(&mut z, t)?;
-            }
+    let legs = [schedule.time(transient), options.t_end];
+    let stats = match options.integrator {
+        Integrator::Dopri5 => {
+            let mut solver = Dopri5::new(dim, ode_options);
+            run_legs(
+                &mut solver,
+                &mut rhs,
+                &mut z,
+                &mut tracker,
+                options.t0,
+                legs,
+                n,
+            )?;
+            solver.stats()
         }
-    }
+        Integrator::Dop853 => {
+            // dopri5's PI control parameters, not dop853's: see the module docs.
+            let mut solver = Dop853::new(dim, ode_options);
+            run_legs(
+                &mut solver,
+                &mut rhs,
+                &mut z,
+                &mut tracker,
+                options.t0,
+                legs,
+                n,
+            )?;
+            solver.stats()
+        }
+    };
     tracker.report(1.0);
 
     let averaging_time = options.t_end - schedule.time(transient);
@@ -233,7 +277,6 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         .iter()
         .map(|&j| attribution_of(raw[j], &weights[j * n..(j + 1) * n], &names))
         .collect();
-    let stats = dopri.stats();
     Ok(Spectrum {
         sum: exponents.iter().sum(),
         trace_average: trace_sum / averaging_time,
@@ -249,6 +292,38 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         steps_rejected: stats.rejected,
         rhs_evals: stats.rhs_evals,
     })
+}
+
+/// Integrates the augmented state `z` from `t0` over two legs, each ending exactly on a QR
+/// point (the transient, then the averaging window), restarting wherever the tracker asks
+/// for a renormalisation (after the last one, at the end of the run, none is done).
+fn run_legs<M: Method>(
+    solver: &mut Solver<M>,
+    rhs: &mut impl Rhs,
+    z: &mut [f64],
+    tracker: &mut Tracker,
+    t0: f64,
+    legs: [f64; 2],
+    n: usize,
+) -> Result<()> {
+    let t_end = legs[1];
+    let mut t = t0;
+    for leg_end in legs {
+        while t < leg_end {
+            let outcome = solver
+                .integrate(rhs, t, z, leg_end, &mut [], tracker)
+                .map_err(|e| integration_error(e, n))?;
+            if let Some(e) = tracker.error.take() {
+                return Err(e);
+            }
+            t = outcome.t;
+            solver.set_initial_step(Some(solver.last_step_size()));
+            if t < t_end {
+                tracker.renormalise(z, t)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Fills the `n × k` column-major `y` with fixed pseudo-random orthonormal columns. A generic

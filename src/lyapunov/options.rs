@@ -15,6 +15,21 @@ pub enum JacobianMethod {
     FiniteDifference,
 }
 
+/// The Runge–Kutta integrator of the augmented (state + tangent) system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Dormand–Prince 5(4), [`Dopri5`](crate::ode::Dopri5) with `dopri5`'s control
+    /// parameters (the default: cheapest for loose tolerances and stiff closed loops).
+    #[default]
+    Dopri5,
+    /// Dormand–Prince 8(5,3), [`Dop853`](crate::ode::Dop853), run with `dopri5`'s PI
+    /// control parameters (fewer rejections on the restarted runs of the engine): half the
+    /// evaluations at tight tolerances (see the engine's module docs for the Lorenz
+    /// measurements).
+    Dop853,
+}
+
 /// Settings of [`lyapunov_spectrum`](super::lyapunov_spectrum).
 ///
 /// The run integrates from `t0` to `t_end`, re-orthonormalising every `dt_qr`; the QR steps
@@ -58,6 +73,8 @@ pub struct LyapunovOptions {
     pub control_tangent_error: bool,
     /// Source of the Jacobian (default [`JacobianMethod::Ad`]).
     pub jacobian: JacobianMethod,
+    /// Integrator of the augmented system (default [`Integrator::Dopri5`]).
+    pub integrator: Integrator,
     /// Attribute the exponents through covariant Lyapunov vectors (Ginelli's method,
     /// default `true`) instead of the Gram–Schmidt vectors.
     pub clv: bool,
@@ -89,6 +106,7 @@ impl Default for LyapunovOptions {
             tangent_atol: None,
             control_tangent_error: true,
             jacobian: JacobianMethod::Ad,
+            integrator: Integrator::Dopri5,
             clv: true,
             clv_steps: 2000,
             clv_convergence_steps: 1000,

@@ -51,7 +51,8 @@ impl Target {
 
     /// Default settings: for the vehicle the scenario's duration from t = 0 with no transient
     /// (the paper's Figs. 3–6 start at hover), QR every 0.01 s, tolerances 1e-6/1e-9; for the
-    /// other systems [`LyapunovOptions::default`] (T = 1000 after a transient of 100).
+    /// other systems [`LyapunovOptions::default`] (T = 1000 after a transient of 100) with the
+    /// DOP853 integrator.
     pub fn default_options(&self) -> LyapunovOptions {
         match self {
             Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
@@ -62,7 +63,12 @@ impl Target {
                 atol: 1e-9,
                 ..LyapunovOptions::default()
             },
-            _ => LyapunovOptions::default(),
+            // The smooth reference systems at the default 1e-8: DOP853 needs about half
+            // DOPRI5's evaluations there (see the engine's module docs).
+            _ => LyapunovOptions {
+                integrator: super::Integrator::Dop853,
+                ..LyapunovOptions::default()
+            },
         }
     }
 

@@ -239,6 +239,15 @@ impl<'p> Tracker<'p> {
 }
 
 impl Observer for Tracker<'_> {
+    /// Dense output is needed only for a factored QR point strictly inside the step (one at
+    /// the step end uses the step's end state): with lazy QR points that is a minority of
+    /// steps, which spares DOP853 its three dense-output stages on the others.
+    fn dense_needed(&mut self, _t_old: f64, t_new: f64) -> bool {
+        (self.next..=self.schedule.total)
+            .take_while(|&i| self.schedule.time(i) < t_new)
+            .any(|i| self.needed(i))
+    }
+
     fn step(&mut self, step: &StepView) -> Control {
         while self.next <= self.schedule.total {
             let i = self.next;

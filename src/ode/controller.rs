@@ -1,6 +1,8 @@
-//! Hairer's step-size control for DOPRI5 (Hairer I, Sec. II.4, eqs. (4.11)–(4.13), and
-//! the PI / "Lund" stabilisation of Sec. IV.2 used by `dopri5`), and the initial step-size
-//! guess `hinit` (Sec. II.4, "Starting step size").
+//! Hairer's step-size control for DOPRI5 and DOP853 (Hairer I, Sec. II.4, eqs.
+//! (4.11)–(4.13), and the PI / "Lund" stabilisation of Sec. IV.2 used by `dopri5` and
+//! `dop853`), and the initial step-size guess `hinit` (Sec. II.4, "Starting step size").
+//! The two codes differ only in the exponent of the controller (`expo1`) and the order in
+//! `hinit`, which the method supplies.
 
 use super::options::Options;
 
@@ -11,6 +13,13 @@ pub(crate) const UROUND: f64 = 2.3e-16;
 /// positive normal number so that quotients stay defined.
 fn scale(sk: f64) -> f64 {
     if sk == 0.0 { f64::MIN_POSITIVE } else { sk }
+}
+
+/// The error scale `sk_i = atol_i + rtol_i max(|y0_i|, |y1_i|)` of component `i` (Hairer I,
+/// eq. (4.11)), never 0.
+#[inline]
+pub(crate) fn error_scale(i: usize, y0: &[f64], y1: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+    scale(atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs()))
 }
 
 /// Scaled RMS norm `sqrt(mean((v_i / sk_i)^2))`, `sk_i = atol_i + rtol_i max(|y0_i|, |y1_i|)`
@@ -25,16 +34,17 @@ pub(crate) fn scaled_norm<I: Iterator<Item = f64>>(
 ) -> f64 {
     let mut sum = 0.0;
     for (i, vi) in v.enumerate() {
-        let sk = scale(atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs()));
+        let sk = error_scale(i, y0, y1, rtol, atol);
         sum += (vi / sk) * (vi / sk);
     }
     (sum / y0.len() as f64).sqrt()
 }
 
-/// The PI step-size controller of `dopri5`: with `err` the scaled error of a step of size
-/// `h`, `fac = err^(1/5 - 0.75 beta) / err_old^beta / safety`, clipped to
+/// The PI step-size controller of `dopri5` / `dop853`: with `err` the scaled error of a step
+/// of size `h`, `fac = err^expo1 / err_old^beta / safety` (`expo1 = 1/5 - 0.75 beta` in
+/// `dopri5`, `1/8 - 0.2 beta` in `dop853`), clipped to
 /// `[1/fac_max, 1/fac_min]`, and `h_new = h / fac`; after a rejection the rejected step is
-/// retried with `h / min(1/fac_min, err^(1/5 - 0.75 beta) / safety)` and the step following
+/// retried with `h / min(1/fac_min, err^expo1 / safety)` and the step following
 /// it may not grow.
 #[derive(Debug, Clone)]
 pub(crate) struct Controller {
@@ -52,10 +62,10 @@ pub(crate) struct Controller {
 }
 
 impl Controller {
-    /// A fresh controller (`err_old = 1e-4`, as `dopri5`).
-    pub(crate) fn new(o: &Options) -> Self {
+    /// A fresh controller (`err_old = 1e-4`, as `dopri5`) with the error exponent `expo1`.
+    pub(crate) fn new(o: &Options, expo1: f64) -> Self {
         Controller {
-            expo1: 0.2 - o.beta * 0.75,
+            expo1,
             beta: o.beta,
             safety: o.safety,
             facc1: 1.0 / o.fac_min,
@@ -125,8 +135,9 @@ pub(crate) fn hinit_trial(inp: &HinitInput) -> (f64, f64) {
 }
 
 /// Second half of `hinit`: from `f1 = f(t0 + h, y0 + h f0)` estimate the second derivative
-/// and choose `h` with `h^5 max(||f0||, ||y''||) = 0.01`, then `min(100 |h|, that, h_max)`.
-pub(crate) fn hinit_final(inp: &HinitInput, h: f64, dnf: f64, f1: &[f64]) -> f64 {
+/// and choose `h` with `h^order max(||f0||, ||y''||) = 0.01` (`order` 5 in `dopri5`, 8 in
+/// `dop853`), then `min(100 |h|, that, h_max)`.
+pub(crate) fn hinit_final(inp: &HinitInput, h: f64, dnf: f64, f1: &[f64], order: f64) -> f64 {
     let mut der2 = 0.0;
     for (i, f1i) in f1.iter().enumerate() {
         let sk = scale(inp.atol[i] + inp.rtol[i] * inp.y0[i].abs());
@@ -137,7 +148,7 @@ pub(crate) fn hinit_final(inp: &HinitInput, h: f64, dnf: f64, f1: &[f64]) -> f64
     let h1 = if der12 <= 1e-15 {
         1.0e-6_f64.max(h.abs() * 1e-3)
     } else {
-        (0.01 / der12).powf(1.0 / 5.0)
+        (0.01 / der12).powf(1.0 / order)
     };
     let h = (100.0 * h.abs()).min(h1).min(inp.h_max);
     // Degenerate scales (a zero tolerance at a zero component) can make the guess 0 or
@@ -156,7 +167,7 @@ mod tests {
 
     #[test]
     fn controller_bounds_and_rejection_rule() {
-        let mut c = Controller::new(&Options::default());
+        let mut c = Controller::new(&Options::default(), 0.2 - 0.04 * 0.75);
         // Zero error: maximal growth fac_max.
         let h = c.accept(0.0, 1.0);
         assert!((h - 10.0).abs() < 1e-12);

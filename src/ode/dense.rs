@@ -1,54 +1,75 @@
-//! Hairer's continuous extension of DOPRI5 (the `contd5` interpolant), Hairer I,
-//! Sec. II.6, eq. (6.12) with Shampine's (1986) fifth coefficient.
+//! Dense output of the Dormand–Prince integrators: Hairer's continuous extensions of DOPRI5
+//! (`contd5`, Hairer I, Sec. II.6, eq. (6.12) with Shampine's (1986) fifth coefficient) and
+//! of DOP853 (`contd8`, Sec. II.10, "Dense output"), which share one nested form.
 //!
-//! For a step from `t_old` with size `h`, `theta = (t - t_old) / h` and `theta1 = 1 - theta`,
+//! For a step from `t_old` with size `h`, `θ = (t - t_old) / h` and `θ1 = 1 - θ`,
 //!
 //! ```text
-//! u(theta) = r1 + theta (r2 + theta1 (r3 + theta (r4 + theta1 r5)))
-//! r1 = y0,  r2 = y1 - y0,  r3 = h k1 - r2,  r4 = r2 - h k7 - r3,
-//! r5 = h (d1 k1 + d3 k3 + d4 k4 + d5 k5 + d6 k6 + d7 k7),
+//! u(θ) = r1 + θ (r2 + θ1 (r3 + θ (r4 + θ1 (r5 + θ (r6 + θ1 (r7 + θ r8))))))
+//! r1 = y0,  r2 = y1 - y0,  r3 = h f0 - r2,  r4 = r2 - h f1 - r3,
 //! ```
 //!
-//! a polynomial of degree 4 in `theta` that interpolates `y0`, `y1` and the derivatives
-//! `k1 = f(t_old, y0)`, `k7 = f(t_old + h, y1)` at both ends and is of order 4 inside.
+//! with `f0 = f(t_old, y0)` and `f1 = f(t_old + h, y1)`. The first four coefficients alone
+//! are the cubic Hermite interpolant of `y0, y1, f0, f1`; every further coefficient is
+//! multiplied by `θ² θ1²`, so it keeps the Hermite data at both ends. DOPRI5 adds `r5`
+//! (degree 4, order 4), DOP853 `r5..r8` (degree 7, order 7); both `r_j` (`j ≥ 5`) are
+//! `h Σ d_ji k_i` over the stage derivatives, computed by the method's stages.
 
-use super::tableau::{D1, D3, D4, D5, D6, D7};
-
-/// The five coefficient vectors of the interpolant of the last accepted step.
+/// The coefficient vectors of the interpolant of the last accepted step.
 #[derive(Debug, Clone)]
-pub(crate) struct Dense {
-    r: [Vec<f64>; 5],
+pub struct Dense {
+    /// `r1..r_terms` (storage for the largest number of terms of the method).
+    r: Vec<Vec<f64>>,
+    /// Number of coefficients in use (4: Hermite, 5: `contd5`, 8: `contd8`).
+    terms: usize,
     t_old: f64,
     h: f64,
 }
 
 impl Dense {
-    /// Storage for a system of dimension `dim`.
-    pub(crate) fn new(dim: usize) -> Self {
+    /// Storage for a system of dimension `dim` and at most `max_terms` (≥ 4) coefficients.
+    pub(crate) fn new(dim: usize, max_terms: usize) -> Self {
         Dense {
-            r: std::array::from_fn(|_| vec![0.0; dim]),
+            r: (0..max_terms.max(4)).map(|_| vec![0.0; dim]).collect(),
+            terms: 4,
             t_old: 0.0,
             h: 1.0,
         }
     }
 
-    /// Builds the interpolant of the step `t_old -> t_old + h`, `y0 -> y1`, from the seven
-    /// stage derivatives `k` (the seventh is `f(t_old + h, y1)`).
-    pub(crate) fn build(&mut self, t_old: f64, h: f64, y0: &[f64], y1: &[f64], k: &[Vec<f64>; 7]) {
+    /// Sets the cubic Hermite part `r1..r4` of the step `t_old -> t_old + h`, `y0 -> y1`,
+    /// with the derivatives `f0` at the start and `f1` at the end, and uses only it.
+    pub(crate) fn hermite(
+        &mut self,
+        t_old: f64,
+        h: f64,
+        y0: &[f64],
+        y1: &[f64],
+        f0: &[f64],
+        f1: &[f64],
+    ) {
         self.t_old = t_old;
         self.h = h;
-        let [k1, _, k3, k4, k5, k6, k7] = k;
-        let [r1, r2, r3, r4, r5] = &mut self.r;
+        self.terms = 4;
+        // `new` allocates at least four coefficients.
+        let [r1, r2, r3, r4, ..] = &mut self.r[..] else {
+            return;
+        };
         for i in 0..y0.len() {
             let ydiff = y1[i] - y0[i];
-            let bspl = h * k1[i] - ydiff;
+            let bspl = h * f0[i] - ydiff;
             r1[i] = y0[i];
             r2[i] = ydiff;
             r3[i] = bspl;
-            r4[i] = -h * k7[i] + ydiff - bspl;
-            r5[i] =
-                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            r4[i] = ydiff - h * f1[i] - bspl;
         }
+    }
+
+    /// The higher coefficients `r5..r_terms`, to be filled by the method after
+    /// [`Dense::hermite`]; the interpolant then uses `terms` coefficients.
+    pub(crate) fn higher_mut(&mut self, terms: usize) -> &mut [Vec<f64>] {
+        self.terms = terms.clamp(4, self.r.len());
+        &mut self.r[4..self.terms]
     }
 
     /// Dimension of the system.
@@ -61,6 +82,24 @@ impl Dense {
         (self.t_old, self.h)
     }
 
+    /// Polynomial degree of the interpolant in use (3: Hermite, 4: `contd5`, 7: `contd8`).
+    pub(crate) fn degree(&self) -> usize {
+        self.terms - 1
+    }
+
+    /// The nested form at component `i`: `r_j + f_j (...)` from the innermost term out,
+    /// with `f_j = θ` for even `j` (0-based) and `θ1` for odd `j`.
+    #[inline]
+    fn nested(&self, i: usize, th: f64, th1: f64) -> f64 {
+        let r = &self.r[..self.terms];
+        let mut acc = r[self.terms - 1][i];
+        for j in (0..self.terms - 1).rev() {
+            let f = if j % 2 == 0 { th } else { th1 };
+            acc = r[j][i] + f * acc;
+        }
+        acc
+    }
+
     fn thetas(&self, t: f64) -> (f64, f64) {
         let theta = (t - self.t_old) / self.h;
         (theta, 1.0 - theta)
@@ -69,17 +108,15 @@ impl Dense {
     /// Interpolated state at `t` into `out` (the first `min(out.len(), dim)` components).
     pub(crate) fn eval(&self, t: f64, out: &mut [f64]) {
         let (th, th1) = self.thetas(t);
-        let [r1, r2, r3, r4, r5] = &self.r;
-        for (i, o) in out.iter_mut().enumerate().take(r1.len()) {
-            *o = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
+        for (i, o) in out.iter_mut().enumerate().take(self.dim()) {
+            *o = self.nested(i, th, th1);
         }
     }
 
     /// Interpolated component `i` at `t`, or `None` if `i >= dim`.
     pub(crate) fn eval_component(&self, i: usize, t: f64) -> Option<f64> {
         let (th, th1) = self.thetas(t);
-        let [r1, r2, r3, r4, r5] = &self.r;
-        Some(*r1.get(i)? + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i]))))
+        (i < self.dim()).then(|| self.nested(i, th, th1))
     }
 }
 
@@ -87,19 +124,41 @@ impl Dense {
 mod tests {
     use super::*;
 
-    /// For y' = 1 (all stages equal) the interpolant is exactly linear.
+    /// For y' = 1 the Hermite part is exactly linear, and zero higher terms keep it so.
     #[test]
     fn linear_solution_is_reproduced() {
-        let k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![1.0]);
-        let mut d = Dense::new(1);
-        d.build(2.0, 0.5, &[3.0], &[3.5], &k);
-        for j in 0..=10 {
-            let t = 2.0 + 0.05 * j as f64;
-            assert!((d.eval_component(0, t).unwrap() - (3.0 + (t - 2.0))).abs() < 1e-15);
+        let one = [1.0];
+        let mut d = Dense::new(1, 8);
+        d.hermite(2.0, 0.5, &[3.0], &[3.5], &one, &one);
+        for terms in [4, 5, 8] {
+            d.higher_mut(terms).iter_mut().for_each(|r| r[0] = 0.0);
+            assert_eq!(d.degree(), terms - 1);
+            for j in 0..=10 {
+                let t = 2.0 + 0.05 * j as f64;
+                assert!((d.eval_component(0, t).unwrap() - (3.0 + (t - 2.0))).abs() < 1e-15);
+            }
         }
         assert_eq!(d.eval_component(1, 2.0), None);
         let mut out = [0.0];
         d.eval(2.0, &mut out);
         assert_eq!(out[0], 3.0);
+    }
+
+    /// The nested form with all eight coefficients equals its expanded sum.
+    #[test]
+    fn nested_form_matches_expansion() {
+        let mut d = Dense::new(1, 8);
+        d.hermite(0.0, 1.0, &[0.0], &[0.0], &[0.0], &[0.0]);
+        let c = [0.3, -1.1, 0.7, 2.0, -0.4, 0.9, 1.3, -0.6];
+        d.r.iter_mut().zip(c).for_each(|(r, c)| r[0] = c);
+        d.higher_mut(8);
+        let (th, th1) = (0.37, 0.63);
+        let mut sum = 0.0;
+        let mut prod = 1.0;
+        for (j, cj) in c.iter().enumerate() {
+            sum += cj * prod;
+            prod *= if j % 2 == 0 { th } else { th1 };
+        }
+        assert!((d.eval_component(0, 0.37).unwrap() - sum).abs() < 1e-15);
     }
 }

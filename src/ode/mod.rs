@@ -85,9 +85,12 @@
 
 mod controller;
 mod dense;
+pub mod dop853;
 mod dopri5;
 mod error;
 pub mod events;
+mod integrator;
+mod method;
 mod observer;
 mod options;
 mod rhs;
@@ -96,9 +99,12 @@ mod stages;
 mod stats;
 pub mod tableau;
 
-pub use dopri5::{Dopri5, Outcome, StopReason};
+pub use dop853::Dop853;
+pub use dopri5::Dopri5;
 pub use error::OdeError;
 pub use events::{Direction, Event, EventAction};
+pub use integrator::{Integrator, Outcome, StopReason};
+pub use method::Method;
 pub use observer::{Control, Observer, StepView};
 pub use options::{Options, Tolerance};
 pub use rhs::Rhs;

@@ -1,5 +1,6 @@
-//! Tolerances and step-size control parameters of [`Dopri5`](super::Dopri5), with the
-//! defaults of Hairer's `dopri5` code.
+//! Tolerances and step-size control parameters of [`Dopri5`](super::Dopri5) and
+//! [`Dop853`](super::Dop853), with the defaults of Hairer's `dopri5` code (and `dop853`'s
+//! through [`Options::with_dop853_control`]).
 
 /// A relative or absolute error tolerance: one value for every component, or one per component.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +100,20 @@ impl Options {
             rtol: Tolerance::Scalar(tol),
             atol: Tolerance::Scalar(tol),
             ..Options::default()
+        }
+    }
+
+    /// These options with the step-size control parameters of Hairer's `dop853` (its
+    /// defaults `WORK(2..5)`: `safety = 0.9`, `fac_min = 0.333`, `fac_max = 6`, `beta = 0`),
+    /// the rest unchanged. [`Options::default`] has `dopri5`'s; either set works with
+    /// either integrator.
+    pub fn with_dop853_control(self) -> Self {
+        Options {
+            safety: 0.9,
+            fac_min: 0.333,
+            fac_max: 6.0,
+            beta: 0.0,
+            ..self
         }
     }
 

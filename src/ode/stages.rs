@@ -1,8 +1,10 @@
-//! One Dormand–Prince 5(4) step: the stage vectors (allocated once) and their evaluation
+//! One Dormand–Prince 5(4) step (and the shared right-hand-side evaluation): the stage vectors (allocated once) and their evaluation
 //! in the order and arithmetic of Hairer's `dopri5` (Hairer I, Sec. II.5, Table 5.2).
 
 use super::controller::scaled_norm;
+use super::dense::Dense;
 use super::error::OdeError;
+use super::method::Method;
 use super::rhs::Rhs;
 use super::stats::Stats;
 use super::tableau::*;
@@ -31,29 +33,41 @@ pub(crate) fn eval_rhs(
     }
 }
 
-/// Stage derivatives `k1..k7` (`k1 = f(t, y)` on entry, `k7 = f(t + h, y1)` after a step),
-/// the fifth-order solution `y1`, and the stage-6 argument `ysti`.
+/// The DOPRI5 method: stage derivatives `k1..k7` (`k1 = f(t, y)` on entry,
+/// `k7 = f(t + h, y1)` after a step), the fifth-order solution `y1`, and the stage-6
+/// argument `ysti`.
 #[derive(Debug, Clone)]
-pub(crate) struct Stages {
-    pub(crate) k: [Vec<f64>; 7],
-    pub(crate) y1: Vec<f64>,
+pub struct Dopri5Stages {
+    k: [Vec<f64>; 7],
+    y1: Vec<f64>,
     ysti: Vec<f64>,
 }
 
-impl Stages {
-    /// Storage for dimension `dim`.
-    pub(crate) fn new(dim: usize) -> Self {
-        Stages {
+impl Method for Dopri5Stages {
+    const HINIT_ORDER: f64 = 5.0;
+    const DENSE_TERMS: usize = 5;
+
+    fn controller_exponent(beta: f64) -> f64 {
+        0.2 - 0.75 * beta
+    }
+
+    fn new(dim: usize) -> Self {
+        Dopri5Stages {
             k: std::array::from_fn(|_| vec![0.0; dim]),
             y1: vec![0.0; dim],
             ysti: vec![0.0; dim],
         }
     }
 
+    fn first_and_scratch(&mut self) -> (&mut [f64], &mut [f64]) {
+        let [k1, k2, ..] = &mut self.k;
+        (k1, k2)
+    }
+
     /// Computes stages 2–7 of a step of size `h` from `(t, y)` (with `k1 = f(t, y)` already
     /// in place) and the new solution `y1` at `t_new` (`t + h`, or exactly `t_end` on the
     /// last step).
-    pub(crate) fn attempt(
+    fn attempt(
         &mut self,
         rhs: &mut impl Rhs,
         stats: &mut Stats,
@@ -98,7 +112,7 @@ impl Stages {
 
     /// Scaled error `||h (e1 k1 + e3 k3 + ... + e7 k7)||` of the last attempt (Hairer I,
     /// eq. (4.11)), with scales from `y` (step start) and `y1`.
-    pub(crate) fn error_norm(&self, h: f64, y: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+    fn error_norm(&self, h: f64, y: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let e = (0..y.len()).map(|i| {
             (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) * h
@@ -106,8 +120,36 @@ impl Stages {
         scaled_norm(e, y, &self.y1, rtol, atol)
     }
 
+    fn y1(&self) -> &[f64] {
+        &self.y1
+    }
+
+    /// `k7 = f(t_new, y1)` is already there; the `contd5` interpolant (Hairer I, eq. (6.12))
+    /// adds `r5 = h Σ d_i k_i` to the Hermite part, always (it is free).
+    fn complete(
+        &mut self,
+        _rhs: &mut impl Rhs,
+        _stats: &mut Stats,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        _t_new: f64,
+        dense: &mut Dense,
+        _full: bool,
+    ) -> Result<(), OdeError> {
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        dense.hermite(t, h, y, &self.y1, k1, k7);
+        if let [r5] = dense.higher_mut(5) {
+            for i in 0..y.len() {
+                r5[i] = h
+                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            }
+        }
+        Ok(())
+    }
+
     /// FSAL: the last stage of an accepted step becomes the first of the next.
-    pub(crate) fn fsal(&mut self) {
+    fn advance(&mut self) {
         self.k.swap(0, 6);
     }
 }

@@ -1,0 +1,455 @@
+//! The step loop shared by DOPRI5 and DOP853: step-size control, dense output, events and
+//! observer, generic over the Runge–Kutta [`Method`].
+
+use super::controller::{Controller, HinitInput, UROUND, hinit_final, hinit_trial};
+use super::dense::Dense;
+use super::error::OdeError;
+use super::events::{Event, EventAction, crosses, locate_root, time_tolerance};
+use super::method::Method;
+use super::observer::{Control, Observer, StepView};
+use super::options::Options;
+use super::rhs::Rhs;
+use super::stages::eval_rhs;
+use super::stats::Stats;
+
+/// Why `integrate` returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// `t_end` was reached.
+    Finished,
+    /// The event with this index (in the slice given to `integrate`), whose action is
+    /// [`EventAction::Stop`], fired; the state is the one at the event.
+    Event {
+        /// Index of the event.
+        index: usize,
+    },
+    /// The observer returned [`Control::Stop`].
+    Stopped,
+}
+
+/// Result of a successful `integrate` call.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Time reached: `t_end`, the event time, or the end of the step after which the
+    /// observer stopped. The state at `t` is in the `y` passed to `integrate`.
+    pub t: f64,
+    /// Why integration ended.
+    pub reason: StopReason,
+    /// Every event that fired, in order, as `(event index, time)` (including a final `Stop`
+    /// event; events located at the same time within the tolerance fire together).
+    pub fired: Vec<(usize, f64)>,
+    /// Work done in this call.
+    pub stats: Stats,
+}
+
+/// An embedded Runge–Kutta integrator with dense output and event location, for systems of
+/// a fixed dimension; the method `M` is DOPRI5 ([`Dopri5`](super::Dopri5)) or DOP853
+/// ([`Dop853`](super::Dop853)). All work vectors are allocated in [`Integrator::new`];
+/// stepping allocates nothing (apart from recording fired events and building error
+/// values).
+#[derive(Debug, Clone)]
+pub struct Integrator<M> {
+    dim: usize,
+    options: Options,
+    rtol: Vec<f64>,
+    atol: Vec<f64>,
+    setup_error: Option<String>,
+    stages: M,
+    dense: Dense,
+    /// State at a located event.
+    y_event: Vec<f64>,
+    /// Scratch state (interpolated states during root finding, the Euler step of `hinit`).
+    y_probe: Vec<f64>,
+    /// Event function values at the start and end of the current step.
+    g_old: Vec<f64>,
+    g_new: Vec<f64>,
+    /// Located roots of the events in the current step.
+    roots: Vec<Option<f64>>,
+    /// Indices of the events firing at the current event time.
+    firing: Vec<usize>,
+    stats: Stats,
+    h_next: f64,
+}
+
+/// Expands and checks the options for dimension `dim`; the message names what is wrong.
+fn configure(o: &Options, rtol: &mut [f64], atol: &mut [f64]) -> Result<(), String> {
+    o.check()?;
+    o.rtol.expand_into("rtol", rtol)?;
+    o.atol.expand_into("atol", atol)?;
+    match (0..rtol.len()).find(|&i| rtol[i] == 0.0 && atol[i] == 0.0) {
+        Some(i) => Err(format!("rtol[{i}] and atol[{i}] are both zero")),
+        None => Ok(()),
+    }
+}
+
+impl<M: Method> Integrator<M> {
+    /// An integrator for systems of dimension `dim`. Invalid options (or `dim == 0`) are
+    /// reported by the first [`Integrator::integrate`] as [`OdeError::InvalidInput`].
+    pub fn new(dim: usize, options: Options) -> Self {
+        let mut solver = Integrator {
+            dim,
+            rtol: vec![0.0; dim],
+            atol: vec![0.0; dim],
+            setup_error: None,
+            options: options.clone(),
+            stages: M::new(dim),
+            dense: Dense::new(dim, M::DENSE_TERMS),
+            y_event: vec![0.0; dim],
+            y_probe: vec![0.0; dim],
+            g_old: Vec::new(),
+            g_new: Vec::new(),
+            roots: Vec::new(),
+            firing: Vec::new(),
+            stats: Stats::default(),
+            h_next: options.h0.unwrap_or(0.0),
+        };
+        solver.set_options(options);
+        solver
+    }
+
+    /// Replaces the options (checked at the next `integrate`).
+    pub fn set_options(&mut self, options: Options) {
+        self.setup_error = if self.dim == 0 {
+            Some("the system dimension must be at least 1".into())
+        } else {
+            configure(&options, &mut self.rtol, &mut self.atol).err()
+        };
+        self.options = options;
+    }
+
+    /// Sets the initial step size of the following calls (`None`: Hairer's guess), e.g.
+    /// `set_initial_step(Some(solver.last_step_size()))` when integrating in segments.
+    pub fn set_initial_step(&mut self, h0: Option<f64>) {
+        let mut o = self.options.clone();
+        o.h0 = h0.map(f64::abs);
+        self.set_options(o);
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Dimension of the system.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Work counters accumulated since [`Integrator::new`] or [`Integrator::reset_stats`]; up to date
+    /// after an error too.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Resets the work counters.
+    pub fn reset_stats(&mut self) {
+        self.stats = Stats::default();
+    }
+
+    /// The (signed) step size the integrator would try next. After a call that reached
+    /// `t_end` with a last step shortened to hit it exactly, this is the larger of the
+    /// controller's proposal and the step it would have taken without the shortening.
+    pub fn last_step_size(&self) -> f64 {
+        self.h_next
+    }
+
+    /// Integrates from `t0` to `t_end` (which is hit exactly; `t_end < t0` integrates
+    /// backwards); `y` holds `y0` on entry and the final (or event) state on exit (on error,
+    /// the last accepted state). `events` are located on the dense output after every
+    /// accepted step; `observer` sees every accepted step.
+    pub fn integrate(
+        &mut self,
+        rhs: &mut impl Rhs,
+        t0: f64,
+        y: &mut [f64],
+        t_end: f64,
+        events: &mut [Event],
+        observer: &mut impl Observer,
+    ) -> Result<Outcome, OdeError> {
+        if let Some(m) = &self.setup_error {
+            return Err(OdeError::invalid(m.clone()));
+        }
+        if y.len() != self.dim {
+            return Err(OdeError::invalid(format!(
+                "the state has {} components but the solver was created for dimension {}",
+                y.len(),
+                self.dim
+            )));
+        }
+        if !(t0.is_finite() && t_end.is_finite()) {
+            return Err(OdeError::invalid(format!(
+                "t0 = {t0} and t_end = {t_end} must be finite"
+            )));
+        }
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(OdeError::NonFinite {
+                t: t0,
+                y: y.to_vec(),
+            });
+        }
+        let start = self.stats;
+        let mut fired = Vec::new();
+        let finish = |s: &Self, t, reason, fired| Outcome {
+            t,
+            reason,
+            fired,
+            stats: s.stats.since(&start),
+        };
+        if t_end == t0 {
+            return Ok(finish(self, t0, StopReason::Finished, fired));
+        }
+        let direction = (t_end - t0).signum();
+        let h_max = self.options.h_max.unwrap_or((t_end - t0).abs());
+        let max_steps = self.options.max_steps;
+
+        eval_rhs(
+            rhs,
+            &mut self.stats,
+            t0,
+            y,
+            self.stages.first_and_scratch().0,
+            t0,
+            y,
+        )?;
+        let mut h = match self.options.h0 {
+            Some(h0) => h0.min(h_max) * direction,
+            None => self.initial_step(rhs, t0, y, h_max, direction)?,
+        };
+        self.start_events(events, t0, y)?;
+
+        let mut ctl = Controller::new(&self.options, M::controller_exponent(self.options.beta));
+        let mut t = t0;
+        let mut fresh = true;
+        let mut last = false;
+        let mut attempts = 0usize;
+        loop {
+            self.h_next = h;
+            if attempts >= max_steps {
+                return Err(OdeError::TooManySteps { t, y: y.to_vec() });
+            }
+            if h.is_nan() || 0.1 * h.abs() <= t.abs() * UROUND {
+                return Err(OdeError::StepSizeTooSmall {
+                    t,
+                    h,
+                    y: y.to_vec(),
+                });
+            }
+            let h_unclipped = h;
+            if (t + 1.01 * h - t_end) * direction > 0.0 {
+                h = t_end - t;
+                last = true;
+            }
+            attempts += 1;
+            let t_new = if last { t_end } else { t + h };
+            self.stages.attempt(rhs, &mut self.stats, t, y, h, t_new)?;
+            let err = self.stages.error_norm(h, y, &self.rtol, &self.atol);
+            // Stages and y1 are finite here; an infinite norm (overflow, or a zero error
+            // scale) simply rejects the step.
+            if err.is_nan() {
+                return Err(OdeError::NonFinite { t, y: y.to_vec() });
+            }
+            if err > 1.0 {
+                self.stats.rejected += 1;
+                h = ctl.reject(err, h);
+                last = false;
+                continue;
+            }
+            self.stats.accepted += 1;
+            let h_proposed = ctl.accept(err, h);
+            let full = !events.is_empty() || observer.dense_needed(t, t_new);
+            self.stages
+                .complete(rhs, &mut self.stats, t, y, h, t_new, &mut self.dense, full)?;
+            let hit = self.locate_events(events, t, t_new, fresh)?;
+            fresh = false;
+            let Some(t_event) = hit else {
+                let control = observer.step(&StepView {
+                    t_old: t,
+                    t_new,
+                    y_new: self.stages.y1(),
+                    dense: &self.dense,
+                    events: &[],
+                });
+                y.copy_from_slice(self.stages.y1());
+                self.stages.advance();
+                std::mem::swap(&mut self.g_old, &mut self.g_new);
+                t = t_new;
+                if last {
+                    self.h_next = direction * h_proposed.abs().max(h_unclipped.abs()).min(h_max);
+                    return Ok(finish(self, t, StopReason::Finished, fired));
+                }
+                h = ctl.limit(h_proposed, h, h_max);
+                if control == Control::Stop {
+                    self.h_next = h;
+                    return Ok(finish(self, t, StopReason::Stopped, fired));
+                }
+                continue;
+            };
+            // The step is cut at the event.
+            let control = observer.step(&StepView {
+                t_old: t,
+                t_new: t_event,
+                y_new: &self.y_event,
+                dense: &self.dense,
+                events: &self.firing,
+            });
+            y.copy_from_slice(&self.y_event);
+            t = t_event;
+            fired.extend(self.firing.iter().map(|&j| (j, t_event)));
+            let stop = self
+                .firing
+                .iter()
+                .copied()
+                .find(|&j| events[j].action == EventAction::Stop);
+            self.start_events(events, t, y)?;
+            h = ctl.limit(h_proposed, h, h_max);
+            self.h_next = h;
+            if let Some(index) = stop {
+                return Ok(finish(self, t, StopReason::Event { index }, fired));
+            }
+            if control == Control::Stop {
+                return Ok(finish(self, t, StopReason::Stopped, fired));
+            }
+            if t == t_end {
+                return Ok(finish(self, t, StopReason::Finished, fired));
+            }
+            // Restart: the right-hand side may switch at the event, so no FSAL across it.
+            eval_rhs(
+                rhs,
+                &mut self.stats,
+                t,
+                y,
+                self.stages.first_and_scratch().0,
+                t,
+                y,
+            )?;
+            fresh = true;
+            last = false;
+        }
+    }
+
+    /// Hairer's initial step-size guess (`hinit` of `dopri5` / `dop853`); `k1 = f(t0, y0)`
+    /// is in place.
+    fn initial_step(
+        &mut self,
+        rhs: &mut impl Rhs,
+        t0: f64,
+        y: &[f64],
+        h_max: f64,
+        direction: f64,
+    ) -> Result<f64, OdeError> {
+        let (f0, f1) = self.stages.first_and_scratch();
+        let inp = HinitInput {
+            y0: y,
+            f0,
+            rtol: &self.rtol,
+            atol: &self.atol,
+            h_max,
+            direction,
+        };
+        let (h, dnf) = hinit_trial(&inp);
+        for (p, (yi, fi)) in self.y_probe.iter_mut().zip(y.iter().zip(inp.f0)) {
+            *p = yi + h * fi;
+        }
+        eval_rhs(rhs, &mut self.stats, t0 + h, &self.y_probe, f1, t0, y)?;
+        Ok(hinit_final(&inp, h, dnf, f1, M::HINIT_ORDER))
+    }
+
+    /// Evaluates every event function at `(t, y)` as the start values of the next step.
+    fn start_events(&mut self, events: &mut [Event], t: f64, y: &[f64]) -> Result<(), OdeError> {
+        let n = events.len();
+        self.g_old.resize(n, 0.0);
+        self.g_new.resize(n, 0.0);
+        self.roots.resize(n, None);
+        self.firing.clear();
+        self.firing.reserve(n);
+        for (j, ev) in events.iter_mut().enumerate() {
+            let g = (ev.g)(t, y);
+            if !g.is_finite() {
+                return Err(OdeError::EventNonFinite {
+                    index: j,
+                    t,
+                    y: y.to_vec(),
+                });
+            }
+            self.g_old[j] = g;
+        }
+        Ok(())
+    }
+
+    /// Checks every event over the accepted step `t_old -> t_new` (dense output built),
+    /// locates the crossings, and returns the earliest event time (with `y_event` set and
+    /// `firing` listing the events that fire there), or `None`.
+    fn locate_events(
+        &mut self,
+        events: &mut [Event],
+        t_old: f64,
+        t_new: f64,
+        fresh: bool,
+    ) -> Result<Option<f64>, OdeError> {
+        if events.is_empty() {
+            return Ok(None);
+        }
+        let tol = time_tolerance(t_old, t_new);
+        let y1 = self.stages.y1();
+        let mut earliest: Option<f64> = None;
+        for (j, ev) in events.iter_mut().enumerate() {
+            self.roots[j] = None;
+            let g_new = (ev.g)(t_new, y1);
+            if !g_new.is_finite() {
+                return Err(OdeError::EventNonFinite {
+                    index: j,
+                    t: t_new,
+                    y: y1.to_vec(),
+                });
+            }
+            self.g_new[j] = g_new;
+            let g_old = self.g_old[j];
+            if !crosses(ev.direction, g_old, g_new) {
+                continue;
+            }
+            let (dense, probe) = (&self.dense, &mut self.y_probe);
+            let located = locate_root(t_old, g_old, t_new, g_new, tol, |t| {
+                dense.eval(t, probe);
+                (ev.g)(t, probe)
+            });
+            let root = located.map_err(|t| {
+                dense.eval(t, probe);
+                OdeError::EventNonFinite {
+                    index: j,
+                    t,
+                    y: probe.to_vec(),
+                }
+            })?;
+            if fresh && (root - t_old).abs() <= 2.0 * tol {
+                // The crossing is the one at the start point (g numerically zero there).
+                continue;
+            }
+            self.roots[j] = Some(root);
+            if earliest.is_none_or(|e| (root - t_old).abs() < (e - t_old).abs()) {
+                earliest = Some(root);
+            }
+        }
+        let Some(mut t_event) = earliest else {
+            return Ok(None);
+        };
+        // An event within the tolerance of the step end is put at the step end, so that no
+        // step of negligible length (below round-off relative to t) is left to take.
+        if (t_new - t_event).abs() <= tol {
+            t_event = t_new;
+        }
+        // Every event located no later than t_event + tol fires now.
+        let dir = (t_new - t_old).signum();
+        self.firing.clear();
+        for (j, root) in self.roots.iter().enumerate() {
+            if root.is_some_and(|r| (r - t_event) * dir <= tol) {
+                self.firing.push(j);
+            }
+        }
+        if t_event == t_new {
+            self.y_event.copy_from_slice(y1);
+        } else {
+            self.dense.eval(t_event, &mut self.y_event);
+        }
+        Ok(Some(t_event))
+    }
+}
