@@ -52,14 +52,20 @@ impl Target {
     /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
     /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.01 s; state
     /// at 1e-6, tangent vectors at 1e-3) over the scenario's duration; for the other systems
-    /// [`LyapunovOptions::default`] (T = 1000 after a transient of 100).
+    /// [`LyapunovOptions::default`] (T = 1000 after a transient of 100) with the DOP853
+    /// integrator.
     pub fn default_options(&self) -> LyapunovOptions {
         match self {
             Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
                 t_end: s.t_end,
                 ..super::hold_benchmark_options()
             },
-            _ => LyapunovOptions::default(),
+            // The smooth reference systems at the default 1e-8: DOP853 needs about half
+            // DOPRI5's evaluations there (see the engine's module docs).
+            _ => LyapunovOptions {
+                integrator: super::Integrator::Dop853,
+                ..LyapunovOptions::default()
+            },
         }
     }
 

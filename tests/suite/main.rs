@@ -19,6 +19,7 @@ mod model_roundtrip;
 mod model_urdf;
 mod ode_accuracy;
 mod ode_arenstorf;
+mod ode_dop853;
 mod ode_events;
 mod ode_robustness;
 mod output_json;
