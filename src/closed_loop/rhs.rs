@@ -6,12 +6,13 @@ use crate::control::impedance::correction_acceleration;
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
 use crate::control::position::{commanded_acceleration, thrust_and_attitude};
 use crate::dynamics::{
-    Workspace, coupling_wrench, euler_rate_matrix, frame_jacobian, frame_position, frame_velocity,
-    joint_transforms, state_derivative, velocities,
+    Workspace, coupling_wrench_after_kinematics, frame_jacobian, frame_position, frame_velocity,
+    joint_transforms, state_derivative_after_kinematics, velocities,
 };
 use crate::error::Result;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
 use crate::vehicle::{MAX_ROTORS, mixer};
 
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
@@ -42,6 +43,12 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
 
 fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
     Vec3::new(s[0], s[1], s[2])
+}
+
+/// `c − v` for a constant `c`, without lifting `c` to `T` (`T − f64` touches only the real
+/// part; negation is exact, so the value is the same as `T::c(c) − v`).
+fn minus_offset<T: Scalar>(v: &Vec3<T>, c: &Vec3<f64>) -> Vec3<T> {
+    Vec3::new(-(v[0] - c[0]), -(v[1] - c[1]), -(v[2] - c[2]))
 }
 
 impl ClosedLoop {
@@ -75,8 +82,8 @@ impl ClosedLoop {
         joint_transforms(m, d, q);
         velocities(m, d, nu);
         let rot = d.rotation();
-        let v_world = rot * v_body;
-        let eta_dot = euler_rate_matrix(phi, theta)? * omega;
+        let v_world = mat_vec(&rot, &v_body);
+        let eta_dot = mat_vec(&d.euler_rates()?, &omega);
         let tip = frame_position(m, d, &pos, self.tip_frame);
         let tip_v = frame_velocity(m, d, self.tip_frame);
 
@@ -106,7 +113,7 @@ impl ClosedLoop {
         let (c, c_dot) = (x[lay.impedance], x[lay.impedance + 1]);
         let e_imp = match self.options.impedance {
             ImpedanceMode::Trajectory => -f_meas,
-            ImpedanceMode::Force { f_d } => T::c(f_d) - f_meas,
+            ImpedanceMode::Force { f_d } => -(f_meas - f_d),
         };
         let c_ddot = correction_acceleration(&self.gains.impedance, c, c_dot, e_imp);
         let x_d = c + xr;
@@ -155,10 +162,11 @@ impl ClosedLoop {
         }
 
         // position loop (SPEC §4.1) with contact-wrench feed-forward (§4.6)
-        let e_pos = p_ref.map(T::c) - pos;
+        let e_pos = minus_offset(&pos, &p_ref);
         let ie_pos = v3(&x[lay.int_position..]);
         let accel_ff = if self.options.contact_feedforward {
-            -(n_wall.map(T::c) * (f_meas / mass))
+            let k = f_meas / mass;
+            Vec3::new(-(k * n_wall[0]), -(k * n_wall[1]), -(k * n_wall[2]))
         } else {
             Vec3::zeros()
         };
@@ -171,7 +179,7 @@ impl ClosedLoop {
             gains_pos,
             &e_pos,
             &ie_pos,
-            &(v_ref.map(T::c) - v_world),
+            &minus_offset(&v_world, &v_ref),
             &accel_ff,
         );
         let cmd = thrust_and_attitude(accel, mass, g, phi, theta, psi_r);
@@ -192,25 +200,24 @@ impl ClosedLoop {
         dx[lay.int_attitude..lay.int_attitude + 3].copy_from_slice(e_att.as_slice());
 
         // coupling compensation (SPEC §4.3)
-        let tilt = phi.cos() * theta.cos();
         let mut coupling = [0.0; 6];
         let u1 = if self.options.coupling_compensation {
-            let cw = coupling_wrench(m, d, q, nu, nudot_ref);
+            let cw = coupling_wrench_after_kinematics(m, d, nu, nudot_ref);
             tau_b -= cw.ang;
             for k in 0..3 {
                 coupling[k] = cw.ang[k].val();
                 coupling[3 + k] = cw.lin[k].val();
             }
-            (accel[2] + g) * m.base.mass / tilt - cw.lin[2]
+            (accel[2] + g) * m.base.mass / d.tilt() - cw.lin[2]
         } else {
             cmd.thrust
         };
 
         // contact-torque feed-forward (SPEC §4.6): τ_b −= r_tip × F (body axes)
-        let f_body = rot.tr_mul(&f_world);
         if self.options.contact_feedforward && self.wall.is_some() {
-            let r_tip = rot.tr_mul(&(tip - pos));
-            tau_b -= r_tip.cross(&f_body);
+            let f_body = mat_tr_vec(&rot, &f_world);
+            let r_tip = mat_tr_vec(&rot, &(tip - pos));
+            tau_b -= cross(&r_tip, &f_body);
         }
 
         // rotor allocation with saturation (SPEC §4.7), optional motor lag
@@ -247,7 +254,8 @@ impl ClosedLoop {
         // impedance filter derivative, then the plant
         dx[lay.impedance] = c_dot;
         dx[lay.impedance + 1] = c_ddot;
-        state_derivative(m, d, &x[..lay.n_plant], tau, &mut dx[..lay.n_plant])?;
+        // the kinematics of (q, ν) from the top are still in `d`
+        state_derivative_after_kinematics(m, d, &x[..lay.n_plant], tau, &mut dx[..lay.n_plant])?;
 
         // signals for output
         let s = &mut ws.signals;

@@ -2,6 +2,7 @@
 //! matrices (row-major), allocation-free and generic over the scalar.
 
 use crate::scalar::Scalar;
+use crate::spatial::products::MulBy;
 
 /// Factors the row-major `n × n` matrix `a = L Lᵀ` in place (lower triangle holds L; the
 /// strict upper triangle is left untouched). Returns `false` if `a` is not positive definite.
@@ -30,17 +31,24 @@ pub fn cholesky_factor<T: Scalar>(a: &mut [T], n: usize) -> bool {
 
 /// Solves `L Lᵀ x = b` in place (`b` becomes x) with the factor from [`cholesky_factor`].
 pub fn cholesky_solve<T: Scalar>(l: &[T], n: usize, b: &mut [T]) {
+    cholesky_solve_by(l, n, b);
+}
+
+/// [`cholesky_solve`] for a right-hand side of another scalar type `U` that multiplies by the
+/// factor's: with an `f64` factor and a first-order dual `b`, the value and every derivative
+/// component are solved at once (the solve is linear in `b`).
+pub fn cholesky_solve_by<C: Scalar, U: MulBy<C>>(l: &[C], n: usize, b: &mut [U]) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
-            s -= l[i * n + k] * b[k];
+            s -= b[k] * l[i * n + k];
         }
         b[i] = s / l[i * n + i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
-            s -= l[k * n + i] * b[k];
+            s -= b[k] * l[k * n + i];
         }
         b[i] = s / l[i * n + i];
     }

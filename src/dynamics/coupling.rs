@@ -23,6 +23,17 @@ pub fn coupling_wrench<T: Scalar>(
 ) -> Force<T> {
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
+    coupling_wrench_after_kinematics(model, ws, nu, nudot)
+}
+
+/// [`coupling_wrench`] for a workspace that already holds the kinematics
+/// ([`joint_transforms`], [`velocities`]) of exactly this configuration and `nu`.
+pub fn coupling_wrench_after_kinematics<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    nu: &[T],
+    nudot: &[T],
+) -> Force<T> {
     let mut scratch = std::mem::take(&mut ws.scratch);
     rnea_passes(model, ws, nu, nudot, &mut scratch);
     ws.scratch = scratch;

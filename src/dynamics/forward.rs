@@ -2,6 +2,7 @@
 
 use super::crba::crba_passes;
 use super::euler::rate_matrix_from_sin_cos;
+use super::first_order::{first_order_passes, is_first_order};
 use super::rnea::rnea_passes;
 use super::{Workspace, aba, joint_transforms, velocities};
 use crate::error::{Error, Result};
@@ -28,7 +29,10 @@ fn bias_pass<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
 
 /// Forward dynamics by CRBA: `M ν̇ = τ − h`, with M from [`super::crba`] and h from RNEA,
 /// solved by the floating-base block structure of M (the base block's explicit rigid-body
-/// inverse and the Cholesky factor of the joints' Schur complement); results in [`Workspace::mass`], [`Workspace::bias`] and [`Workspace::nudot`].
+/// inverse and the Cholesky factor of the joints' Schur complement); results in
+/// [`Workspace::mass`], [`Workspace::bias`] and [`Workspace::nudot`]. On dual numbers this
+/// differentiates through every step (the reference for [`forward_dynamics`]'s cheaper
+/// first-order path).
 pub fn forward_dynamics_crba<T: Scalar>(
     model: &Model,
     ws: &mut Workspace<T>,
@@ -38,6 +42,11 @@ pub fn forward_dynamics_crba<T: Scalar>(
 ) -> Result<()> {
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
+    crba_solve(model, ws, nu, tau)
+}
+
+/// [`forward_dynamics_crba`] for kinematics already computed.
+fn crba_solve<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], tau: &[T]) -> Result<()> {
     bias_pass(model, ws, nu);
     crba_passes(ws);
     if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
@@ -53,8 +62,14 @@ pub fn forward_dynamics_crba<T: Scalar>(
 }
 
 /// Forward dynamics `ν̇ = M(q)⁻¹ (τ − h(q, ν))` into [`Workspace::nudot`], by the method that
-/// measured faster for the model's size: CRBA + Cholesky for small arms (up to
-/// [`ABA_THRESHOLD`] joints), the articulated body algorithm beyond.
+/// measured faster:
+///
+/// * `f64` and higher-order duals: CRBA + Cholesky for small arms (up to [`ABA_THRESHOLD`]
+///   joints), the articulated body algorithm beyond;
+/// * first-order dual numbers (`Dual64`, `DualVec`, `DualSVec64<N>`): the value in `f64`,
+///   the derivatives by one dual RNEA pass at the fixed acceleration and the `f64` factor of
+///   M (Carpentier & Mansard; exact to first order, see `first_order.rs`). This path does not
+///   fill [`Workspace::mass`] or [`Workspace::bias`] on `T`; [`forward_dynamics_crba`] does.
 pub fn forward_dynamics<T: Scalar>(
     model: &Model,
     ws: &mut Workspace<T>,
@@ -62,8 +77,30 @@ pub fn forward_dynamics<T: Scalar>(
     nu: &[T],
     tau: &[T],
 ) -> Result<()> {
+    if is_first_order::<T>() || model.n_joints() <= ABA_THRESHOLD {
+        joint_transforms(model, ws, q);
+        velocities(model, ws, nu);
+        forward_after_kinematics(model, ws, q, nu, tau)
+    } else {
+        aba(model, ws, q, nu, tau)
+    }
+}
+
+/// [`forward_dynamics`] with the kinematics of `(q, ν)` already in `ws`.
+fn forward_after_kinematics<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    nu: &[T],
+    tau: &[T],
+) -> Result<()> {
+    if is_first_order::<T>()
+        && let Some(out) = first_order_passes(model, ws, q, nu, tau)
+    {
+        return out;
+    }
     if model.n_joints() <= ABA_THRESHOLD {
-        forward_dynamics_crba(model, ws, q, nu, tau)
+        crba_solve(model, ws, nu, tau)
     } else {
         aba(model, ws, q, nu, tau)
     }
@@ -73,8 +110,8 @@ pub fn forward_dynamics<T: Scalar>(
 pub const ABA_THRESHOLD: usize = 4;
 
 /// The state derivative `Ẋ = f(X, τ)` of paper eqs. (7)–(9): `q̇ = V(q) ν`,
-/// `ν̇ = M⁻¹ (τ − h)`, with `X = [q, ν]` (SPEC §1 order). Errors at gimbal lock or a
-/// non-positive-definite mass matrix.
+/// `ν̇ = M⁻¹ (τ − h)` (by [`forward_dynamics`]), with `X = [q, ν]` (SPEC §1 order). Errors at
+/// gimbal lock or a non-positive-definite mass matrix.
 pub fn state_derivative<T: Scalar>(
     model: &Model,
     ws: &mut Workspace<T>,
@@ -83,8 +120,24 @@ pub fn state_derivative<T: Scalar>(
     dx: &mut [T],
 ) -> Result<()> {
     let nv = ws.nv;
+    joint_transforms(model, ws, &x[..nv]);
+    velocities(model, ws, &x[nv..2 * nv]);
+    state_derivative_after_kinematics(model, ws, x, tau, dx)
+}
+
+/// [`state_derivative`] for a workspace that already holds the kinematics
+/// ([`joint_transforms`], [`velocities`]) of exactly this `x = [q, ν]`, e.g. from the caller's
+/// own kinematics pass: skips recomputing them.
+pub fn state_derivative_after_kinematics<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    x: &[T],
+    tau: &[T],
+    dx: &mut [T],
+) -> Result<()> {
+    let nv = ws.nv;
     let (q, nu) = x.split_at(nv);
-    forward_dynamics(model, ws, q, nu, tau)?;
+    forward_after_kinematics(model, ws, q, nu, tau)?;
     let [phi, pitch] = ws.euler_sin_cos;
     let w = rate_matrix_from_sin_cos(phi, pitch, q[1].val())?;
     let om = Vec3::new(nu[0], nu[1], nu[2]);
@@ -93,7 +146,7 @@ pub fn state_derivative<T: Scalar>(
     let p_dot = mat_vec(&ws.rot, &v);
     dx[..3].copy_from_slice(eta_dot.as_slice());
     dx[3..6].copy_from_slice(p_dot.as_slice());
-    dx[6..nv].copy_from_slice(&nu[6..]);
+    dx[6..nv].copy_from_slice(&nu[6..nv]);
     dx[nv..2 * nv].copy_from_slice(&ws.nudot);
     Ok(())
 }

@@ -5,14 +5,13 @@
 //! dynamics `ID(q, ν, ν̇) = M(q) ν̇ + h(q, ν)`, differentiating `ID(q, ν, ν̇*(q, ν)) = τ` gives
 //! `∂ν̇*/∂X = −M⁻¹ ∂ID/∂X` at fixed `ν̇ = ν̇*`. So one pass of RNEA on dual numbers (ν̇ a
 //! constant) replaces CRBA, RNEA and a factorisation on duals, and the `f64` factor of M
-//! from the value pass solves for all directions.
+//! from the value pass solves for all directions. [`super::forward_dynamics`] does exactly
+//! this for every first-order dual type, so [`StateJacobian`] is plain forward-mode AD of
+//! [`state_derivative`].
 
-use super::euler::rate_matrix_from_sin_cos;
-use super::{Workspace, forward_dynamics_crba, rnea, state_derivative};
+use super::{Workspace, state_derivative};
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::Vec3;
-use crate::spatial::products::mat_vec;
 use num_dual::DualSVec64;
 
 /// The `k`-th derivative component of a dual number (zero for a constant).
@@ -22,16 +21,18 @@ fn eps<const W: usize>(d: &DualSVec64<W>, k: usize) -> f64 {
 }
 
 /// Computes `∂f/∂X` of the state derivative `f(X, τ)` (paper eq. 9) exactly, by forward-mode
-/// automatic differentiation on vector dual numbers `DualSVec64<W>`, `W` state directions per
-/// pass (`⌈n/W⌉` passes; `W = n` is one pass): the kinematic rows `q̇ = V(q) ν` directly, the
-/// dynamic rows as `−M⁻¹ ∂ID/∂X` (see the module docs). Holds its buffers.
+/// automatic differentiation of [`state_derivative`] on vector dual numbers `DualSVec64<W>`,
+/// `W` state directions per pass (`⌈n/W⌉` passes; `W = n` is one pass). The dynamic rows come
+/// out as `−M⁻¹ ∂ID/∂X` (see the module docs): that is [`forward_dynamics`]' path for
+/// first-order duals, which also reuses the `f64` value and factor of M across the passes.
+/// Holds its buffers.
+///
+/// [`forward_dynamics`]: super::forward_dynamics
 pub struct StateJacobian<const W: usize> {
     ws: Workspace<DualSVec64<W>>,
-    re: Workspace<f64>,
     x: Vec<DualSVec64<W>>,
-    nudot: Vec<DualSVec64<W>>,
-    id: Vec<DualSVec64<W>>,
-    col: Vec<f64>,
+    tau: Vec<DualSVec64<W>>,
+    f: Vec<DualSVec64<W>>,
 }
 
 impl<const W: usize> StateJacobian<W> {
@@ -41,11 +42,9 @@ impl<const W: usize> StateJacobian<W> {
         let z = DualSVec64::from_re(0.0);
         Self {
             ws: Workspace::new(model),
-            re: Workspace::new(model),
             x: vec![z; n],
-            nudot: vec![z; nv],
-            id: vec![z; nv],
-            col: vec![0.0; nv],
+            tau: vec![z; nv],
+            f: vec![z; n],
         }
     }
 
@@ -61,13 +60,8 @@ impl<const W: usize> StateJacobian<W> {
         jac: &mut [f64],
     ) -> Result<()> {
         let n = x.len();
-        let nv = n / 2;
-        // value pass: ν̇* and the factor of M
-        forward_dynamics_crba(model, &mut self.re, &x[..nv], &x[nv..], tau)?;
-        let [phi, pitch] = self.re.euler_sin_cos;
-        rate_matrix_from_sin_cos(phi, pitch, x[1])?;
-        for (d, &a) in self.nudot.iter_mut().zip(&self.re.nudot) {
-            *d = DualSVec64::from_re(a);
+        for (d, &t) in self.tau.iter_mut().zip(tau) {
+            *d = DualSVec64::from_re(t);
         }
         let mut start = 0;
         while start < n {
@@ -78,42 +72,17 @@ impl<const W: usize> StateJacobian<W> {
                     *d = d.derivative(j - start);
                 }
             }
-            let (q, nu) = self.x.split_at(nv);
-            rnea(model, &mut self.ws, q, nu, &self.nudot, &mut self.id);
-            // kinematic rows: q̇ = V(q) ν
-            let [phi, pitch] = self.ws.euler_sin_cos;
-            let w = rate_matrix_from_sin_cos(phi, pitch, x[1])?;
-            let eta_dot = mat_vec(&w, &Vec3::new(nu[0], nu[1], nu[2]));
-            let p_dot = mat_vec(&self.ws.rot, &Vec3::new(nu[3], nu[4], nu[5]));
-            for r in 0..nv {
-                let qd = match r {
-                    0..3 => &eta_dot[r],
-                    3..6 => &p_dot[r - 3],
-                    _ => &nu[r],
-                };
-                f[r] = qd.re;
+            state_derivative(model, &mut self.ws, &self.x, &self.tau, &mut self.f)?;
+            for (r, d) in self.f.iter().enumerate() {
                 for k in 0..width {
-                    jac[r * n + start + k] = eps(qd, k);
-                }
-            }
-            // dynamic rows: −M⁻¹ ∂ID/∂X, one solve per direction
-            for k in 0..width {
-                let mut zero = true;
-                for (c, d) in self.col.iter_mut().zip(&self.id) {
-                    *c = -eps(d, k);
-                    zero &= *c == 0.0;
-                }
-                // a direction inverse dynamics does not see (the vehicle's position, its yaw)
-                if !zero {
-                    self.re.mass_factor.solve(&mut self.col);
-                }
-                for (r, &c) in self.col.iter().enumerate() {
-                    jac[(nv + r) * n + start + k] = c;
+                    jac[r * n + start + k] = eps(d, k);
                 }
             }
             start += W;
         }
-        f[nv..].copy_from_slice(&self.re.nudot);
+        for (v, d) in f.iter_mut().zip(&self.f) {
+            *v = d.re;
+        }
         Ok(())
     }
 }

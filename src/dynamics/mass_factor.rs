@@ -7,9 +7,10 @@
 //! complement `S = M_j − Bᵀ M_b⁻¹ B`; `M` is positive definite exactly when m > 0, `I_c` is and
 //! `S` is.
 
-use super::{cholesky_factor, cholesky_solve};
+use super::cholesky::cholesky_solve_by;
+use super::cholesky_factor;
 use crate::scalar::Scalar;
-use crate::spatial::products::{cross, mat_vec};
+use crate::spatial::products::{MulBy, cross_by, dot_by, mat_vec_by};
 use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Vec3};
 
 /// The factorisation of one mass matrix, sized once for a model with `n` joints.
@@ -71,11 +72,13 @@ impl<T: Scalar> MassFactor<T> {
         }
     }
 
-    /// `M_b⁻¹ f`.
+    /// `M_b⁻¹ f`, for a wrench of any scalar that multiplies by `T`.
     #[inline(always)]
-    fn base_solve(&self, f: &Force<T>) -> Motion<T> {
-        let ang = mat_vec(&self.ic_inv, &(f.ang - cross(&self.com, &f.lin)));
-        Motion::new(ang, f.lin * self.inv_mass + cross(&self.com, &ang))
+    fn base_solve<U: MulBy<T>>(&self, f: &Force<U>) -> Motion<U> {
+        let ang = mat_vec_by(&self.ic_inv, &(f.ang - cross_by(&self.com, &f.lin)));
+        let m = self.inv_mass;
+        let lin = Vec3::new(f.lin[0] * m, f.lin[1] * m, f.lin[2] * m);
+        Motion::new(ang, lin + cross_by(&self.com, &ang))
     }
 
     /// Factors the row-major `nv × nv` matrix `mass` whose base block is the composite inertia
@@ -127,17 +130,30 @@ impl<T: Scalar> MassFactor<T> {
 
     /// Solves `M x = b` in place (`b` becomes x, length nv) with the last [`Self::factor`].
     pub(crate) fn solve(&mut self, b: &mut [T]) {
+        let mut rhs = std::mem::take(&mut self.rhs);
+        self.solve_by(b, &mut rhs);
+        self.rhs = rhs;
+    }
+
+    /// [`Self::solve`] for a right-hand side of any scalar `U` that multiplies by `T`, with
+    /// `rhs` a buffer of one entry per joint. With `T = f64` and a first-order dual `b`, the
+    /// real part and every derivative component are solved by the one `f64` factor (`U × f64`
+    /// products: the solve is linear in `b`).
+    pub(crate) fn solve_by<U: MulBy<T>>(&self, b: &mut [U], rhs: &mut [U]) {
         let (base, joints) = b.split_at_mut(6);
         let yb = self.base_solve(&Force::from_slice(base));
-        for ((r, &bj), f) in self.rhs.iter_mut().zip(joints.iter()).zip(&self.b) {
-            *r = bj - yb.dot(f);
+        for ((r, &bj), f) in rhs.iter_mut().zip(joints.iter()).zip(&self.b) {
+            *r = bj - (dot_by(&yb.ang, &f.ang) + dot_by(&yb.lin, &f.lin));
         }
-        cholesky_solve(&self.schur, self.nj, &mut self.rhs);
+        cholesky_solve_by(&self.schur, self.nj, rhs);
         let mut ab = yb;
-        for (y, &r) in self.y.iter().zip(&self.rhs) {
-            ab = ab - *y * r;
+        for (y, &r) in self.y.iter().zip(rhs.iter()) {
+            for k in 0..3 {
+                ab.ang[k] -= r * y.ang[k];
+                ab.lin[k] -= r * y.lin[k];
+            }
         }
         ab.write_to(base);
-        joints.copy_from_slice(&self.rhs);
+        joints.copy_from_slice(rhs);
     }
 }

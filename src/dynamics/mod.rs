@@ -23,6 +23,7 @@ mod cholesky;
 mod coupling;
 mod crba;
 mod euler;
+mod first_order;
 mod forward;
 mod frames;
 mod jacobian;
@@ -33,11 +34,14 @@ mod rnea;
 mod workspace;
 
 pub use aba::aba;
-pub use cholesky::{cholesky_factor, cholesky_solve};
-pub use coupling::coupling_wrench;
+pub use cholesky::{cholesky_factor, cholesky_solve, cholesky_solve_by};
+pub use coupling::{coupling_wrench, coupling_wrench_after_kinematics};
 pub use crba::crba;
 pub use euler::{euler_rate_matrix, kinematic_matrix};
-pub use forward::{forward_dynamics, forward_dynamics_crba, nonlinear_effects, state_derivative};
+pub use forward::{
+    forward_dynamics, forward_dynamics_crba, nonlinear_effects, state_derivative,
+    state_derivative_after_kinematics,
+};
 pub use frames::{frame_jacobian, frame_position, frame_velocity};
 pub use jacobian::{StateJacobian, state_jacobian_fd};
 pub use kinematics::{joint_transforms, velocities};

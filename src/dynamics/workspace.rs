@@ -1,5 +1,7 @@
 //! Per-evaluation buffers of the dynamics algorithms, allocated once per model.
 
+use super::euler::{GIMBAL_LOCK_COS, rate_matrix_from_sin_cos};
+use super::first_order::{RealParts, is_first_order};
 use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
@@ -84,6 +86,10 @@ pub struct Workspace<T: Scalar> {
     /// Block factorisation of the mass matrix (after forward dynamics by CRBA).
     pub(crate) mass_factor: MassFactor<T>,
     pub(crate) scratch: Vec<T>,
+    /// The joint part of a right-hand side solved by the `f64` factor in [`Self::real`].
+    pub(crate) joint_rhs: Vec<T>,
+    /// For a first-order dual `T`: the `f64` workspace its real parts are computed in.
+    pub(crate) real: Option<Box<RealParts>>,
 }
 
 impl<T: Scalar> Workspace<T> {
@@ -158,6 +164,8 @@ impl<T: Scalar> Workspace<T> {
             zero: vec![zero; nv],
             mass_factor: MassFactor::new(nb - 1),
             scratch: vec![zero; nv],
+            joint_rhs: vec![zero; nb - 1],
+            real: is_first_order::<T>().then(|| Box::new(RealParts::new(model))),
         }
     }
 
@@ -174,6 +182,25 @@ impl<T: Scalar> Workspace<T> {
     /// The vehicle's body-to-world rotation computed by the last kinematics pass.
     pub fn rotation(&self) -> Mat3<T> {
         self.rot
+    }
+
+    /// The Euler-rate matrix `W(φ, θ)` ([`crate::dynamics::euler_rate_matrix`]) of the last
+    /// kinematics pass, from the sines and cosines it already holds. Errors at gimbal lock.
+    pub fn euler_rates(&self) -> crate::error::Result<Mat3<T>> {
+        let [phi, pitch] = self.euler_sin_cos;
+        // the pitch angle only names itself in the gimbal-lock error
+        let (st, ct) = (pitch[0].val(), pitch[1].val());
+        let theta = if ct.abs() < GIMBAL_LOCK_COS {
+            st.atan2(ct)
+        } else {
+            0.0
+        };
+        rate_matrix_from_sin_cos(phi, pitch, theta)
+    }
+
+    /// `cos φ cos θ` of the last kinematics pass (the vehicle's tilt factor).
+    pub fn tilt(&self) -> T {
+        self.euler_sin_cos[0][1] * self.euler_sin_cos[1][1]
     }
 
     /// Body `i`'s twist (body coordinates) from the last velocity pass.

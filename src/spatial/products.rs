@@ -7,6 +7,7 @@
 
 use super::{Mat3, Vec3};
 use crate::scalar::Scalar;
+use std::ops::{Div, Mul};
 
 /// `a × b`.
 #[inline(always)]
@@ -74,9 +75,15 @@ pub fn scale_f64<T: Scalar>(v: &Vec3<f64>, s: T) -> Vec3<T> {
     Vec3::new(s * v[0], s * v[1], s * v[2])
 }
 
-/// `m v` for a constant matrix `m`.
+/// A scalar that multiplies and divides by the coefficient type `C`: `C` itself, or `f64` for
+/// a dual number (whose derivative components a constant then scales, the cheaper product).
+pub trait MulBy<C>: Scalar + Mul<C, Output = Self> + Div<C, Output = Self> {}
+
+impl<C, U> MulBy<C> for U where U: Scalar + Mul<C, Output = U> + Div<C, Output = U> {}
+
+/// `m v` with the coefficients of `m` of type `C` (e.g. a constant `f64` matrix, dual `v`).
 #[inline(always)]
-pub fn mat_f64_vec<T: Scalar>(m: &Mat3<f64>, v: &Vec3<T>) -> Vec3<T> {
+pub fn mat_vec_by<C: Scalar, U: MulBy<C>>(m: &Mat3<C>, v: &Vec3<U>) -> Vec3<U> {
     Vec3::new(
         v[0] * m[(0, 0)] + v[1] * m[(0, 1)] + v[2] * m[(0, 2)],
         v[0] * m[(1, 0)] + v[1] * m[(1, 1)] + v[2] * m[(1, 2)],
@@ -84,14 +91,32 @@ pub fn mat_f64_vec<T: Scalar>(m: &Mat3<f64>, v: &Vec3<T>) -> Vec3<T> {
     )
 }
 
-/// `c × v` for a constant vector `c`.
+/// `c × v` with `c` of the coefficient type `C`.
 #[inline(always)]
-pub fn cross_f64<T: Scalar>(c: &Vec3<f64>, v: &Vec3<T>) -> Vec3<T> {
+pub fn cross_by<C: Scalar, U: MulBy<C>>(c: &Vec3<C>, v: &Vec3<U>) -> Vec3<U> {
     Vec3::new(
         v[2] * c[1] - v[1] * c[2],
         v[0] * c[2] - v[2] * c[0],
         v[1] * c[0] - v[0] * c[1],
     )
+}
+
+/// `v · c` with `c` of the coefficient type `C`.
+#[inline(always)]
+pub fn dot_by<C: Scalar, U: MulBy<C>>(v: &Vec3<U>, c: &Vec3<C>) -> U {
+    v[0] * c[0] + v[1] * c[1] + v[2] * c[2]
+}
+
+/// `m v` for a constant matrix `m`.
+#[inline(always)]
+pub fn mat_f64_vec<T: Scalar>(m: &Mat3<f64>, v: &Vec3<T>) -> Vec3<T> {
+    mat_vec_by(m, v)
+}
+
+/// `c × v` for a constant vector `c`.
+#[inline(always)]
+pub fn cross_f64<T: Scalar>(c: &Vec3<f64>, v: &Vec3<T>) -> Vec3<T> {
+    cross_by(c, v)
 }
 
 #[cfg(test)]
