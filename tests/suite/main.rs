@@ -7,6 +7,7 @@ mod common;
 mod dynamics_conservation;
 mod dynamics_crosscheck;
 mod dynamics_fast_paths;
+mod dynamics_first_order;
 mod dynamics_physics;
 mod environment_wall;
 mod lyapunov_benchmark;

@@ -3,9 +3,7 @@
 //! through CRBA + the block solve on duals (`forward_dynamics_crba`): same value and same
 //! derivatives to 1e-12, on the paper model and random branched trees (CRBA and ABA sizes).
 
-mod common;
-
-use common::{Rng, random_state, random_tree};
+use crate::common::{Rng, random_state, random_tree};
 use muav::dynamics::*;
 use muav::model::Model;
 use num_dual::{Dual2_64, Dual64, DualSVec64};
