@@ -2,6 +2,7 @@
 
 use super::Pid;
 use crate::scalar::Scalar;
+use crate::spatial::products::{cross, mat_f64_vec};
 use crate::spatial::{Mat3, Vec3};
 
 /// Per Euler angle `acc_c = Kp (η_r − η) + Ki ∫(η_r − η) − Kd η̇`, then the body torque
@@ -16,6 +17,6 @@ pub fn attitude_torque<T: Scalar>(
 ) -> Vec3<T> {
     let acc =
         Vec3::from_fn(|k, _| e[k] * gains[k].kp + ie[k] * gains[k].ki - eta_dot[k] * gains[k].kd);
-    let ib = inertia.map(T::c);
-    ib * acc + omega.cross(&(ib * omega))
+    // the inertia stays f64: f64 × dual products are cheaper than dual × dual
+    mat_f64_vec(inertia, &acc) + cross(omega, &mat_f64_vec(inertia, omega))
 }
