@@ -160,9 +160,12 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
             .collect();
         println!("  λ{:<2} = {l:>12.6}   {}", i + 1, top.join(", "));
     }
+    let trace = s
+        .trace_average
+        .map_or_else(|| "not computed (k < n)".to_string(), |t| format!("{t:.6}"));
     println!(
-        "  sum {:.6}, time-averaged trace {:.6}, Kaplan–Yorke dimension {:.4}",
-        s.sum, s.trace_average, s.kaplan_yorke_dimension
+        "  sum {:.6}, time-averaged trace {trace}, Kaplan–Yorke dimension {:.4}",
+        s.sum, s.kaplan_yorke_dimension
     );
     println!("  wrote {} files to {}", files.len(), dir.display());
     Ok(())

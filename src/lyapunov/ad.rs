@@ -221,7 +221,89 @@ impl<S: GenericRhs> AdSystem<S> {
     }
 }
 
+impl<S: GenericRhs> AdSystem<S> {
+    /// `f` and `dy = J·y` for one tangent vector: one `Dual64` pass seeded with `y`.
+    fn tangent_one(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        y: &[f64],
+        dx: &mut [f64],
+        dy: &mut [f64],
+    ) -> Result<(), String> {
+        let n = x.len();
+        if self.x_col.len() != n {
+            self.x_col = vec![Dual64::from_re(0.0); n];
+            self.f_col = vec![Dual64::from_re(0.0); n];
+        }
+        for ((xd, &xj), &yj) in self.x_col.iter_mut().zip(x).zip(y) {
+            *xd = Dual64::new(xj, yj);
+        }
+        let ws = self.ws_col.get_or_insert_with(|| self.system.workspace());
+        self.system.eval(t, &self.x_col, &mut self.f_col, ws)?;
+        for ((d, g), fi) in dx.iter_mut().zip(dy.iter_mut()).zip(&self.f_col) {
+            *d = fi.re;
+            *g = fi.eps;
+        }
+        Ok(())
+    }
+
+    /// `f` and `dy = J·Y` for `k ≤ CHUNK` tangent vectors: one `DualSVec64<CHUNK>` pass seeded
+    /// with the columns of `Y`.
+    fn tangent_chunk(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        y: &[f64],
+        k: usize,
+        dx: &mut [f64],
+        dy: &mut [f64],
+    ) -> Result<(), String> {
+        let n = x.len();
+        if self.x_chunk.len() != n {
+            self.x_chunk = vec![DualSVec64::from_re(0.0); n];
+            self.f_chunk = vec![DualSVec64::from_re(0.0); n];
+        }
+        for (j, (xd, &xj)) in self.x_chunk.iter_mut().zip(x).enumerate() {
+            let mut eps = nalgebra::SVector::<f64, CHUNK>::zeros();
+            for c in 0..k {
+                eps[c] = y[c * n + j];
+            }
+            *xd = DualSVec64::new(xj, num_dual::Derivative::some(eps));
+        }
+        let ws = self.ws_chunk.get_or_insert_with(|| self.system.workspace());
+        self.system.eval(t, &self.x_chunk, &mut self.f_chunk, ws)?;
+        for (i, fi) in self.f_chunk.iter().enumerate() {
+            dx[i] = fi.re;
+            for c in 0..k {
+                dy[c * n + i] = fi.eps.0.as_ref().map_or(0.0, |d| d[c]);
+            }
+        }
+        Ok(())
+    }
+}
+
 impl<S: GenericRhs> DynamicalSystem for AdSystem<S> {
+    fn tangent_directions(&self) -> usize {
+        CHUNK
+    }
+    fn rhs_and_tangent(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        y: &[f64],
+        k: usize,
+        dx: &mut [f64],
+        dy: &mut [f64],
+    ) -> Result<(), String> {
+        match k {
+            1 => self.tangent_one(t, x, y, dx, dy),
+            k if k <= CHUNK => self.tangent_chunk(t, x, y, k, dx, dy),
+            _ => Err(format!(
+                "direct tangent products take at most {CHUNK} vectors (got {k})"
+            )),
+        }
+    }
     fn dim(&self) -> usize {
         self.system.dim()
     }

@@ -200,9 +200,19 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         ..Options::default()
     };
     let method = options.jacobian;
+    // Fewer exponents than states (a map of the maximal exponent): the tangent products
+    // J·Y come straight from k directional derivatives, without forming J; the trace is then
+    // not available.
+    let direct = k < n && method == JacobianMethod::Ad && k <= system.tangent_directions();
     let mut rhs = |t: f64, z: &[f64], dz: &mut [f64]| -> std::result::Result<(), String> {
         let (x, yq) = z.split_at(n);
         let (dx, dyq) = dz.split_at_mut(n);
+        if direct {
+            let (dy, dq) = dyq.split_at_mut(n * k);
+            system.rhs_and_tangent(t, x, &yq[..n * k], k, dx, dy)?;
+            dq[0] = 0.0;
+            return Ok(());
+        }
         match method {
             JacobianMethod::Ad => system.rhs_and_jacobian(t, x, dx, &mut jac)?,
             JacobianMethod::FiniteDifference => {
@@ -279,7 +289,7 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         .collect();
     Ok(Spectrum {
         sum: exponents.iter().sum(),
-        trace_average: trace_sum / averaging_time,
+        trace_average: (!direct).then(|| trace_sum / averaging_time),
         kaplan_yorke_dimension: kaplan_yorke_dimension(&exponents),
         exponents,
         history,

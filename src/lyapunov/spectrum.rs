@@ -11,8 +11,10 @@ pub struct Spectrum {
     pub sum: f64,
     /// Time average of `tr J` over the averaging window, integrated as an extra quadrature
     /// state of the augmented system (so with the same error control as the rest). For
-    /// `k = n` it equals `sum` up to the integration error (Liouville's formula).
-    pub trace_average: f64,
+    /// `k = n` it equals `sum` up to the integration error (Liouville's formula). `None`
+    /// (JSON `null`) when `k < n` exponents were computed from directional derivatives
+    /// alone, without the Jacobian.
+    pub trace_average: Option<f64>,
     /// Kaplan–Yorke (Lyapunov) dimension; see [`kaplan_yorke_dimension`].
     pub kaplan_yorke_dimension: f64,
     /// Running estimates over the averaging window.

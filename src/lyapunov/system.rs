@@ -31,6 +31,25 @@ pub trait DynamicalSystem {
         self.rhs(t, x, dx)?;
         self.jacobian(t, x, jac)
     }
+    /// Largest number `k` of tangent vectors for which [`rhs_and_tangent`](Self::rhs_and_tangent)
+    /// computes `J·Y` directly, without forming `J` (default 0: never).
+    fn tangent_directions(&self) -> usize {
+        0
+    }
+    /// Evaluates `f` and the directional derivatives `dy = J·y` for the `k` column-major
+    /// tangent vectors `y` (`n × k`), for `k ≤` [`tangent_directions`](Self::tangent_directions).
+    /// The default reports that it is unsupported.
+    fn rhs_and_tangent(
+        &mut self,
+        _t: f64,
+        _x: &[f64],
+        _y: &[f64],
+        _k: usize,
+        _dx: &mut [f64],
+        _dy: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this system has no direct tangent products".into())
+    }
 }
 
 /// A right-hand side written once, generic over the scalar type, so that the same code gives

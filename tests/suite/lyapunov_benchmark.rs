@@ -29,7 +29,7 @@ fn hold_benchmark_run_is_stable_and_complete() {
         "the hover is stable: {:?}",
         s.exponents
     );
-    assert!((s.sum - s.trace_average).abs() < 2e-3 * s.trace_average.abs());
+    assert!((s.sum - s.trace_average.unwrap()).abs() < 2e-3 * s.trace_average.unwrap().abs());
 }
 
 /// DOP853 meets the Liouville check at 1e-7 with about half the evaluations DOPRI5 needs

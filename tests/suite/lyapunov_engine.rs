@@ -56,11 +56,13 @@ fn lorenz_sum_equals_the_constant_trace() {
     let trace = lorenz.trace();
     println!(
         "sum {:.10}, trace_average {:.10}, -(σ+1+β) {:.10}",
-        s.sum, s.trace_average, trace
+        s.sum,
+        s.trace_average.unwrap(),
+        trace
     );
     assert!((trace + 13.666_666_666_7).abs() < 1e-9);
     assert!((s.sum - trace).abs() < 1e-6, "sum {} vs {trace}", s.sum);
-    assert!((s.trace_average - trace).abs() < 1e-9);
+    assert!((s.trace_average.unwrap() - trace).abs() < 1e-9);
 }
 
 #[test]
@@ -112,7 +114,7 @@ fn diagonal_system_gives_its_entries_and_axes() {
     for (l, w) in s.exponents.iter().zip(want) {
         assert!((l - w).abs() < 1e-9, "{:?}", s.exponents);
     }
-    assert!((s.sum - s.trace_average).abs() < 1e-9);
+    assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-9);
     // Covariant vectors are the eigenvectors: the coordinate axes.
     let dominant: Vec<&str> = s.attribution.iter().map(|a| a.dominant.as_str()).collect();
     assert_eq!(dominant, ["x1", "x0", "x2"]);
@@ -181,7 +183,7 @@ fn rossler_largest_exponent() {
         s.exponents
     );
     assert!(s.exponents[1].abs() < 0.005, "{:?}", s.exponents);
-    assert!((s.sum - s.trace_average).abs() < 1e-6);
+    assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-6);
 }
 
 #[test]
@@ -387,5 +389,72 @@ fn covariant_vector_of_the_zero_exponent_is_the_flow_direction() {
         "{} vs {}",
         u3.weight,
         want[2]
+    );
+}
+
+#[test]
+fn maximal_exponent_by_directional_derivatives_equals_the_full_jacobian_run() {
+    // k < n: J·y straight from a dual pass seeded with y, against the same run through the
+    // full Jacobian (finite differences would differ; the AD full Jacobian is the reference).
+    use muav::lyapunov::{AdSystem, DynamicalSystem, LyapunovOptions, lyapunov_spectrum};
+    let sc = muav::scenario::builtin("lyapunov-sine").unwrap();
+    let sys = sc.closed_loop(None).unwrap();
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    let mut ad = AdSystem::new(sys.clone());
+    // the directional derivative equals the Jacobian times the direction
+    let n = ad.dim();
+    let y: Vec<f64> = (0..2 * n)
+        .map(|i| ((i * 7919) % 13) as f64 / 13.0 - 0.5)
+        .collect();
+    let (mut dx, mut dy, mut jac) = (vec![0.0; n], vec![0.0; 2 * n], vec![0.0; n * n]);
+    let mut x = x0.clone();
+    x[6] = 0.4;
+    x[13] = 0.7;
+    ad.rhs_and_tangent(0.3, &x, &y, 2, &mut dx, &mut dy)
+        .unwrap();
+    let mut f = vec![0.0; n];
+    ad.rhs_and_jacobian(0.3, &x, &mut f, &mut jac).unwrap();
+    assert_eq!(dx, f);
+    for c in 0..2 {
+        for i in 0..n {
+            let jy: f64 = (0..n).map(|j| jac[i * n + j] * y[c * n + j]).sum();
+            assert!(
+                (dy[c * n + i] - jy).abs() < 1e-10 * (1.0 + jy.abs()),
+                "({i},{c})"
+            );
+        }
+    }
+    // and a maximal-exponent run agrees with one through the full Jacobian (k = 1 both)
+    let o = LyapunovOptions {
+        t_end: 5.0,
+        transient: 0.0,
+        k: Some(1),
+        clv: false,
+        ..muav::lyapunov::hold_benchmark_options()
+    };
+    let direct = lyapunov_spectrum(&mut AdSystem::new(sys.clone()), &x0, &o).unwrap();
+    assert!(direct.trace_average.is_none());
+    struct Full(AdSystem<muav::closed_loop::ClosedLoop>);
+    impl DynamicalSystem for Full {
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn state_names(&self) -> Vec<String> {
+            self.0.state_names()
+        }
+        fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
+            self.0.rhs(t, x, dx)
+        }
+        fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> Result<(), String> {
+            self.0.jacobian(t, x, jac)
+        }
+    }
+    let full = lyapunov_spectrum(&mut Full(AdSystem::new(sys)), &x0, &o).unwrap();
+    assert!(full.trace_average.is_some());
+    assert!(
+        (direct.exponents[0] - full.exponents[0]).abs() < 1e-6,
+        "{} vs {}",
+        direct.exponents[0],
+        full.exponents[0]
     );
 }

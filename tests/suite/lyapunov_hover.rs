@@ -58,13 +58,16 @@ fn hover_spectrum_approaches_the_real_parts_of_the_eigenvalues() {
 
     for s in [&short, &long] {
         // J is constant along the equilibrium, so its time average is tr J(x0) ...
-        assert!((s.trace_average - trace).abs() < 1e-9 * trace.abs());
+        assert!((s.trace_average.unwrap() - trace).abs() < 1e-9 * trace.abs());
         // ... and Liouville: the sum of all exponents is that trace, to the tangent
         // tolerance (1e-3) times the column growth allowance.
-        let rel = (s.sum - s.trace_average).abs() / trace.abs();
+        let rel = (s.sum - s.trace_average.unwrap()).abs() / trace.abs();
         println!(
             "T = {}: sum {:.4}, trace {:.4}, relative {rel:.1e}, {} evaluations",
-            s.averaging_time, s.sum, s.trace_average, s.rhs_evals
+            s.averaging_time,
+            s.sum,
+            s.trace_average.unwrap(),
+            s.rhs_evals
         );
         assert!(rel < 2e-3);
     }
