@@ -35,3 +35,27 @@ impl Error {
 
 /// Result alias of the library.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// Rejects NaN, infinities and values `≤ 0`, naming `field`.
+pub fn check_positive(field: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            field,
+            format!("must be finite and > 0, got {x}"),
+        ))
+    }
+}
+
+/// Rejects NaN, infinities and values `< 0`, naming `field`.
+pub fn check_non_negative(field: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            field,
+            format!("must be finite and >= 0, got {x}"),
+        ))
+    }
+}

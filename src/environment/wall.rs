@@ -130,13 +130,4 @@ impl Wall {
     }
 }
 
-fn non_negative(field: &str, x: f64) -> Result<()> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            field,
-            format!("must be finite and >= 0, got {x}"),
-        ))
-    }
-}
+use crate::error::check_non_negative as non_negative;

@@ -226,34 +226,26 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
 
     tracker.report(0.0);
     let legs = [schedule.time(transient), options.t_end];
+    // dopri5's PI control parameters for both methods, not dop853's: see the module docs.
     let stats = match options.integrator {
-        Integrator::Dopri5 => {
-            let mut solver = Dopri5::new(dim, ode_options);
-            run_legs(
-                &mut solver,
-                &mut rhs,
-                &mut z,
-                &mut tracker,
-                options.t0,
-                legs,
-                n,
-            )?;
-            solver.stats()
-        }
-        Integrator::Dop853 => {
-            // dopri5's PI control parameters, not dop853's: see the module docs.
-            let mut solver = Dop853::new(dim, ode_options);
-            run_legs(
-                &mut solver,
-                &mut rhs,
-                &mut z,
-                &mut tracker,
-                options.t0,
-                legs,
-                n,
-            )?;
-            solver.stats()
-        }
+        Integrator::Dopri5 => run_legs(
+            &mut Dopri5::new(dim, ode_options),
+            &mut rhs,
+            &mut z,
+            &mut tracker,
+            options.t0,
+            legs,
+            n,
+        )?,
+        Integrator::Dop853 => run_legs(
+            &mut Dop853::new(dim, ode_options),
+            &mut rhs,
+            &mut z,
+            &mut tracker,
+            options.t0,
+            legs,
+            n,
+        )?,
     };
     tracker.report(1.0);
 
@@ -306,7 +298,8 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
 
 /// Integrates the augmented state `z` from `t0` over two legs, each ending exactly on a QR
 /// point (the transient, then the averaging window), restarting wherever the tracker asks
-/// for a renormalisation (after the last one, at the end of the run, none is done).
+/// for a renormalisation (after the last one, at the end of the run, none is done); returns
+/// the integrator's statistics.
 fn run_legs<M: Method>(
     solver: &mut Solver<M>,
     rhs: &mut impl Rhs,
@@ -315,7 +308,7 @@ fn run_legs<M: Method>(
     t0: f64,
     legs: [f64; 2],
     n: usize,
-) -> Result<()> {
+) -> Result<crate::ode::Stats> {
     let t_end = legs[1];
     let mut t = t0;
     for leg_end in legs {
@@ -333,7 +326,7 @@ fn run_legs<M: Method>(
             }
         }
     }
-    Ok(())
+    Ok(solver.stats())
 }
 
 /// Fills the `n × k` column-major `y` with fixed pseudo-random orthonormal columns. A generic

@@ -1,6 +1,6 @@
 //! A single rotor: where it sits, which way it pushes, which way it turns (SPEC §2).
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// Direction in which a propeller turns about its own thrust axis (right-hand rule).
 ///
@@ -89,29 +89,7 @@ impl Aero {
     }
 }
 
-/// Rejects NaN, infinities and values `≤ 0`, naming `field`.
-pub(crate) fn positive(field: &str, x: f64) -> Result<()> {
-    if x.is_finite() && x > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            field,
-            format!("must be finite and > 0, got {x}"),
-        ))
-    }
-}
-
-/// Rejects NaN, infinities and values `< 0`, naming `field`.
-pub(crate) fn non_negative(field: &str, x: f64) -> Result<()> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            field,
-            format!("must be finite and >= 0, got {x}"),
-        ))
-    }
-}
+pub(crate) use crate::error::{check_non_negative as non_negative, check_positive as positive};
 
 #[cfg(test)]
 mod tests {
