@@ -6,16 +6,40 @@ use crate::spatial::products::MulBy;
 
 /// Factors the row-major `n × n` matrix `a = L Lᵀ` in place (lower triangle holds L; the
 /// strict upper triangle is left untouched). Returns `false` if `a` is not positive definite.
+#[inline(always)]
 pub fn cholesky_factor<T: Scalar>(a: &mut [T], n: usize) -> bool {
+    // one joint (the default model): inline, without the loops
+    if n == 1 {
+        return match pivot(a[0]) {
+            Some(d) => {
+                a[0] = d;
+                true
+            }
+            None => false,
+        };
+    }
+    cholesky_factor_loops(a, n)
+}
+
+/// The diagonal entry `√d` of L from the reduced pivot `d`, `None` unless `d > 0`.
+#[inline(always)]
+fn pivot<T: Scalar>(d: T) -> Option<T> {
+    if d.val().is_nan() || d.val() <= 0.0 {
+        None
+    } else {
+        Some(d.sqrt())
+    }
+}
+
+fn cholesky_factor_loops<T: Scalar>(a: &mut [T], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {
             d -= a[j * n + k] * a[j * n + k];
         }
-        if d.val().is_nan() || d.val() <= 0.0 {
+        let Some(d) = pivot(d) else {
             return false;
-        }
-        let d = d.sqrt();
+        };
         a[j * n + j] = d;
         let inv = d.recip();
         for i in j + 1..n {
@@ -37,7 +61,17 @@ pub fn cholesky_solve<T: Scalar>(l: &[T], n: usize, b: &mut [T]) {
 /// [`cholesky_solve`] for a right-hand side of another scalar type `U` that multiplies by the
 /// factor's: with an `f64` factor and a first-order dual `b`, the value and every derivative
 /// component are solved at once (the solve is linear in `b`).
+#[inline(always)]
 pub fn cholesky_solve_by<C: Scalar, U: MulBy<C>>(l: &[C], n: usize, b: &mut [U]) {
+    if n == 1 {
+        // the two substitutions of the loops below, inline
+        b[0] = b[0] / l[0] / l[0];
+        return;
+    }
+    cholesky_solve_loops(l, n, b);
+}
+
+fn cholesky_solve_loops<C: Scalar, U: MulBy<C>>(l: &[C], n: usize, b: &mut [U]) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
@@ -76,5 +110,12 @@ mod tests {
         }
         let mut bad = [1.0, 2.0, 2.0, 1.0];
         assert!(!cholesky_factor(&mut bad, 2));
+        // the inline 1 × 1 case
+        let mut one = [4.0];
+        assert!(cholesky_factor(&mut one, 1) && one[0] == 2.0);
+        let mut b1 = [3.0];
+        cholesky_solve(&one, 1, &mut b1);
+        assert_eq!(b1[0], 0.75);
+        assert!(!cholesky_factor(&mut [-1.0], 1) && !cholesky_factor(&mut [f64::NAN], 1));
     }
 }

@@ -1,5 +1,6 @@
 //! Composite rigid body algorithm (mass matrix) on the floating base.
 
+use super::rnea::{rnea_backward_step, rnea_forward};
 use super::{Workspace, joint_transforms};
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -35,34 +36,60 @@ fn write_base_block<T: Scalar>(i: &SpatialInertia<T>, nv: usize, out: &mut [T]) 
 
 /// [`crba`] for joint transforms already computed.
 pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
-    let nv = ws.nv;
-    ws.ic.copy_from_slice(&ws.inertia);
-    for i in (1..ws.nb).rev() {
-        let up = ws.inertia_to_parent(i, &ws.ic[i]);
-        let p = ws.parent[i];
-        ws.ic[p] += up;
+    for (c, i) in ws.ic.iter_mut().zip(&ws.inertia) {
+        *c = *i;
     }
-    write_base_block(&ws.ic[0], nv, &mut ws.mass);
-    for i in 1..ws.nb {
-        let di = 5 + i;
-        let mut f = ws.ic[i].mul_motion(&ws.s[i]);
-        ws.mass[di * nv + di] = ws.joint_force(i, &f);
-        let mut j = i;
-        while j != 0 {
-            f = ws.xup_tr_force(j, &f);
-            j = ws.parent[j];
-            if j == 0 {
-                for k in 0..6 {
-                    let fk = f.get(k);
-                    ws.mass[k * nv + di] = fk;
-                    ws.mass[di * nv + k] = fk;
-                }
-            } else {
-                let dj = 5 + j;
-                let m = ws.joint_force(j, &f);
-                ws.mass[dj * nv + di] = m;
-                ws.mass[di * nv + dj] = m;
-            }
+    for i in (1..ws.nb).rev() {
+        composite_step(ws, i);
+    }
+    write_base_block(&ws.ic[0], ws.nv, &mut ws.mass);
+}
+
+/// M(q) into [`Workspace::mass`] and the bias `h(q, ν)` into [`Workspace::bias`] in one
+/// backward sweep: [`crba_passes`] fused with RNEA at zero acceleration (the same products
+/// in the same order as the two passes apart), for kinematics already computed.
+pub(crate) fn crba_bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
+    rnea_forward(model, ws, nu, None);
+    let mut bias = std::mem::take(&mut ws.bias);
+    for (c, i) in ws.ic.iter_mut().zip(&ws.inertia) {
+        *c = *i;
+    }
+    for i in (1..ws.nb).rev() {
+        rnea_backward_step(ws, i, &mut bias);
+        composite_step(ws, i);
+    }
+    ws.f[0].write_to(&mut bias);
+    ws.bias = bias;
+    write_base_block(&ws.ic[0], ws.nv, &mut ws.mass);
+}
+
+/// One step of CRBA's backward sweep, for body `i` whose composite inertia `I^c_i` is
+/// complete (every descendant added): adds it to its parent's, and writes column and row
+/// `5 + i` of M from `F = I^c_i S_i` carried to each ancestor (`S_jᵀ F`, or the base's
+/// wrench `F` itself).
+#[inline(always)]
+fn composite_step<T: Scalar>(ws: &mut Workspace<T>, i: usize) {
+    let nv = ws.nv;
+    let up = ws.inertia_to_parent(i, &ws.ic[i]);
+    let p = ws.parent[i];
+    ws.ic[p] += up;
+    let di = 5 + i;
+    let mut f = ws.inertia_times_joint(i, &ws.ic[i]);
+    ws.mass[di * nv + di] = ws.joint_force(i, &f);
+    let mut j = i;
+    loop {
+        f = ws.xup_tr_force(j, &f);
+        j = ws.parent[j];
+        if j == 0 {
+            break;
         }
+        let dj = 5 + j;
+        let m = ws.joint_force(j, &f);
+        ws.mass[dj * nv + di] = m;
+        ws.mass[di * nv + dj] = m;
+    }
+    f.write_to(&mut ws.mass[di * nv..di * nv + 6]);
+    for k in 0..6 {
+        ws.mass[k * nv + di] = f.get(k);
     }
 }

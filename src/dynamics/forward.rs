@@ -1,9 +1,9 @@
 //! Forward dynamics and the state derivative of paper eqs. (7)–(9).
 
-use super::crba::crba_passes;
+use super::crba::crba_bias_passes;
 use super::euler::rate_matrix_from_sin_cos;
 use super::first_order::{first_order_passes, is_first_order};
-use super::rnea::rnea_passes;
+use super::rnea::bias_passes;
 use super::{Workspace, aba, joint_transforms, velocities};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -20,10 +20,8 @@ pub fn nonlinear_effects<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T
 }
 
 fn bias_pass<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
-    let zero = std::mem::take(&mut ws.zero);
     let mut bias = std::mem::take(&mut ws.bias);
-    rnea_passes(model, ws, nu, &zero, &mut bias);
-    ws.zero = zero;
+    bias_passes(model, ws, nu, &mut bias);
     ws.bias = bias;
 }
 
@@ -47,8 +45,7 @@ pub fn forward_dynamics_crba<T: Scalar>(
 
 /// [`forward_dynamics_crba`] for kinematics already computed.
 fn crba_solve<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], tau: &[T]) -> Result<()> {
-    bias_pass(model, ws, nu);
-    crba_passes(ws);
+    crba_bias_passes(model, ws, nu);
     if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
         return Err(Error::Diverged(
             "mass matrix is not positive definite".into(),

@@ -69,7 +69,8 @@ pub fn joint_transforms<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, q: &[T
 pub fn velocities<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     ws.v[0] = Motion::from_slice(&nu[..6]);
     for i in 1..ws.nb {
-        let vp = ws.v[ws.parent[i]];
-        ws.v[i] = ws.xup_motion(i, &vp) + ws.joint_motion(i, nu[5 + i]);
+        let mut vi = ws.xup_motion(i, &ws.v[ws.parent[i]]);
+        ws.add_joint_motion(i, &mut vi, nu[5 + i]);
+        ws.v[i] = vi;
     }
 }

@@ -110,12 +110,9 @@ impl<T: Scalar> MassFactor<T> {
             Some(inv) => self.ic_inv = inv,
             None => return false,
         }
-        for a in 0..nj {
-            let col = |k: usize| mass[k * nv + 6 + a];
-            self.b[a] = Force::new(
-                Vec3::new(col(0), col(1), col(2)),
-                Vec3::new(col(3), col(4), col(5)),
-            );
+        for (a, row) in mass.chunks_exact(nv).skip(6).enumerate() {
+            // column 6 + a of B by symmetry: the first six entries of row 6 + a
+            self.b[a] = Force::from_slice(row);
             self.y[a] = self.base_solve(&self.b[a]);
         }
         for a in 0..nj {

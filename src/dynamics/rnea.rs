@@ -41,24 +41,66 @@ pub(crate) fn rnea_passes<T: Scalar>(
     nudot: &[T],
     tau: &mut [T],
 ) {
-    let ag = gravity_in_base(model, ws);
-    ws.a[0] = Motion::from_slice(&nudot[..6]) - ag;
-    let v0 = ws.v[0];
-    let i0 = &ws.inertia_re[0];
-    ws.f[0] = i0.mul_motion_of(&ws.a[0]) + v0.cross_force(&i0.mul_motion_of(&v0));
-    for i in 1..ws.nb {
-        let ap = ws.a[ws.parent[i]];
-        let vi = ws.v[i];
-        let sq = ws.joint_motion(i, nu[5 + i]);
-        ws.a[i] = ws.xup_motion(i, &ap) + ws.joint_motion(i, nudot[5 + i]) + vi.cross_motion(&sq);
-        let ii = &ws.inertia_re[i];
-        ws.f[i] = ii.mul_motion_of(&ws.a[i]) + vi.cross_force(&ii.mul_motion_of(&vi));
-    }
+    rnea_forward(model, ws, nu, Some(nudot));
     for i in (1..ws.nb).rev() {
-        tau[5 + i] = ws.joint_force(i, &ws.f[i]);
-        let fp = ws.xup_tr_force(i, &ws.f[i]);
-        let p = ws.parent[i];
-        ws.f[p] += fp;
+        rnea_backward_step(ws, i, tau);
     }
     ws.f[0].write_to(tau);
+}
+
+/// The bias `h(q, ν)`: [`rnea_passes`] at zero acceleration, skipping the acceleration terms.
+pub(crate) fn bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], h: &mut [T]) {
+    rnea_forward(model, ws, nu, None);
+    for i in (1..ws.nb).rev() {
+        rnea_backward_step(ws, i, h);
+    }
+    ws.f[0].write_to(h);
+}
+
+/// The forward pass of RNEA: body accelerations `a_i = X_i a_λ(i) + S_i ν̇_i + v_i × S_i ν_i`
+/// and net body wrenches `f_i = I_i a_i + v_i ×* I_i v_i`, from the base acceleration
+/// `ν̇[..6] − a_g`; `nudot = None` is zero acceleration (the bias terms only).
+#[inline(always)]
+pub(crate) fn rnea_forward<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    nu: &[T],
+    nudot: Option<&[T]>,
+) {
+    let ag = gravity_in_base(model, ws);
+    let v0 = ws.v[0];
+    let i0 = &ws.inertia_re[0];
+    let (a0, inertial) = match nudot {
+        Some(nd) => {
+            let a0 = Motion::from_slice(&nd[..6]) - ag;
+            (a0, i0.mul_motion_of(&a0))
+        }
+        None => {
+            let a0 = Motion::new(Vec3::zeros(), -ag.lin);
+            (a0, i0.mul_linear_of(&a0.lin))
+        }
+    };
+    ws.a[0] = a0;
+    ws.f[0] = inertial + v0.cross_force(&i0.mul_motion_of(&v0));
+    for i in 1..ws.nb {
+        let vi = ws.v[i];
+        let mut ai = ws.xup_motion(i, &ws.a[ws.parent[i]]);
+        if let Some(nd) = nudot {
+            ws.add_joint_motion(i, &mut ai, nd[5 + i]);
+        }
+        ai += ws.cross_joint_motion(i, &vi, nu[5 + i]);
+        ws.a[i] = ai;
+        let ii = &ws.inertia_re[i];
+        ws.f[i] = ii.mul_motion_of(&ai) + vi.cross_force(&ii.mul_motion_of(&vi));
+    }
+}
+
+/// One step of RNEA's backward pass: joint `i`'s generalized force `S_iᵀ f_i` into
+/// `tau[5 + i]`, and `f_i` added to its parent's wrench.
+#[inline(always)]
+pub(crate) fn rnea_backward_step<T: Scalar>(ws: &mut Workspace<T>, i: usize, tau: &mut [T]) {
+    tau[5 + i] = ws.joint_force(i, &ws.f[i]);
+    let fp = ws.xup_tr_force(i, &ws.f[i]);
+    let p = ws.parent[i];
+    ws.f[p] += fp;
 }

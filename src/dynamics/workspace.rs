@@ -5,6 +5,7 @@ use super::first_order::{RealParts, is_first_order};
 use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
+use crate::spatial::products::cross_coordinate;
 use crate::spatial::{CoordinateRotation, Force, Mat3, Motion, SpatialInertia, Transform, Vec3};
 use nalgebra::Matrix6;
 
@@ -82,7 +83,6 @@ pub struct Workspace<T: Scalar> {
     pub bias: Vec<T>,
     /// Generalized acceleration ν̇ (after forward dynamics).
     pub nudot: Vec<T>,
-    pub(crate) zero: Vec<T>,
     /// Block factorisation of the mass matrix (after forward dynamics by CRBA).
     pub(crate) mass_factor: MassFactor<T>,
     pub(crate) scratch: Vec<T>,
@@ -161,7 +161,6 @@ impl<T: Scalar> Workspace<T> {
             mass: vec![zero; nv * nv],
             bias: vec![zero; nv],
             nudot: vec![zero; nv],
-            zero: vec![zero; nv],
             mass_factor: MassFactor::new(nb - 1),
             scratch: vec![zero; nv],
             joint_rhs: vec![zero; nb - 1],
@@ -219,22 +218,70 @@ impl<T: Scalar> Workspace<T> {
     }
 }
 
+/// `x` times the sign of a coordinate axis (`±1`), exactly.
+#[inline(always)]
+fn signed<T: Scalar>(x: T, sign: f64) -> T {
+    if sign < 0.0 { -x } else { x }
+}
+
 impl<T: Scalar> Workspace<T> {
-    /// `S_i q̇` for joint `i` with rate (or acceleration) `qd`, from the constant `f64` axis.
+    /// `m += S_i q̇`: adds joint `i`'s motion at rate (or acceleration) `qd` in place, touching
+    /// only the axis components.
     #[inline(always)]
-    pub(crate) fn joint_motion(&self, i: usize, qd: T) -> Motion<T> {
-        let z = Vec3::zeros();
-        let along = match self.axis_kind[i] {
-            AxisKind::Coordinate(k, sign) => {
-                let mut e = Vec3::zeros();
-                e[k] = if sign < 0.0 { -qd } else { qd };
-                e
-            }
-            AxisKind::General => crate::spatial::products::scale_f64(&self.axis[i], qd),
+    pub(crate) fn add_joint_motion(&self, i: usize, m: &mut Motion<T>, qd: T) {
+        let part = match self.kind[i] {
+            JointKind::Revolute => &mut m.ang,
+            JointKind::Prismatic => &mut m.lin,
+        };
+        match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => part[k] += signed(qd, sign),
+            AxisKind::General => *part += crate::spatial::products::scale_f64(&self.axis[i], qd),
+        }
+    }
+
+    /// `v × S_i q̇`: the velocity-product term of joint `i` at rate `qd` (Featherstone's
+    /// `c_i`), without the products by the zero components of `S_i q̇`.
+    #[inline(always)]
+    pub(crate) fn cross_joint_motion(&self, i: usize, v: &Motion<T>, qd: T) -> Motion<T> {
+        let along = |a: &Vec3<T>| match self.axis_kind[i] {
+            AxisKind::Coordinate(k, sign) => cross_coordinate(a, k, signed(qd, sign)),
+            AxisKind::General => crate::spatial::products::cross(
+                a,
+                &crate::spatial::products::scale_f64(&self.axis[i], qd),
+            ),
         };
         match self.kind[i] {
-            JointKind::Revolute => Motion::new(along, z),
-            JointKind::Prismatic => Motion::new(z, along),
+            // (ω, v) × (s, 0) = (ω × s, v × s)
+            JointKind::Revolute => Motion::new(along(&v.ang), along(&v.lin)),
+            // (ω, v) × (0, s) = (0, ω × s)
+            JointKind::Prismatic => Motion::new(Vec3::zeros(), along(&v.ang)),
+        }
+    }
+
+    /// `I S_i`: the wrench of the inertia `inertia` (in body `i` coordinates) moving with joint
+    /// `i`'s unit motion, without the products by the zero components of `S_i`.
+    #[inline(always)]
+    pub(crate) fn inertia_times_joint(&self, i: usize, inertia: &SpatialInertia<T>) -> Force<T> {
+        let AxisKind::Coordinate(k, sign) = self.axis_kind[i] else {
+            return inertia.mul_motion(&self.s[i]);
+        };
+        let one = signed(T::one(), sign);
+        match self.kind[i] {
+            // I (s e_k, 0) = (s Ī e_k, −h × s e_k)
+            JointKind::Revolute => {
+                let col = Vec3::new(
+                    signed(inertia.rot[(0, k)], sign),
+                    signed(inertia.rot[(1, k)], sign),
+                    signed(inertia.rot[(2, k)], sign),
+                );
+                Force::new(col, -cross_coordinate(&inertia.h, k, one))
+            }
+            // I (0, s e_k) = (h × s e_k, m s e_k)
+            JointKind::Prismatic => {
+                let mut lin = Vec3::zeros();
+                lin[k] = signed(inertia.mass, sign);
+                Force::new(cross_coordinate(&inertia.h, k, one), lin)
+            }
         }
     }
 
@@ -281,13 +328,7 @@ impl<T: Scalar> Workspace<T> {
             JointKind::Prismatic => &f.lin,
         };
         match self.axis_kind[i] {
-            AxisKind::Coordinate(k, sign) => {
-                if sign < 0.0 {
-                    -part[k]
-                } else {
-                    part[k]
-                }
-            }
+            AxisKind::Coordinate(k, sign) => signed(part[k], sign),
             AxisKind::General => {
                 let a = &self.axis[i];
                 part[0] * a[0] + part[1] * a[1] + part[2] * a[2]

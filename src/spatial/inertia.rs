@@ -127,6 +127,13 @@ impl SpatialInertia<f64> {
             scale(&v.lin, self.mass) - cross_f64(&self.h, &v.ang),
         )
     }
+
+    /// [`Self::mul_motion_of`] for the pure linear motion `(0, l)`: `(h × l, m l)`, skipping
+    /// the products by the zero angular part (e.g. gravity as a base acceleration).
+    #[inline(always)]
+    pub fn mul_linear_of<T: Scalar>(&self, l: &Vec3<T>) -> Force<T> {
+        Force::new(cross_f64(&self.h, l), scale(l, self.mass))
+    }
 }
 
 impl<T: Scalar> Add for SpatialInertia<T> {
@@ -176,5 +183,8 @@ mod tests {
         let e: f64 = 0.5 * v.dot(&i.mul_motion(&v));
         assert!((e - 9.0).abs() < 1e-14);
         assert_eq!(i.mul_motion_of(&v), i.mul_motion(&v));
+        let l = Vec3::new(0.3, -0.4, 9.8);
+        let pure = Motion::new(Vec3::zeros(), l);
+        assert_eq!(i.mul_linear_of(&l), i.mul_motion_of(&pure));
     }
 }

@@ -63,6 +63,18 @@ pub fn mat_mul<T: Scalar>(a: &Mat3<T>, b: &Mat3<T>) -> Mat3<T> {
     )
 }
 
+/// `a × (x e_k)`: the cross product with `x` times the coordinate axis `e_k` (`k < 3`), with
+/// no work on the zero components (the same values as [`cross`] on the full vector).
+#[inline(always)]
+pub fn cross_coordinate<T: Scalar>(a: &Vec3<T>, k: usize, x: T) -> Vec3<T> {
+    let z = T::zero();
+    match k {
+        0 => Vec3::new(z, a[2] * x, -(a[1] * x)),
+        1 => Vec3::new(-(a[2] * x), z, a[0] * x),
+        _ => Vec3::new(a[1] * x, -(a[0] * x), z),
+    }
+}
+
 /// `v s` for a constant scalar `s`.
 #[inline(always)]
 pub fn scale<T: Scalar>(v: &Vec3<T>, s: f64) -> Vec3<T> {
@@ -138,5 +150,9 @@ mod tests {
         assert!((scale_f64(&u, 2.5) - u * 2.5).norm() < 1e-15);
         assert!((mat_f64_vec(&a, &u) - a * u).norm() < 1e-15);
         assert!((cross_f64(&u, &v) - u.cross(&v)).norm() < 1e-15);
+        for k in 0..3 {
+            let e = Vec3::ith(k, -1.7);
+            assert_eq!(cross_coordinate(&u, k, -1.7), cross(&u, &e));
+        }
     }
 }

@@ -161,3 +161,37 @@ fn non_positive_definite_mass_is_an_error() {
     let tau = vec![0.0; nv];
     assert!(forward_dynamics(&m, &mut ws, &x[..nv], &x[nv..], &tau).is_err());
 }
+
+#[test]
+fn fused_mass_and_bias_sweep_equals_crba_and_rnea_apart() {
+    // forward_dynamics_crba builds M and h in one backward sweep; crba, nonlinear_effects and
+    // rnea at zero acceleration compute them by separate passes
+    let mut rng = Rng(41);
+    let mut models = vec![Model::paper(), coordinate_axis_tree(&mut rng)];
+    models.extend([2, 4].map(|n| crate::common::random_tree(&mut rng, n)));
+    for m in models {
+        let nv = m.nv();
+        let mut ws = Workspace::<f64>::new(&m);
+        let mut apart = Workspace::<f64>::new(&m);
+        for _ in 0..5 {
+            let x = random_state(&mut rng, &m);
+            let (q, nu) = x.split_at(nv);
+            let tau: Vec<f64> = (0..nv).map(|_| rng.range(-2.0, 2.0)).collect();
+            forward_dynamics_crba(&m, &mut ws, q, nu, &tau).unwrap();
+            crba(&m, &mut apart, q);
+            nonlinear_effects(&m, &mut apart, q, nu);
+            let zero = vec![0.0; nv];
+            let mut h = vec![0.0; nv];
+            rnea(&m, &mut apart, q, nu, &zero, &mut h);
+            let scale = 1.0 + h.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for r in 0..nv {
+                assert!((ws.bias[r] - apart.bias[r]).abs() < 1e-13 * scale, "h[{r}]");
+                assert!((ws.bias[r] - h[r]).abs() < 1e-13 * scale, "h[{r}] vs rnea");
+                for c in 0..nv {
+                    let (a, b) = (ws.mass[r * nv + c], apart.mass[r * nv + c]);
+                    assert!((a - b).abs() < 1e-14, "M[{r},{c}]");
+                }
+            }
+        }
+    }
+}
