@@ -4,7 +4,8 @@ use super::progress::bar;
 use clap::Args;
 use muav::error::{Error, Result};
 use muav::lyapunov::{
-    AdSystem, EquationSystem, JacobianMethod, LyapunovOptions, Target, linearize, write_spectrum,
+    AdSystem, EquationSystem, JacobianMethod, LyapunovOptions, TangentScheme, Target, linearize,
+    write_spectrum,
 };
 use std::path::PathBuf;
 
@@ -73,6 +74,13 @@ pub struct LyapunovArgs {
     /// Absolute tolerance.
     #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
+    /// Relative tolerance of the tangent vectors (default: the target's, 1e-3 for the vehicle).
+    #[arg(long, allow_negative_numbers = true)]
+    tangent_rtol: Option<f64>,
+    /// How the tangent vectors are integrated: `augmented` (with the state, J at every
+    /// stage) or `magnus` (4th-order Magnus steps; the vehicle's default).
+    #[arg(long, value_enum)]
+    scheme: Option<SchemeArg>,
     /// Jacobian by central finite differences instead of automatic differentiation.
     #[arg(long)]
     fd: bool,
@@ -85,6 +93,25 @@ pub struct LyapunovArgs {
     /// Skip the PNG figures.
     #[arg(long)]
     no_plots: bool,
+}
+
+/// `--scheme` values.
+#[derive(clap::ValueEnum, Debug, Clone, Copy)]
+pub(super) enum SchemeArg {
+    /// [`TangentScheme::Augmented`].
+    Augmented,
+    /// [`TangentScheme::Magnus`].
+    Magnus,
+}
+
+impl SchemeArg {
+    /// The library's scheme.
+    pub(super) fn scheme(self) -> TangentScheme {
+        match self {
+            SchemeArg::Augmented => TangentScheme::Augmented,
+            SchemeArg::Magnus => TangentScheme::Magnus,
+        }
+    }
 }
 
 fn positive(flag: &str, v: Option<f64>, allow_zero: bool) -> Result<Option<f64>> {
@@ -114,6 +141,13 @@ fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
     }
     if let Some(v) = positive("--atol", a.atol, false)? {
         o.atol = v;
+    }
+    if let Some(v) = positive("--tangent-rtol", a.tangent_rtol, false)? {
+        o.tangent_rtol = Some(v);
+        o.tangent_atol = Some(v);
+    }
+    if let Some(s) = a.scheme {
+        o.tangent_scheme = s.scheme();
     }
     o.k = a.k;
     if a.fd {
@@ -145,11 +179,12 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
     })?;
     let files = write_spectrum(&dir, &name, &s, &o, !a.no_plots)?;
     println!(
-        "{name}: {} exponents over {} s ({} steps, {} evaluations)",
+        "{name}: {} exponents over {} s ({} steps, {} evaluations, {} separate Jacobians)",
         s.exponents.len(),
         s.averaging_time,
         s.steps_accepted,
-        s.rhs_evals
+        s.rhs_evals,
+        s.jacobian_evals
     );
     for (i, (l, at)) in s.exponents.iter().zip(&s.attribution).enumerate() {
         let top: Vec<String> = at

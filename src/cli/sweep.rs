@@ -44,6 +44,9 @@ pub struct SweepArgs {
     /// Exponents per cell (1 = the maximal exponent).
     #[arg(long, default_value_t = 1)]
     k: usize,
+    /// How the tangent vectors are integrated (default: the cell's, see `muav::lyapunov::sweep::cell_options`).
+    #[arg(long, value_enum)]
+    scheme: Option<super::lyapunov::SchemeArg>,
     /// Compute shard i of N (`i/N`, 0-based) for a cluster job array; merge with `muav sweep merge`.
     #[arg(long)]
     shard: Option<String>,
@@ -171,7 +174,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let (shard, shards) = parse_shard(&a.shard)?;
     let x = Axis::parse(&a.x, "--x")?;
     let y = Axis::parse(&a.y, "--y")?;
-    let options = muav::lyapunov::sweep::cell_options(a.t_end, a.transient, a.dt_qr, a.k);
+    let mut options = muav::lyapunov::sweep::cell_options(a.t_end, a.transient, a.dt_qr, a.k);
+    if let Some(s) = a.scheme {
+        options.tangent_scheme = s.scheme();
+    }
     let sweep = Sweep {
         base,
         x: x.clone(),

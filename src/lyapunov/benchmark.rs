@@ -5,7 +5,9 @@
 //! * [`hold_benchmark_run`] — `lyapunov_hold_ms`: the `lyapunov-hold` closed loop, all 23
 //!   exponents.
 
-use super::{AdSystem, Integrator, Lorenz, LyapunovOptions, Spectrum, lyapunov_spectrum};
+use super::{
+    AdSystem, Integrator, Lorenz, LyapunovOptions, Spectrum, TangentScheme, lyapunov_spectrum,
+};
 use crate::error::Result;
 
 /// Settings of [`lorenz_benchmark_run`]: a transient of 10 (the start `(1, 1, 1)` reaches the
@@ -56,6 +58,7 @@ pub fn hold_benchmark_options() -> LyapunovOptions {
         atol: 1e-6,
         tangent_rtol: Some(1e-3),
         tangent_atol: Some(1e-3),
+        tangent_scheme: TangentScheme::Magnus,
         ..LyapunovOptions::default()
     }
 }

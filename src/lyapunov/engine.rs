@@ -95,7 +95,8 @@
 
 use super::clv::{ClvRecorder, SplitMix};
 use super::finite_difference::FiniteDifference;
-use super::options::{Integrator, JacobianMethod, LyapunovOptions};
+use super::magnus::run_magnus;
+use super::options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};
 use super::qr::gram_schmidt;
 use super::spectrum::{
     Attribution, AttributionMethod, Spectrum, StateWeight, kaplan_yorke_dimension,
@@ -162,8 +163,6 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     let mut z = vec![0.0; dim];
     z[..n].copy_from_slice(x0);
     random_orthonormal(n, k, &mut z[n..n + n * k]);
-    let mut jac = vec![0.0; n * n];
-    let mut fd = FiniteDifference::new(n);
     let clv = if options.clv {
         ClvRecorder::plan(
             n,
@@ -178,74 +177,16 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     };
     let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, progress);
 
-    // Per-component tolerances: the state, then the tangent vectors and the trace quadrature.
-    let tolerance = |state: f64, tangent: Option<f64>| {
-        let tangent = if options.control_tangent_error {
-            tangent.unwrap_or(state)
-        } else {
-            1e6
-        };
-        if tangent == state {
-            Tolerance::Scalar(state)
-        } else {
-            let mut v = vec![tangent; dim];
-            v[..n].fill(state);
-            Tolerance::PerComponent(v)
-        }
-    };
-    let ode_options = Options {
-        rtol: tolerance(options.rtol, options.tangent_rtol),
-        atol: tolerance(options.atol, options.tangent_atol),
-        max_steps: options.max_steps,
-        ..Options::default()
-    };
-    let method = options.jacobian;
-    // Fewer exponents than states (a map of the maximal exponent): the tangent products
-    // J·Y come straight from k directional derivatives, without forming J; the trace is then
-    // not available.
-    let direct = k < n && method == JacobianMethod::Ad && k <= system.tangent_directions();
-    let mut rhs = |t: f64, z: &[f64], dz: &mut [f64]| -> std::result::Result<(), String> {
-        let (x, yq) = z.split_at(n);
-        let (dx, dyq) = dz.split_at_mut(n);
-        if direct {
-            let (dy, dq) = dyq.split_at_mut(n * k);
-            system.rhs_and_tangent(t, x, &yq[..n * k], k, dx, dy)?;
-            dq[0] = 0.0;
-            return Ok(());
-        }
-        match method {
-            JacobianMethod::Ad => system.rhs_and_jacobian(t, x, dx, &mut jac)?,
-            JacobianMethod::FiniteDifference => {
-                system.rhs(t, x, dx)?;
-                fd.jacobian(system, t, x, &mut jac)?;
-            }
-        }
-        tangent_rhs(n, k, &jac, &yq[..n * k], dyq);
-        Ok(())
-    };
-
     tracker.report(0.0);
-    let legs = [schedule.time(transient), options.t_end];
-    // dopri5's PI control parameters for both methods, not dop853's: see the module docs.
-    let stats = match options.integrator {
-        Integrator::Dopri5 => run_legs(
-            &mut Dopri5::new(dim, ode_options),
-            &mut rhs,
-            &mut z,
-            &mut tracker,
-            options.t0,
-            legs,
-            n,
-        )?,
-        Integrator::Dop853 => run_legs(
-            &mut Dop853::new(dim, ode_options),
-            &mut rhs,
-            &mut z,
-            &mut tracker,
-            options.t0,
-            legs,
-            n,
-        )?,
+    let (stats, jacobian_evals, direct) = match options.tangent_scheme {
+        TangentScheme::Augmented => {
+            let (stats, direct) = run_augmented(system, &mut z, n, k, &mut tracker, options)?;
+            (stats, 0, direct)
+        }
+        TangentScheme::Magnus => {
+            let (stats, evals) = run_magnus_scheme(system, &mut z, n, k, &mut tracker, options)?;
+            (stats, evals, false)
+        }
     };
     tracker.report(1.0);
 
@@ -293,7 +234,177 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         steps_accepted: stats.accepted,
         steps_rejected: stats.rejected,
         rhs_evals: stats.rhs_evals,
+        jacobian_evals,
     })
+}
+
+/// The augmented scheme: `z = [x; Y; q]` integrated as one system; returns the integrator's
+/// statistics and whether the tangent products came from directional derivatives (`k < n`,
+/// no Jacobian formed, so no trace).
+fn run_augmented<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    z: &mut [f64],
+    n: usize,
+    k: usize,
+    tracker: &mut Tracker,
+    options: &LyapunovOptions,
+) -> Result<(crate::ode::Stats, bool)> {
+    let dim = z.len();
+    let mut jac = vec![0.0; n * n];
+    let mut fd = FiniteDifference::new(n);
+    // Per-component tolerances: the state, then the tangent vectors and the trace quadrature.
+    let tolerance = |state: f64, tangent: Option<f64>| {
+        let tangent = if options.control_tangent_error {
+            tangent.unwrap_or(state)
+        } else {
+            1e6
+        };
+        if tangent == state {
+            Tolerance::Scalar(state)
+        } else {
+            let mut v = vec![tangent; dim];
+            v[..n].fill(state);
+            Tolerance::PerComponent(v)
+        }
+    };
+    let ode_options = Options {
+        rtol: tolerance(options.rtol, options.tangent_rtol),
+        atol: tolerance(options.atol, options.tangent_atol),
+        max_steps: options.max_steps,
+        ..Options::default()
+    };
+    let method = options.jacobian;
+    // Fewer exponents than states (a map of the maximal exponent): the tangent products
+    // J·Y come straight from k directional derivatives, without forming J; the trace is then
+    // not available.
+    let direct = k < n && method == JacobianMethod::Ad && k <= system.tangent_directions();
+    let mut rhs = |t: f64, z: &[f64], dz: &mut [f64]| -> std::result::Result<(), String> {
+        let (x, yq) = z.split_at(n);
+        let (dx, dyq) = dz.split_at_mut(n);
+        if direct {
+            let (dy, dq) = dyq.split_at_mut(n * k);
+            system.rhs_and_tangent(t, x, &yq[..n * k], k, dx, dy)?;
+            dq[0] = 0.0;
+            return Ok(());
+        }
+        match method {
+            JacobianMethod::Ad => system.rhs_and_jacobian(t, x, dx, &mut jac)?,
+            JacobianMethod::FiniteDifference => {
+                system.rhs(t, x, dx)?;
+                fd.jacobian(system, t, x, &mut jac)?;
+            }
+        }
+        tangent_rhs(n, k, &jac, &yq[..n * k], dyq);
+        Ok(())
+    };
+    let schedule = tracker.schedule;
+    let legs = [schedule.time(schedule.transient), options.t_end];
+    // dopri5's PI control parameters for both methods, not dop853's: see the module docs.
+    let stats = match options.integrator {
+        Integrator::Dopri5 => run_legs(
+            &mut Dopri5::new(dim, ode_options),
+            &mut rhs,
+            z,
+            tracker,
+            options.t0,
+            legs,
+            n,
+        )?,
+        Integrator::Dop853 => run_legs(
+            &mut Dop853::new(dim, ode_options),
+            &mut rhs,
+            z,
+            tracker,
+            options.t0,
+            legs,
+            n,
+        )?,
+    };
+    Ok((stats, direct))
+}
+
+/// The Magnus scheme ([`magnus`](super::magnus)): the state `z[..n]` by the chosen
+/// integrator at the state tolerances, the tangent vectors `z[n..n + nk]` by Magnus steps
+/// at the tangent tolerance; returns the integrator's statistics and the number of
+/// Jacobian evaluations.
+fn run_magnus_scheme<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    z: &mut [f64],
+    n: usize,
+    k: usize,
+    tracker: &mut Tracker,
+    options: &LyapunovOptions,
+) -> Result<(crate::ode::Stats, usize)> {
+    let state_options = Options {
+        rtol: Tolerance::Scalar(options.rtol),
+        atol: Tolerance::Scalar(options.atol),
+        max_steps: options.max_steps,
+        ..Options::default()
+    };
+    let tolerance = options.tangent_rtol.unwrap_or(options.rtol);
+    let (x, yq) = z.split_at_mut(n);
+    let y = &yq[..n * k];
+    match options.jacobian {
+        JacobianMethod::Ad => magnus_with(system, x, y, tracker, options, state_options, tolerance),
+        JacobianMethod::FiniteDifference => magnus_with(
+            &mut FdJacobian {
+                system,
+                fd: FiniteDifference::new(n),
+            },
+            x,
+            y,
+            tracker,
+            options,
+            state_options,
+            tolerance,
+        ),
+    }
+}
+
+/// [`run_magnus`] with the chosen state integrator.
+fn magnus_with<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    x: &mut [f64],
+    y: &[f64],
+    tracker: &mut Tracker,
+    options: &LyapunovOptions,
+    state_options: Options,
+    tolerance: f64,
+) -> Result<(crate::ode::Stats, usize)> {
+    let n = x.len();
+    match options.integrator {
+        Integrator::Dopri5 => {
+            let mut solver = Dopri5::new(n, state_options);
+            let evals = run_magnus(&mut solver, system, x, y, tracker, tolerance)?;
+            Ok((solver.stats(), evals))
+        }
+        Integrator::Dop853 => {
+            let mut solver = Dop853::new(n, state_options);
+            let evals = run_magnus(&mut solver, system, x, y, tracker, tolerance)?;
+            Ok((solver.stats(), evals))
+        }
+    }
+}
+
+/// A system whose Jacobian is taken by central differences of its right-hand side.
+struct FdJacobian<'a, S: ?Sized> {
+    system: &'a mut S,
+    fd: FiniteDifference,
+}
+
+impl<S: DynamicalSystem + ?Sized> DynamicalSystem for FdJacobian<'_, S> {
+    fn dim(&self) -> usize {
+        self.system.dim()
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.system.state_names()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> std::result::Result<(), String> {
+        self.system.rhs(t, x, dx)
+    }
+    fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> std::result::Result<(), String> {
+        self.fd.jacobian(self.system, t, x, jac)
+    }
 }
 
 /// Integrates the augmented state `z` from `t0` over two legs, each ending exactly on a QR
@@ -368,7 +479,7 @@ fn attribution_of(exponent: f64, weights: &[f64], names: &[String]) -> Attributi
 }
 
 /// A failed integration as a library error naming the time and the (physical) state.
-fn integration_error(e: OdeError, n: usize) -> Error {
+pub(super) fn integration_error(e: OdeError, n: usize) -> Error {
     let state = |y: &[f64]| format!("{:?}", &y[..n.min(y.len())]);
     match e {
         OdeError::Rhs { t, message } => Error::Diverged(format!(

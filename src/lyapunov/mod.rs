@@ -30,8 +30,10 @@ mod ad;
 mod benchmark;
 mod clv;
 mod engine;
+mod expm;
 pub mod equations;
 mod finite_difference;
+mod magnus;
 mod options;
 mod qr;
 pub mod reference;
@@ -51,7 +53,7 @@ pub use benchmark::{
 pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress};
 pub use equations::{EquationSystem, SyntaxError};
 pub use finite_difference::{FiniteDifference, jacobian_discrepancy};
-pub use options::{Integrator, JacobianMethod, LyapunovOptions};
+pub use options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};
 pub use reference::{LinearSystem, Lorenz, Rossler};
 pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
 pub use spectrum::{

@@ -30,6 +30,25 @@ pub enum Integrator {
     Dop853,
 }
 
+/// How the variational equation `Y' = J Y` is integrated (see the engine's module docs for
+/// the measured trade-off).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TangentScheme {
+    /// The augmented system `[x; Y; ∫tr J]` by the Runge–Kutta [`Integrator`], `J` at every
+    /// stage, both parts error-controlled (the default: the accurate choice for chaotic
+    /// systems whose Jacobian changes on the time scale of a step, such as Lorenz).
+    #[default]
+    Augmented,
+    /// The state alone by the Runge–Kutta [`Integrator`]; `Y` by the fourth-order Magnus
+    /// method with `J` at two Gauss points of its own, longer steps (whole QR intervals),
+    /// applied as matrix exponentials ([`magnus`](super::magnus)). Exact for a constant
+    /// Jacobian, free of any stability limit, and the sum of the exponents equals the
+    /// quadrature of `tr J` by construction. The default of the vehicle targets, whose
+    /// stiff closed loops make `J` at every stage the dominant cost.
+    Magnus,
+}
+
 /// Settings of [`lyapunov_spectrum`](super::lyapunov_spectrum).
 ///
 /// The run integrates from `t0` to `t_end`, re-orthonormalising every `dt_qr`; the QR steps
@@ -75,6 +94,8 @@ pub struct LyapunovOptions {
     pub jacobian: JacobianMethod,
     /// Integrator of the augmented system (default [`Integrator::Dopri5`]).
     pub integrator: Integrator,
+    /// How the tangent vectors are integrated (default [`TangentScheme::Augmented`]).
+    pub tangent_scheme: TangentScheme,
     /// Attribute the exponents through covariant Lyapunov vectors (Ginelli's method,
     /// default `true`) instead of the Gram–Schmidt vectors.
     pub clv: bool,
@@ -107,6 +128,7 @@ impl Default for LyapunovOptions {
             control_tangent_error: true,
             jacobian: JacobianMethod::Ad,
             integrator: Integrator::Dopri5,
+            tangent_scheme: TangentScheme::Augmented,
             clv: true,
             clv_steps: 2000,
             clv_convergence_steps: 1000,

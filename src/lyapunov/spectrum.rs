@@ -34,8 +34,13 @@ pub struct Spectrum {
     pub steps_accepted: usize,
     /// Rejected integrator steps over the whole run.
     pub steps_rejected: usize,
-    /// Evaluations of the augmented right-hand side (each one `f` and `J`).
+    /// Evaluations of the integrated right-hand side: the augmented one (`f` and `J`, or
+    /// `f` and `J·Y`) for [`TangentScheme::Augmented`](super::TangentScheme::Augmented), `f`
+    /// alone for [`TangentScheme::Magnus`](super::TangentScheme::Magnus).
     pub rhs_evals: usize,
+    /// Evaluations of the Jacobian `J` on their own (the Magnus scheme's Gauss points; 0 for
+    /// the augmented scheme, whose Jacobians are part of `rhs_evals`).
+    pub jacobian_evals: usize,
 }
 
 /// Running exponent estimates: `exponents[j][i]` is the estimate of exponent `i` (descending

@@ -77,6 +77,8 @@ pub(super) struct Tracker<'p> {
     r_prev: Vec<f64>,
     /// Scratch `k × k`.
     r_tmp: Vec<f64>,
+    /// Whether `r_prev` is the identity (the start, and after every Magnus QR step).
+    prev_is_identity: bool,
     /// Trace quadrature at the previous QR point, in the current block.
     q_prev: f64,
     /// Largest `|ln R̃_jj|` at the last QR point.
@@ -122,6 +124,7 @@ impl<'p> Tracker<'p> {
             r_cum: vec![0.0; k * k],
             r_prev: identity,
             r_tmp: vec![0.0; k * k],
+            prev_is_identity: true,
             q_prev: 0.0,
             spread: 0.0,
             t_processed: f64::NAN,
@@ -149,11 +152,17 @@ impl<'p> Tracker<'p> {
     /// Processes QR point `i` from the augmented state `z` at its time.
     fn process(&mut self, i: usize, z: &[f64]) -> Result<(), Error> {
         let (n, k) = (self.n, self.k);
+        self.process_parts(i, &z[..n], &z[n..n + n * k], z[n + n * k])
+    }
+
+    /// Processes QR point `i` from the state `x`, the tangent vectors `y` (`n × k`, in the
+    /// basis of the last renormalisation) and the trace quadrature `q_now` at its time.
+    fn process_parts(&mut self, i: usize, x: &[f64], y: &[f64], q_now: f64) -> Result<(), Error> {
+        let (n, k) = (self.n, self.k);
         let t = self.schedule.time(i);
-        self.q.copy_from_slice(&z[n..n + n * k]);
-        gram_schmidt(n, k, &mut self.q, &mut self.r_cum).map_err(|m| {
-            Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {:?}", &z[..n]))
-        })?;
+        self.q.copy_from_slice(y);
+        gram_schmidt(n, k, &mut self.q, &mut self.r_cum)
+            .map_err(|m| Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {x:?}")))?;
         let averaging = i > self.schedule.transient;
         self.spread = 0.0;
         for j in 0..k {
@@ -166,11 +175,15 @@ impl<'p> Tracker<'p> {
         if let Some(c) = self.clv.as_mut()
             && c.wants(i)
         {
-            right_divide_upper(k, &self.r_cum, &self.r_prev, &mut self.r_tmp);
-            c.record(i, &self.q, &self.r_tmp);
+            if self.prev_is_identity {
+                c.record(i, &self.q, &self.r_cum);
+            } else {
+                right_divide_upper(k, &self.r_cum, &self.r_prev, &mut self.r_tmp);
+                c.record(i, &self.q, &self.r_tmp);
+            }
         }
+        self.prev_is_identity = false;
         self.r_prev.copy_from_slice(&self.r_cum);
-        let q_now = z[n + n * k];
         if averaging {
             self.trace_sum += q_now - self.q_prev;
             for (w, v) in self.gs_weights.iter_mut().zip(&self.q) {
@@ -188,6 +201,32 @@ impl<'p> Tracker<'p> {
         }
         self.q_prev = q_now;
         self.t_processed = t;
+        Ok(())
+    }
+
+    /// The Magnus scheme's QR step ([`magnus`](super::magnus)): `y` holds the tangent
+    /// vectors at QR point `i`, propagated from the orthonormal vectors of point `i − 1`,
+    /// and `trace_integral` the integral of `tr J` over the interval. Factors and accumulates
+    /// them as [`Tracker`]'s observer does, then replaces `y` by its orthonormal factor, so
+    /// every interval starts from orthonormal vectors (no carried factor).
+    pub fn process_renormalised(
+        &mut self,
+        i: usize,
+        x: &[f64],
+        y: &mut [f64],
+        trace_integral: f64,
+    ) -> Result<(), Error> {
+        self.process_parts(i, x, y, trace_integral)?;
+        y.copy_from_slice(&self.q);
+        let k = self.k;
+        self.r_prev.fill(0.0);
+        (0..k).for_each(|j| self.r_prev[j * k + j] = 1.0);
+        self.prev_is_identity = true;
+        self.q_prev = 0.0;
+        if i.is_multiple_of(self.progress_every) {
+            (self.progress)(i as f64 / self.schedule.total as f64);
+        }
+        self.next = i + 1;
         Ok(())
     }
 
@@ -231,6 +270,7 @@ impl<'p> Tracker<'p> {
             .map_err(|m| Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {x:?}")))?;
         right_divide_upper(k, &self.r_prev, &self.r_cum, &mut self.r_tmp);
         self.r_prev.copy_from_slice(&self.r_tmp);
+        self.prev_is_identity = false;
         self.q_prev -= yq[n * k];
         yq[n * k] = 0.0;
         self.spread = 0.0;

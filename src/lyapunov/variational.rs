@@ -18,20 +18,27 @@ pub(super) fn augmented_dim(n: usize, k: usize) -> usize {
 #[inline]
 pub(super) fn tangent_rhs(n: usize, k: usize, jac: &[f64], y: &[f64], dyq: &mut [f64]) {
     let (dy, dq) = dyq.split_at_mut(n * k);
+    matrix_times_columns(n, k, jac, y, dy);
+    dq[0] = (0..n).map(|i| jac[i * n + i]).sum();
+}
+
+/// `out = A Y` for the row-major `n × n` matrix `a` and the column-major `n × k` matrix `y`
+/// (`out` column-major like `y`, not aliasing it). Allocation-free.
+#[inline]
+pub(super) fn matrix_times_columns(n: usize, k: usize, a: &[f64], y: &[f64], out: &mut [f64]) {
     // Small systems (Lorenz, Rössler) get a kernel unrolled for their dimension.
     match n {
-        2 => product_fixed::<2>(k, jac, y, dy),
-        3 => product_fixed::<3>(k, jac, y, dy),
-        4 => product_fixed::<4>(k, jac, y, dy),
+        2 => product_fixed::<2>(k, a, y, out),
+        3 => product_fixed::<3>(k, a, y, out),
+        4 => product_fixed::<4>(k, a, y, out),
         _ => {
-            for (col, dcol) in y.chunks_exact(n).zip(dy.chunks_exact_mut(n)).take(k) {
-                for (row, d) in jac.chunks_exact(n).zip(dcol.iter_mut()) {
+            for (col, dcol) in y.chunks_exact(n).zip(out.chunks_exact_mut(n)).take(k) {
+                for (row, d) in a.chunks_exact(n).zip(dcol.iter_mut()) {
                     *d = dot(row, col);
                 }
             }
         }
     }
-    dq[0] = (0..n).map(|i| jac[i * n + i]).sum();
 }
 
 /// `dY = J Y` for a compile-time dimension `N` (same layout as [`tangent_rhs`]).

@@ -72,6 +72,19 @@ impl Dense {
         &mut self.r[4..self.terms]
     }
 
+    /// Makes `self` a copy of `other` (same dimension and term storage), reusing its
+    /// buffers, so that a consumer can keep past steps' interpolants without allocating.
+    pub(crate) fn copy_from(&mut self, other: &Dense) {
+        self.r.resize_with(other.r.len(), Vec::new);
+        for (a, b) in self.r.iter_mut().zip(&other.r[..other.terms]) {
+            a.clear();
+            a.extend_from_slice(b);
+        }
+        self.terms = other.terms;
+        self.t_old = other.t_old;
+        self.h = other.h;
+    }
+
     /// Dimension of the system.
     pub(crate) fn dim(&self) -> usize {
         self.r[0].len()

@@ -1,0 +1,390 @@
+//! The Magnus tangent scheme ([`TangentScheme::Magnus`](super::TangentScheme::Magnus)):
+//! the state by the Runge–Kutta integrator alone, the tangent vectors by the fourth-order
+//! Magnus method on steps of their own.
+//!
+//! **Why.** In the augmented scheme every Runge–Kutta stage needs `J` (for the 23-state
+//! closed loop, three 8-wide dual-number passes through the multibody dynamics) and a
+//! `23 × 23 × 23` product, and the stiff, fast-decaying directions of the closed loop
+//! (eigenvalues down to −50 s⁻¹) keep the steps short. But `Y' = J(t) Y` is *linear*, and
+//! along a smooth trajectory `J` changes on the time scale of the state, not of the
+//! tangent directions. The Magnus method exploits both.
+//!
+//! **Step.** Over `[t, t + H]`, with `J₁, J₂` at the Gauss points `t + (1/2 ∓ √3/6) H`
+//! (state from the integrator's dense output),
+//!
+//! ```text
+//! Ω = H/2 (J₁ + J₂) + (√3/12) H² [J₂, J₁],     Y(t + H) = exp(Ω) Y(t)
+//! ```
+//!
+//! (Iserles & Nørsett 1999; Blanes, Casas & Ros 2009, eq. (4.17)): fourth order, exact for
+//! constant `J`, and unconditionally stable — `exp` handles any stiffness. Because the
+//! commutator is traceless, `det exp(Ω) = exp(H/2 (tr J₁ + tr J₂))`: the sum of the
+//! exponents equals the Gauss quadrature of `tr J` up to round-off (the quadrature is
+//! accumulated as `trace_average`), whatever the step size.
+//!
+//! **Steps and QR points.** A tangent step covers `m ≥ 1` whole QR intervals
+//! `[t_i, t_{i+m}]`; the tangent vectors at the QR points inside are
+//! `Y(t_{i+j}) = exp(Ω/m)^j Y(t_i)` — exact at the step end, and at the inner points the
+//! exponential interpolant with the step's mean generator (exact for constant `J`). So one
+//! matrix exponential serves the whole step, and each QR point costs one `n × n × k`
+//! product and one Gram–Schmidt factorisation; the tangent vectors are replaced by their
+//! `Q` at every QR point. When even one QR interval is too long, it is split into `p`
+//! Magnus sub-steps whose exponentials are applied in turn.
+//!
+//! **Step-size control.** The commutator term `(√3/12) H² [J₂, J₁]` is the leading
+//! difference between this method and the second-order one (`Ω = H/2 (J₁ + J₂)`), so its
+//! Frobenius norm, divided by the tangent tolerance (`tangent_rtol`, else `rtol`), is a
+//! conservative error ratio `err` (it scales as `H³`). A step with `err > 1` is retried
+//! shorter; after a step `H ← H · clamp(0.9 err^(-1/3), 0.2, 4)`. A jump of `J` (a contact
+//! switching) need not show in the commutator, so a tangent step is also kept within
+//! [`STATE_STEP_FACTOR`] times the shortest state step it spans: where the state integrator
+//! had to slow down, so does the tangent.
+//!
+//! The state integrator runs in one go from `t0` to `t_end`; the observer keeps the dense
+//! output of the steps that the pending tangent step still needs (a pool of reused
+//! buffers, so the run allocates only while that window first grows).
+
+use super::expm::{MatrixExponential, col_major_times_columns, mat_mul};
+use super::system::DynamicalSystem;
+use super::tracker::Tracker;
+use crate::error::{Error, Result};
+use crate::ode::{Control, Dense, Integrator as Solver, Method, Observer, StepView};
+use std::cell::RefCell;
+use std::collections::VecDeque;
+
+/// `√3 / 6`: the Gauss points are at `1/2 ∓ √3/6` of the step.
+const GAUSS_OFFSET: f64 = 0.288_675_134_594_812_9;
+/// `√3 / 12`: the weight of the commutator in the fourth-order Magnus generator.
+const COMMUTATOR_WEIGHT: f64 = 0.144_337_567_297_406_4;
+/// Step growth and shrink bounds and the safety factor of the controller.
+const GROW_MAX: f64 = 4.0;
+const SHRINK_MIN: f64 = 0.2;
+const SAFETY: f64 = 0.9;
+/// A tangent step spans at most this many times the shortest state step under it.
+pub(super) const STATE_STEP_FACTOR: f64 = 4.0;
+/// Most QR intervals in one tangent step.
+const MAX_INTERVALS: usize = 10_000;
+/// Most sub-steps of one QR interval. Where `J` has a kink (rotor saturation, a contact
+/// switching) the commutator estimate falls only like `H²`, and splitting further buys
+/// little: the sub-steps stop here and the step is taken (its error then exceeds the
+/// tolerance; the augmented scheme's state-and-tangent error control is the tool for
+/// such runs).
+const MAX_SUBSTEPS: usize = 16;
+
+/// Integrates the state `x` (in place, from `x0` at the tracker's `t0` to its `t_end`) with
+/// `solver`, and the tangent vectors `y` (`n × k`, orthonormal on entry) by the Magnus
+/// scheme, feeding every QR point to `tracker`. Returns the number of Jacobian evaluations.
+pub(super) fn run_magnus<M: Method, S: DynamicalSystem + ?Sized>(
+    solver: &mut Solver<M>,
+    system: &mut S,
+    x: &mut [f64],
+    y: &[f64],
+    tracker: &mut Tracker,
+    tolerance: f64,
+) -> Result<usize> {
+    let n = system.dim();
+    let k = y.len() / n;
+    let schedule = tracker.schedule;
+    let cell = RefCell::new(system);
+    let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| cell.borrow_mut().rhs(t, x, dx);
+    let mut tangent = TangentStepper {
+        system: &cell,
+        tracker,
+        n,
+        k,
+        steps: VecDeque::new(),
+        pool: Vec::new(),
+        y: y.to_vec(),
+        y_save: vec![0.0; n * k],
+        y_tmp: vec![0.0; n * k],
+        j1: vec![0.0; n * n],
+        j2: vec![0.0; n * n],
+        prod_a: vec![0.0; n * n],
+        prod_b: vec![0.0; n * n],
+        omega: vec![0.0; n * n],
+        e: vec![0.0; n * n],
+        x_at: vec![0.0; n],
+        expm: MatrixExponential::new(n),
+        at: 0,
+        h_target: schedule.dt,
+        latest: schedule.t0,
+        tolerance,
+        jacobian_evals: 0,
+        error: None,
+    };
+    let outcome = solver.integrate(&mut rhs, schedule.t0, x, schedule.t_end, &mut [], &mut tangent);
+    if let Some(e) = tangent.error.take() {
+        return Err(e);
+    }
+    outcome.map_err(|e| super::engine::integration_error(e, n))?;
+    if tangent.at < schedule.total {
+        return Err(Error::Diverged(format!(
+            "Lyapunov (Magnus): the tangent vectors stopped at QR point {} of {}",
+            tangent.at, schedule.total
+        )));
+    }
+    Ok(tangent.jacobian_evals)
+}
+
+/// The tangent half of the scheme, run as the state integrator's observer.
+struct TangentStepper<'c, 't, 'p, S: DynamicalSystem + ?Sized> {
+    system: &'c RefCell<&'c mut S>,
+    tracker: &'t mut Tracker<'p>,
+    n: usize,
+    k: usize,
+    /// Dense output of the state steps from the one containing QR point `at` on.
+    steps: VecDeque<Dense>,
+    /// Buffers of dropped steps, for reuse.
+    pool: Vec<Dense>,
+    /// Tangent vectors at QR point `at` (column-major `n × k`, orthonormal).
+    y: Vec<f64>,
+    y_save: Vec<f64>,
+    y_tmp: Vec<f64>,
+    j1: Vec<f64>,
+    j2: Vec<f64>,
+    prod_a: Vec<f64>,
+    prod_b: Vec<f64>,
+    /// The Magnus generator `Ω` of the current (sub-)step, transposed (row-major `Ωᵀ`).
+    omega: Vec<f64>,
+    /// Its exponential (of `Ω / m` for a step of `m` intervals), column-major.
+    e: Vec<f64>,
+    x_at: Vec<f64>,
+    expm: MatrixExponential,
+    /// QR point the tangent vectors are at.
+    at: usize,
+    /// Proposed tangent step length.
+    h_target: f64,
+    /// End of the last accepted state step.
+    latest: f64,
+    tolerance: f64,
+    jacobian_evals: usize,
+    error: Option<Error>,
+}
+
+impl<S: DynamicalSystem + ?Sized> Observer for TangentStepper<'_, '_, '_, S> {
+    fn step(&mut self, view: &StepView) -> Control {
+        let mut d = match self.pool.pop() {
+            Some(d) => d,
+            None => view.dense.clone(),
+        };
+        d.copy_from(view.dense);
+        self.steps.push_back(d);
+        self.latest = view.t_new;
+        if let Err(e) = self.advance() {
+            self.error = Some(e);
+            return Control::Stop;
+        }
+        // Drop the state steps that end before the current tangent point.
+        let t_at = self.tracker.schedule.time(self.at);
+        while self.steps.len() > 1 && self.steps.front().is_some_and(|d| end_of(d) < t_at) {
+            if let Some(d) = self.steps.pop_front() {
+                self.pool.push(d);
+            }
+        }
+        Control::Continue
+    }
+}
+
+/// End time of a state step's interpolant.
+fn end_of(d: &Dense) -> f64 {
+    let (t_old, h) = d.span();
+    t_old + h
+}
+
+impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
+    /// Takes every tangent step whose end the state integrator has passed.
+    fn advance(&mut self) -> Result<()> {
+        let schedule = self.tracker.schedule;
+        let total = schedule.total;
+        // The last QR interval is shorter when the span is not a whole number of Δt; it is
+        // then a tangent step of its own (the others share one exponential).
+        let last_clipped = total >= 1
+            && ((schedule.time(total) - schedule.time(total - 1)) - schedule.dt).abs()
+                > 1e-9 * schedule.dt;
+        while self.at < total {
+            let dt = schedule.dt;
+            let (m, p) = if self.h_target >= dt * (1.0 - 1e-9) {
+                (((self.h_target / dt) * (1.0 + 1e-9)).floor() as usize, 1)
+            } else {
+                (1, ((dt / self.h_target).ceil() as usize).clamp(1, MAX_SUBSTEPS))
+            };
+            let mut end = (self.at + m.clamp(1, MAX_INTERVALS)).min(total);
+            if end == total && last_clipped && end - self.at > 1 {
+                end = total - 1;
+            }
+            if schedule.time(end) > self.latest {
+                return Ok(());
+            }
+            let done = if p == 1 {
+                self.whole_intervals(end)?
+            } else {
+                self.sub_steps(p)?
+            };
+            if done {
+                self.at = if p == 1 { end } else { self.at + 1 };
+            }
+        }
+        Ok(())
+    }
+
+    /// One Magnus step over the QR intervals `at..end`; `false` if it was rejected (with
+    /// `h_target` reduced).
+    fn whole_intervals(&mut self, end: usize) -> Result<bool> {
+        let schedule = self.tracker.schedule;
+        let (a, b) = (schedule.time(self.at), schedule.time(end));
+        let h = b - a;
+        let m = end - self.at;
+        let cap = STATE_STEP_FACTOR * self.shortest_state_step(a, b);
+        // (The margin keeps a cap equal to `h` up to rounding from rejecting forever.)
+        if m > 1 && h > cap * (1.0 + 1e-9) {
+            self.h_target = cap.max(schedule.dt);
+            return Ok(false);
+        }
+        let (err, trace) = self.generator(a, h)?;
+        if err > 1.0 {
+            // Shorter: fewer intervals, or sub-steps of this one.
+            self.h_target = h * shrink(err);
+            return Ok(false);
+        }
+        self.h_target = h * grow(err);
+        let inv_m = 1.0 / m as f64;
+        self.omega.iter_mut().for_each(|v| *v *= inv_m);
+        self.expm.compute(&self.omega, &mut self.e);
+        self.check_finite(a)?;
+        for i in self.at + 1..=end {
+            col_major_times_columns(self.n, self.k, &self.e, &self.y, &mut self.y_tmp);
+            std::mem::swap(&mut self.y, &mut self.y_tmp);
+            self.record(i, trace * inv_m)?;
+        }
+        Ok(true)
+    }
+
+    /// The QR interval `at..at + 1` in `p` Magnus sub-steps; `false` if a sub-step was
+    /// rejected (the tangent vectors restored, `h_target` reduced).
+    fn sub_steps(&mut self, p: usize) -> Result<bool> {
+        let schedule = self.tracker.schedule;
+        let a = schedule.time(self.at);
+        let h = (schedule.time(self.at + 1) - a) / p as f64;
+        self.y_save.copy_from_slice(&self.y);
+        let (mut trace, mut worst) = (0.0, 0.0f64);
+        for j in 0..p {
+            let t = a + j as f64 * h;
+            let (err, tr) = self.generator(t, h)?;
+            if err > 1.0 && p < MAX_SUBSTEPS {
+                self.y.copy_from_slice(&self.y_save);
+                self.h_target = h * shrink(err);
+                return Ok(false);
+            }
+            worst = worst.max(err);
+            trace += tr;
+            self.expm.compute(&self.omega, &mut self.e);
+            self.check_finite(t)?;
+            col_major_times_columns(self.n, self.k, &self.e, &self.y, &mut self.y_tmp);
+            std::mem::swap(&mut self.y, &mut self.y_tmp);
+        }
+        self.h_target = h * grow(worst);
+        self.record(self.at + 1, trace)
+            .map(|()| true)
+    }
+
+    /// The fourth-order Magnus generator of `[t, t + h]` into `omega` (transposed); returns the error
+    /// ratio (norm of the commutator term over the tolerance) and the Gauss quadrature of
+    /// `∫ tr J`.
+    fn generator(&mut self, t: f64, h: f64) -> Result<(f64, f64)> {
+        let n = self.n;
+        self.jacobian_at(t + h * (0.5 - GAUSS_OFFSET), true)?;
+        self.jacobian_at(t + h * (0.5 + GAUSS_OFFSET), false)?;
+        mat_mul(n, &self.j2, &self.j1, &mut self.prod_a);
+        mat_mul(n, &self.j1, &self.j2, &mut self.prod_b);
+        let (half, c) = (0.5 * h, COMMUTATOR_WEIGHT * h * h);
+        let mut norm_sq = 0.0;
+        // Ω is stored transposed: exp(Ωᵀ) = exp(Ω)ᵀ is then exp(Ω) column-major, the layout
+        // of the axpy-form product with the tangent vectors.
+        for r in 0..n {
+            for col in 0..n {
+                let i = r * n + col;
+                let correction = c * (self.prod_a[i] - self.prod_b[i]);
+                norm_sq += correction * correction;
+                self.omega[col * n + r] = half * (self.j1[i] + self.j2[i]) + correction;
+            }
+        }
+        let trace = half * (0..n).map(|i| self.j1[i * n + i] + self.j2[i * n + i]).sum::<f64>();
+        Ok((norm_sq.sqrt() / self.tolerance, trace))
+    }
+
+    /// `J` at time `t` (state from the dense output) into `j1` (`first`) or `j2`.
+    fn jacobian_at(&mut self, t: f64, first: bool) -> Result<()> {
+        self.state_at(t);
+        let out = if first { &mut self.j1 } else { &mut self.j2 };
+        self.jacobian_evals += 1;
+        self.system
+            .borrow_mut()
+            .jacobian(t, &self.x_at, out)
+            .map_err(|m| Error::Diverged(format!("Lyapunov: Jacobian failed at t = {t}: {m}")))?;
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(Error::Diverged(format!(
+                "Lyapunov: non-finite Jacobian at t = {t}; state {:?}",
+                self.x_at
+            )))
+        }
+    }
+
+    /// The state at `t` from the kept dense output, into `x_at`.
+    fn state_at(&mut self, t: f64) {
+        let d = self
+            .steps
+            .iter()
+            .rev()
+            .find(|d| d.span().0 <= t)
+            .or(self.steps.front());
+        if let Some(d) = d {
+            d.eval(t, &mut self.x_at);
+        }
+    }
+
+    /// The shortest state step overlapping `[a, b]`.
+    fn shortest_state_step(&self, a: f64, b: f64) -> f64 {
+        self.steps
+            .iter()
+            .filter(|d| end_of(d) > a && d.span().0 < b)
+            .map(|d| d.span().1.abs())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Fails if the exponential of the step from `t` is not finite.
+    fn check_finite(&self, t: f64) -> Result<()> {
+        if self.e.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(Error::Diverged(format!(
+                "Lyapunov: the tangent propagator from t = {t} is not finite; state {:?}",
+                self.x_at
+            )))
+        }
+    }
+
+    /// Hands QR point `i` (tangent vectors in `y`, trace integral of its interval) to the
+    /// tracker, which leaves `y` orthonormal.
+    fn record(&mut self, i: usize, trace: f64) -> Result<()> {
+        let t = self.tracker.schedule.time(i);
+        self.state_at(t);
+        self.tracker
+            .process_renormalised(i, &self.x_at, &mut self.y, trace)
+    }
+}
+
+/// Step-size factor after an accepted step with error ratio `err`.
+fn grow(err: f64) -> f64 {
+    if err <= 0.0 {
+        GROW_MAX
+    } else {
+        (SAFETY * err.powf(-1.0 / 3.0)).clamp(SHRINK_MIN, GROW_MAX)
+    }
+}
+
+/// Step-size factor after a rejected step with error ratio `err > 1`.
+fn shrink(err: f64) -> f64 {
+    (SAFETY * err.powf(-1.0 / 3.0)).clamp(SHRINK_MIN, SAFETY)
+}
