@@ -9,6 +9,7 @@
 
 mod config;
 mod layout;
+mod point_force;
 mod rhs;
 mod signals;
 

@@ -1,26 +1,26 @@
 //! The one closed-loop right-hand side (SPEC §4), generic over the scalar.
 
+use super::point_force::{add_arm_point_force, frame_in_base};
 use super::{ClosedLoop, ImpedanceMode, JointReferenceMode, Signals};
 use crate::control::attitude::attitude_torque;
 use crate::control::impedance::correction_acceleration;
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
 use crate::control::position::{commanded_acceleration, thrust_and_attitude};
 use crate::dynamics::{
-    Workspace, coupling_wrench_after_kinematics, frame_jacobian, frame_position, frame_velocity,
-    joint_transforms, state_derivative_after_kinematics, velocities,
+    Workspace, coupling_wrench_after_kinematics, frame_velocity, joint_transforms,
+    state_derivative_after_kinematics, velocities,
 };
 use crate::error::Result;
 use crate::scalar::Scalar;
-use crate::spatial::Vec3;
 use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
-use crate::vehicle::{MAX_ROTORS, mixer};
+use crate::spatial::trig::sin_cos_f64;
+use crate::spatial::{Mat3, Vec3};
 
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
 #[derive(Clone, Debug)]
 pub struct ClosedLoopWorkspace<T: Scalar> {
     /// The multibody workspace.
     pub dynamics: Workspace<T>,
-    jac: Vec<T>,
     tau: Vec<T>,
     nudot_ref: Vec<T>,
     /// The signals of the last evaluation.
@@ -33,7 +33,6 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
         let nv = sys.model.nv();
         Self {
             dynamics: Workspace::new(&sys.model),
-            jac: vec![T::zero(); 6 * nv],
             tau: vec![T::zero(); nv],
             nudot_ref: vec![T::zero(); nv],
             signals: Signals::default(),
@@ -42,7 +41,20 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
 }
 
 fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
-    Vec3::new(s[0], s[1], s[2])
+    let [a, b, c] = s[..3] else {
+        unreachable!("a slice of length 3")
+    };
+    Vec3::new(a, b, c)
+}
+
+/// `W ω` for the Euler-rate matrix `W(φ, θ)`, whose first column is `(1, 0, 0)`
+/// ([`crate::dynamics::euler_rate_matrix`]): six products instead of nine.
+fn euler_rates_of<T: Scalar>(w: &Mat3<T>, omega: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        omega[0] + w[(0, 1)] * omega[1] + w[(0, 2)] * omega[2],
+        w[(1, 1)] * omega[1] + w[(1, 2)] * omega[2],
+        w[(2, 1)] * omega[1] + w[(2, 2)] * omega[2],
+    )
 }
 
 /// `c − v` for a constant `c`, without lifting `c` to `T` (`T − f64` touches only the real
@@ -71,35 +83,42 @@ impl ClosedLoop {
         let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
         let g = m.gravity;
         let mass = m.total_mass();
-        let (phi, theta) = (q[0], q[1]);
+        let theta = q[1];
         let eta = v3(&q[..3]);
         let pos = v3(&q[3..6]);
         let omega = v3(&nu[..3]);
         let v_body = v3(&nu[3..6]);
+        let ClosedLoopWorkspace {
+            dynamics: d,
+            tau,
+            nudot_ref,
+            signals: s,
+        } = ws;
 
         // plant kinematics
-        let d = &mut ws.dynamics;
         joint_transforms(m, d, q);
         velocities(m, d, nu);
         let rot = d.rotation();
         let v_world = mat_vec(&rot, &v_body);
-        let eta_dot = mat_vec(&d.euler_rates()?, &omega);
-        let tip = frame_position(m, d, &pos, self.tip_frame);
-        let tip_v = frame_velocity(m, d, self.tip_frame);
+        let eta_dot = euler_rates_of(&d.euler_rates()?, &omega);
+        let r_tip = frame_in_base(m, d, self.tip_frame);
+        let tip = pos + mat_vec(&rot, &r_tip);
 
-        // wall contact (SPEC §5)
+        // wall contact (SPEC §5); the tip velocity only if the wall's force needs it
         let (f_world, f_meas, n_wall, depth) = match &self.wall {
             Some(w) => {
-                let c = w.contact(&tip, &tip_v);
-                let nw = w.normal();
-                (
-                    c.force,
-                    c.normal_force,
-                    Vec3::new(nw[0], nw[1], nw[2]),
-                    c.depth.val(),
-                )
+                let c = w.contact_by(&tip, || frame_velocity(m, d, self.tip_frame));
+                (c.force, c.normal_force, w.normal(), c.depth.val())
             }
-            None => (Vec3::zeros(), T::zero(), Vec3::zeros(), 0.0),
+            None => (Vec3::zeros(), T::zero(), [0.0; 3], 0.0),
+        };
+        // out of contact the force is zero and every contact term below vanishes
+        let in_contact = f_meas.val() > 0.0;
+        let (f_body, moment) = if in_contact {
+            let f_body = mat_tr_vec(&rot, &f_world);
+            (f_body, cross(&r_tip, &f_body))
+        } else {
+            (Vec3::zeros(), Vec3::zeros())
         };
 
         // references
@@ -120,9 +139,10 @@ impl ClosedLoop {
         let x_d_dot = c_dot + xr_d;
 
         // joint reference and joint loop (eq. 22)
-        let tau = &mut ws.tau;
-        let nudot_ref = &mut ws.nudot_ref;
-        nudot_ref.iter_mut().for_each(|v| *v = T::zero());
+        let compensation = self.options.coupling_compensation;
+        if compensation {
+            nudot_ref[..6].iter_mut().for_each(|v| *v = T::zero());
+        }
         let mut joint_ref0 = 0.0;
         let mut joint_torque0 = 0.0;
         for k in 0..n {
@@ -154,7 +174,9 @@ impl ClosedLoop {
                 a_d_dot - nu[6 + k],
             );
             tau[6 + k] = ta;
-            nudot_ref[6 + k] = a_dd;
+            if compensation {
+                nudot_ref[6 + k] = a_dd;
+            }
             if k == 0 {
                 joint_ref0 = a_d.val();
                 joint_torque0 = ta.val();
@@ -164,7 +186,7 @@ impl ClosedLoop {
         // position loop (SPEC §4.1) with contact-wrench feed-forward (§4.6)
         let e_pos = minus_offset(&pos, &p_ref);
         let ie_pos = v3(&x[lay.int_position..]);
-        let accel_ff = if self.options.contact_feedforward {
+        let accel_ff = if self.options.contact_feedforward && in_contact {
             let k = f_meas / mass;
             Vec3::new(-(k * n_wall[0]), -(k * n_wall[1]), -(k * n_wall[2]))
         } else {
@@ -182,7 +204,8 @@ impl ClosedLoop {
             &minus_offset(&v_world, &v_ref),
             &accel_ff,
         );
-        let cmd = thrust_and_attitude(accel, mass, g, phi, theta, psi_r);
+        let (sin_psi, cos_psi) = sin_cos_f64(psi_r);
+        let cmd = thrust_and_attitude(accel, mass, g, d.tilt(), [sin_psi, cos_psi]);
         dx[lay.int_position..lay.int_position + 3].copy_from_slice(e_pos.as_slice());
 
         // attitude loop (SPEC §4.2)
@@ -200,39 +223,44 @@ impl ClosedLoop {
         dx[lay.int_attitude..lay.int_attitude + 3].copy_from_slice(e_att.as_slice());
 
         // coupling compensation (SPEC §4.3)
-        let mut coupling = [0.0; 6];
-        let u1 = if self.options.coupling_compensation {
+        let u1 = if compensation {
             let cw = coupling_wrench_after_kinematics(m, d, nu, nudot_ref);
             tau_b -= cw.ang;
             for k in 0..3 {
-                coupling[k] = cw.ang[k].val();
-                coupling[3 + k] = cw.lin[k].val();
+                s.coupling[k] = cw.ang[k].val();
+                s.coupling[3 + k] = cw.lin[k].val();
             }
             (accel[2] + g) * m.base.mass / d.tilt() - cw.lin[2]
         } else {
+            s.coupling = [0.0; 6];
             cmd.thrust
         };
 
         // contact-torque feed-forward (SPEC §4.6): τ_b −= r_tip × F (body axes)
-        if self.options.contact_feedforward && self.wall.is_some() {
-            let f_body = mat_tr_vec(&rot, &f_world);
-            let r_tip = mat_tr_vec(&rot, &(tip - pos));
-            tau_b -= cross(&r_tip, &f_body);
+        if self.options.contact_feedforward && in_contact {
+            tau_b -= moment;
         }
 
         // rotor allocation with saturation (SPEC §4.7), optional motor lag
-        let alloc = self.rotors.allocate(u1, &tau_b);
         let nr = self.rotors.len();
         let (body_force, body_torque) = if lay.n_rotor_states > 0 {
+            let alloc = self.rotors.allocate(u1, &tau_b);
             let w = &x[lay.rotor_speeds..lay.rotor_speeds + nr];
             self.rotors.lag_derivative(
                 w,
                 alloc.speeds(),
                 &mut dx[lay.rotor_speeds..lay.rotor_speeds + nr],
             );
+            for (f, wi) in s.rotor_forces.iter_mut().zip(w) {
+                *f = self.rotors.k_t() * wi.val() * wi.val();
+            }
+            s.saturated = alloc.any_saturated();
             self.rotors.wrench_of_speeds(w)
         } else {
-            (alloc.body_force, alloc.body_torque)
+            let p = self.rotors.produced_wrench(u1, &tau_b);
+            s.rotor_forces = p.force;
+            s.saturated = p.saturated;
+            (p.body_force, p.body_torque)
         };
 
         // generalized force: rotors, joint torques, contact through the tip Jacobian (eq. 19)
@@ -240,15 +268,12 @@ impl ClosedLoop {
             tau[k] = body_torque[k];
             tau[3 + k] = body_force[k];
         }
-        if self.wall.is_some() && f_meas.val() > 0.0 {
-            frame_jacobian(m, d, self.tip_frame, &mut ws.jac);
-            for (col, tk) in tau.iter_mut().enumerate() {
-                let mut s = T::zero();
-                for i in 0..3 {
-                    s += ws.jac[(3 + i) * nv + col] * f_world[i];
-                }
-                *tk += s;
+        if in_contact {
+            for k in 0..3 {
+                tau[k] += moment[k];
+                tau[3 + k] += f_body[k];
             }
+            add_arm_point_force(m, d, self.tip_frame, &r_tip, &f_body, tau);
         }
 
         // impedance filter derivative, then the plant
@@ -257,37 +282,17 @@ impl ClosedLoop {
         // the kinematics of (q, ν) from the top are still in `d`
         state_derivative_after_kinematics(m, d, &x[..lay.n_plant], tau, &mut dx[..lay.n_plant])?;
 
-        // signals for output
-        let s = &mut ws.signals;
+        // signals for output: values at hand only (see `Signals::u`, `Signals::rotor_speeds`)
         s.position_ref = [p_ref[0], p_ref[1], p_ref[2]];
         s.attitude_ref = [cmd.phi_r.val(), cmd.theta_r.val(), psi_r];
-        let produced: [f64; MAX_ROTORS] = if lay.n_rotor_states > 0 {
-            let mut f = [0.0; MAX_ROTORS];
-            for (i, fi) in f.iter_mut().enumerate().take(nr) {
-                let w = x[lay.rotor_speeds + i].val();
-                *fi = self.rotors.k_t() * w * w;
-                s.rotor_speeds[i] = w;
-            }
-            f
-        } else {
-            let mut f = [0.0; MAX_ROTORS];
-            for (i, fi) in f.iter_mut().enumerate().take(nr) {
-                *fi = alloc.force[i].val();
-                s.rotor_speeds[i] = alloc.speed[i].val();
-            }
-            f
-        };
+        s.wrench = [
+            body_force[2].val(),
+            body_torque[0].val(),
+            body_torque[1].val(),
+            body_torque[2].val(),
+        ];
+        s.thrust_constant = self.rotors.k_t();
         s.n_rotors = nr;
-        s.u = if nr == 4 {
-            mixer::u_from_forces(&[produced[0], produced[1], produced[2], produced[3]])
-        } else {
-            [
-                body_force[2].val(),
-                body_torque[0].val(),
-                body_torque[1].val(),
-                body_torque[2].val(),
-            ]
-        };
         s.joint_ref = joint_ref0;
         s.tip_ref = xr;
         s.tip_desired = x_d.val();
@@ -296,8 +301,6 @@ impl ClosedLoop {
         s.contact_force = f_meas.val();
         s.depth = depth;
         s.joint_torque = joint_torque0;
-        s.coupling = coupling;
-        s.saturated = alloc.any_saturated();
         Ok(())
     }
 }

@@ -1,20 +1,24 @@
 //! Auxiliary signals of one right-hand-side evaluation (for output and checks).
 
-use crate::vehicle::MAX_ROTORS;
+use crate::vehicle::{MAX_ROTORS, mixer};
 
 /// The controller's and plant's internal signals at the last evaluated state, in f64
-/// (the real parts when the right-hand side runs on dual numbers).
+/// (the real parts when the right-hand side runs on dual numbers). The right-hand side only
+/// stores values it has at hand; [`Signals::u`] and [`Signals::rotor_speeds`] derive the
+/// output-only quantities from them.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Signals {
     /// Position reference (world).
     pub position_ref: [f64; 3],
     /// Attitude reference (φ_r, θ_r, ψ_r).
     pub attitude_ref: [f64; 3],
-    /// Produced U1 … U4 of paper eq. (4) (saturated): total thrust and the mixer differences
-    /// (for layouts other than the paper's quad: thrust and the body torques).
-    pub u: [f64; 4],
-    /// Rotor speeds (rad/s).
-    pub rotor_speeds: [f64; MAX_ROTORS],
+    /// Produced body wrench `[U1, τ_x, τ_y, τ_z]` (saturated): thrust along body z and the
+    /// body torque.
+    pub wrench: [f64; 4],
+    /// Produced rotor forces `F_i = k_T w_i²` (N); entries beyond `n_rotors` are zero.
+    pub rotor_forces: [f64; MAX_ROTORS],
+    /// Thrust constant k_T of the rotors (N·s²).
+    pub thrust_constant: f64,
     /// Number of rotors.
     pub n_rotors: usize,
     /// Joint reference a_d (first joint).
@@ -38,4 +42,28 @@ pub struct Signals {
     pub coupling: [f64; 6],
     /// Whether any rotor saturated.
     pub saturated: bool,
+}
+
+impl Signals {
+    /// Produced U1 … U4 of paper eq. (4): total thrust and the mixer differences of the rotor
+    /// forces; for layouts other than the paper's quad, the body wrench `[U1, τ]`.
+    pub fn u(&self) -> [f64; 4] {
+        let f = &self.rotor_forces;
+        if self.n_rotors == 4 {
+            mixer::u_from_forces(&[f[0], f[1], f[2], f[3]])
+        } else {
+            self.wrench
+        }
+    }
+
+    /// Rotor speeds `w_i = sqrt(F_i / k_T)` (rad/s); entries beyond `n_rotors` are zero.
+    pub fn rotor_speeds(&self) -> [f64; MAX_ROTORS] {
+        let mut w = [0.0; MAX_ROTORS];
+        if self.thrust_constant > 0.0 {
+            for (wi, &fi) in w.iter_mut().zip(&self.rotor_forces).take(self.n_rotors) {
+                *wi = (fi / self.thrust_constant).sqrt();
+            }
+        }
+        w
+    }
 }

@@ -30,6 +30,17 @@ impl Wall {
     /// right-hand side stays Lipschitz and differentiable) near sticking. Zero outside.
     /// Comparisons use the real part; a clamped force is a constant zero.
     pub fn contact<T: Scalar>(&self, tip: &Vector3<T>, tip_velocity: &Vector3<T>) -> Contact<T> {
+        self.contact_by(tip, || *tip_velocity)
+    }
+
+    /// [`Wall::contact`] with the tip velocity computed by `tip_velocity` only when the force
+    /// depends on it (in contact, with damping or friction): the closed loop's right-hand side
+    /// then skips the velocity kinematics for the paper's wall.
+    pub fn contact_by<T: Scalar>(
+        &self,
+        tip: &Vector3<T>,
+        tip_velocity: impl FnOnce() -> Vector3<T>,
+    ) -> Contact<T> {
         let depth = self.penetration(tip);
         let zero = Contact {
             force: Vector3::zeros(),
@@ -40,9 +51,16 @@ impl Wall {
         if depth.val() <= 0.0 {
             return zero;
         }
-        let n = Vector3::from(self.normal()).map(T::c);
-        let v_n = tip_velocity.dot(&n);
+        let n = self.normal();
         let mut f_n = depth * self.stiffness();
+        let uses_velocity = self.damping() > 0.0 || self.friction() > 0.0;
+        let v = if uses_velocity {
+            tip_velocity()
+        } else {
+            Vector3::zeros()
+        };
+        // the normal stays f64: f64 × dual products are cheaper than dual × dual
+        let v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
         if self.damping() > 0.0 {
             f_n -= v_n * self.damping();
         }
@@ -52,9 +70,10 @@ impl Wall {
                 ..zero
             };
         }
-        let mut force = n * f_n;
+        let along = |s: T| Vector3::new(s * n[0], s * n[1], s * n[2]);
+        let mut force = along(f_n);
         if self.friction() > 0.0 {
-            let v_t = tip_velocity - n * v_n;
+            let v_t = v - along(v_n);
             let eps = self.friction_velocity();
             let scale = (v_t.dot(&v_t) + T::c(eps * eps)).sqrt();
             force -= v_t * (f_n * self.friction() / scale);

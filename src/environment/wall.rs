@@ -118,9 +118,8 @@ impl Wall {
 
     /// Penetration depth `(point − tip) · n` (m): positive inside the wall, for any scalar.
     pub fn penetration<T: Scalar>(&self, tip: &Vector3<T>) -> T {
-        (0..3)
-            .map(|k| (T::c(self.point[k]) - tip[k]) * self.normal[k])
-            .fold(T::zero(), |acc, x| acc + x)
+        let [p, n] = [self.point, self.normal];
+        -((tip[0] - p[0]) * n[0]) - (tip[1] - p[1]) * n[1] - (tip[2] - p[2]) * n[2]
     }
 
     /// Event function for the integrator: the penetration depth of the tip (m); contact

@@ -227,8 +227,8 @@ pub fn simulate(
                 row.extend_from_slice(&ys[..sys.layout().n_plant]);
                 row.extend_from_slice(&sg.position_ref);
                 row.extend_from_slice(&sg.attitude_ref);
-                row.extend_from_slice(&sg.u);
-                row.extend_from_slice(&sg.rotor_speeds[..nr]);
+                row.extend_from_slice(&sg.u());
+                row.extend_from_slice(&sg.rotor_speeds()[..nr]);
                 row.extend_from_slice(&[
                     sg.joint_ref,
                     sg.tip_ref,

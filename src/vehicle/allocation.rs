@@ -49,6 +49,21 @@ impl<T: Scalar> Allocation<T> {
     }
 }
 
+/// The wrench the rotors produce for a commanded `[U1, tau]` after the saturation clamp, as
+/// [`RotorSet::produced_wrench`] computes it for the closed loop's right-hand side: the same
+/// values as [`Allocation`]'s, without the per-rotor forces and speeds in `T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProducedWrench<T: Scalar> {
+    /// Produced body force `Σ F_i a_i` (N, body axes).
+    pub body_force: Vector3<T>,
+    /// Produced body torque about the centre of mass (N·m, body axes).
+    pub body_torque: Vector3<T>,
+    /// Rotor forces after the clamp, real parts (N); entries beyond n are zero.
+    pub force: [f64; MAX_ROTORS],
+    /// Whether any rotor is at a limit.
+    pub saturated: bool,
+}
+
 impl RotorSet {
     /// Rotor forces (no clamp) that produce the wrench `[U1, tau_x, tau_y, tau_z]`:
     /// `F = B⁺ wrench` (the exact inverse of eq. (4) for the paper's quad, least-norm for
@@ -72,8 +87,9 @@ impl RotorSet {
             .zip(self.torque_arm.iter())
             .take(self.len())
         {
-            force += dir.map(T::c) * fi;
-            torque += arm.map(T::c) * fi;
+            // the geometry stays f64: f64 × dual products are cheaper than dual × dual
+            force += Vector3::new(fi * dir.x, fi * dir.y, fi * dir.z);
+            torque += Vector3::new(fi * arm.x, fi * arm.y, fi * arm.z);
         }
         (force, torque)
     }
@@ -86,6 +102,41 @@ impl RotorSet {
             *fi = w * w * self.k_t();
         }
         self.wrench_of_forces(&f[..self.len()])
+    }
+
+    /// The produced wrench of [`RotorSet::allocate`] (SPEC §4.7), cheaply: the rotor forces
+    /// `F = B⁺ [u1, tau]` are formed on the real parts only, and while no rotor reaches a limit
+    /// the produced wrench is the command itself, `B F = B B⁺ [u1, tau] = [u1, tau]` (B has
+    /// full row rank), plus the lateral force `(D B⁺)_xy [u1, tau]` of tilted rotors (`D` the
+    /// rotor axes; zero for upright ones). This equals [`Allocation`]'s wrench up to round-off
+    /// and differentiates the same way; with a rotor at a limit it is [`RotorSet::allocate`]'s.
+    pub fn produced_wrench<T: Scalar>(&self, u1: T, tau: &Vector3<T>) -> ProducedWrench<T> {
+        let n = self.len();
+        let f_max = self.f_max();
+        let force = self.forces_for_wrench(&[u1.val(), tau.x.val(), tau.y.val(), tau.z.val()]);
+        if !force[..n].iter().all(|&f| f > 0.0 && f < f_max) {
+            let a = self.allocate(u1, tau);
+            return ProducedWrench {
+                body_force: a.body_force,
+                body_torque: a.body_torque,
+                force: a.force.map(|f| f.val()),
+                saturated: a.any_saturated(),
+            };
+        }
+        let w = [u1, tau.x, tau.y, tau.z];
+        let lateral = |row: &[f64; 4]| {
+            w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3]
+        };
+        let (fx, fy) = match &self.lateral {
+            Some([gx, gy]) => (lateral(gx), lateral(gy)),
+            None => (T::zero(), T::zero()),
+        };
+        ProducedWrench {
+            body_force: Vector3::new(fx, fy, u1),
+            body_torque: *tau,
+            force,
+            saturated: false,
+        }
     }
 
     /// Allocation with saturation (SPEC §4.7): from the commanded thrust `u1` along body z and

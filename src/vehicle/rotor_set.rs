@@ -45,6 +45,9 @@ pub struct RotorSet {
     pub(super) b: [[f64; MAX_ROTORS]; 4],
     /// Inverse / least-norm pseudo-inverse of B (n×4, rows beyond n are zero): F = B⁺ wrench.
     pub(super) b_pinv: [[f64; 4]; MAX_ROTORS],
+    /// Rows x and y of `D B⁺` (D the 3×n rotor axes): the lateral body force per unit wrench,
+    /// `None` when it is exactly zero (all rotors upright).
+    pub(super) lateral: Option<[[f64; 4]; 2]>,
 }
 
 impl RotorSet {
@@ -105,6 +108,11 @@ impl RotorSet {
             }
         }
         let b_pinv = pseudo_inverse(&b, n)?;
+        let lateral_row = |k: usize| -> [f64; 4] {
+            std::array::from_fn(|c| (0..n).map(|i| force_dir[i][k] * b_pinv[i][c]).sum())
+        };
+        let gxy = [lateral_row(0), lateral_row(1)];
+        let lateral = gxy.iter().flatten().any(|&g| g != 0.0).then_some(gxy);
         Ok(RotorSet {
             rotors,
             k_t,
@@ -115,6 +123,7 @@ impl RotorSet {
             torque_arm,
             b,
             b_pinv,
+            lateral,
         })
     }
 
