@@ -4,17 +4,39 @@
 use crate::dynamics::Workspace;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
-use crate::spatial::Vec3;
-use crate::spatial::products::{cross, mat_vec};
+use crate::spatial::products::cross;
+use crate::spatial::{Mat3, Vec3};
+
+/// `mᵀ c` for a constant vector `c` (f64 × dual products are cheaper than dual × dual).
+fn mat_tr_const<T: Scalar>(m: &Mat3<T>, c: &Vec3<f64>) -> Vec3<T> {
+    Vec3::new(
+        m[(0, 0)] * c[0] + m[(1, 0)] * c[1] + m[(2, 0)] * c[2],
+        m[(0, 1)] * c[0] + m[(1, 1)] * c[1] + m[(2, 1)] * c[2],
+        m[(0, 2)] * c[0] + m[(1, 2)] * c[1] + m[(2, 2)] * c[2],
+    )
+}
+
+/// The frame's position in vehicle (body B) coordinates, `i_X_0⁻¹ p = r_i + E_iᵀ p` for a
+/// frame at `p` on body i (the dynamics' own `frame_in_base`, which the dynamics module does
+/// not export, with the constant `p` kept `f64`). Needs the joint transforms in `ws`.
+pub fn frame_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
+    let fr = &model.frames[frame];
+    if fr.body == 0 {
+        fr.position.map(T::c)
+    } else {
+        let x = &ws.x0[fr.body];
+        x.trans + mat_tr_const(&x.rot, &fr.position)
+    }
+}
 
 /// Adds the arm's part of `J_linᵀ F` to `tau` (entries `6 + …`), for a force `F = R f_b`
 /// with vehicle-axes components `f_b` acting at frame `frame`, whose vehicle-axes position is
 /// `r_b` ([`frame_in_base`]); `J_lin` are the linear rows of
-/// [`crate::dynamics::frame_jacobian`]. For joint j on the frame's chain, with `E_j` the
-/// rotation of `body_from_base(j)` and `p_j` the point relative to the joint in body j axes,
-/// the entry is `a_j · (p_j × E_j f_b)` (revolute) or `a_j · E_j f_b` (prismatic). The
-/// vehicle's entries are `r_b × f_b` (rotation) and `f_b` (translation); the caller adds
-/// those. Needs the joint transforms of the configuration in `ws`.
+/// [`crate::dynamics::frame_jacobian`]. For joint j on the frame's chain, with `i_X_0 =
+/// (E_j, r_j)` and `a_j` its axis in vehicle axes `E_jᵀ a`, the entry is
+/// `a_j · ((r_b − r_j) × f_b)` (revolute) or `a_j · f_b` (prismatic). The vehicle's entries
+/// are `r_b × f_b` (rotation) and `f_b` (translation); the caller adds those. Needs the joint
+/// transforms of the configuration in `ws`.
 pub fn add_arm_point_force<T: Scalar>(
     model: &Model,
     ws: &Workspace<T>,
@@ -25,28 +47,52 @@ pub fn add_arm_point_force<T: Scalar>(
 ) {
     let mut j = model.frames[frame].body;
     while j != 0 {
-        let x = ws.body_from_base(j);
+        let x = &ws.x0[j];
         let joint = &model.links[j - 1].joint;
-        let f_j = mat_vec(&x.rot, f_b);
+        let a = mat_tr_const(&x.rot, &joint.axis);
         let along = match joint.kind {
-            JointKind::Revolute => cross(&mat_vec(&x.rot, &(r_b - x.trans)), &f_j),
-            JointKind::Prismatic => f_j,
+            JointKind::Revolute => cross(&(r_b - x.trans), f_b),
+            JointKind::Prismatic => *f_b,
         };
-        let a = &joint.axis;
-        tau[5 + j] += along[0] * a[0] + along[1] * a[1] + along[2] * a[2];
+        tau[5 + j] += a[0] * along[0] + a[1] * along[1] + a[2] * along[2];
         j = model.parent(j);
     }
 }
 
-/// The frame's position in vehicle (body B) coordinates, `i_X_0⁻¹ p` for a frame at `p` on
-/// body i (the same as the dynamics' own `frame_in_base`, which the dynamics module does not
-/// export).
-pub fn frame_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
-    let fr = &model.frames[frame];
-    let p = fr.position.map(T::c);
-    if fr.body == 0 {
-        p
-    } else {
-        ws.body_from_base(fr.body).point_to_parent(&p)
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{frame_jacobian, frame_position, joint_transforms};
+    use crate::spatial::products::mat_tr_vec;
+
+    /// `J_linᵀ F` without the Jacobian equals the product with [`frame_jacobian`], and
+    /// [`frame_in_base`] agrees with [`frame_position`].
+    #[test]
+    fn matches_the_jacobian_transpose() {
+        let m = Model::paper();
+        let nv = m.nv();
+        let tip = m.frame_index("tip").unwrap();
+        let mut ws = Workspace::<f64>::new(&m);
+        let q = [0.1, -0.2, 0.3, 1.0, 2.0, 3.0, 0.7];
+        joint_transforms(&m, &mut ws, &q);
+        let pos = Vec3::new(1.0, 2.0, 3.0);
+        let f_world = Vec3::new(-1.5, 0.4, 0.9);
+        let rot = ws.rotation();
+        let r_b = frame_in_base(&m, &ws, tip);
+        assert!((pos + rot * r_b - frame_position(&m, &ws, &pos, tip)).norm() < 1e-15);
+        let mut jac = vec![0.0; 6 * nv];
+        frame_jacobian(&m, &ws, tip, &mut jac);
+        let f_b = mat_tr_vec(&rot, &f_world);
+        let moment = cross(&r_b, &f_b);
+        let mut tau = vec![0.0; nv];
+        for k in 0..3 {
+            tau[k] = moment[k];
+            tau[3 + k] = f_b[k];
+        }
+        add_arm_point_force(&m, &ws, tip, &r_b, &f_b, &mut tau);
+        for (col, t) in tau.iter().enumerate() {
+            let want: f64 = (0..3).map(|i| jac[(3 + i) * nv + col] * f_world[i]).sum();
+            assert!((t - want).abs() < 1e-14, "column {col}: {t} vs {want}");
+        }
     }
 }

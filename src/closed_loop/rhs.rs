@@ -47,6 +47,15 @@ fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
     Vec3::new(a, b, c)
 }
 
+/// `[sin ψ, cos ψ]`, exact and free for the usual ψ = 0.
+fn yaw_sin_cos(psi: f64) -> [f64; 2] {
+    if psi == 0.0 {
+        return [psi, 1.0];
+    }
+    let (s, c) = sin_cos_f64(psi);
+    [s, c]
+}
+
 /// `W ω` for the Euler-rate matrix `W(φ, θ)`, whose first column is `(1, 0, 0)`
 /// ([`crate::dynamics::euler_rate_matrix`]): six products instead of nine.
 fn euler_rates_of<T: Scalar>(w: &Mat3<T>, omega: &Vec3<T>) -> Vec3<T> {
@@ -98,11 +107,12 @@ impl ClosedLoop {
         // plant kinematics
         joint_transforms(m, d, q);
         velocities(m, d, nu);
-        let rot = d.rotation();
-        let v_world = mat_vec(&rot, &v_body);
+        // by reference: a copy of a dual rotation is a large memcpy
+        let rot = &d.rot;
+        let v_world = mat_vec(rot, &v_body);
         let eta_dot = euler_rates_of(&d.euler_rates()?, &omega);
         let r_tip = frame_in_base(m, d, self.tip_frame);
-        let tip = pos + mat_vec(&rot, &r_tip);
+        let tip = pos + mat_vec(rot, &r_tip);
 
         // wall contact (SPEC §5); the tip velocity only if the wall's force needs it
         let (f_world, f_meas, n_wall, depth) = match &self.wall {
@@ -115,7 +125,7 @@ impl ClosedLoop {
         // out of contact the force is zero and every contact term below vanishes
         let in_contact = f_meas.val() > 0.0;
         let (f_body, moment) = if in_contact {
-            let f_body = mat_tr_vec(&rot, &f_world);
+            let f_body = mat_tr_vec(rot, &f_world);
             (f_body, cross(&r_tip, &f_body))
         } else {
             (Vec3::zeros(), Vec3::zeros())
@@ -204,8 +214,7 @@ impl ClosedLoop {
             &minus_offset(&v_world, &v_ref),
             &accel_ff,
         );
-        let (sin_psi, cos_psi) = sin_cos_f64(psi_r);
-        let cmd = thrust_and_attitude(accel, mass, g, d.tilt(), [sin_psi, cos_psi]);
+        let cmd = thrust_and_attitude(accel, mass, g, d.tilt(), yaw_sin_cos(psi_r));
         dx[lay.int_position..lay.int_position + 3].copy_from_slice(e_pos.as_slice());
 
         // attitude loop (SPEC §4.2)

@@ -54,7 +54,8 @@ pub fn inverse_kinematics<T: Scalar>(
         x_dot,
     } = *vehicle;
     let [x_t, x_t_dot, x_t_ddot] = target;
-    let s = (x_t - x) / s_len;
+    let k = s_len.recip();
+    let s = (x_t - x) * k;
     let sc = clamp(s, -IK_CLAMP, IK_CLAMP);
     let angle = theta + sc.asin();
     if s.val().abs() > IK_CLAMP {
@@ -64,12 +65,12 @@ pub fn inverse_kinematics<T: Scalar>(
             accel_ref: T::zero(),
         };
     }
-    let root = (T::one() - s * s).sqrt();
-    let rate = theta_dot + (x_t_dot - x_dot) / (root * s_len);
-    let sd = x_t_dot / s_len;
-    let sdd = x_t_ddot / s_len;
-    let one_minus = T::one() - s * s;
-    let accel_ref = sdd / root + sd * sd * s / (one_minus * root);
+    // d/dt asin(s) = ṡ / sqrt(1 − s²), d²/dt² along X_T alone = s̈/√ + ṡ² s/√³
+    let inv_root = (T::one() - s * s).sqrt().recip();
+    let rate = theta_dot + (x_t_dot - x_dot) * inv_root * k;
+    let sd = x_t_dot * k;
+    let sdd = x_t_ddot * k;
+    let accel_ref = (sdd + sd * sd * s * inv_root * inv_root) * inv_root;
     JointReference {
         angle,
         rate,

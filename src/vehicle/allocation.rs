@@ -124,9 +124,8 @@ impl RotorSet {
             };
         }
         let w = [u1, tau.x, tau.y, tau.z];
-        let lateral = |row: &[f64; 4]| {
-            w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3]
-        };
+        let lateral =
+            |row: &[f64; 4]| w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3];
         let (fx, fy) = match &self.lateral {
             Some([gx, gy]) => (lateral(gx), lateral(gy)),
             None => (T::zero(), T::zero()),
@@ -180,6 +179,43 @@ impl RotorSet {
             saturated,
             body_force,
             body_torque,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cheap produced wrench equals the one of the full allocation (round-off), for
+    /// upright and tilted layouts, inside and at the limits.
+    #[test]
+    fn produced_wrench_matches_allocate() {
+        let mut tilted: Vec<_> = RotorSet::paper_default().rotors().to_vec();
+        tilted[1].axis = [1.0, 0.0, 1.0];
+        let sets = [
+            RotorSet::paper_default(),
+            RotorSet::hexa(0.225, 1.0792e-5, 1.8992e-7, 1000.0).unwrap(),
+            RotorSet::new(tilted, 1.0792e-5, 1.8992e-7, 1000.0, None).unwrap(),
+        ];
+        let cmds = [
+            (9.6, [0.01, -0.02, 0.003]),
+            (4.0, [0.0, 1.0, 0.0]),
+            (100.0, [0.0, 0.0, 0.0]),
+        ];
+        for set in &sets {
+            assert_eq!(set.lateral.is_some(), set.rotors()[1].axis[0] != 0.0);
+            for (u1, t) in cmds {
+                let tau = Vector3::from(t);
+                let a = set.allocate(u1, &tau);
+                let p = set.produced_wrench(u1, &tau);
+                assert_eq!(p.saturated, a.any_saturated());
+                assert!((p.body_force - a.body_force).norm() < 1e-12);
+                assert!((p.body_torque - a.body_torque).norm() < 1e-12);
+                for i in 0..set.len() {
+                    assert!((p.force[i] - a.force[i]).abs() < 1e-12);
+                }
+            }
         }
     }
 }
