@@ -48,9 +48,11 @@ pub fn thrust_and_attitude<T: Scalar>(
     tilt: T,
     yaw: [f64; 2],
 ) -> PositionCommand<T> {
-    let thrust = (accel[2] + g) * mass / tilt;
+    let lift = accel[2] + g;
+    let thrust = lift * mass / tilt;
     let [sp, cp] = yaw;
-    let k = thrust.recip() * mass;
+    // m / U1 = cos φ cos θ / (g + a_z): a division independent of the thrust's
+    let k = tilt / lift;
     let (phi_r, [sfr, cfr]) = tilt_asin((accel[0] * sp - accel[1] * cp) * k);
     let arg = (accel[0] * k - sfr * sp) / (cfr * cp);
     let (theta_r, _) = tilt_asin(arg);
