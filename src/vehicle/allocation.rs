@@ -49,6 +49,21 @@ impl<T: Scalar> Allocation<T> {
     }
 }
 
+/// The wrench the rotors produce for a commanded `[U1, tau]` after the saturation clamp, as
+/// [`RotorSet::produced_wrench`] computes it for the closed loop's right-hand side: the same
+/// values as [`Allocation`]'s, without the per-rotor forces and speeds in `T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProducedWrench<T: Scalar> {
+    /// Produced body force `Σ F_i a_i` (N, body axes).
+    pub body_force: Vector3<T>,
+    /// Produced body torque about the centre of mass (N·m, body axes).
+    pub body_torque: Vector3<T>,
+    /// Rotor forces after the clamp, real parts (N); entries beyond n are zero.
+    pub force: [f64; MAX_ROTORS],
+    /// Whether any rotor is at a limit.
+    pub saturated: bool,
+}
+
 impl RotorSet {
     /// Rotor forces (no clamp) that produce the wrench `[U1, tau_x, tau_y, tau_z]`:
     /// `F = B⁺ wrench` (the exact inverse of eq. (4) for the paper's quad, least-norm for
@@ -72,8 +87,9 @@ impl RotorSet {
             .zip(self.torque_arm.iter())
             .take(self.len())
         {
-            force += dir.map(T::c) * fi;
-            torque += arm.map(T::c) * fi;
+            // the geometry stays f64: f64 × dual products are cheaper than dual × dual
+            force += Vector3::new(fi * dir.x, fi * dir.y, fi * dir.z);
+            torque += Vector3::new(fi * arm.x, fi * arm.y, fi * arm.z);
         }
         (force, torque)
     }
@@ -86,6 +102,40 @@ impl RotorSet {
             *fi = w * w * self.k_t();
         }
         self.wrench_of_forces(&f[..self.len()])
+    }
+
+    /// The produced wrench of [`RotorSet::allocate`] (SPEC §4.7), cheaply: the rotor forces
+    /// `F = B⁺ [u1, tau]` are formed on the real parts only, and while no rotor reaches a limit
+    /// the produced wrench is the command itself, `B F = B B⁺ [u1, tau] = [u1, tau]` (B has
+    /// full row rank), plus the lateral force `(D B⁺)_xy [u1, tau]` of tilted rotors (`D` the
+    /// rotor axes; zero for upright ones). This equals [`Allocation`]'s wrench up to round-off
+    /// and differentiates the same way; with a rotor at a limit it is [`RotorSet::allocate`]'s.
+    pub fn produced_wrench<T: Scalar>(&self, u1: T, tau: &Vector3<T>) -> ProducedWrench<T> {
+        let n = self.len();
+        let f_max = self.f_max();
+        let force = self.forces_for_wrench(&[u1.val(), tau.x.val(), tau.y.val(), tau.z.val()]);
+        if !force[..n].iter().all(|&f| f > 0.0 && f < f_max) {
+            let a = self.allocate(u1, tau);
+            return ProducedWrench {
+                body_force: a.body_force,
+                body_torque: a.body_torque,
+                force: a.force.map(|f| f.val()),
+                saturated: a.any_saturated(),
+            };
+        }
+        let w = [u1, tau.x, tau.y, tau.z];
+        let lateral =
+            |row: &[f64; 4]| w[0] * row[0] + w[1] * row[1] + w[2] * row[2] + w[3] * row[3];
+        let (fx, fy) = match &self.lateral {
+            Some([gx, gy]) => (lateral(gx), lateral(gy)),
+            None => (T::zero(), T::zero()),
+        };
+        ProducedWrench {
+            body_force: Vector3::new(fx, fy, u1),
+            body_torque: *tau,
+            force,
+            saturated: false,
+        }
     }
 
     /// Allocation with saturation (SPEC §4.7): from the commanded thrust `u1` along body z and
@@ -129,6 +179,43 @@ impl RotorSet {
             saturated,
             body_force,
             body_torque,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cheap produced wrench equals the one of the full allocation (round-off), for
+    /// upright and tilted layouts, inside and at the limits.
+    #[test]
+    fn produced_wrench_matches_allocate() {
+        let mut tilted: Vec<_> = RotorSet::paper_default().rotors().to_vec();
+        tilted[1].axis = [1.0, 0.0, 1.0];
+        let sets = [
+            RotorSet::paper_default(),
+            RotorSet::hexa(0.225, 1.0792e-5, 1.8992e-7, 1000.0).unwrap(),
+            RotorSet::new(tilted, 1.0792e-5, 1.8992e-7, 1000.0, None).unwrap(),
+        ];
+        let cmds = [
+            (9.6, [0.01, -0.02, 0.003]),
+            (4.0, [0.0, 1.0, 0.0]),
+            (100.0, [0.0, 0.0, 0.0]),
+        ];
+        for set in &sets {
+            assert_eq!(set.lateral.is_some(), set.rotors()[1].axis[0] != 0.0);
+            for (u1, t) in cmds {
+                let tau = Vector3::from(t);
+                let a = set.allocate(u1, &tau);
+                let p = set.produced_wrench(u1, &tau);
+                assert_eq!(p.saturated, a.any_saturated());
+                assert!((p.body_force - a.body_force).norm() < 1e-12);
+                assert!((p.body_torque - a.body_torque).norm() < 1e-12);
+                for i in 0..set.len() {
+                    assert!((p.force[i] - a.force[i]).abs() < 1e-12);
+                }
+            }
         }
     }
 }
