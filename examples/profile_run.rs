@@ -20,6 +20,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let s = muav::lyapunov::hold_benchmark_run()?;
                 println!("{:?} sum {} trace {:?} evals {} jac {} acc {} rej {}", &s.exponents, s.sum, s.trace_average, s.rhs_evals, s.jacobian_evals, s.steps_accepted, s.steps_rejected);
             }
+            "tracking" => {
+                let sc = muav::scenario::builtin("trajectory-tracking")?;
+                let run = muav::scenario::simulate(&sc, None, None)?;
+                println!("final state {:?}", &run.final_state[..3]);
+            }
             other => return Err(format!("unknown workload {other}").into()),
         }
     }

@@ -53,7 +53,7 @@ pub fn hold_benchmark_options() -> LyapunovOptions {
     LyapunovOptions {
         t_end: 20.0,
         transient: 0.0,
-        dt_qr: 0.01,
+        dt_qr: 0.02,
         rtol: 1e-6,
         atol: 1e-6,
         tangent_rtol: Some(1e-3),

@@ -430,6 +430,7 @@ fn maximal_exponent_by_directional_derivatives_equals_the_full_jacobian_run() {
         transient: 0.0,
         k: Some(1),
         clv: false,
+        tangent_scheme: TangentScheme::Augmented,
         ..muav::lyapunov::hold_benchmark_options()
     };
     let direct = lyapunov_spectrum(&mut AdSystem::new(sys.clone()), &x0, &o).unwrap();
@@ -457,4 +458,69 @@ fn maximal_exponent_by_directional_derivatives_equals_the_full_jacobian_run() {
         direct.exponents[0],
         full.exponents[0]
     );
+}
+
+/// `x' = A(t) x` with `A(t) = R(ωt) diag(a, b) R(ωt)ᵀ`, `R` the plane rotation: in the
+/// rotating frame `z = Rᵀ x` the system has the constant matrix `[[a, ω], [−ω, b]]`, so
+/// the exponents are the real parts of its eigenvalues,
+/// `(a + b)/2 ± √(((a − b)/2)² − ω²)` — a time-varying Jacobian with a known spectrum.
+struct RotatingSaddle {
+    a: f64,
+    b: f64,
+    omega: f64,
+}
+
+impl GenericRhs for RotatingSaddle {
+    type Workspace<T: muav::scalar::Scalar> = ();
+    fn workspace<T: muav::scalar::Scalar>(&self) {}
+    fn dim(&self) -> usize {
+        2
+    }
+    fn eval<T: muav::scalar::Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        dx: &mut [T],
+        _ws: &mut (),
+    ) -> Result<(), String> {
+        let (s, c) = (self.omega * t).sin_cos();
+        let (a, b) = (self.a, self.b);
+        let (a11, a12, a22) = (a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c);
+        dx[0] = x[0] * a11 + x[1] * a12;
+        dx[1] = x[0] * a12 + x[1] * a22;
+        Ok(())
+    }
+}
+
+#[test]
+fn time_varying_linear_system_has_the_rotating_frame_spectrum_in_both_schemes() {
+    let sys = RotatingSaddle {
+        a: 1.0,
+        b: -1.0,
+        omega: 0.5,
+    };
+    let expected = (1.0f64 - 0.25).sqrt();
+    for scheme in [TangentScheme::Augmented, TangentScheme::Magnus] {
+        let o = LyapunovOptions {
+            t_end: 510.0,
+            transient: 10.0,
+            rtol: 1e-8,
+            atol: 1e-8,
+            tangent_rtol: Some(1e-4),
+            tangent_atol: Some(1e-4),
+            tangent_scheme: scheme,
+            ..LyapunovOptions::default()
+        };
+        let mut ad = AdSystem::new(RotatingSaddle { ..sys });
+        let s = lyapunov_spectrum(&mut ad, &[1.0, 0.5], &o).unwrap();
+        println!(
+            "{scheme:?}: {:?}, sum {:.2e}, {} f, {} J",
+            s.exponents, s.sum, s.rhs_evals, s.jacobian_evals
+        );
+        assert!((s.exponents[0] - expected).abs() < 5e-3, "{scheme:?}");
+        assert!((s.exponents[1] + expected).abs() < 5e-3, "{scheme:?}");
+        // tr A = a + b = 0 at all times.
+        assert!(s.trace_average.unwrap().abs() < 1e-9);
+        assert!(s.sum.abs() < 1e-4, "{scheme:?}");
+    }
 }

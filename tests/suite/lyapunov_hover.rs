@@ -75,18 +75,22 @@ fn hover_spectrum_approaches_the_real_parts_of_the_eigenvalues() {
 
 #[test]
 fn tighter_tangent_tolerance_changes_the_hover_spectrum_little() {
-    // The convergence study behind the benchmark's tangent tolerance of 1e-3: against the
-    // same 20 s run with the tangent vectors at 1e-6, every exponent moves by less than
-    // 0.5 % of the fastest one.
+    // The convergence study of the augmented scheme's tangent tolerance of 1e-3: against
+    // the same 20 s run with the tangent vectors at 1e-6, every exponent moves by less
+    // than 0.5 % of the fastest one.
     let (mut ad, x0) = hold();
-    let loose = lyapunov_spectrum(&mut ad, &x0, &hold_benchmark_options()).unwrap();
+    let augmented = LyapunovOptions {
+        tangent_scheme: TangentScheme::Augmented,
+        ..hold_benchmark_options()
+    };
+    let loose = lyapunov_spectrum(&mut ad, &x0, &augmented).unwrap();
     let tight = lyapunov_spectrum(
         &mut ad,
         &x0,
         &LyapunovOptions {
             tangent_rtol: None,
             tangent_atol: None,
-            ..hold_benchmark_options()
+            ..augmented
         },
     )
     .unwrap();
@@ -127,4 +131,56 @@ fn closed_loop_jacobian_in_wall_contact_matches_finite_differences() {
     let d = jacobian_discrepancy(&mut ad, 1.0, &x).unwrap();
     println!("AD vs central differences in contact: {d:.2e}");
     assert!(d < 1e-6, "discrepancy {d}");
+}
+
+/// The augmented scheme at tight tolerances (state and tangent vectors at 1e-6, the
+/// reference) against the Magnus scheme at its default tangent tolerance, on `scenario`.
+fn magnus_against_tight_augmented(scenario: &str) -> (Spectrum, Spectrum) {
+    let sc = muav::scenario::builtin(scenario).unwrap();
+    let sys = sc.closed_loop(None).unwrap();
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    let mut ad = AdSystem::new(sys);
+    let magnus = lyapunov_spectrum(&mut ad, &x0, &hold_benchmark_options()).unwrap();
+    let reference = lyapunov_spectrum(
+        &mut ad,
+        &x0,
+        &LyapunovOptions {
+            tangent_scheme: TangentScheme::Augmented,
+            tangent_rtol: None,
+            tangent_atol: None,
+            ..hold_benchmark_options()
+        },
+    )
+    .unwrap();
+    (magnus, reference)
+}
+
+#[test]
+fn magnus_scheme_matches_the_tight_augmented_run() {
+    // Hover (constant J: Magnus is exact) and the arm swinging as sin t (time-varying J):
+    // every exponent within 1e-3 of the augmented scheme at 1e-6, for a small fraction of
+    // its Jacobians; and Liouville holds to round-off, since the commutator is traceless.
+    for scenario in ["lyapunov-hold", "lyapunov-sine"] {
+        let (magnus, reference) = magnus_against_tight_augmented(scenario);
+        let worst = magnus
+            .exponents
+            .iter()
+            .zip(&reference.exponents)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let trace = magnus.trace_average.unwrap();
+        println!(
+            "{scenario}: largest difference {worst:.1e}; Magnus {} f + {} J, augmented {} (f, J); \
+             |sum − trace| {:.1e} vs {:.1e}",
+            magnus.rhs_evals,
+            magnus.jacobian_evals,
+            reference.rhs_evals,
+            (magnus.sum - trace).abs(),
+            (reference.sum - reference.trace_average.unwrap()).abs()
+        );
+        assert!(worst < 1e-3, "{scenario}");
+        assert!((magnus.sum - trace).abs() < 1e-9 * trace.abs(), "{scenario}");
+        assert!((trace - reference.trace_average.unwrap()).abs() < 1e-6 * trace.abs());
+        assert!(magnus.jacobian_evals < reference.rhs_evals / 4, "{scenario}");
+    }
 }
