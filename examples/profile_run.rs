@@ -1,8 +1,10 @@
 //! Runs one of the `muav bench` whole-run workloads once, for profilers
 //! (`valgrind --tool=callgrind target/release/examples/profile_run lorenz`).
 //!
-//! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs) and `tracking`
-//! (the trajectory-tracking scenario without file output).
+//! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `sine` and
+//! `sine-augmented` (the `lyapunov-sine` spectrum with the benchmark's settings, by the
+//! Magnus and the augmented scheme) and `tracking` (the trajectory-tracking scenario
+//! without file output).
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let which = std::env::args().nth(1).unwrap_or_else(|| "lorenz".into());
@@ -18,7 +20,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "hold" => {
                 let s = muav::lyapunov::hold_benchmark_run()?;
-                println!("{:?} sum {} trace {:?} evals {} jac {} acc {} rej {}", &s.exponents, s.sum, s.trace_average, s.rhs_evals, s.jacobian_evals, s.steps_accepted, s.steps_rejected);
+                println!(
+                    "{:?} sum {} trace {:?} evals {} jac {} acc {} rej {}",
+                    &s.exponents,
+                    s.sum,
+                    s.trace_average,
+                    s.rhs_evals,
+                    s.jacobian_evals,
+                    s.steps_accepted,
+                    s.steps_rejected
+                );
+            }
+            "sine" | "sine-augmented" => {
+                let sc = muav::scenario::builtin("lyapunov-sine")?;
+                let sys = sc.closed_loop(None)?;
+                let x0 = sys.initial_state(&sc.initial_plant_state());
+                let mut o = muav::lyapunov::hold_benchmark_options();
+                if which == "sine-augmented" {
+                    o.tangent_scheme = muav::lyapunov::TangentScheme::Augmented;
+                }
+                let t = std::time::Instant::now();
+                let s = muav::lyapunov::lyapunov_spectrum(
+                    &mut muav::lyapunov::AdSystem::new(sys),
+                    &x0,
+                    &o,
+                )?;
+                println!(
+                    "{:.1} ms: lambda1 {} lambda23 {} evals {} jac {}",
+                    t.elapsed().as_secs_f64() * 1e3,
+                    s.exponents[0],
+                    s.exponents[22],
+                    s.rhs_evals,
+                    s.jacobian_evals
+                );
             }
             "tracking" => {
                 let sc = muav::scenario::builtin("trajectory-tracking")?;

@@ -19,7 +19,7 @@
 //! | analysis | [`lyapunov`] | Lyapunov spectra, vectors, reference systems, sweeps |
 //! | scenarios | [`scenario`] | the paper's scenarios and scenario files |
 //! | output | [`output`] | CSV, JSON and PNG plots |
-//! | tooling | [`bench`], [`error`] | the timings of `muav bench`; the error type (input vs. divergence) |
+//! | tooling | [`bench`](mod@bench), [`error`] | the timings of `muav bench`; the error type (input vs. divergence) |
 #![warn(missing_docs)]
 
 pub mod bench;

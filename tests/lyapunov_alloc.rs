@@ -87,3 +87,27 @@ fn run_length_does_not_change_the_allocation_count() {
         assert_eq!(short, long, "finite differences, clv {clv}");
     }
 }
+
+#[test]
+fn magnus_scheme_allocates_only_up_front() {
+    // After the window of kept state steps has reached its size, the Magnus scheme
+    // reuses every buffer: a ten times longer run allocates the same number of times.
+    let o = LyapunovOptions {
+        transient: 1.0,
+        dt_qr: 0.01,
+        history_max: 10,
+        rtol: 1e-8,
+        atol: 1e-8,
+        tangent_rtol: Some(1e-4),
+        tangent_scheme: TangentScheme::Magnus,
+        clv_steps: 100,
+        clv_convergence_steps: 100,
+        ..LyapunovOptions::default()
+    };
+    let lorenz = Lorenz::default();
+    let x0 = lorenz.initial_state();
+    let mut sys = AdSystem::new(lorenz);
+    let short = allocations(&mut sys, &x0, 11.0, &o);
+    let long = allocations(&mut sys, &x0, 101.0, &o);
+    assert!(long <= short + 8, "{short} vs {long}");
+}

@@ -61,7 +61,7 @@ fn crba_solve<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], tau: &[
 /// Forward dynamics `ν̇ = M(q)⁻¹ (τ − h(q, ν))` into [`Workspace::nudot`], by the method that
 /// measured faster:
 ///
-/// * `f64` and higher-order duals: CRBA + Cholesky for small arms (up to [`ABA_THRESHOLD`]
+/// * `f64` and higher-order duals: CRBA + Cholesky for small arms (up to `ABA_THRESHOLD`
 ///   joints), the articulated body algorithm beyond;
 /// * first-order dual numbers (`Dual64`, `DualVec`, `DualSVec64<N>`): the value in `f64`,
 ///   the derivatives by one dual RNEA pass at the fixed acceleration and the `f64` factor of

@@ -44,11 +44,18 @@ pub fn lorenz_benchmark_run() -> Result<Spectrum> {
     )
 }
 
-/// Settings of [`hold_benchmark_run`]: 20 s from the hover equilibrium, no transient, QR
-/// every 0.01, all 23 exponents, covariant vectors on, the state at `rtol = atol = 1e-6`
-/// and the tangent vectors at `tangent_rtol = tangent_atol = 1e-3` (the convergence study
-/// in the engine's module docs: the exponents move by less than 0.15 % of the fastest one
-/// from the 1e-6 run, far below their finite-time bias at 20 s).
+/// Settings of [`hold_benchmark_run`], and the defaults of every vehicle spectrum: 20 s
+/// from the hover equilibrium, no transient, QR every 0.02 s (1 000 points of history and
+/// covariant vectors over 20 s), all 23 exponents, covariant vectors on, the state at
+/// `rtol = atol = 1e-6`, and the tangent vectors by the Magnus scheme
+/// ([`TangentScheme::Magnus`]) at a tangent tolerance of 1e-2. That tolerance bounds the
+/// commutator term of each Magnus step, a conservative error measure (it is the error of
+/// the second-order method, two orders below the one taken): on `lyapunov-sine` every
+/// exponent at 1e-2 (1 608 Jacobians) is within 1e-6 of the run at 1e-3 (3 466) and
+/// within 2e-4 of the augmented scheme at 1e-6 for state and tangent (22 700 evaluations
+/// of f and J); the hover's constant Jacobian makes Magnus exact at any step
+/// (`tests/lyapunov_hover.rs`). QR every 0.01 s gives the same exponents to 1e-9 and
+/// attribution at twice the bookkeeping (the tangent step is independent of Δt).
 pub fn hold_benchmark_options() -> LyapunovOptions {
     LyapunovOptions {
         t_end: 20.0,
@@ -56,8 +63,8 @@ pub fn hold_benchmark_options() -> LyapunovOptions {
         dt_qr: 0.02,
         rtol: 1e-6,
         atol: 1e-6,
-        tangent_rtol: Some(1e-3),
-        tangent_atol: Some(1e-3),
+        tangent_rtol: Some(1e-2),
+        tangent_atol: Some(1e-2),
         tangent_scheme: TangentScheme::Magnus,
         ..LyapunovOptions::default()
     }

@@ -89,6 +89,35 @@
 //! right-hand side is 0.65 µs), the 23 × 23 × 23 product 2.5 µs: the dual-number dynamics,
 //! not the engine, bound that run.
 //!
+//! **Tangent scheme** ([`LyapunovOptions::tangent_scheme`]). Everything above is the
+//! augmented scheme ([`TangentScheme::Augmented`]), the default and the right tool where `J`
+//! changes on the time scale of a step (Lorenz) or has kinks (saturated, tumbling sweep
+//! cells), and the only one that can take `J·Y` from directional derivatives (`k < n`).
+//! For the full spectrum of the vehicle, whose stiff closed loop makes the 23 × 23
+//! Jacobian at every stage the whole cost, the Magnus scheme ([`TangentScheme::Magnus`],
+//! [`magnus`](super::magnus)) integrates the state alone and propagates the tangent
+//! vectors by matrix exponentials over whole QR intervals, with `J` at two Gauss points
+//! per tangent step. Measured (20 s, state at 1e-6, QR every 0.02 s, all 23 exponents):
+//!
+//! | run | scheme, tangent tolerance | f evaluations | Jacobians | λ23 | \|sum − trace\| |
+//! |---|---|---|---|---|---|
+//! | `lyapunov-hold` | augmented, 1e-3 | 9 407 | (in each f) | −50.226 | 0.13 |
+//! | `lyapunov-hold` | augmented, 1e-6 | 22 596 | (in each f) | −50.355 | 1.1e-4 |
+//! | `lyapunov-hold` | Magnus, 1e-2 | 56 | 12 | −50.355 | 1e-11 |
+//! | `lyapunov-sine` | augmented, 1e-3 | 7 121 | (in each f) | −50.760 | 0.10 |
+//! | `lyapunov-sine` | augmented, 1e-6 | 22 699 | (in each f) | −50.858 | 1.1e-4 |
+//! | `lyapunov-sine` | Magnus, 1e-3 | 6 836 | 3 466 | −50.858 | 3e-12 |
+//! | `lyapunov-sine` | Magnus, 1e-2 | 6 836 | 1 608 | −50.858 | 3e-12 |
+//!
+//! Every other exponent agrees between all these runs to 1e-3 or better; the fastest one,
+//! in the direction that decays by e^−50 per second, is where the augmented scheme's
+//! tangent tolerance shows, and the Magnus runs match its tight-tolerance result. On the
+//! hover (an equilibrium: `J` constant, Magnus exact at any step) the run takes about
+//! 20 ms instead of about 200 ms; on the swinging arm, 130–140 ms against 150–180 ms for
+//! the loose augmented run, at the accuracy of the tight one (600–700 ms). The vehicle
+//! targets therefore default to Magnus at 1e-2 ([`hold_benchmark_options`](super::hold_benchmark_options));
+//! the `--scheme` flag chooses.
+//!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
 //! are allocated once per run, and the integrator's own buffers once in `Integrator::new`.
 //! The variational right-hand side calls `rhs_and_jacobian` once per stage.

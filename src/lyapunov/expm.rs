@@ -124,7 +124,12 @@ mod tests {
         for i in 0..n {
             for j in 0..n {
                 let e = (out[i * n + j] - reference[(i, j)]).abs() / scale;
-                assert!(e < tol, "entry ({i},{j}): {} vs {}", out[i * n + j], reference[(i, j)]);
+                assert!(
+                    e < tol,
+                    "entry ({i},{j}): {} vs {}",
+                    out[i * n + j],
+                    reference[(i, j)]
+                );
             }
         }
     }
@@ -144,7 +149,8 @@ mod tests {
     #[test]
     fn diagonal_and_nilpotent() {
         let mut out = [0.0; 9];
-        MatrixExponential::new(3).compute(&[-50.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 1e-9], &mut out);
+        MatrixExponential::new(3)
+            .compute(&[-50.0, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 1e-9], &mut out);
         assert!((out[0] / (-50f64).exp() - 1.0).abs() < 1e-12);
         // Nine squarings (‖B‖₁ = 50) cost a few ulps of relative accuracy.
         assert!((out[4] / 0.3f64.exp() - 1.0).abs() < 1e-13);

@@ -112,7 +112,14 @@ pub(super) fn run_magnus<M: Method, S: DynamicalSystem + ?Sized>(
         jacobian_evals: 0,
         error: None,
     };
-    let outcome = solver.integrate(&mut rhs, schedule.t0, x, schedule.t_end, &mut [], &mut tangent);
+    let outcome = solver.integrate(
+        &mut rhs,
+        schedule.t0,
+        x,
+        schedule.t_end,
+        &mut [],
+        &mut tangent,
+    );
     if let Some(e) = tangent.error.take() {
         return Err(e);
     }
@@ -206,7 +213,10 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             let (m, p) = if self.h_target >= dt * (1.0 - 1e-9) {
                 (((self.h_target / dt) * (1.0 + 1e-9)).floor() as usize, 1)
             } else {
-                (1, ((dt / self.h_target).ceil() as usize).clamp(1, MAX_SUBSTEPS))
+                (
+                    1,
+                    ((dt / self.h_target).ceil() as usize).clamp(1, MAX_SUBSTEPS),
+                )
             };
             let mut end = (self.at + m.clamp(1, MAX_INTERVALS)).min(total);
             if end == total && last_clipped && end - self.at > 1 {
@@ -283,8 +293,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             std::mem::swap(&mut self.y, &mut self.y_tmp);
         }
         self.h_target = h * grow(worst);
-        self.record(self.at + 1, trace)
-            .map(|()| true)
+        self.record(self.at + 1, trace).map(|()| true)
     }
 
     /// The fourth-order Magnus generator of `[t, t + h]` into `omega` (transposed); returns the error
@@ -308,7 +317,10 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
                 self.omega[col * n + r] = half * (self.j1[i] + self.j2[i]) + correction;
             }
         }
-        let trace = half * (0..n).map(|i| self.j1[i * n + i] + self.j2[i * n + i]).sum::<f64>();
+        let trace = half
+            * (0..n)
+                .map(|i| self.j1[i * n + i] + self.j2[i * n + i])
+                .sum::<f64>();
         Ok((norm_sq.sqrt() / self.tolerance, trace))
     }
 

@@ -42,7 +42,7 @@ pub enum TangentScheme {
     Augmented,
     /// The state alone by the Runge–Kutta [`Integrator`]; `Y` by the fourth-order Magnus
     /// method with `J` at two Gauss points of its own, longer steps (whole QR intervals),
-    /// applied as matrix exponentials ([`magnus`](super::magnus)). Exact for a constant
+    /// applied as matrix exponentials (the module docs of `src/lyapunov/magnus.rs`). Exact for a constant
     /// Jacobian, free of any stability limit, and the sum of the exponents equals the
     /// quadrature of `tr J` by construction. The default of the vehicle targets, whose
     /// stiff closed loops make `J` at every stage the dominant cost.

@@ -128,9 +128,10 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 }
 
 /// The Lyapunov settings of one sweep cell: those of the vehicle spectra
-/// ([`super::hold_benchmark_options`]: state at 1e-6, tangent vectors at 1e-3, QR every
-/// `dt_qr`) for `k` exponents over `t_end`, without covariant vectors and with a minimal
-/// history (a map needs the exponents only), and the augmented tangent scheme: for the
+/// ([`super::hold_benchmark_options`]: state at 1e-6, QR every `dt_qr`) for `k` exponents
+/// over `t_end`, without covariant vectors and with a minimal history (a map needs the
+/// exponents only), and the augmented tangent scheme with the tangent vectors at 1e-3
+/// (the engine's module docs have the convergence study): for the
 /// few exponents of a map it needs only `k` directional derivatives per stage instead of
 /// whole Jacobians, and its joint error control copes with the saturated, tumbling cells
 /// (a 6 × 6 map: 0.4 s augmented, 139 s Magnus, whose sub-steps pile up at the kinks).
@@ -143,6 +144,8 @@ pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> Lyapuno
         clv: false,
         history_max: 2,
         tangent_scheme: super::TangentScheme::Augmented,
+        tangent_rtol: Some(1e-3),
+        tangent_atol: Some(1e-3),
         ..super::hold_benchmark_options()
     }
 }

@@ -50,8 +50,9 @@ impl Target {
     }
 
     /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
-    /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.01 s; state
-    /// at 1e-6, tangent vectors at 1e-3) over the scenario's duration; for the other systems
+    /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.02 s; state
+    /// at 1e-6, tangent vectors by the Magnus scheme at 1e-2) over the scenario's duration; for
+    /// the other systems
     /// [`LyapunovOptions::default`] (T = 1000 after a transient of 100) with the DOP853
     /// integrator.
     pub fn default_options(&self) -> LyapunovOptions {

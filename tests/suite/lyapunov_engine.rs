@@ -485,7 +485,11 @@ impl GenericRhs for RotatingSaddle {
     ) -> Result<(), String> {
         let (s, c) = (self.omega * t).sin_cos();
         let (a, b) = (self.a, self.b);
-        let (a11, a12, a22) = (a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c);
+        let (a11, a12, a22) = (
+            a * c * c + b * s * s,
+            (a - b) * c * s,
+            a * s * s + b * c * c,
+        );
         dx[0] = x[0] * a11 + x[1] * a12;
         dx[1] = x[0] * a12 + x[1] * a22;
         Ok(())

@@ -81,6 +81,8 @@ fn tighter_tangent_tolerance_changes_the_hover_spectrum_little() {
     let (mut ad, x0) = hold();
     let augmented = LyapunovOptions {
         tangent_scheme: TangentScheme::Augmented,
+        tangent_rtol: Some(1e-3),
+        tangent_atol: Some(1e-3),
         ..hold_benchmark_options()
     };
     let loose = lyapunov_spectrum(&mut ad, &x0, &augmented).unwrap();
@@ -179,8 +181,14 @@ fn magnus_scheme_matches_the_tight_augmented_run() {
             (reference.sum - reference.trace_average.unwrap()).abs()
         );
         assert!(worst < 1e-3, "{scenario}");
-        assert!((magnus.sum - trace).abs() < 1e-9 * trace.abs(), "{scenario}");
+        assert!(
+            (magnus.sum - trace).abs() < 1e-9 * trace.abs(),
+            "{scenario}"
+        );
         assert!((trace - reference.trace_average.unwrap()).abs() < 1e-6 * trace.abs());
-        assert!(magnus.jacobian_evals < reference.rhs_evals / 4, "{scenario}");
+        assert!(
+            magnus.jacobian_evals < reference.rhs_evals / 4,
+            "{scenario}"
+        );
     }
 }
