@@ -44,6 +44,12 @@ pub struct SweepArgs {
     /// Exponents per cell (1 = the maximal exponent).
     #[arg(long, default_value_t = 1)]
     k: usize,
+    /// Relative and absolute tolerance of the state (default: the cell's, 1e-6).
+    #[arg(long, allow_negative_numbers = true)]
+    rtol: Option<f64>,
+    /// Tolerance of the tangent vectors (default: the cell's, 1e-3).
+    #[arg(long, allow_negative_numbers = true)]
+    tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated (default: the cell's, see `muav::lyapunov::sweep::cell_options`).
     #[arg(long, value_enum)]
     scheme: Option<super::lyapunov::SchemeArg>,
@@ -177,6 +183,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let mut options = muav::lyapunov::sweep::cell_options(a.t_end, a.transient, a.dt_qr, a.k);
     if let Some(s) = a.scheme {
         options.tangent_scheme = s.scheme();
+    }
+    if let Some(v) = a.rtol {
+        options.rtol = v;
+        options.atol = v;
+    }
+    if let Some(v) = a.tangent_rtol {
+        options.tangent_rtol = Some(v);
+        options.tangent_atol = Some(v);
     }
     let sweep = Sweep {
         base,
