@@ -4,34 +4,12 @@
 use crate::dynamics::Workspace;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
-use crate::spatial::products::cross;
-use crate::spatial::{Mat3, Vec3};
-
-/// `mᵀ c` for a constant vector `c` (f64 × dual products are cheaper than dual × dual).
-fn mat_tr_const<T: Scalar>(m: &Mat3<T>, c: &Vec3<f64>) -> Vec3<T> {
-    Vec3::new(
-        m[(0, 0)] * c[0] + m[(1, 0)] * c[1] + m[(2, 0)] * c[2],
-        m[(0, 1)] * c[0] + m[(1, 1)] * c[1] + m[(2, 1)] * c[2],
-        m[(0, 2)] * c[0] + m[(1, 2)] * c[1] + m[(2, 2)] * c[2],
-    )
-}
-
-/// The frame's position in vehicle (body B) coordinates, `i_X_0⁻¹ p = r_i + E_iᵀ p` for a
-/// frame at `p` on body i (the dynamics' own `frame_in_base`, which the dynamics module does
-/// not export, with the constant `p` kept `f64`). Needs the joint transforms in `ws`.
-pub fn frame_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
-    let fr = &model.frames[frame];
-    if fr.body == 0 {
-        fr.position.map(T::c)
-    } else {
-        let x = &ws.x0[fr.body];
-        x.trans + mat_tr_const(&x.rot, &fr.position)
-    }
-}
+use crate::spatial::Vec3;
+use crate::spatial::products::{cross, mat_tr_vec_f64};
 
 /// Adds the arm's part of `J_linᵀ F` to `tau` (entries `6 + …`), for a force `F = R f_b`
 /// with vehicle-axes components `f_b` acting at frame `frame`, whose vehicle-axes position is
-/// `r_b` ([`frame_in_base`]); `J_lin` are the linear rows of
+/// `r_b` ([`crate::dynamics::frame_in_base`]); `J_lin` are the linear rows of
 /// [`crate::dynamics::frame_jacobian`]. For joint j on the frame's chain, with `i_X_0 =
 /// (E_j, r_j)` and `a_j` its axis in vehicle axes `E_jᵀ a`, the entry is
 /// `a_j · ((r_b − r_j) × f_b)` (revolute) or `a_j · f_b` (prismatic). The vehicle's entries
@@ -49,7 +27,7 @@ pub fn add_arm_point_force<T: Scalar>(
     while j != 0 {
         let x = &ws.x0[j];
         let joint = &model.links[j - 1].joint;
-        let a = mat_tr_const(&x.rot, &joint.axis);
+        let a = mat_tr_vec_f64(&x.rot, &joint.axis);
         let along = match joint.kind {
             JointKind::Revolute => cross(&(r_b - x.trans), f_b),
             JointKind::Prismatic => *f_b,
@@ -62,7 +40,7 @@ pub fn add_arm_point_force<T: Scalar>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::{frame_jacobian, frame_position, joint_transforms};
+    use crate::dynamics::{frame_in_base, frame_jacobian, frame_position, joint_transforms};
     use crate::spatial::products::mat_tr_vec;
 
     /// `J_linᵀ F` without the Jacobian equals the product with [`frame_jacobian`], and

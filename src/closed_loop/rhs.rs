@@ -1,14 +1,14 @@
 //! The one closed-loop right-hand side (SPEC §4), generic over the scalar.
 
-use super::point_force::{add_arm_point_force, frame_in_base};
+use super::point_force::add_arm_point_force;
 use super::{ClosedLoop, ImpedanceMode, JointReferenceMode, Signals};
 use crate::control::attitude::attitude_torque;
 use crate::control::impedance::correction_acceleration;
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
 use crate::control::position::{commanded_acceleration, thrust_and_attitude};
 use crate::dynamics::{
-    Workspace, coupling_wrench_after_kinematics, frame_velocity, joint_transforms,
-    state_derivative_after_kinematics, velocities,
+    Workspace, coupling_wrench_after_kinematics, frame_in_base, frame_velocity, joint_transforms,
+    state_derivative_with_rates, velocities,
 };
 use crate::error::Result;
 use crate::scalar::Scalar;
@@ -288,8 +288,16 @@ impl ClosedLoop {
         // impedance filter derivative, then the plant
         dx[lay.impedance] = c_dot;
         dx[lay.impedance + 1] = c_ddot;
-        // the kinematics of (q, ν) from the top are still in `d`
-        state_derivative_after_kinematics(m, d, &x[..lay.n_plant], tau, &mut dx[..lay.n_plant])?;
+        // the kinematics of (q, ν) and the rates η̇, R v from the top are still at hand
+        state_derivative_with_rates(
+            m,
+            d,
+            &x[..lay.n_plant],
+            tau,
+            &eta_dot,
+            &v_world,
+            &mut dx[..lay.n_plant],
+        )?;
 
         // signals for output: values at hand only (see `Signals::u`, `Signals::rotor_speeds`)
         s.position_ref = [p_ref[0], p_ref[1], p_ref[2]];

@@ -141,9 +141,41 @@ pub fn state_derivative_after_kinematics<T: Scalar>(
     let v = Vec3::new(nu[3], nu[4], nu[5]);
     let eta_dot = mat_vec(&w, &om);
     let p_dot = mat_vec(&ws.rot, &v);
+    write_state_derivative(ws, nu, &eta_dot, &p_dot, dx);
+    Ok(())
+}
+
+/// [`state_derivative_after_kinematics`] with the vehicle's configuration rates already at
+/// hand from the same kinematics: the Euler rates `η̇ = W(φ, θ) ω` and the world velocity
+/// `ṗ = R v` (paper eq. 5), e.g. from a controller that needed them first. Skips recomputing
+/// them; the caller vouches that they belong to this `x` (and that θ is off gimbal lock).
+pub fn state_derivative_with_rates<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    x: &[T],
+    tau: &[T],
+    eta_dot: &Vec3<T>,
+    p_dot: &Vec3<T>,
+    dx: &mut [T],
+) -> Result<()> {
+    let (q, nu) = x.split_at(ws.nv);
+    forward_after_kinematics(model, ws, q, nu, tau)?;
+    write_state_derivative(ws, nu, eta_dot, p_dot, dx);
+    Ok(())
+}
+
+/// `Ẋ = [η̇, ṗ, q̇_arm, ν̇]` into `dx` from the rates and [`Workspace::nudot`].
+#[inline(always)]
+fn write_state_derivative<T: Scalar>(
+    ws: &Workspace<T>,
+    nu: &[T],
+    eta_dot: &Vec3<T>,
+    p_dot: &Vec3<T>,
+    dx: &mut [T],
+) {
+    let nv = ws.nv;
     dx[..3].copy_from_slice(eta_dot.as_slice());
     dx[3..6].copy_from_slice(p_dot.as_slice());
     dx[6..nv].copy_from_slice(&nu[6..nv]);
     dx[nv..2 * nv].copy_from_slice(&ws.nudot);
-    Ok(())
 }

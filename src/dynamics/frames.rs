@@ -8,15 +8,18 @@ use super::Workspace;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+use crate::spatial::products::mat_tr_vec_f64;
 
-/// The frame's position in vehicle (body B) coordinates.
+/// The frame's position in vehicle (body B) coordinates, `i_X_0⁻¹ p = r_i + E_iᵀ p` for a
+/// frame at the constant `p` on body i (kept `f64` in the products). Needs the joint
+/// transforms in `ws`.
 pub fn frame_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
     let fr = &model.frames[frame];
-    let p = fr.position.map(T::c);
     if fr.body == 0 {
-        p
+        fr.position.map(T::c)
     } else {
-        ws.x0[fr.body].point_to_parent(&p)
+        let x = &ws.x0[fr.body];
+        x.trans + mat_tr_vec_f64(&x.rot, &fr.position)
     }
 }
 

@@ -125,6 +125,17 @@ pub fn mat_f64_vec<T: Scalar>(m: &Mat3<f64>, v: &Vec3<T>) -> Vec3<T> {
     mat_vec_by(m, v)
 }
 
+/// `mᵀ c` for a constant vector `c` (`T × f64` products, cheaper than `T × T` for duals; the
+/// same value as `mᵀ T::c(c)`).
+#[inline(always)]
+pub fn mat_tr_vec_f64<T: Scalar>(m: &Mat3<T>, c: &Vec3<f64>) -> Vec3<T> {
+    Vec3::new(
+        m[(0, 0)] * c[0] + m[(1, 0)] * c[1] + m[(2, 0)] * c[2],
+        m[(0, 1)] * c[0] + m[(1, 1)] * c[1] + m[(2, 1)] * c[2],
+        m[(0, 2)] * c[0] + m[(1, 2)] * c[1] + m[(2, 2)] * c[2],
+    )
+}
+
 /// `c × v` for a constant vector `c`.
 #[inline(always)]
 pub fn cross_f64<T: Scalar>(c: &Vec3<f64>, v: &Vec3<T>) -> Vec3<T> {

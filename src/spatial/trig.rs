@@ -20,11 +20,33 @@ const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// `(sin x, cos x)` for `f64`.
 #[inline(always)]
 pub fn sin_cos_f64(x: f64) -> (f64, f64) {
-    if x.is_nan() || x.abs() >= 1.0e5 {
+    let ax = x.abs();
+    if ax < NO_REDUCTION {
+        return sin_cos_reduced(x);
+    }
+    // also NaN
+    if !(ax < 1.0e5) {
         return x.sin_cos();
     }
     let n = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
     let r = ((x - n * PIO2_HI) - n * PIO2_MID) - n * PIO2_LO;
+    let (s, c) = sin_cos_reduced(r);
+    match (n as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// Below this magnitude the reduction's quotient `n` is 0 and `r = x` exactly (the usual
+/// case of attitude and joint angles), so the reduction and the quadrant are skipped with
+/// the same result; kept under π/4 so that `x · 2/π` rounds to 0 with margin.
+const NO_REDUCTION: f64 = 0.785;
+
+/// The series of `(sin r, cos r)` for `|r| ≤ π/4`.
+#[inline(always)]
+fn sin_cos_reduced(r: f64) -> (f64, f64) {
     let z = r * r;
     // sin r = r + r³ (−1/3! + z (1/5! − …)), cos r = 1 − z/2 + z² (1/4! − z (1/6! − …))
     let ps = -1.0 / 6.0
@@ -43,12 +65,7 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
                         + z * (-1.0 / 87_178_291_200.0 + z * (1.0 / 20_922_789_888_000.0))))));
     let s = r + r * z * ps;
     let c = (1.0 - 0.5 * z) + z * z * pc;
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    (s, c)
 }
 
 /// `(sin x, cos x)` for any scalar: [`sin_cos_f64`] on the value, and for first-order dual
