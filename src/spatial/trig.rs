@@ -24,8 +24,7 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
     if ax < NO_REDUCTION {
         return sin_cos_reduced(x);
     }
-    // also NaN
-    if !(ax < 1.0e5) {
+    if x.is_nan() || ax >= 1.0e5 {
         return x.sin_cos();
     }
     let n = (x * std::f64::consts::FRAC_2_PI + ROUNDER) - ROUNDER;
