@@ -84,10 +84,12 @@
 //! Gram–Schmidt use a vectorisable dot product; small systems get an unrolled product and
 //! the column-seeded AD loop is inlined (Lorenz f + J: 49 → 16 ns). Lorenz now costs about
 //! 1 500 instructions per evaluation (callgrind), a third of it the integrator's own stage
-//! arithmetic and error norm. For the hover, one evaluation is about 36 µs, of which the
-//! three `DualSVec64<8>` passes through the multibody dynamics are about 30 µs (the `f64`
-//! right-hand side is 0.65 µs), the 23 × 23 × 23 product 2.5 µs: the dual-number dynamics,
-//! not the engine, bound that run.
+//! arithmetic and error norm. For the hover by the augmented scheme, one evaluation was
+//! about 36 µs, of which the three `DualSVec64<8>` passes through the multibody dynamics
+//! were about 30 µs (the `f64` right-hand side 0.65 µs), the 23 × 23 × 23 product 2.5 µs:
+//! the dual-number dynamics bound that run, which is why the vehicle moved to the Magnus
+//! scheme below (about 250 M instructions for the whole hover run, against 1.9 G; the
+//! rest is now Gram–Schmidt and the covariant-vector iteration at the 1 000 QR points).
 //!
 //! **Tangent scheme** ([`LyapunovOptions::tangent_scheme`]). Everything above is the
 //! augmented scheme ([`TangentScheme::Augmented`]), the default and the right tool where `J`
