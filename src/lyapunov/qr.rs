@@ -8,6 +8,18 @@
 /// triangular `R` with `R_jj > 0`. Fails, naming the column, if a column is (numerically)
 /// dependent on the previous ones or not finite.
 pub(super) fn gram_schmidt(n: usize, k: usize, y: &mut [f64], r: &mut [f64]) -> Result<(), String> {
+    // The full spectrum of a three-dimensional flow (Lorenz, Rössler), factored at every
+    // step end by the tracker: the same arithmetic with the loop bounds known at compile time.
+    if (n, k) == (3, 3) {
+        gram_schmidt_body(3, 3, y, r)
+    } else {
+        gram_schmidt_body(n, k, y, r)
+    }
+}
+
+/// The body of [`gram_schmidt`], inlined so that constant dimensions propagate into it.
+#[inline(always)]
+fn gram_schmidt_body(n: usize, k: usize, y: &mut [f64], r: &mut [f64]) -> Result<(), String> {
     r.fill(0.0);
     for j in 0..k {
         let (done, rest) = y.split_at_mut(j * n);

@@ -120,8 +120,15 @@ impl<M: Method> Integrator<M> {
     /// Sets the initial step size of the following calls (`None`: Hairer's guess), e.g.
     /// `set_initial_step(Some(solver.last_step_size()))` when integrating in segments.
     pub fn set_initial_step(&mut self, h0: Option<f64>) {
+        let h0 = h0.map(f64::abs);
+        // Valid options stay valid with a valid h0: no need to re-check and re-expand the
+        // tolerances (this is called at every restart of a segmented integration).
+        if self.setup_error.is_none() && h0.is_none_or(|h| h.is_finite() && h > 0.0) {
+            self.options.h0 = h0;
+            return;
+        }
         let mut o = self.options.clone();
-        o.h0 = h0.map(f64::abs);
+        o.h0 = h0;
         self.set_options(o);
     }
 

@@ -23,7 +23,8 @@ pub(crate) fn eval_rhs(
     stats.rhs_evals += 1;
     rhs.eval(t, y, dy)
         .map_err(|message| OdeError::Rhs { t, message })?;
-    if dy.iter().all(|v| v.is_finite()) {
+    // A non-short-circuiting fold (branch-free, vectorisable) rather than `all`.
+    if !dy.iter().fold(false, |bad, v| bad | !v.is_finite()) {
         Ok(())
     } else {
         Err(OdeError::NonFinite {

@@ -57,10 +57,18 @@ impl GenericRhs for Lorenz {
     }
     #[inline]
     fn eval<T: Scalar>(&self, _t: f64, s: &[T], ds: &mut [T], _ws: &mut ()) -> Result<(), String> {
-        let (x, y, z) = (s[0], s[1], s[2]);
-        ds[0] = (y - x) * self.sigma;
-        ds[1] = x * (T::c(self.rho) - z) - y;
-        ds[2] = x * y - z * self.beta;
+        // One length check per buffer instead of one per component.
+        let (Some(&[x, y, z]), Some([dx, dy, dz])) = (s.first_chunk::<3>(), ds.first_chunk_mut())
+        else {
+            return Err(format!(
+                "Lorenz: state and derivative need 3 components, got {} and {}",
+                s.len(),
+                ds.len()
+            ));
+        };
+        *dx = (y - x) * self.sigma;
+        *dy = x * (T::c(self.rho) - z) - y;
+        *dz = x * y - z * self.beta;
         Ok(())
     }
 }

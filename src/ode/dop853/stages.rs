@@ -40,12 +40,14 @@ fn stage<const M: usize>(
     t_stage: f64,
 ) -> Result<(), OdeError> {
     let n = y.len();
-    for (i, s) in ys.iter_mut().enumerate().take(n) {
+    // Stage vectors cut to length `n` up front, so the loop indexes without bounds checks.
+    let kj = terms.map(|(j, w)| (&k[j][..n], w));
+    for (i, (s, &yi)) in ys.iter_mut().zip(y).enumerate() {
         let mut acc = 0.0;
-        for &(j, w) in &terms {
-            acc += w * k[j][i];
+        for &(kv, w) in &kj {
+            acc += w * kv[i];
         }
-        *s = y[i] + h * acc;
+        *s = yi + h * acc;
     }
     eval_rhs(rhs, stats, t_stage, ys, &mut k[out], t, y)
 }
@@ -129,8 +131,11 @@ impl Method for Dop853Stages {
             (10, A1211),
         ];
         stage(rhs, stats, k, ys, 11, w12, t, y, h, t_new)?;
-        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, ..] = &self.k;
-        for i in 0..y.len() {
+        let n = y.len();
+        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, ..] =
+            self.k.each_ref().map(|v| &v[..n]);
+        let (inc_out, y1) = (&mut self.inc[..n], &mut self.y1[..n]);
+        for i in 0..n {
             let inc = B1 * k1[i]
                 + B6 * k6[i]
                 + B7 * k7[i]
@@ -139,10 +144,11 @@ impl Method for Dop853Stages {
                 + B10 * k10[i]
                 + B11 * k11[i]
                 + B12 * k12[i];
-            self.inc[i] = inc;
-            self.y1[i] = y[i] + h * inc;
+            inc_out[i] = inc;
+            y1[i] = y[i] + h * inc;
         }
-        if self.y1.iter().all(|v| v.is_finite()) {
+        // Non-short-circuiting (branch-free), as in `eval_rhs`.
+        if !y1.iter().fold(false, |bad, v| bad | !v.is_finite()) {
             Ok(())
         } else {
             Err(OdeError::NonFinite { t, y: y.to_vec() })
@@ -152,11 +158,14 @@ impl Method for Dop853Stages {
     /// `err = |h| S5 / sqrt(n (S5 + 0.01 S3))` with `S5`, `S3` the sums of the squared
     /// scaled 5th- and 3rd-order error estimates (without the factor `h`), as `dop853`.
     fn error_norm(&self, h: f64, y: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
-        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, ..] = &self.k;
+        let n = y.len();
+        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, ..] =
+            self.k.each_ref().map(|v| &v[..n]);
+        let (inc, y1, rtol, atol) = (&self.inc[..n], &self.y1[..n], &rtol[..n], &atol[..n]);
         let (mut s5, mut s3) = (0.0, 0.0);
-        for i in 0..y.len() {
-            let sk = error_scale(i, y, &self.y1, rtol, atol);
-            let e3 = self.inc[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
+        for i in 0..n {
+            let sk = error_scale(i, y, y1, rtol, atol);
+            let e3 = inc[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
             let e5 = ER1 * k1[i]
                 + ER6 * k6[i]
                 + ER7 * k7[i]
