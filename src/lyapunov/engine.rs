@@ -82,9 +82,11 @@
 //! [`hold_benchmark_run`](super::hold_benchmark_run)). QR points are factored only where
 //! their factors are used (see [`tracker`](super::tracker)); the tangent product and
 //! Gram–Schmidt use a vectorisable dot product; small systems get an unrolled product and
-//! the column-seeded AD loop is inlined (Lorenz f + J: 49 → 16 ns). Lorenz now costs about
-//! 1 500 instructions per evaluation (callgrind), a third of it the integrator's own stage
-//! arithmetic and error norm. For the hover by the augmented scheme, one evaluation was
+//! the column-seeded AD loop is inlined (Lorenz f + J: 49 → 16 ns); the 3 × 3 tangent
+//! product and Gram–Schmidt are unrolled, DOP853's loops run without bounds checks.
+//! Lorenz now costs about 1 250 instructions per evaluation (callgrind; 1 600 before the
+//! last round), the largest parts the AD column passes (≈ 230), the stage arithmetic and
+//! error norm, and the finiteness check of every derivative (≈ 100). For the hover by the augmented scheme, one evaluation was
 //! about 36 µs, of which the three `DualSVec64<8>` passes through the multibody dynamics
 //! were about 30 µs (the `f64` right-hand side 0.65 µs), the 23 × 23 × 23 product 2.5 µs:
 //! the dual-number dynamics bound that run, which is why the vehicle moved to the Magnus
