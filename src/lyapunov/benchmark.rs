@@ -51,8 +51,8 @@ pub fn lorenz_benchmark_run() -> Result<Spectrum> {
 /// ([`TangentScheme::Magnus`]) at a tangent tolerance of 1e-2. That tolerance bounds the
 /// commutator term of each Magnus step, a conservative error measure (it is the error of
 /// the second-order method, two orders below the one taken): on `lyapunov-sine` every
-/// exponent at 1e-2 (1 608 Jacobians) is within 1e-6 of the run at 1e-3 (3 466) and
-/// within 2e-4 of the augmented scheme at 1e-6 for state and tangent (22 700 evaluations
+/// exponent at 1e-2 (1 608 Jacobians) is within 1.1e-6 of the run at 1e-3 (3 466) and
+/// within 1.1e-4 of the augmented scheme at 1e-6 for state and tangent (22 700 evaluations
 /// of f and J); the hover's constant Jacobian makes Magnus exact at any step
 /// (`tests/lyapunov_hover.rs`). QR every 0.01 s gives the same exponents to 1e-9 and
 /// attribution at twice the bookkeeping (the tangent step is independent of Δt).

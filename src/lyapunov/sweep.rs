@@ -134,7 +134,7 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 /// (the engine's module docs have the convergence study): for the
 /// few exponents of a map it needs only `k` directional derivatives per stage instead of
 /// whole Jacobians, and its joint error control copes with the saturated, tumbling cells
-/// (a 6 × 6 map: 0.4 s augmented, 139 s Magnus, whose sub-steps pile up at the kinks).
+/// (a 6 × 6 map: 0.4 s augmented, 16 s Magnus, whose sub-steps pile up at the kinks).
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,
