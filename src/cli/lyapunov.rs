@@ -74,7 +74,8 @@ pub struct LyapunovArgs {
     /// Absolute tolerance.
     #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
-    /// Relative tolerance of the tangent vectors (default: the target's, 1e-3 for the vehicle).
+    /// Relative and absolute tolerance of the tangent vectors (default: the target's, 1e-2 for
+    /// the vehicle's Magnus scheme).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated: `augmented` (with the state, J at every

@@ -47,7 +47,7 @@ pub struct SweepArgs {
     /// Relative and absolute tolerance of the state (default: the cell's, 1e-6).
     #[arg(long, allow_negative_numbers = true)]
     rtol: Option<f64>,
-    /// Tolerance of the tangent vectors (default: the cell's, 1e-3).
+    /// Relative and absolute tolerance of the tangent vectors (default: the cell's, 1e-3).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated (default: the cell's, see `muav::lyapunov::sweep::cell_options`).

@@ -118,7 +118,7 @@
 //! tangent tolerance shows, and the Magnus runs match its tight-tolerance result. On the
 //! hover (an equilibrium: `J` constant, Magnus exact at any step) the run takes about
 //! 20 ms instead of about 200 ms; on the swinging arm, 130–140 ms against 150–180 ms for
-//! the loose augmented run, at the accuracy of the tight one (600–700 ms). The vehicle
+//! the loose augmented run, at the accuracy of the tight one (about 340 ms). The vehicle
 //! targets therefore default to Magnus at 1e-2 ([`hold_benchmark_options`](super::hold_benchmark_options));
 //! the `--scheme` flag chooses.
 //!

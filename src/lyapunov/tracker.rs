@@ -149,6 +149,13 @@ impl<'p> Tracker<'p> {
         (self.progress)(fraction);
     }
 
+    /// Reports progress at QR point `i` (every `progress_every`-th point).
+    fn report_point(&mut self, i: usize) {
+        if i.is_multiple_of(self.progress_every) {
+            (self.progress)(i as f64 / self.schedule.total as f64);
+        }
+    }
+
     /// Processes QR point `i` from the augmented state `z` at its time.
     fn process(&mut self, i: usize, z: &[f64]) -> Result<(), Error> {
         let (n, k) = (self.n, self.k);
@@ -223,9 +230,7 @@ impl<'p> Tracker<'p> {
         (0..k).for_each(|j| self.r_prev[j * k + j] = 1.0);
         self.prev_is_identity = true;
         self.q_prev = 0.0;
-        if i.is_multiple_of(self.progress_every) {
-            (self.progress)(i as f64 / self.schedule.total as f64);
-        }
+        self.report_point(i);
         self.next = i + 1;
         Ok(())
     }
@@ -310,9 +315,7 @@ impl Observer for Tracker<'_> {
                     return Control::Stop;
                 }
             }
-            if i.is_multiple_of(self.progress_every) {
-                (self.progress)(i as f64 / self.schedule.total as f64);
-            }
+            self.report_point(i);
             self.next += 1;
         }
         if self.t_processed != step.t_new {
