@@ -75,7 +75,8 @@ pub struct LyapunovArgs {
     #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
     /// Relative and absolute tolerance of the tangent vectors (default: the target's, 1e-2 for
-    /// the vehicle's Magnus scheme).
+    /// the vehicle's Magnus scheme, 3e-3 for Lorenz and Rössler; with a `--scheme` other
+    /// than the target's, the state's tolerances).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated: `augmented` (with the state, J at every
@@ -143,12 +144,19 @@ fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
     if let Some(v) = positive("--atol", a.atol, false)? {
         o.atol = v;
     }
+    if let Some(s) = a.scheme
+        && s.scheme() != o.tangent_scheme
+    {
+        // The target's tangent tolerance belongs to its own scheme (a Magnus tolerance
+        // bounds a commutator term, not a Runge–Kutta error): the other scheme starts from
+        // the state's tolerances.
+        o.tangent_scheme = s.scheme();
+        o.tangent_rtol = None;
+        o.tangent_atol = None;
+    }
     if let Some(v) = positive("--tangent-rtol", a.tangent_rtol, false)? {
         o.tangent_rtol = Some(v);
         o.tangent_atol = Some(v);
-    }
-    if let Some(s) = a.scheme {
-        o.tangent_scheme = s.scheme();
     }
     o.k = a.k;
     if a.fd {

@@ -44,7 +44,7 @@ pub struct SweepArgs {
     /// Exponents per cell (1 = the maximal exponent).
     #[arg(long, default_value_t = 1)]
     k: usize,
-    /// Relative and absolute tolerance of the state (default: the cell's, 1e-6).
+    /// Relative and absolute tolerance of the state (default: the cell's, 1e-5).
     #[arg(long, allow_negative_numbers = true)]
     rtol: Option<f64>,
     /// Relative and absolute tolerance of the tangent vectors (default: the cell's, 1e-3).

@@ -10,30 +10,44 @@ use super::{
 };
 use crate::error::Result;
 
-/// Settings of [`lorenz_benchmark_run`]: a transient of 10 (the start `(1, 1, 1)` reaches the
-/// attractor within a few time units; 10 is ample), then T = 1000 averaged, QR every 0.01,
-/// covariant vectors on (the defaults), the DOP853 integrator and `rtol = atol = 1e-7` on
-/// state and tangent vectors alike. That tolerance is what the literature check of
-/// `tests/lyapunov_engine.rs` needs for Liouville's identity, with margin: `|sum − trace| ≈
-/// 3e-7 < 1e-6` (8.7e-7 at 3e-7, 2.8e-6 at 1e-6: the error is proportional to the
-/// tolerance because it is the systematic error of the Runge–Kutta stability function in
-/// the contracting direction). About 338 000 evaluations, half of DOPRI5's 690 000 at its
-/// required 3e-8 (the engine's module docs have the comparison).
+/// Settings of [`lorenz_benchmark_run`], and the defaults of the built-in reference systems:
+/// a transient of 10 (the start `(1, 1, 1)` reaches the attractor within a few time units),
+/// then T = 1000 averaged, QR every 0.01, covariant vectors on, and the Magnus tangent
+/// scheme ([`TangentScheme::Magnus`]) at a tangent tolerance of 3e-3 over the state
+/// integrated by DOPRI5 at `rtol = atol = 1e-5`.
+///
+/// * **Tangent tolerance.** Along one state trajectory (the state integration does not see
+///   the tangent tolerance), the exponents at 3e-3 are within 2.1e-4 of those at 1e-5
+///   (2.0e-4, 2.1e-4, 4e-6 for λ1, λ2, λ3; 1e-3: 8e-6; 1e-2: 1.1e-3) for 96 000 Jacobians
+///   instead of 606 000.
+/// * **State tolerance.** The flow is chaotic, so no tolerance reproduces one trajectory
+///   over T = 1000; what matters is that the numerical trajectory stays on the attractor
+///   and the tangent vectors follow its linearisation. λ1 from state tolerances 1e-4 to
+///   1e-7 (both integrators) scatters over 0.904–0.911 without a trend: the statistical
+///   spread of a T = 1000 average, which a tighter state tolerance does not reduce.
+/// * **Liouville.** The Magnus step's generator has the trace of the Gauss quadrature of
+///   `tr J`, so `|sum − trace|` is round-off (about 2e-12), whatever the tolerances.
+///
+/// The engine's module docs compare this with the augmented scheme, which needs DOP853 at
+/// 1e-7 (338 000 evaluations of f and J) for `|sum − trace| < 1e-6`.
 pub fn lorenz_benchmark_options() -> LyapunovOptions {
     LyapunovOptions {
         t_end: 1010.0,
         transient: 10.0,
         dt_qr: 0.01,
-        rtol: 1e-7,
-        atol: 1e-7,
-        integrator: Integrator::Dop853,
+        rtol: 1e-5,
+        atol: 1e-5,
+        tangent_rtol: Some(3e-3),
+        tangent_atol: Some(3e-3),
+        tangent_scheme: TangentScheme::Magnus,
+        integrator: Integrator::Dopri5,
         ..LyapunovOptions::default()
     }
 }
 
 /// `lyapunov_lorenz_ms`: the Lorenz spectrum with [`lorenz_benchmark_options`] from
 /// `(1, 1, 1)`, Jacobian by automatic differentiation. Gives about
-/// (0.91, 0.000, −14.58) with `|sum − trace| ≈ 3e-7`. (The options are valid and the flow
+/// (0.908, 0.001, −14.575) with `|sum − trace| ≈ 2e-12`. (The options are valid and the flow
 /// is bounded, so the `Err` case does not occur; it is kept so that nothing can panic.)
 pub fn lorenz_benchmark_run() -> Result<Spectrum> {
     let lorenz = Lorenz::default();

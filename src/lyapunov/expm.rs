@@ -5,13 +5,26 @@
 //! **Exponential.** Scaling and squaring (Moler & Van Loan, "Nineteen dubious ways…",
 //! method 3): `exp(B) = exp(B / 2^s)^(2^s)` with `s` the smallest integer such that
 //! `‖B / 2^s‖₁ ≤ 1/8`, and `exp` of the scaled matrix by its Taylor polynomial of degree
-//! [`TAYLOR_DEGREE`] = 9 in Horner form (8 products). The truncation error of the scaled
+//! [`TAYLOR_DEGREE`] = 9, evaluated by Paterson & Stockmeyer's scheme (4 products instead
+//! of Horner's 8; Higham, "Functions of Matrices", Sec. 4.2). The truncation error of the scaled
 //! exponential is below `(1/8)^10 / 10! ≈ 2.6e-16` relative, so the result is accurate to
 //! a few units of round-off times the `2^s` amplification of the squarings; the tests
 //! compare it with nalgebra's Padé-based exponential.
 
 /// Degree of the Taylor polynomial applied to the scaled matrix.
 pub(super) const TAYLOR_DEGREE: usize = 9;
+
+/// The Taylor coefficients `1/j!`, `j = 0..=TAYLOR_DEGREE` (the Paterson–Stockmeyer
+/// evaluation below is written for degree 9).
+const TAYLOR: [f64; TAYLOR_DEGREE + 1] = {
+    let mut c = [1.0; TAYLOR_DEGREE + 1];
+    let mut j = 1;
+    while j <= TAYLOR_DEGREE {
+        c[j] = c[j - 1] / j as f64;
+        j += 1;
+    }
+    c
+};
 
 /// Largest 1-norm of the scaled matrix (`‖B / 2^s‖₁ ≤ SCALED_NORM`).
 const SCALED_NORM: f64 = 0.125;
@@ -20,6 +33,22 @@ const SCALED_NORM: f64 = 0.125;
 /// loop runs along contiguous rows of `b` and `c`, so it vectorises.
 #[inline]
 pub(super) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+    // Three-dimensional flows (Lorenz, Rössler): the same arithmetic with constant sizes.
+    if let (3, Some(a), Some(b), Some(c)) = (
+        n,
+        a.first_chunk::<9>(),
+        b.first_chunk::<9>(),
+        c.first_chunk_mut::<9>(),
+    ) {
+        mat_mul_body(3, a, b, c)
+    } else {
+        mat_mul_body(n, a, b, c)
+    }
+}
+
+/// The body of [`mat_mul`], inlined so that a constant `n` propagates into it.
+#[inline(always)]
+fn mat_mul_body(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
     for (c_row, a_row) in c.chunks_exact_mut(n).zip(a.chunks_exact(n)).take(n) {
         c_row.fill(0.0);
         for (&a_il, b_row) in a_row.iter().zip(b.chunks_exact(n)) {
@@ -36,6 +65,23 @@ pub(super) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
 /// which vectorises along the columns.
 #[inline]
 pub(super) fn col_major_times_columns(n: usize, k: usize, a: &[f64], y: &[f64], out: &mut [f64]) {
+    // Three-dimensional flows (Lorenz, Rössler): the same arithmetic with constant sizes.
+    if let (3, 3, Some(a), Some(y), Some(out)) = (
+        n,
+        k,
+        a.first_chunk::<9>(),
+        y.first_chunk::<9>(),
+        out.first_chunk_mut::<9>(),
+    ) {
+        col_major_body(3, 3, a, y, out)
+    } else {
+        col_major_body(n, k, a, y, out)
+    }
+}
+
+/// The body of [`col_major_times_columns`], inlined so that constant sizes propagate.
+#[inline(always)]
+fn col_major_body(n: usize, k: usize, a: &[f64], y: &[f64], out: &mut [f64]) {
     for (y_col, out_col) in y.chunks_exact(n).zip(out.chunks_exact_mut(n)).take(k) {
         out_col.fill(0.0);
         for (&y_l, a_col) in y_col.iter().zip(a.chunks_exact(n)) {
@@ -47,6 +93,7 @@ pub(super) fn col_major_times_columns(n: usize, k: usize, a: &[f64], y: &[f64], 
 }
 
 /// 1-norm (largest absolute column sum) of the row-major `n × n` matrix `a`.
+#[inline(always)]
 fn norm1(n: usize, a: &[f64], col_sums: &mut [f64]) -> f64 {
     col_sums.fill(0.0);
     for row in a.chunks_exact(n) {
@@ -57,12 +104,18 @@ fn norm1(n: usize, a: &[f64], col_sums: &mut [f64]) -> f64 {
     col_sums.iter().fold(0.0, |m, &s| m.max(s))
 }
 
+/// Number of `n × n` scratch matrices the exponential needs.
+const SCRATCH: usize = 5;
+
+/// Largest dimension whose exponential uses stack scratch and constant loop bounds.
+const SMALL: usize = 4;
+
 /// Scratch space for [`MatrixExponential::compute`] on `n × n` matrices.
 #[derive(Debug, Clone)]
 pub(super) struct MatrixExponential {
     n: usize,
-    scaled: Vec<f64>,
-    tmp: Vec<f64>,
+    /// `SCRATCH` matrices of `n²` entries, one after the other.
+    scratch: Vec<f64>,
     col_sums: Vec<f64>,
 }
 
@@ -71,43 +124,100 @@ impl MatrixExponential {
     pub fn new(n: usize) -> Self {
         MatrixExponential {
             n,
-            scaled: vec![0.0; n * n],
-            tmp: vec![0.0; n * n],
+            scratch: vec![0.0; SCRATCH * n * n],
             col_sums: vec![0.0; n],
         }
     }
 
-    /// Writes `exp(b)` into `out` (row-major `n × n`; `out` must not alias `b`). A
-    /// non-finite `b` gives a non-finite `out` (the caller checks).
-    pub fn compute(&mut self, b: &[f64], out: &mut [f64]) {
-        let n = self.n;
-        let norm = norm1(n, b, &mut self.col_sums);
-        let squarings = if norm > SCALED_NORM {
-            // Finite for finite b; a non-finite norm makes everything non-finite below.
-            ((norm / SCALED_NORM).log2().ceil() as i32).clamp(0, 1000)
-        } else {
-            0
-        };
-        let scale = 0.5f64.powi(squarings);
-        for (s, v) in self.scaled.iter_mut().zip(b) {
-            *s = v * scale;
+    /// Writes `exp(b)` into `out` (row-major `n × n`; `out` must not alias `b`) and returns
+    /// `‖b‖₁`, so that `‖exp(±b)‖₁ ≤ e^‖b‖₁` bounds how much the exponential can stretch or
+    /// shrink a vector. A non-finite `b` gives a non-finite `out` (the caller checks).
+    pub fn compute(&mut self, b: &[f64], out: &mut [f64]) -> f64 {
+        // Small systems (Lorenz, Rössler): the same arithmetic with constant sizes and
+        // scratch on the stack, so the compiler unrolls it.
+        match self.n {
+            2 => small::<2>(b, out),
+            3 => small::<3>(b, out),
+            4 => small::<4>(b, out),
+            n => exponential(n, b, out, &mut self.scratch, &mut self.col_sums),
         }
-        // Horner: T_m = I + B/m, T_j = I + (B T_{j+1}) / j, exp ≈ T_1.
-        let d = TAYLOR_DEGREE;
-        for (i, (o, s)) in out.iter_mut().zip(&self.scaled).enumerate() {
-            *o = s / d as f64 + if i % (n + 1) == 0 { 1.0 } else { 0.0 };
+    }
+}
+
+/// [`exponential`] for a compile-time `N ≤ SMALL`, with stack scratch.
+#[inline]
+fn small<const N: usize>(b: &[f64], out: &mut [f64]) -> f64 {
+    let mut scratch = [0.0; SCRATCH * SMALL * SMALL];
+    let mut col_sums = [0.0; SMALL];
+    exponential(
+        N,
+        &b[..N * N],
+        &mut out[..N * N],
+        &mut scratch[..SCRATCH * N * N],
+        &mut col_sums[..N],
+    )
+}
+
+/// `exp(b)` into `out` by scaling and squaring, the Taylor polynomial of degree 9 evaluated
+/// by Paterson–Stockmeyer: with `B₂ = B²`, `B₃ = B³` and `A_i = c_{3i} I + c_{3i+1} B +
+/// c_{3i+2} B₂` (`c_j = 1/j!`), `p(B) = A₀ + B₃ (A₁ + B₃ (A₂ + c₉ B₃))` — four products
+/// instead of Horner's eight. Returns `‖b‖₁`.
+#[inline(always)]
+fn exponential(
+    n: usize,
+    b: &[f64],
+    out: &mut [f64],
+    scratch: &mut [f64],
+    col_sums: &mut [f64],
+) -> f64 {
+    let nn = n * n;
+    let (scaled, rest) = scratch.split_at_mut(nn);
+    let (b2, rest) = rest.split_at_mut(nn);
+    let (b3, rest) = rest.split_at_mut(nn);
+    let (acc, rest) = rest.split_at_mut(nn);
+    let tmp = &mut rest[..nn];
+    let norm = norm1(n, b, col_sums);
+    let squarings = squarings_for(norm);
+    let scale = 0.5f64.powi(squarings);
+    for (s, v) in scaled.iter_mut().zip(b) {
+        *s = v * scale;
+    }
+    mat_mul_body(n, scaled, scaled, b2);
+    mat_mul_body(n, b2, scaled, b3);
+    let c = &TAYLOR;
+    // A_i + (carry) into `dst`, where `carry` is already in `dst`.
+    let add_block = |dst: &mut [f64], i: usize, scaled: &[f64], b2: &[f64]| {
+        for (idx, ((d, s), s2)) in dst.iter_mut().zip(scaled).zip(b2).enumerate() {
+            let diagonal = if idx % (n + 1) == 0 { c[3 * i] } else { 0.0 };
+            *d += diagonal + c[3 * i + 1] * s + c[3 * i + 2] * s2;
         }
-        for j in (1..d).rev() {
-            mat_mul(n, &self.scaled, out, &mut self.tmp);
-            let inv = 1.0 / j as f64;
-            for (i, (o, t)) in out.iter_mut().zip(&self.tmp).enumerate() {
-                *o = t * inv + if i % (n + 1) == 0 { 1.0 } else { 0.0 };
-            }
-        }
-        for _ in 0..squarings {
-            self.tmp.copy_from_slice(out);
-            mat_mul(n, &self.tmp, &self.tmp, out);
-        }
+    };
+    // acc = A₂ + c₉ B₃
+    for (a, v) in acc.iter_mut().zip(b3.iter()) {
+        *a = c[9] * v;
+    }
+    add_block(acc, 2, scaled, b2);
+    // tmp = A₁ + B₃ acc
+    mat_mul_body(n, b3, acc, tmp);
+    add_block(tmp, 1, scaled, b2);
+    // out = A₀ + B₃ tmp
+    mat_mul_body(n, b3, tmp, out);
+    add_block(out, 0, scaled, b2);
+    for _ in 0..squarings {
+        tmp.copy_from_slice(out);
+        mat_mul_body(n, tmp, tmp, out);
+    }
+    norm
+}
+
+/// The number of squarings `s`: the smallest integer with `norm / 2^s ≤ SCALED_NORM`.
+#[inline(always)]
+fn squarings_for(norm: f64) -> i32 {
+    if norm > SCALED_NORM {
+        // Finite for finite b; a non-finite norm makes everything non-finite later.
+        ((norm / SCALED_NORM).log2().ceil() as i32).clamp(0, 1000)
+    } else {
+        0
     }
 }
 
@@ -131,6 +241,20 @@ mod tests {
                     reference[(i, j)]
                 );
             }
+        }
+    }
+
+    #[test]
+    fn small_sizes_match_the_general_path_bit_for_bit() {
+        for n in 2..=SMALL {
+            let b: Vec<f64> = (0..n * n).map(|i| 1.7 * (i as f64 * 0.61).sin()).collect();
+            let mut fast = vec![0.0; n * n];
+            let mut general = vec![0.0; n * n];
+            let mut e = MatrixExponential::new(n);
+            let norm = e.compute(&b, &mut fast);
+            let both = exponential(n, &b, &mut general, &mut e.scratch, &mut e.col_sums);
+            assert_eq!(norm, both);
+            assert_eq!(fast, general, "n = {n}");
         }
     }
 

@@ -27,9 +27,18 @@
 //! `Y(t_{i+j}) = exp(Ω/m)^j Y(t_i)` — exact at the step end, and at the inner points the
 //! exponential interpolant with the step's mean generator (exact for constant `J`). So one
 //! matrix exponential serves the whole step, and each QR point costs one `n × n × k`
-//! product and one Gram–Schmidt factorisation; the tangent vectors are replaced by their
-//! `Q` at every QR point. When even one QR interval is too long, it is split into `p`
-//! Magnus sub-steps whose exponentials are applied in turn.
+//! product. When even one QR interval is too long, it is split into `p` Magnus sub-steps
+//! whose exponentials are applied in turn.
+//!
+//! **Lazy QR points** (as in the augmented scheme, see [`tracker`](super::tracker)): the
+//! `ln R_jj` telescope, so a QR point whose factors are not used (not a history point, not
+//! in the covariant-vector window, not the end of the transient or of the run) need not be
+//! factored. The tangent vectors are factored, and replaced by their `Q`, at the points the
+//! tracker needs, after sub-stepped intervals, and before the generators' 1-norms summed
+//! since the last factorisation could pass `RENORMALISE_SPREAD`: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`,
+//! so no column can then have grown or shrunk by more than `e^2` against another, and the
+//! factorisation stays well conditioned. On Lorenz (T = 1000, Δt = 0.01) this factors
+//! about a third of the 100 000 points.
 //!
 //! **Step-size control.** The commutator term `(√3/12) H² [J₂, J₁]` is the leading
 //! difference between this method and the second-order one (`Ω = H/2 (J₁ + J₂)`), so its
@@ -46,7 +55,7 @@
 
 use super::expm::{MatrixExponential, col_major_times_columns, mat_mul};
 use super::system::DynamicalSystem;
-use super::tracker::Tracker;
+use super::tracker::{RENORMALISE_SPREAD, Tracker};
 use crate::error::{Error, Result};
 use crate::ode::{Control, Dense, Integrator as Solver, Method, Observer, StepView};
 use std::cell::RefCell;
@@ -109,6 +118,8 @@ pub(super) fn run_magnus<M: Method, S: DynamicalSystem + ?Sized>(
         h_target: schedule.dt,
         latest: schedule.t0,
         tolerance,
+        trace_since: 0.0,
+        stretch: 0.0,
         jacobian_evals: 0,
         error: None,
     };
@@ -164,6 +175,11 @@ struct TangentStepper<'c, 't, 'p, S: DynamicalSystem + ?Sized> {
     /// End of the last accepted state step.
     latest: f64,
     tolerance: f64,
+    /// Integral of `tr J` since the last QR point handed to the tracker.
+    trace_since: f64,
+    /// Sum of the generators' 1-norms since then: the tangent vectors can have been
+    /// stretched or shrunk by at most `e^stretch` each way.
+    stretch: f64,
     jacobian_evals: usize,
     error: Option<Error>,
 }
@@ -259,12 +275,12 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         self.h_target = h * grow(err);
         let inv_m = 1.0 / m as f64;
         self.omega.iter_mut().for_each(|v| *v *= inv_m);
-        self.expm.compute(&self.omega, &mut self.e);
+        let norm = self.expm.compute(&self.omega, &mut self.e);
         self.check_finite(a)?;
         for i in self.at + 1..=end {
             col_major_times_columns(self.n, self.k, &self.e, &self.y, &mut self.y_tmp);
             std::mem::swap(&mut self.y, &mut self.y_tmp);
-            self.record(i, trace * inv_m)?;
+            self.end_interval(i, trace * inv_m, norm, false)?;
         }
         Ok(true)
     }
@@ -293,34 +309,36 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             std::mem::swap(&mut self.y, &mut self.y_tmp);
         }
         self.h_target = h * grow(worst);
-        self.record(self.at + 1, trace).map(|()| true)
+        self.end_interval(self.at + 1, trace, 0.0, true)
+            .map(|()| true)
     }
 
     /// The fourth-order Magnus generator of `[t, t + h]` into `omega` (transposed); returns the error
     /// ratio (norm of the commutator term over the tolerance) and the Gauss quadrature of
     /// `∫ tr J`.
     fn generator(&mut self, t: f64, h: f64) -> Result<(f64, f64)> {
-        let n = self.n;
         self.jacobian_at(t + h * (0.5 - GAUSS_OFFSET), true)?;
         self.jacobian_at(t + h * (0.5 + GAUSS_OFFSET), false)?;
-        mat_mul(n, &self.j2, &self.j1, &mut self.prod_a);
-        mat_mul(n, &self.j1, &self.j2, &mut self.prod_b);
-        let (half, c) = (0.5 * h, COMMUTATOR_WEIGHT * h * h);
-        let mut norm_sq = 0.0;
-        // Ω is stored transposed: exp(Ωᵀ) = exp(Ω)ᵀ is then exp(Ω) column-major, the layout
-        // of the axpy-form product with the tangent vectors.
-        for r in 0..n {
-            for col in 0..n {
-                let i = r * n + col;
-                let correction = c * (self.prod_a[i] - self.prod_b[i]);
-                norm_sq += correction * correction;
-                self.omega[col * n + r] = half * (self.j1[i] + self.j2[i]) + correction;
+        let (norm_sq, trace) = match (
+            self.n,
+            self.j1.first_chunk::<9>(),
+            self.j2.first_chunk::<9>(),
+            self.omega.first_chunk_mut::<9>(),
+        ) {
+            // Three-dimensional flows (Lorenz, Rössler): constant sizes, stack scratch.
+            (3, Some(j1), Some(j2), Some(omega)) => {
+                fourth_order_generator(3, h, j1, j2, &mut [0.0; 9], &mut [0.0; 9], omega)
             }
-        }
-        let trace = half
-            * (0..n)
-                .map(|i| self.j1[i * n + i] + self.j2[i * n + i])
-                .sum::<f64>();
+            (n, ..) => fourth_order_generator(
+                n,
+                h,
+                &self.j1,
+                &self.j2,
+                &mut self.prod_a,
+                &mut self.prod_b,
+                &mut self.omega,
+            ),
+        };
         Ok((norm_sq.sqrt() / self.tolerance, trace))
     }
 
@@ -351,8 +369,11 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             .rev()
             .find(|d| d.span().0 <= t)
             .or(self.steps.front());
-        if let Some(d) = d {
-            d.eval(t, &mut self.x_at);
+        match (d, self.x_at.first_chunk_mut::<3>()) {
+            // Three-dimensional flows (Lorenz, Rössler): the unrolled interpolant.
+            (Some(d), Some(x)) if self.n == 3 => d.eval_fixed(t, x),
+            (Some(d), _) => d.eval(t, &mut self.x_at),
+            (None, _) => {}
         }
     }
 
@@ -377,26 +398,85 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         }
     }
 
-    /// Hands QR point `i` (tangent vectors in `y`, trace integral of its interval) to the
-    /// tracker, which leaves `y` orthonormal.
+    /// Ends QR interval `i − 1 .. i`, whose `tr J` integral is `trace` and whose propagator
+    /// has a generator of 1-norm `norm`: QR point `i` is handed to the tracker (which
+    /// leaves `y` orthonormal) if `force`, if the tracker needs it, or if the vectors may
+    /// have been stretched apart too far since the last factorisation; otherwise it is
+    /// skipped (lazy QR points, see the module docs).
+    fn end_interval(&mut self, i: usize, trace: f64, norm: f64, force: bool) -> Result<()> {
+        self.trace_since += trace;
+        self.stretch += norm;
+        // The next interval's stretch is about `norm` again: factor before it could pass
+        // the bound.
+        if force || self.stretch + norm > RENORMALISE_SPREAD || self.tracker.needed(i) {
+            let trace = std::mem::take(&mut self.trace_since);
+            self.stretch = 0.0;
+            self.record(i, trace)
+        } else {
+            self.tracker.report_point(i);
+            Ok(())
+        }
+    }
+
+    /// Hands QR point `i` (tangent vectors in `y`, trace integral since the last point
+    /// handed over) to the tracker, which leaves `y` orthonormal. The state is interpolated
+    /// only for an error message.
     fn record(&mut self, i: usize, trace: f64) -> Result<()> {
-        let t = self.tracker.schedule.time(i);
-        self.state_at(t);
-        self.tracker
-            .process_renormalised(i, &self.x_at, &mut self.y, trace)
+        match self
+            .tracker
+            .process_renormalised(i, &[], &mut self.y, trace)
+        {
+            Err(Error::Diverged(m)) => {
+                self.state_at(self.tracker.schedule.time(i));
+                Err(Error::Diverged(format!("{m}; state {:?}", self.x_at)))
+            }
+            other => other,
+        }
     }
 }
 
-/// Step-size factor after an accepted step with error ratio `err`.
+/// The fourth-order Magnus generator `Ω = h/2 (J₁ + J₂) + (√3/12) h² [J₂, J₁]` of a step of
+/// length `h` from the row-major Jacobians at its Gauss points, written **transposed** into
+/// `omega` (`exp(Ωᵀ) = exp(Ω)ᵀ` is then `exp(Ω)` column-major, the layout of the axpy-form
+/// product with the tangent vectors); `prod_a`, `prod_b` are scratch. Returns the squared
+/// Frobenius norm of the commutator term and the Gauss quadrature `h/2 (tr J₁ + tr J₂)`.
+#[inline(always)]
+fn fourth_order_generator(
+    n: usize,
+    h: f64,
+    j1: &[f64],
+    j2: &[f64],
+    prod_a: &mut [f64],
+    prod_b: &mut [f64],
+    omega: &mut [f64],
+) -> (f64, f64) {
+    mat_mul(n, j2, j1, prod_a);
+    mat_mul(n, j1, j2, prod_b);
+    let (half, c) = (0.5 * h, COMMUTATOR_WEIGHT * h * h);
+    let mut norm_sq = 0.0;
+    for r in 0..n {
+        for col in 0..n {
+            let i = r * n + col;
+            let correction = c * (prod_a[i] - prod_b[i]);
+            norm_sq += correction * correction;
+            omega[col * n + r] = half * (j1[i] + j2[i]) + correction;
+        }
+    }
+    let trace = half * (0..n).map(|i| j1[i * n + i] + j2[i * n + i]).sum::<f64>();
+    (norm_sq, trace)
+}
+
+/// Step-size factor after an accepted step with error ratio `err` (`err^(-1/3)`: the
+/// commutator term scales as `H³`).
 fn grow(err: f64) -> f64 {
     if err <= 0.0 {
         GROW_MAX
     } else {
-        (SAFETY * err.powf(-1.0 / 3.0)).clamp(SHRINK_MIN, GROW_MAX)
+        (SAFETY / err.cbrt()).clamp(SHRINK_MIN, GROW_MAX)
     }
 }
 
 /// Step-size factor after a rejected step with error ratio `err > 1`.
 fn shrink(err: f64) -> f64 {
-    (SAFETY * err.powf(-1.0 / 3.0)).clamp(SHRINK_MIN, SAFETY)
+    (SAFETY / err.cbrt()).clamp(SHRINK_MIN, SAFETY)
 }

@@ -127,14 +127,24 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
     Ok(())
 }
 
-/// The Lyapunov settings of one sweep cell: those of the vehicle spectra
-/// ([`super::hold_benchmark_options`]: state at 1e-6, QR every `dt_qr`) for `k` exponents
-/// over `t_end`, without covariant vectors and with a minimal history (a map needs the
-/// exponents only), and the augmented tangent scheme with the tangent vectors at 1e-3
-/// (the engine's module docs have the convergence study): for the
-/// few exponents of a map it needs only `k` directional derivatives per stage instead of
-/// whole Jacobians, and its joint error control copes with the saturated, tumbling cells
-/// (a 6 × 6 map: 0.4 s augmented, 16 s Magnus, whose sub-steps pile up at the kinks).
+/// The Lyapunov settings of one sweep cell: `k` exponents over `t_end`, QR every `dt_qr`,
+/// without covariant vectors and with a minimal history (a map needs the exponents only),
+/// the state at `rtol = atol = 1e-5`, and the augmented tangent scheme with the tangent
+/// vectors at 1e-3 (the engine's module docs have the convergence study).
+///
+/// * **Scheme.** For the few exponents of a map the augmented scheme needs only `k`
+///   directional derivatives per stage instead of whole Jacobians, and its joint error
+///   control copes with the saturated, tumbling cells (a 6 × 6 map: 0.4 s augmented, 16 s
+///   Magnus, whose sub-steps pile up at the kinks).
+/// * **State tolerance** (the single spectra use 1e-6). Measured on the default 40 × 40
+///   map against the same map at 1e-7: in the 1 346 cells with λ1 < −0.05 in both, the
+///   median difference of λ1 is 6e-8 (1e-6: 3e-9), 86 cells differ by more than 1e-3
+///   (1e-6: 58), the largest by 0.029 (1e-6: 0.018) — cells at the edge of saturation, whose
+///   slow transients are sensitive to the trajectory; 6 cells change the sign of λ1 (1e-6:
+///   3), all with |λ1| < 0.042 at 1e-7, where a 20-s exponent does not decide stability
+///   anyway. The positive (chaotic, tumbling) cells cannot be reproduced at any tolerance
+///   over 20 s; they agree in sign and size only. For this the map costs 0.58 of its
+///   work at 1e-6 (15.1 against 25.8 s of CPU).
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,
@@ -144,6 +154,8 @@ pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> Lyapuno
         clv: false,
         history_max: 2,
         tangent_scheme: super::TangentScheme::Augmented,
+        rtol: 1e-5,
+        atol: 1e-5,
         tangent_rtol: Some(1e-3),
         tangent_atol: Some(1e-3),
         ..super::hold_benchmark_options()

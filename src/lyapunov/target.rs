@@ -52,17 +52,23 @@ impl Target {
     /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
     /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.02 s; state
     /// at 1e-6, tangent vectors by the Magnus scheme at 1e-2) over the scenario's duration; for
-    /// the other systems
-    /// [`LyapunovOptions::default`] (T = 1000 after a transient of 100) with the DOP853
-    /// integrator.
+    /// Lorenz and Rössler those of [`super::lorenz_benchmark_options`] (Magnus at 3e-3, the
+    /// state by DOPRI5 at 1e-5) with T = 1000 after a transient of 100; for equation files
+    /// [`LyapunovOptions::default`] (the same times) with the augmented scheme and the DOP853
+    /// integrator at 1e-8, since nothing is known there about how smooth `J` is.
     pub fn default_options(&self) -> LyapunovOptions {
         match self {
             Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
                 t_end: s.t_end,
                 ..super::hold_benchmark_options()
             },
-            // The smooth reference systems at the default 1e-8: DOP853 needs about half
-            // DOPRI5's evaluations there (see the engine's module docs).
+            Target::Lorenz | Target::Rossler => LyapunovOptions {
+                t_end: LyapunovOptions::default().t_end,
+                transient: LyapunovOptions::default().transient,
+                ..super::lorenz_benchmark_options()
+            },
+            // An arbitrary system at the default 1e-8: DOP853 needs about half DOPRI5's
+            // evaluations there (see the engine's module docs).
             _ => LyapunovOptions {
                 integrator: super::Integrator::Dop853,
                 ..LyapunovOptions::default()

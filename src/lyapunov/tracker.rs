@@ -150,7 +150,7 @@ impl<'p> Tracker<'p> {
     }
 
     /// Reports progress at QR point `i` (every `progress_every`-th point).
-    fn report_point(&mut self, i: usize) {
+    pub(super) fn report_point(&mut self, i: usize) {
         if i.is_multiple_of(self.progress_every) {
             (self.progress)(i as f64 / self.schedule.total as f64);
         }
@@ -168,8 +168,15 @@ impl<'p> Tracker<'p> {
         let (n, k) = (self.n, self.k);
         let t = self.schedule.time(i);
         self.q.copy_from_slice(y);
-        gram_schmidt(n, k, &mut self.q, &mut self.r_cum)
-            .map_err(|m| Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {x:?}")))?;
+        gram_schmidt(n, k, &mut self.q, &mut self.r_cum).map_err(|m| {
+            // (An empty `x`: the caller adds the state, which it computes only on failure.)
+            let state = if x.is_empty() {
+                String::new()
+            } else {
+                format!("; state {x:?}")
+            };
+            Error::Diverged(format!("Lyapunov: at t = {t}: {m}{state}"))
+        })?;
         let averaging = i > self.schedule.transient;
         self.spread = 0.0;
         for j in 0..k {
@@ -212,10 +219,10 @@ impl<'p> Tracker<'p> {
     }
 
     /// The Magnus scheme's QR step ([`magnus`](super::magnus)): `y` holds the tangent
-    /// vectors at QR point `i`, propagated from the orthonormal vectors of point `i − 1`,
-    /// and `trace_integral` the integral of `tr J` over the interval. Factors and accumulates
-    /// them as [`Tracker`]'s observer does, then replaces `y` by its orthonormal factor, so
-    /// every interval starts from orthonormal vectors (no carried factor).
+    /// vectors at QR point `i`, propagated from the orthonormal vectors of the last point
+    /// processed, and `trace_integral` the integral of `tr J` since then. Factors and
+    /// accumulates them as [`Tracker`]'s observer does, then replaces `y` by its orthonormal
+    /// factor (no carried factor). `x` (the state, for error messages) may be empty.
     pub fn process_renormalised(
         &mut self,
         i: usize,
@@ -237,7 +244,7 @@ impl<'p> Tracker<'p> {
 
     /// Whether QR point `i` has to be factored: the end of the transient or of the run, a
     /// history point, or a point of the covariant-vector window.
-    fn needed(&self, i: usize) -> bool {
+    pub(super) fn needed(&self, i: usize) -> bool {
         let tr = self.schedule.transient;
         i == tr
             || i == self.schedule.total

@@ -121,9 +121,41 @@ impl Dense {
     /// Interpolated state at `t` into `out` (the first `min(out.len(), dim)` components).
     pub(crate) fn eval(&self, t: f64, out: &mut [f64]) {
         let (th, th1) = self.thetas(t);
-        for (i, o) in out.iter_mut().enumerate().take(self.dim()) {
-            *o = self.nested(i, th, th1);
+        let r = &self.r[..self.terms];
+        let len = out.len().min(self.dim());
+        let out = &mut out[..len];
+        // The nested form of `nested`, one coefficient vector at a time (contiguous, so the
+        // loop vectorises); the same operations in the same order per component.
+        out.copy_from_slice(&r[self.terms - 1][..len]);
+        for j in (0..self.terms - 1).rev() {
+            let f = if j % 2 == 0 { th } else { th1 };
+            for (o, c) in out.iter_mut().zip(&r[j][..len]) {
+                *o = c + f * *o;
+            }
         }
+    }
+
+    /// [`eval`](Self::eval) for a compile-time dimension `N ≤ dim` (a small system's
+    /// state): the same operations on arrays, unrolled. Leaves `out` unchanged if the
+    /// dimension is smaller than `N`.
+    #[inline]
+    pub(crate) fn eval_fixed<const N: usize>(&self, t: f64, out: &mut [f64; N]) {
+        let (th, th1) = self.thetas(t);
+        let r = &self.r[..self.terms];
+        let Some(&last) = r[self.terms - 1].first_chunk::<N>() else {
+            return;
+        };
+        let mut acc = last;
+        for j in (0..self.terms - 1).rev() {
+            let f = if j % 2 == 0 { th } else { th1 };
+            let Some(c) = r[j].first_chunk::<N>() else {
+                return;
+            };
+            for (a, c) in acc.iter_mut().zip(c) {
+                *a = c + f * *a;
+            }
+        }
+        *out = acc;
     }
 
     /// Interpolated component `i` at `t`, or `None` if `i >= dim`.
@@ -158,6 +190,35 @@ mod tests {
     }
 
     /// The nested form with all eight coefficients equals its expanded sum.
+    #[test]
+    fn fixed_size_evaluation_matches_the_general_one() {
+        let mut d = Dense::new(3, 8);
+        d.hermite(
+            1.0,
+            0.5,
+            &[0.3, -1.0, 2.0],
+            &[0.4, -0.7, 1.5],
+            &[1.0, 0.2, -3.0],
+            &[0.9, 0.1, -2.0],
+        );
+        for (j, r) in d.higher_mut(8).iter_mut().enumerate() {
+            r.iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = 0.1 * (j + i) as f64 - 0.3);
+        }
+        for t in [1.0, 1.1, 1.37, 1.5] {
+            let mut general = [0.0; 3];
+            let mut fixed = [0.0; 3];
+            d.eval(t, &mut general);
+            d.eval_fixed(t, &mut fixed);
+            assert_eq!(general, fixed);
+        }
+        // A dimension above the interpolant's leaves the output alone.
+        let mut four = [7.0; 4];
+        d.eval_fixed(1.2, &mut four);
+        assert_eq!(four, [7.0; 4]);
+    }
+
     #[test]
     fn nested_form_matches_expansion() {
         let mut d = Dense::new(1, 8);

@@ -32,6 +32,40 @@ fn hold_benchmark_run_is_stable_and_complete() {
     assert!((s.sum - s.trace_average.unwrap()).abs() < 2e-3 * s.trace_average.unwrap().abs());
 }
 
+/// The benchmark's Magnus run agrees with the augmented scheme at a tight tolerance, where
+/// both schemes integrate the same kind of trajectory: the exponents are T = 1000 averages
+/// over different chaotic trajectories, so they agree to their statistical spread (about
+/// 0.01 for λ1), and the Magnus run keeps Liouville's identity to round-off.
+#[test]
+fn magnus_benchmark_agrees_with_the_augmented_scheme() {
+    let lorenz = Lorenz::default();
+    let magnus = lorenz_benchmark_run().unwrap();
+    let augmented = lyapunov_spectrum(
+        &mut AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &LyapunovOptions {
+            tangent_scheme: TangentScheme::Augmented,
+            integrator: Integrator::Dop853,
+            rtol: 1e-7,
+            atol: 1e-7,
+            tangent_rtol: None,
+            tangent_atol: None,
+            ..lorenz_benchmark_options()
+        },
+    )
+    .unwrap();
+    for (m, a) in magnus.exponents.iter().zip(&augmented.exponents) {
+        assert!(
+            (m - a).abs() < 0.015,
+            "{:?} vs {:?}",
+            magnus.exponents,
+            augmented.exponents
+        );
+    }
+    assert!((magnus.sum - lorenz.trace()).abs() < 1e-9);
+    assert!(magnus.jacobian_evals > 0 && magnus.jacobian_evals < magnus.rhs_evals);
+}
+
 /// DOP853 meets the Liouville check at 1e-7 with about half the evaluations DOPRI5 needs
 /// for it at 3e-8 (the engine's module docs: 338 000 against 690 000).
 #[test]
@@ -43,6 +77,9 @@ fn dop853_halves_the_work_at_equal_liouville_accuracy() {
             rtol: tol,
             atol: tol,
             clv: false,
+            tangent_scheme: TangentScheme::Augmented,
+            tangent_rtol: None,
+            tangent_atol: None,
             ..lorenz_benchmark_options()
         };
         lyapunov_spectrum(&mut AdSystem::new(lorenz), &lorenz.initial_state(), &o).unwrap()

@@ -186,6 +186,33 @@ fn rossler_largest_exponent() {
     assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-6);
 }
 
+/// The reference systems' default settings (the Magnus scheme at a tangent tolerance of
+/// 3e-3 over the state by DOPRI5 at 1e-5, see `lorenz_benchmark_options`) on Rössler.
+#[test]
+fn rossler_by_the_magnus_scheme() {
+    let r = Rossler::default();
+    let o = LyapunovOptions {
+        t_end: 5200.0,
+        transient: 200.0,
+        dt_qr: 0.1,
+        ..lorenz_benchmark_options()
+    };
+    assert_eq!(o.tangent_scheme, TangentScheme::Magnus);
+    let s = lyapunov_spectrum(&mut AdSystem::new(r), &r.initial_state(), &o).unwrap();
+    println!(
+        "Rössler (Magnus): {:?}, {} Jacobians",
+        s.exponents, s.jacobian_evals
+    );
+    assert!(
+        (s.exponents[0] - 0.0714).abs() < 0.05 * 0.0714,
+        "{:?}",
+        s.exponents
+    );
+    assert!(s.exponents[1].abs() < 0.005, "{:?}", s.exponents);
+    // Liouville's identity holds to round-off in this scheme.
+    assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-9);
+}
+
 #[test]
 fn finite_difference_jacobian_gives_the_same_spectrum() {
     // Van der Pol (μ = 1), a limit cycle: (0, negative). Not chaotic, so the two runs'
