@@ -75,7 +75,7 @@ pub struct LyapunovArgs {
     #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
     /// Relative and absolute tolerance of the tangent vectors (default: the target's, 1e-2 for
-    /// the vehicle's Magnus scheme, 3e-3 for Lorenz and Rössler; with a `--scheme` other
+    /// the vehicle's Magnus scheme, 5e-3 for Lorenz and Rössler; with a `--scheme` other
     /// than the target's, the state's tolerances).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,

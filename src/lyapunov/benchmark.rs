@@ -13,13 +13,13 @@ use crate::error::Result;
 /// Settings of [`lorenz_benchmark_run`], and the defaults of the built-in reference systems:
 /// a transient of 10 (the start `(1, 1, 1)` reaches the attractor within a few time units),
 /// then T = 1000 averaged, QR every 0.01, covariant vectors on, and the Magnus tangent
-/// scheme ([`TangentScheme::Magnus`]) at a tangent tolerance of 3e-3 over the state
+/// scheme ([`TangentScheme::Magnus`]) at a tangent tolerance of 5e-3 over the state
 /// integrated by DOPRI5 at `rtol = atol = 1e-5`.
 ///
 /// * **Tangent tolerance.** Along one state trajectory (the state integration does not see
-///   the tangent tolerance), the exponents at 3e-3 are within 2.1e-4 of those at 1e-5
-///   (2.0e-4, 2.1e-4, 4e-6 for λ1, λ2, λ3; 1e-3: 8e-6; 1e-2: 1.1e-3) for 96 000 Jacobians
-///   instead of 606 000.
+///   the tangent tolerance), the exponents at 5e-3 are within 3.3e-4 of those at 1e-5
+///   (3.2e-4, 3.3e-4, 1.4e-5 for λ1, λ2, λ3; 3e-3: 2.1e-4; 1e-3: 8e-6; 1e-2: 1.1e-3), a
+///   tenth of the statistical spread below, for 76 000 Jacobians instead of 606 000.
 /// * **State tolerance.** The flow is chaotic, so no tolerance reproduces one trajectory
 ///   over T = 1000; what matters is that the numerical trajectory stays on the attractor
 ///   and the tangent vectors follow its linearisation. λ1 from state tolerances 1e-4 to
@@ -37,8 +37,8 @@ pub fn lorenz_benchmark_options() -> LyapunovOptions {
         dt_qr: 0.01,
         rtol: 1e-5,
         atol: 1e-5,
-        tangent_rtol: Some(3e-3),
-        tangent_atol: Some(3e-3),
+        tangent_rtol: Some(5e-3),
+        tangent_atol: Some(5e-3),
         tangent_scheme: TangentScheme::Magnus,
         integrator: Integrator::Dopri5,
         ..LyapunovOptions::default()

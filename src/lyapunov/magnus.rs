@@ -35,10 +35,9 @@
 //! in the covariant-vector window, not the end of the transient or of the run) need not be
 //! factored. The tangent vectors are factored, and replaced by their `Q`, at the points the
 //! tracker needs, after sub-stepped intervals, and before the generators' 1-norms summed
-//! since the last factorisation could pass `RENORMALISE_SPREAD`: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`,
-//! so no column can then have grown or shrunk by more than `e^2` against another, and the
-//! factorisation stays well conditioned. On Lorenz (T = 1000, Δt = 0.01) this factors
-//! about a third of the 100 000 points.
+//! since the last factorisation could pass [`MAX_STRETCH`]: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`, so no
+//! vector can then have grown or shrunk by more than `e^MAX_STRETCH`, and the
+//! factorisation stays well conditioned.
 //!
 //! **Step-size control.** The commutator term `(√3/12) H² [J₂, J₁]` is the leading
 //! difference between this method and the second-order one (`Ω = H/2 (J₁ + J₂)`), so its
@@ -55,7 +54,7 @@
 
 use super::expm::{MatrixExponential, col_major_times_columns, mat_mul};
 use super::system::DynamicalSystem;
-use super::tracker::{RENORMALISE_SPREAD, Tracker};
+use super::tracker::Tracker;
 use crate::error::{Error, Result};
 use crate::ode::{Control, Dense, Integrator as Solver, Method, Observer, StepView};
 use std::cell::RefCell;
@@ -71,6 +70,13 @@ const SHRINK_MIN: f64 = 0.2;
 const SAFETY: f64 = 0.9;
 /// A tangent step spans at most this many times the shortest state step under it.
 pub(super) const STATE_STEP_FACTOR: f64 = 4.0;
+/// Largest sum of generator 1-norms between two factorisations of the tangent vectors
+/// (lazy QR points): no vector can then have been stretched or shrunk by more than `e^8`,
+/// so the vectors' condition number stays below `e^16 ≈ 1e7`, which Gram–Schmidt with
+/// re-orthogonalisation factors to about 1e-9 relative. (The augmented scheme renormalises
+/// at a measured spread of `e^2` instead: there the tangent vectors' entries must stay
+/// O(1) for the integrator's error control; here nothing controls them.)
+const MAX_STRETCH: f64 = 8.0;
 /// Most QR intervals in one tangent step.
 const MAX_INTERVALS: usize = 10_000;
 /// Most sub-steps of one QR interval. Where `J` has a kink (rotor saturation, a contact
@@ -408,7 +414,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         self.stretch += norm;
         // The next interval's stretch is about `norm` again: factor before it could pass
         // the bound.
-        if force || self.stretch + norm > RENORMALISE_SPREAD || self.tracker.needed(i) {
+        if force || self.stretch + norm > MAX_STRETCH || self.tracker.needed(i) {
             let trace = std::mem::take(&mut self.trace_since);
             self.stretch = 0.0;
             self.record(i, trace)

@@ -52,7 +52,7 @@ impl Target {
     /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
     /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.02 s; state
     /// at 1e-6, tangent vectors by the Magnus scheme at 1e-2) over the scenario's duration; for
-    /// Lorenz and Rössler those of [`super::lorenz_benchmark_options`] (Magnus at 3e-3, the
+    /// Lorenz and Rössler those of [`super::lorenz_benchmark_options`] (Magnus at 5e-3, the
     /// state by DOPRI5 at 1e-5) with T = 1000 after a transient of 100; for equation files
     /// [`LyapunovOptions::default`] (the same times) with the augmented scheme and the DOP853
     /// integrator at 1e-8, since nothing is known there about how smooth `J` is.

@@ -187,7 +187,7 @@ fn rossler_largest_exponent() {
 }
 
 /// The reference systems' default settings (the Magnus scheme at a tangent tolerance of
-/// 3e-3 over the state by DOPRI5 at 1e-5, see `lorenz_benchmark_options`) on Rössler.
+/// 5e-3 over the state by DOPRI5 at 1e-5, see `lorenz_benchmark_options`) on Rössler.
 #[test]
 fn rossler_by_the_magnus_scheme() {
     let r = Rossler::default();
