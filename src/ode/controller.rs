@@ -22,22 +22,33 @@ pub(crate) fn error_scale(i: usize, y0: &[f64], y1: &[f64], rtol: &[f64], atol: 
     scale(atol[i] + rtol[i] * y0[i].abs().max(y1[i].abs()))
 }
 
+/// Components per block of [`scaled_norm`]: the squares of a block are computed
+/// independently of each other (vectorisable), then added to the sum in component order.
+const NORM_BLOCK: usize = 4;
+
 /// Scaled RMS norm `sqrt(mean((v_i / sk_i)^2))`, `sk_i = atol_i + rtol_i max(|y0_i|, |y1_i|)`
-/// (Hairer I, eq. (4.11)). A zero scale (both tolerances zero and both states zero) is
-/// replaced by the smallest positive normal number, so the norm stays defined.
-pub(crate) fn scaled_norm<I: Iterator<Item = f64>>(
-    v: I,
-    y0: &[f64],
-    y1: &[f64],
-    rtol: &[f64],
-    atol: &[f64],
-) -> f64 {
+/// (Hairer I, eq. (4.11)), summed in component order. A zero scale (both tolerances zero
+/// and both states zero) is replaced by the smallest positive normal number, so the norm
+/// stays defined.
+pub(crate) fn scaled_norm(v: &[f64], y0: &[f64], y1: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+    let n = v.len();
+    // Cut to length `n` up front, so the loops index without bounds checks.
+    let (y0, y1, rtol, atol) = (&y0[..n], &y1[..n], &rtol[..n], &atol[..n]);
+    let square = |i: usize| {
+        let q = v[i] / error_scale(i, y0, y1, rtol, atol);
+        q * q
+    };
     let mut sum = 0.0;
-    for (i, vi) in v.enumerate() {
-        let sk = error_scale(i, y0, y1, rtol, atol);
-        sum += (vi / sk) * (vi / sk);
+    let mut i = 0;
+    while i + NORM_BLOCK <= n {
+        let squares: [f64; NORM_BLOCK] = std::array::from_fn(|j| square(i + j));
+        sum = squares.iter().fold(sum, |s, q2| s + q2);
+        i += NORM_BLOCK;
     }
-    (sum / y0.len() as f64).sqrt()
+    for i in i..n {
+        sum += square(i);
+    }
+    (sum / n as f64).sqrt()
 }
 
 /// The PI step-size controller of `dopri5` / `dop853`: with `err` the scaled error of a step
@@ -185,7 +196,7 @@ mod tests {
     #[test]
     fn norm_is_rms_of_scaled_values() {
         let n = scaled_norm(
-            [3.0, 4.0].into_iter(),
+            &[3.0, 4.0],
             &[0.0, 10.0],
             &[0.0, -20.0],
             &[0.1, 0.1],
@@ -194,7 +205,7 @@ mod tests {
         // sk = [1, 2] -> sqrt((9 + 4) / 2)
         assert!((n - (6.5f64).sqrt()).abs() < 1e-15);
         // A zero scale with a zero value contributes nothing (no 0/0).
-        let n = scaled_norm([0.0].into_iter(), &[0.0], &[0.0], &[1e-6], &[0.0]);
+        let n = scaled_norm(&[0.0], &[0.0], &[0.0], &[1e-6], &[0.0]);
         assert_eq!(n, 0.0);
     }
 }

@@ -20,12 +20,12 @@ pub trait Observer {
     fn step(&mut self, step: &StepView) -> Control;
 
     /// Whether the step `t_old -> t_new` about to be passed to [`Observer::step`] needs the
-    /// method's full dense output (default `true`). Only [`Dop853`](super::Dop853) uses the
-    /// answer: its 7th-order interpolant costs three extra evaluations of `f`, and when
-    /// this returns `false` (and no events are being located) the step's
-    /// [`StepView`] interpolates with the cubic Hermite polynomial of the step's end
-    /// values and derivatives instead (free, but only of order 3). DOPRI5's
-    /// interpolant costs nothing, so it is always built.
+    /// method's full dense output (default `true`). When this returns `false` (and no
+    /// events are being located) the step's [`StepView`] interpolates with the cubic
+    /// Hermite polynomial of the step's end values and derivatives instead (free, but only
+    /// of order 3). For [`Dop853`](super::Dop853) that spares the three extra evaluations
+    /// of `f` of its 7th-order interpolant; for [`Dopri5`](super::Dopri5) only the
+    /// arithmetic of the fifth `contd5` coefficient.
     fn dense_needed(&mut self, _t_old: f64, _t_new: f64) -> bool {
         true
     }
@@ -61,7 +61,7 @@ pub struct StepView<'s> {
 impl StepView<'_> {
     /// Dense output of the whole state at `t` (the method's interpolant: DOPRI5's
     /// 4th-order `contd5`, DOP853's 7th-order `contd8`, or the cubic Hermite polynomial
-    /// when the observer declined the latter; see [`StepView::interpolant_degree`]),
+    /// when the observer declined either; see [`StepView::interpolant_degree`]),
     /// written into `out`; if `out` is shorter than the dimension only its length is filled.
     pub fn eval(&self, t: f64, out: &mut [f64]) {
         self.dense.eval(t, out);
@@ -86,7 +86,7 @@ impl StepView<'_> {
     }
 
     /// Polynomial degree of the interpolant behind this view: 4 (DOPRI5), 7 (DOP853) or
-    /// 3 (DOP853's cubic Hermite fallback, see [`Observer::dense_needed`]).
+    /// 3 (the cubic Hermite fallback, see [`Observer::dense_needed`]).
     pub fn interpolant_degree(&self) -> usize {
         self.dense.degree()
     }

@@ -23,8 +23,7 @@ pub(crate) fn eval_rhs(
     stats.rhs_evals += 1;
     rhs.eval(t, y, dy)
         .map_err(|message| OdeError::Rhs { t, message })?;
-    // A non-short-circuiting fold (branch-free, vectorisable) rather than `all`.
-    if !dy.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+    if all_finite(dy) {
         Ok(())
     } else {
         Err(OdeError::NonFinite {
@@ -34,14 +33,61 @@ pub(crate) fn eval_rhs(
     }
 }
 
+/// Whether every component is finite; non-short-circuiting (branch-free, vectorisable)
+/// rather than `all`.
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    !v.iter().fold(false, |bad, x| bad | !x.is_finite())
+}
+
+/// `Σ_j w_j k_j[i]` over the listed `(w_j, k_j)`, summed left to right (`w_1 k_1 + w_2 k_2
+/// + ...`, the grouping of `dopri5`).
+#[inline(always)]
+fn weighted_sum<const M: usize>(i: usize, terms: &[(f64, &[f64]); M]) -> f64 {
+    let (w1, k1) = terms[0];
+    let mut acc = w1 * k1[i];
+    for &(w, k) in &terms[1..] {
+        acc += w * k[i];
+    }
+    acc
+}
+
+/// The stage vectors of `terms` cut to length `n` up front, so that loops over `0..n`
+/// index them without bounds checks.
+#[inline(always)]
+fn cut<'a, const M: usize>(n: usize, terms: [(f64, &'a [f64]); M]) -> [(f64, &'a [f64]); M] {
+    terms.map(|(w, k)| (w, &k[..n]))
+}
+
+/// `out = h Σ_j w_j k_j` (the error estimate, a dense-output coefficient).
+#[inline(always)]
+fn scaled_sum<const M: usize>(out: &mut [f64], h: f64, terms: [(f64, &[f64]); M]) {
+    let n = out.len();
+    let terms = cut(n, terms);
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = h * weighted_sum(i, &terms);
+    }
+}
+
+/// A stage argument (or the new solution) `out = y + h Σ_j w_j k_j`.
+#[inline(always)]
+fn combine<const M: usize>(out: &mut [f64], y: &[f64], h: f64, terms: [(f64, &[f64]); M]) {
+    let n = y.len();
+    let (out, terms) = (&mut out[..n], cut(n, terms));
+    for i in 0..n {
+        out[i] = y[i] + h * weighted_sum(i, &terms);
+    }
+}
+
 /// The DOPRI5 method: stage derivatives `k1..k7` (`k1 = f(t, y)` on entry,
 /// `k7 = f(t + h, y1)` after a step), the fifth-order solution `y1`, and the stage-6
-/// argument `ysti`.
+/// argument `ysti`, and the local error estimate `err = h Σ e_i k_i` of the last attempt.
 #[derive(Debug, Clone)]
 pub struct Dopri5Stages {
     k: [Vec<f64>; 7],
     y1: Vec<f64>,
     ysti: Vec<f64>,
+    err: Vec<f64>,
 }
 
 impl Method for Dopri5Stages {
@@ -57,6 +103,7 @@ impl Method for Dopri5Stages {
             k: std::array::from_fn(|_| vec![0.0; dim]),
             y1: vec![0.0; dim],
             ysti: vec![0.0; dim],
+            err: vec![0.0; dim],
         }
     }
 
@@ -78,55 +125,53 @@ impl Method for Dopri5Stages {
         t_new: f64,
     ) -> Result<(), OdeError> {
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let (y1, ysti) = (&mut self.y1, &mut self.ysti);
-        let n = y.len();
-        for i in 0..n {
-            y1[i] = y[i] + h * A21 * k1[i];
+        let (y1, ysti, err) = (&mut self.y1, &mut self.ysti, &mut self.err);
+        // `(h a21) k1`, as `dopri5` groups it (not `h (a21 k1)` as in the later stages).
+        for ((y1i, &yi), &k1i) in y1.iter_mut().zip(y).zip(k1.iter()) {
+            *y1i = yi + h * A21 * k1i;
         }
         eval_rhs(rhs, stats, t + C2 * h, y1, k2, t, y)?;
-        for i in 0..n {
-            y1[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
+        combine(y1, y, h, [(A31, &k1[..]), (A32, k2)]);
         eval_rhs(rhs, stats, t + C3 * h, y1, k3, t, y)?;
-        for i in 0..n {
-            y1[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
+        combine(y1, y, h, [(A41, &k1[..]), (A42, k2), (A43, k3)]);
         eval_rhs(rhs, stats, t + C4 * h, y1, k4, t, y)?;
-        for i in 0..n {
-            y1[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
+        let w5 = [(A51, &k1[..]), (A52, k2), (A53, k3), (A54, k4)];
+        combine(y1, y, h, w5);
         eval_rhs(rhs, stats, t + C5 * h, y1, k5, t, y)?;
-        for i in 0..n {
-            ysti[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
+        let w6 = [(A61, &k1[..]), (A62, k2), (A63, k3), (A64, k4), (A65, k5)];
+        combine(ysti, y, h, w6);
         eval_rhs(rhs, stats, t_new, ysti, k6, t, y)?;
-        for i in 0..n {
-            y1[i] =
-                y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        if !y1.iter().all(|v| v.is_finite()) {
+        let w7 = [(A71, &k1[..]), (A73, k3), (A74, k4), (A75, k5), (A76, k6)];
+        combine(y1, y, h, w7);
+        if !all_finite(y1) {
             return Err(OdeError::NonFinite { t, y: y.to_vec() });
         }
-        eval_rhs(rhs, stats, t_new, y1, k7, t, y)
+        eval_rhs(rhs, stats, t_new, y1, k7, t, y)?;
+        let we = [
+            (E1, &k1[..]),
+            (E3, k3),
+            (E4, k4),
+            (E5, k5),
+            (E6, k6),
+            (E7, k7),
+        ];
+        scaled_sum(err, h, we);
+        Ok(())
     }
 
     /// Scaled error `||h (e1 k1 + e3 k3 + ... + e7 k7)||` of the last attempt (Hairer I,
     /// eq. (4.11)), with scales from `y` (step start) and `y1`.
-    fn error_norm(&self, h: f64, y: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
-        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
-        let e = (0..y.len()).map(|i| {
-            (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) * h
-        });
-        scaled_norm(e, y, &self.y1, rtol, atol)
+    fn error_norm(&self, _h: f64, y: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+        scaled_norm(&self.err, y, &self.y1, rtol, atol)
     }
 
     fn y1(&self) -> &[f64] {
         &self.y1
     }
 
-    /// `k7 = f(t_new, y1)` is already there; the `contd5` interpolant (Hairer I, eq. (6.12))
-    /// adds `r5 = h Σ d_i k_i` to the Hermite part, always (it is free).
+    /// `k7 = f(t_new, y1)` is already there; with `full`, the `contd5` interpolant (Hairer I,
+    /// eq. (6.12)) adds `r5 = h Σ d_i k_i` to the Hermite part (no evaluation, but `6 n`
+    /// multiply-adds per step, spared when the observer declines dense output).
     fn complete(
         &mut self,
         _rhs: &mut impl Rhs,
@@ -136,15 +181,23 @@ impl Method for Dopri5Stages {
         h: f64,
         _t_new: f64,
         dense: &mut Dense,
-        _full: bool,
+        full: bool,
     ) -> Result<(), OdeError> {
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         dense.hermite(t, h, y, &self.y1, k1, k7);
+        if !full {
+            return Ok(());
+        }
         if let [r5] = dense.higher_mut(5) {
-            for i in 0..y.len() {
-                r5[i] = h
-                    * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
+            let wd = [
+                (D1, &k1[..]),
+                (D3, k3),
+                (D4, k4),
+                (D5, k5),
+                (D6, k6),
+                (D7, k7),
+            ];
+            scaled_sum(r5, h, wd);
         }
         Ok(())
     }
