@@ -9,8 +9,9 @@
 //! exact to first order: the value is `ν̇₀` and the derivative is `M⁻¹ (dτ − dID)`; it replaces
 //! CRBA, RNEA, the factorisation and the solve on duals.
 
+use super::Workspace;
+use super::forward::crba_solve;
 use super::rnea::rnea_passes;
-use super::{Workspace, forward_dynamics_crba};
 use crate::error::Result;
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -48,7 +49,7 @@ pub(crate) fn is_first_order<T: Scalar>() -> bool {
 }
 
 /// Forward dynamics into [`Workspace::nudot`] for a first-order dual `T` (see the module docs),
-/// with the kinematics of `(q, ν)` already in `ws`. Returns `None` if `ws` holds no
+/// with the kinematics of `(q, ν)` already in `ws` (their values serve the `f64` pass too). Returns `None` if `ws` holds no
 /// [`RealParts`] (a workspace not built for a first-order dual type).
 pub(crate) fn first_order_passes<T: Scalar>(
     model: &Model,
@@ -68,7 +69,9 @@ pub(crate) fn first_order_passes<T: Scalar>(
         copy_values(&mut re.nu, nu);
         copy_values(&mut re.tau, tau);
         re.valid = false;
-        if let Err(e) = forward_dynamics_crba(model, &mut re.ws, &re.q, &re.nu, &re.tau) {
+        // The kinematics of the values are the values of the kinematics at hand.
+        ws.kinematics_values_into(&mut re.ws);
+        if let Err(e) = crba_solve(model, &mut re.ws, &re.nu, &re.tau) {
             ws.real = Some(real);
             return Some(Err(e));
         }

@@ -44,7 +44,12 @@ pub fn forward_dynamics_crba<T: Scalar>(
 }
 
 /// [`forward_dynamics_crba`] for kinematics already computed.
-fn crba_solve<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], tau: &[T]) -> Result<()> {
+pub(crate) fn crba_solve<T: Scalar>(
+    model: &Model,
+    ws: &mut Workspace<T>,
+    nu: &[T],
+    tau: &[T],
+) -> Result<()> {
     crba_bias_passes(model, ws, nu);
     if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
         return Err(Error::Diverged(

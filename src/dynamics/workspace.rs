@@ -212,6 +212,23 @@ impl<T: Scalar> Workspace<T> {
         self.x0[i]
     }
 
+    /// Writes the values (real parts) of the kinematics that the dynamics passes read — `R`,
+    /// every `i_X_λ(i)` and coordinate rotation, the body twists — into the `f64` workspace
+    /// `re` of the same model: what [`joint_transforms`](super::joint_transforms) and
+    /// [`velocities`](super::velocities) would compute from the values of `(q, ν)`, since the
+    /// value part of dual arithmetic is the `f64` arithmetic (up to the sign of a zero
+    /// `sin`). `i_X_0` and the Euler sines are not copied.
+    pub(crate) fn kinematics_values_into(&self, re: &mut Workspace<f64>) {
+        re.rot = self.rot.map(|x| x.val());
+        let bodies = re.xup.iter_mut().zip(&mut re.coord_rot).zip(&mut re.v);
+        let from = self.xup.iter().zip(&self.coord_rot).zip(&self.v);
+        for (((xup, coord_rot), v), ((xup_t, coord_rot_t), v_t)) in bodies.zip(from) {
+            *xup = xup_t.values();
+            *coord_rot = coord_rot_t.as_ref().map(CoordinateRotation::values);
+            *v = v_t.values();
+        }
+    }
+
     /// Mass-matrix entry (row, column).
     pub fn mass_entry(&self, r: usize, c: usize) -> T {
         self.mass[r * self.nv + c]

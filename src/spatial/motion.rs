@@ -34,6 +34,12 @@ impl<T: Scalar> Motion<T> {
         Self::new(Vec3::new(s[0], s[1], s[2]), Vec3::new(s[3], s[4], s[5]))
     }
 
+    /// The values (real parts) of this motion vector.
+    #[inline(always)]
+    pub fn values(&self) -> Motion<f64> {
+        Motion::new(self.ang.map(|x| x.val()), self.lin.map(|x| x.val()))
+    }
+
     /// Writes `[ω, v]` into the first six entries of `out`.
     #[inline(always)]
     pub fn write_to(&self, out: &mut [T]) {

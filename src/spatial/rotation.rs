@@ -82,6 +82,16 @@ impl<T: Scalar> CoordinateRotation<T> {
         Self { k, s, c }
     }
 
+    /// The values (real parts) of this rotation.
+    #[inline(always)]
+    pub fn values(&self) -> CoordinateRotation<f64> {
+        CoordinateRotation {
+            k: self.k,
+            s: self.s.val(),
+            c: self.c.val(),
+        }
+    }
+
     /// The matrix E.
     #[inline(always)]
     pub fn matrix(&self) -> Mat3<T> {

@@ -114,6 +114,12 @@ impl<T: Scalar> Transform<T> {
         x
     }
 
+    /// The values (real parts) of this transform.
+    #[inline(always)]
+    pub fn values(&self) -> Transform<f64> {
+        Transform::new(self.rot.map(|x| x.val()), self.trans.map(|x| x.val()))
+    }
+
     /// Converts an `f64` transform to this scalar type.
     pub fn from_f64(x: &Transform<f64>) -> Self {
         Transform::new(x.rot.map(T::c), x.trans.map(T::c))
