@@ -55,7 +55,7 @@ fn weighted_sum<const M: usize>(i: usize, terms: &[(f64, &[f64]); M]) -> f64 {
 /// The stage vectors of `terms` cut to length `n` up front, so that loops over `0..n`
 /// index them without bounds checks.
 #[inline(always)]
-fn cut<'a, const M: usize>(n: usize, terms: [(f64, &'a [f64]); M]) -> [(f64, &'a [f64]); M] {
+fn cut<const M: usize>(n: usize, terms: [(f64, &[f64]); M]) -> [(f64, &[f64]); M] {
     terms.map(|(w, k)| (w, &k[..n]))
 }
 

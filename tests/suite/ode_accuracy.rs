@@ -263,3 +263,55 @@ fn integrating_in_segments_with_last_step_size_matches_one_shot() {
     assert!(s2.accepted <= s1.accepted + 25, "{s1:?} {s2:?}");
     assert!(s2.rejected <= s1.rejected + 5, "{s1:?} {s2:?}");
 }
+
+/// The dense-output error at the midpoint of every step, and the interpolant's degree.
+struct Midpoints {
+    want_dense: bool,
+    errors: Vec<f64>,
+    degrees: Vec<usize>,
+}
+
+impl muav::ode::Observer for Midpoints {
+    fn step(&mut self, s: &StepView) -> Control {
+        let t = 0.5 * (s.t_old + s.t_new);
+        let mut u = [0.0; 2];
+        s.eval(t, &mut u);
+        self.errors.push(error(|t| vec![t.cos(), -t.sin()], t, &u));
+        self.degrees.push(s.interpolant_degree());
+        Control::Continue
+    }
+    fn dense_needed(&mut self, _t_old: f64, _t_new: f64) -> bool {
+        self.want_dense
+    }
+}
+
+#[test]
+fn declined_dense_output_falls_back_to_cubic_hermite_with_the_same_steps() {
+    let run = |want_dense| {
+        let mut solver = Dopri5::new(2, Options::with_tolerance(1e-8));
+        let mut obs = Midpoints {
+            want_dense,
+            errors: Vec::new(),
+            degrees: Vec::new(),
+        };
+        let mut y = [1.0, 0.0];
+        let out = solver
+            .integrate(&mut oscillator, 0.0, &mut y, 3.0, &mut [], &mut obs)
+            .unwrap();
+        (y, out.stats, obs)
+    };
+    let (y_contd5, stats_contd5, contd5) = run(true);
+    let (y_hermite, stats_hermite, hermite) = run(false);
+    // The same steps, bit for bit: only the interpolant differs.
+    assert_eq!(y_contd5, y_hermite);
+    assert_eq!(stats_contd5, stats_hermite);
+    assert!(contd5.degrees.iter().all(|&d| d == 4));
+    assert!(hermite.degrees.iter().all(|&d| d == 3));
+    let worst = |o: &Midpoints| o.errors.iter().fold(0.0f64, |a, &e| a.max(e));
+    eprintln!(
+        "midpoint errors: contd5 {:e}, Hermite {:e}",
+        worst(&contd5),
+        worst(&hermite)
+    );
+    assert!(worst(&contd5) < 1e-7 && worst(&hermite) < 1e-5);
+}
