@@ -55,7 +55,11 @@ impl Dense {
         let [r1, r2, r3, r4, ..] = &mut self.r[..] else {
             return;
         };
-        for i in 0..y0.len() {
+        // Everything cut to one length first, so the loop runs without bounds checks.
+        let n = y0.len();
+        let (r1, r2, r3, r4) = (&mut r1[..n], &mut r2[..n], &mut r3[..n], &mut r4[..n]);
+        let (y1, f0, f1) = (&y1[..n], &f0[..n], &f1[..n]);
+        for i in 0..n {
             let ydiff = y1[i] - y0[i];
             let bspl = h * f0[i] - ydiff;
             r1[i] = y0[i];
