@@ -72,11 +72,14 @@
 //! accepted step are the method's; the rest are the restarts (one evaluation each, no
 //! FSAL across a renormalisation) and the dense-output stages, which DOP853 computes
 //! only for the steps that contain a factored QR point ([`Observer::dense_needed`](crate::ode::Observer::dense_needed) of
-//! the tracker). The ≤ 20 ms goal is not reached: at about 110 ns per evaluation (f, J by
-//! AD, the tangent product and the 12-stage arithmetic on 13 components) 338 000
-//! evaluations cost ~38 ms. DOPRI5 stays the default ([`Integrator::Dopri5`]): for the
-//! stiff vehicle loops with loose tangent tolerances (1e-3) the 5th-order method is the
-//! cheaper one; the reference systems (Lorenz, Rössler) default to DOP853.
+//! the tracker). By this scheme the ≤ 20 ms goal is out of reach: at about 95 ns per
+//! evaluation (f, J by AD, the tangent product and the 12-stage arithmetic on 13
+//! components) 338 000 evaluations cost ~33 ms. The Lorenz benchmark therefore runs the
+//! Magnus scheme below, whose Liouville error is round-off at any tolerance (see
+//! [`lorenz_benchmark_options`](super::lorenz_benchmark_options)); DOP853 stays the
+//! integrator of the augmented scheme on equation files, DOPRI5 the default elsewhere
+//! ([`Integrator::Dopri5`]): for the stiff vehicle loops and the Magnus scheme's state the
+//! 5th-order method, whose dense output costs nothing, is the cheaper one.
 //!
 //! **Where the time goes** (issue 4; [`lorenz_benchmark_run`](super::lorenz_benchmark_run),
 //! [`hold_benchmark_run`](super::hold_benchmark_run)). QR points are factored only where
@@ -94,9 +97,10 @@
 //! rest is now Gram–Schmidt and the covariant-vector iteration at the 1 000 QR points).
 //!
 //! **Tangent scheme** ([`LyapunovOptions::tangent_scheme`]). Everything above is the
-//! augmented scheme ([`TangentScheme::Augmented`]), the default and the right tool where `J`
-//! changes on the time scale of a step (Lorenz) or has kinks (saturated, tumbling sweep
-//! cells), and the only one that can take `J·Y` from directional derivatives (`k < n`).
+//! augmented scheme ([`TangentScheme::Augmented`]), the library default, the right tool
+//! where `J` has kinks (saturated, tumbling sweep cells) or nothing is known about it
+//! (equation files), and the only one that can take `J·Y` from directional derivatives
+//! (`k < n`).
 //! For the full spectrum of the vehicle, whose stiff closed loop makes the 23 × 23
 //! Jacobian at every stage the whole cost, the Magnus scheme ([`TangentScheme::Magnus`],
 //! [`magnus`](super::magnus)) integrates the state alone and propagates the tangent
@@ -121,6 +125,15 @@
 //! the loose augmented run, at the accuracy of the tight one (about 340 ms). The vehicle
 //! targets therefore default to Magnus at 1e-2 ([`hold_benchmark_options`](super::hold_benchmark_options));
 //! the `--scheme` flag chooses.
+//!
+//! On Lorenz (T = 1000 after 10, QR every 0.01, covariant vectors on) the Magnus scheme
+//! needs about 38 000 tangent steps at 5e-3 (two Jacobians, one 3 × 3 exponential, and the
+//! products for the QR points in each) over 193 000 evaluations of f by DOPRI5 at 1e-5,
+//! about 210 M instructions in all against 422 M for the augmented DOP853 run at 1e-7, and
+//! `|sum − trace|` is 1.5e-12 instead of 3e-7. The small-system kernels (3 × 3 generator,
+//! exponential, interpolant and products on stack arrays with constant bounds, the
+//! exponential by Paterson–Stockmeyer) and the lazy QR points of [`magnus`](super::magnus)
+//! make up most of that: the first Magnus run of Lorenz took 792 M instructions.
 //!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
 //! are allocated once per run, and the integrator's own buffers once in `Integrator::new`.

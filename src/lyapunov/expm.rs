@@ -213,12 +213,15 @@ fn exponential(
 /// The number of squarings `s`: the smallest integer with `norm / 2^s ≤ SCALED_NORM`.
 #[inline(always)]
 fn squarings_for(norm: f64) -> i32 {
-    if norm > SCALED_NORM {
-        // Finite for finite b; a non-finite norm makes everything non-finite later.
-        ((norm / SCALED_NORM).log2().ceil() as i32).clamp(0, 1000)
-    } else {
-        0
+    // Halving is exact, so this is the smallest such `s` (a few iterations for the norms
+    // of Magnus steps). A non-finite norm makes everything non-finite later; the bound
+    // keeps an infinite one from looping.
+    let (mut s, mut scaled) = (0, norm);
+    while scaled > SCALED_NORM && s < 1100 {
+        scaled *= 0.5;
+        s += 1;
     }
+    s
 }
 
 #[cfg(test)]

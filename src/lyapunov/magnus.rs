@@ -33,7 +33,8 @@
 //! **Lazy QR points** (as in the augmented scheme, see [`tracker`](super::tracker)): the
 //! `ln R_jj` telescope, so a QR point whose factors are not used (not a history point, not
 //! in the covariant-vector window, not the end of the transient or of the run) need not be
-//! factored. The tangent vectors are factored, and replaced by their `Q`, at the points the
+//! factored. A step with no such point inside applies `exp(Ω)` once instead of
+//! `exp(Ω/m)` `m` times. The tangent vectors are factored, and replaced by their `Q`, at the points the
 //! tracker needs, after sub-stepped intervals, and before the generators' 1-norms summed
 //! since the last factorisation could pass [`MAX_STRETCH`]: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`, so no
 //! vector can then have grown or shrunk by more than `e^MAX_STRETCH`, and the
@@ -279,6 +280,19 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             return Ok(false);
         }
         self.h_target = h * grow(err);
+        // No QR point inside the step is needed (lazy QR points): one exponential applied
+        // once, if the vectors may be stretched that far without a factorisation.
+        if m > 1 && (self.at + 1..end).all(|i| !self.tracker.needed(i)) {
+            let norm = self.expm.compute(&self.omega, &mut self.e);
+            if self.stretch + norm <= MAX_STRETCH {
+                self.check_finite(a)?;
+                col_major_times_columns(self.n, self.k, &self.e, &self.y, &mut self.y_tmp);
+                std::mem::swap(&mut self.y, &mut self.y_tmp);
+                (self.at + 1..end).for_each(|i| self.tracker.report_point(i));
+                self.end_interval(end, trace, norm, false)?;
+                return Ok(true);
+            }
+        }
         let inv_m = 1.0 / m as f64;
         self.omega.iter_mut().for_each(|v| *v *= inv_m);
         let norm = self.expm.compute(&self.omega, &mut self.e);
@@ -369,12 +383,16 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
 
     /// The state at `t` from the kept dense output, into `x_at`.
     fn state_at(&mut self, t: f64) {
-        let d = self
-            .steps
-            .iter()
-            .rev()
-            .find(|d| d.span().0 <= t)
-            .or(self.steps.front());
+        // Mostly the newest step holds `t`; otherwise search back from it.
+        let d = match self.steps.back() {
+            Some(d) if d.span().0 <= t => Some(d),
+            _ => self
+                .steps
+                .iter()
+                .rev()
+                .find(|d| d.span().0 <= t)
+                .or(self.steps.front()),
+        };
         match (d, self.x_at.first_chunk_mut::<3>()) {
             // Three-dimensional flows (Lorenz, Rössler): the unrolled interpolant.
             (Some(d), Some(x)) if self.n == 3 => d.eval_fixed(t, x),
