@@ -3,8 +3,9 @@
 //!
 //! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `sine` and
 //! `sine-augmented` (the `lyapunov-sine` spectrum with the benchmark's settings, by the
-//! Magnus and the augmented scheme) and `tracking` (the trajectory-tracking scenario
-//! without file output).
+//! Magnus and the augmented scheme), `cell` (one cell of the default stability map,
+//! A = 1.5 rad, Ω = 15 rad/s, with the sweep's settings) and `tracking` (the
+//! trajectory-tracking scenario without file output).
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let which = std::env::args().nth(1).unwrap_or_else(|| "lorenz".into());
@@ -33,18 +34,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "sine" | "sine-augmented" => {
                 let sc = muav::scenario::builtin("lyapunov-sine")?;
-                let sys = sc.closed_loop(None)?;
-                let x0 = sys.initial_state(&sc.initial_plant_state());
                 let mut o = muav::lyapunov::hold_benchmark_options();
                 if which == "sine-augmented" {
                     o.tangent_scheme = muav::lyapunov::TangentScheme::Augmented;
                 }
                 let t = std::time::Instant::now();
-                let s = muav::lyapunov::lyapunov_spectrum(
-                    &mut muav::lyapunov::AdSystem::new(sys),
-                    &x0,
-                    &o,
-                )?;
+                let s = spectrum(&sc, &o)?;
                 println!(
                     "{:.1} ms: lambda1 {} lambda23 {} evals {} jac {}",
                     t.elapsed().as_secs_f64() * 1e3,
@@ -52,6 +47,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     s.exponents[22],
                     s.rhs_evals,
                     s.jacobian_evals
+                );
+            }
+            "cell" => {
+                let mut sc = muav::scenario::builtin("lyapunov-sine")?;
+                muav::lyapunov::sweep::apply_parameter(&mut sc, "amplitude", 1.5)?;
+                muav::lyapunov::sweep::apply_parameter(&mut sc, "frequency", 15.0)?;
+                let s = spectrum(
+                    &sc,
+                    &muav::lyapunov::sweep::cell_options(20.0, 0.0, 0.01, 1),
+                )?;
+                println!(
+                    "lambda1 {} evals {} acc {} rej {}",
+                    s.exponents[0], s.rhs_evals, s.steps_accepted, s.steps_rejected
                 );
             }
             "tracking" => {
@@ -63,4 +71,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     Ok(())
+}
+
+/// The spectrum of a scenario's closed loop from its initial state.
+fn spectrum(
+    sc: &muav::scenario::Scenario,
+    o: &muav::lyapunov::LyapunovOptions,
+) -> Result<muav::lyapunov::Spectrum, Box<dyn std::error::Error>> {
+    let sys = sc.closed_loop(None)?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    Ok(muav::lyapunov::lyapunov_spectrum(
+        &mut muav::lyapunov::AdSystem::new(sys),
+        &x0,
+        o,
+    )?)
 }

@@ -36,8 +36,9 @@ pub enum Integrator {
 #[serde(rename_all = "kebab-case")]
 pub enum TangentScheme {
     /// The augmented system `[x; Y; ∫tr J]` by the Runge–Kutta [`Integrator`], `J` at every
-    /// stage, both parts error-controlled (the default: the accurate choice for chaotic
-    /// systems whose Jacobian changes on the time scale of a step, such as Lorenz).
+    /// stage, both parts error-controlled (the default: it assumes nothing about how smooth
+    /// `J` is, copes with kinks such as rotor saturation, and for `k < n` needs only
+    /// directional derivatives).
     #[default]
     Augmented,
     /// The state alone by the Runge–Kutta [`Integrator`]; `Y` by the fourth-order Magnus
@@ -45,7 +46,9 @@ pub enum TangentScheme {
     /// applied as matrix exponentials (the module docs of `src/lyapunov/magnus.rs`). Exact for a constant
     /// Jacobian, free of any stability limit, and the sum of the exponents equals the
     /// quadrature of `tr J` by construction. The default of the vehicle targets, whose
-    /// stiff closed loops make `J` at every stage the dominant cost.
+    /// stiff closed loops make `J` at every stage the dominant cost, and of Lorenz and
+    /// Rössler, where it needs less work than the augmented scheme needs for Liouville's
+    /// identity alone ([`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
     Magnus,
 }
 

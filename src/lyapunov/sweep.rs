@@ -144,7 +144,7 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   3), all with |λ1| < 0.042 at 1e-7, where a 20-s exponent does not decide stability
 ///   anyway. The positive (chaotic, tumbling) cells cannot be reproduced at any tolerance
 ///   over 20 s; they agree in sign and size only. For this the map costs 0.58 of its
-///   work at 1e-6 (15.1 against 25.8 s of CPU).
+///   work at 1e-6 (13.9 against 24.3 s of CPU).
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,

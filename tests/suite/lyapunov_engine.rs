@@ -177,13 +177,19 @@ fn rossler_largest_exponent() {
     let x0 = r.initial_state();
     let s = lyapunov_spectrum(&mut AdSystem::new(r), &x0, &opts(5200.0, 200.0, 0.1, 1e-9)).unwrap();
     println!("Rössler: {:?}", s.exponents);
+    assert_rossler_spectrum(&s, 1e-6);
+}
+
+/// Rössler's (0.0714, 0, ·) within 5 % and 0.005, and the sum equal to the averaged trace
+/// to `liouville`.
+fn assert_rossler_spectrum(s: &Spectrum, liouville: f64) {
     assert!(
         (s.exponents[0] - 0.0714).abs() < 0.05 * 0.0714,
         "{:?}",
         s.exponents
     );
     assert!(s.exponents[1].abs() < 0.005, "{:?}", s.exponents);
-    assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-6);
+    assert!((s.sum - s.trace_average.unwrap()).abs() < liouville);
 }
 
 /// The reference systems' default settings (the Magnus scheme at a tangent tolerance of
@@ -203,14 +209,8 @@ fn rossler_by_the_magnus_scheme() {
         "Rössler (Magnus): {:?}, {} Jacobians",
         s.exponents, s.jacobian_evals
     );
-    assert!(
-        (s.exponents[0] - 0.0714).abs() < 0.05 * 0.0714,
-        "{:?}",
-        s.exponents
-    );
-    assert!(s.exponents[1].abs() < 0.005, "{:?}", s.exponents);
     // Liouville's identity holds to round-off in this scheme.
-    assert!((s.sum - s.trace_average.unwrap()).abs() < 1e-9);
+    assert_rossler_spectrum(&s, 1e-9);
 }
 
 #[test]
