@@ -76,7 +76,7 @@ pub struct LyapunovArgs {
     atol: Option<f64>,
     /// Relative and absolute tolerance of the tangent vectors (default: the target's, 1e-2 for
     /// the vehicle's Magnus scheme, 5e-3 for Lorenz and Rössler; with a `--scheme` other
-    /// than the target's, the state's tolerances).
+    /// than the target's, the state's tolerances, see `Target::default_options_for`).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated: `augmented` (with the state, J at every
@@ -128,7 +128,10 @@ fn positive(flag: &str, v: Option<f64>, allow_zero: bool) -> Result<Option<f64>>
 
 /// Applies the flags over the target's defaults.
 fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
-    let mut o = target.default_options();
+    let mut o = match a.scheme {
+        Some(s) => target.default_options_for(s.scheme()),
+        None => target.default_options(),
+    };
     if let Some(v) = positive("--t-end", a.t_end, false)? {
         o.t_end = v;
     }
@@ -143,16 +146,6 @@ fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
     }
     if let Some(v) = positive("--atol", a.atol, false)? {
         o.atol = v;
-    }
-    if let Some(s) = a.scheme
-        && s.scheme() != o.tangent_scheme
-    {
-        // The target's tangent tolerance belongs to its own scheme (a Magnus tolerance
-        // bounds a commutator term, not a Runge–Kutta error): the other scheme starts from
-        // the state's tolerances.
-        o.tangent_scheme = s.scheme();
-        o.tangent_rtol = None;
-        o.tangent_atol = None;
     }
     if let Some(v) = positive("--tangent-rtol", a.tangent_rtol, false)? {
         o.tangent_rtol = Some(v);

@@ -3,7 +3,7 @@
 
 use super::{
     AdSystem, DynamicalSystem, EquationSystem, Lorenz, LyapunovOptions, OpenLoopPlant, Rossler,
-    Spectrum, lyapunov_spectrum_with_progress,
+    Spectrum, TangentScheme, lyapunov_spectrum_with_progress,
 };
 use crate::closed_loop::JointReferenceMode;
 use crate::error::{Error, Result};
@@ -76,6 +76,35 @@ impl Target {
         }
     }
 
+    /// Default settings for a chosen tangent scheme: [`default_options`](Self::default_options)
+    /// if it is the target's own; otherwise the times and QR interval of those defaults with
+    /// the tangent tolerance reset to the state's (a Magnus tolerance bounds a commutator
+    /// term, not a Runge–Kutta error), and, for Lorenz and Rössler by the augmented scheme,
+    /// DOP853 at 1e-8 (the accuracy that scheme needs for Liouville's identity; see the
+    /// engine's module docs).
+    pub fn default_options_for(&self, scheme: TangentScheme) -> LyapunovOptions {
+        let own = self.default_options();
+        if own.tangent_scheme == scheme {
+            return own;
+        }
+        let base = match self {
+            Target::Lorenz | Target::Rossler => LyapunovOptions {
+                integrator: super::Integrator::Dop853,
+                ..LyapunovOptions::default()
+            },
+            _ => own.clone(),
+        };
+        LyapunovOptions {
+            t_end: own.t_end,
+            transient: own.transient,
+            dt_qr: own.dt_qr,
+            tangent_scheme: scheme,
+            tangent_rtol: None,
+            tangent_atol: None,
+            ..base
+        }
+    }
+
     /// Computes the spectrum; `progress(fraction)` is called along the way.
     pub fn spectrum(
         &self,
@@ -132,5 +161,33 @@ impl Target {
                 progress,
             ),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn another_scheme_gets_its_own_tolerances() {
+        let own = Target::Lorenz.default_options();
+        assert_eq!(own.tangent_scheme, TangentScheme::Magnus);
+        assert_eq!(
+            Target::Lorenz.default_options_for(TangentScheme::Magnus),
+            own
+        );
+        let aug = Target::Rossler.default_options_for(TangentScheme::Augmented);
+        assert_eq!(aug.tangent_scheme, TangentScheme::Augmented);
+        assert_eq!(aug.integrator, super::super::Integrator::Dop853);
+        assert_eq!((aug.rtol, aug.tangent_rtol), (1e-8, None));
+        assert_eq!(
+            (aug.t_end, aug.transient, aug.dt_qr),
+            (own.t_end, own.transient, own.dt_qr)
+        );
+        let sc = crate::scenario::builtin("lyapunov-hold").unwrap();
+        let vehicle = Target::ClosedLoop(Box::new(sc));
+        let v = vehicle.default_options_for(TangentScheme::Augmented);
+        assert_eq!((v.rtol, v.tangent_rtol), (1e-6, None));
+        assert_eq!(v.dt_qr, vehicle.default_options().dt_qr);
     }
 }
