@@ -33,11 +33,11 @@
 //! **Lazy QR points** (as in the augmented scheme, see [`tracker`](super::tracker)): the
 //! `ln R_jj` telescope, so a QR point whose factors are not used (not a history point, not
 //! in the covariant-vector window, not the end of the transient or of the run) need not be
-//! factored. A step with no such point inside applies `exp(Ω)` once instead of
-//! `exp(Ω/m)` `m` times. The tangent vectors are factored, and replaced by their `Q`, at the points the
-//! tracker needs, after sub-stepped intervals, and before the generators' 1-norms summed
-//! since the last factorisation could pass [`MAX_STRETCH`]: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`, so no
-//! vector can then have grown or shrunk by more than `e^MAX_STRETCH`, and the
+//! factored. A step with no such point inside applies `exp(Ω)` once instead of `exp(Ω/m)`
+//! `m` times. The tangent vectors are factored, and replaced by their `Q`, at the points
+//! the tracker needs, after sub-stepped intervals, and before the generators' 1-norms
+//! summed since the last factorisation could pass [`MAX_STRETCH`]: `‖exp(±Ω)‖₁ ≤ e^‖Ω‖₁`,
+//! so no vector can then have grown or shrunk by more than `e^MAX_STRETCH`, and the
 //! factorisation stays well conditioned.
 //!
 //! **Step-size control.** The commutator term `(√3/12) H² [J₂, J₁]` is the leading
