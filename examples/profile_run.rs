@@ -3,8 +3,9 @@
 //!
 //! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `sine` and
 //! `sine-augmented` (the `lyapunov-sine` spectrum with the benchmark's settings, by the
-//! Magnus and the augmented scheme), `cell` (one cell of the default stability map,
-//! A = 1.5 rad, Ω = 15 rad/s, with the sweep's settings) and `tracking` (the
+//! Magnus and the augmented scheme), `cell` and `cell-augmented` (one cell of the default
+//! stability map, A = 1.5 rad, Ω = 15 rad/s, with the sweep's settings, by its
+//! Jacobian-free scheme and by the augmented one) and `tracking` (the
 //! trajectory-tracking scenario without file output).
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -49,14 +50,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     s.jacobian_evals
                 );
             }
-            "cell" => {
+            "cell" | "cell-augmented" => {
                 let mut sc = muav::scenario::builtin("lyapunov-sine")?;
                 muav::lyapunov::sweep::apply_parameter(&mut sc, "amplitude", 1.5)?;
                 muav::lyapunov::sweep::apply_parameter(&mut sc, "frequency", 15.0)?;
-                let s = spectrum(
-                    &sc,
-                    &muav::lyapunov::sweep::cell_options(20.0, 0.0, 0.01, 1),
-                )?;
+                let mut o = muav::lyapunov::sweep::cell_options(20.0, 0.0, 0.01, 1);
+                if which == "cell-augmented" {
+                    o.tangent_scheme = muav::lyapunov::TangentScheme::Augmented;
+                }
+                let s = spectrum(&sc, &o)?;
                 println!(
                     "lambda1 {} evals {} acc {} rej {}",
                     s.exponents[0], s.rhs_evals, s.steps_accepted, s.steps_rejected

@@ -80,7 +80,8 @@ pub struct LyapunovArgs {
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated: `augmented` (with the state, J at every
-    /// stage) or `magnus` (4th-order Magnus steps; the vehicle's default).
+    /// stage), `magnus` (4th-order Magnus steps; the vehicle's default) or `jacobian-free`
+    /// (steps of their own on directional derivatives; the sweep's default).
     #[arg(long, value_enum)]
     scheme: Option<SchemeArg>,
     /// Jacobian by central finite differences instead of automatic differentiation.
@@ -104,6 +105,8 @@ pub(super) enum SchemeArg {
     Augmented,
     /// [`TangentScheme::Magnus`].
     Magnus,
+    /// [`TangentScheme::JacobianFree`].
+    JacobianFree,
 }
 
 impl SchemeArg {
@@ -112,6 +115,7 @@ impl SchemeArg {
         match self {
             SchemeArg::Augmented => TangentScheme::Augmented,
             SchemeArg::Magnus => TangentScheme::Magnus,
+            SchemeArg::JacobianFree => TangentScheme::JacobianFree,
         }
     }
 }
@@ -197,9 +201,10 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
             .collect();
         println!("  λ{:<2} = {l:>12.6}   {}", i + 1, top.join(", "));
     }
-    let trace = s
-        .trace_average
-        .map_or_else(|| "not computed (k < n)".to_string(), |t| format!("{t:.6}"));
+    let trace = s.trace_average.map_or_else(
+        || "not computed (k < n, or no Jacobian formed)".to_string(),
+        |t| format!("{t:.6}"),
+    );
     println!(
         "  sum {:.6}, time-averaged trace {trace}, Kaplan–Yorke dimension {:.4}",
         s.sum, s.kaplan_yorke_dimension

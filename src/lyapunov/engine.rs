@@ -135,12 +135,22 @@
 //! exponential by Paterson–Stockmeyer) and the lazy QR points of [`magnus`](super::magnus)
 //! make up most of that: the first Magnus run of Lorenz took 792 M instructions.
 //!
+//! For maps of the maximal exponent the Jacobian-free scheme ([`TangentScheme::JacobianFree`],
+//! [`jacobian_free`](super::jacobian_free)) also integrates the state alone, in `f64`, and
+//! gives the `k` tangent vectors Bogacki–Shampine steps of their own whose stages are
+//! directional derivatives at the interpolated state: six plain evaluations per state step
+//! and three dual passes per (longer) tangent step, instead of six dual passes per state
+//! step. On the default map that is about a fifth less work at the same accuracy (the
+//! docs of [`cell_options`](super::sweep::cell_options)); it forms no Jacobian, so it has
+//! no trace and no Liouville check.
+//!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
 //! are allocated once per run, and the integrator's own buffers once in `Integrator::new`.
 //! The variational right-hand side calls `rhs_and_jacobian` once per stage.
 
 use super::clv::{ClvRecorder, SplitMix};
 use super::finite_difference::FiniteDifference;
+use super::jacobian_free::{TangentTolerance, run_jacobian_free};
 use super::magnus::run_magnus;
 use super::options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};
 use super::qr::gram_schmidt;
@@ -229,9 +239,13 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
             let (stats, direct) = run_augmented(system, &mut z, n, k, &mut tracker, options)?;
             (stats, 0, direct)
         }
-        TangentScheme::Magnus => {
-            let (stats, evals) = run_magnus_scheme(system, &mut z, n, k, &mut tracker, options)?;
-            (stats, evals, false)
+        TangentScheme::Magnus | TangentScheme::JacobianFree => {
+            let (stats, evals) = run_split_scheme(system, &mut z, n, k, &mut tracker, options)?;
+            (
+                stats,
+                evals,
+                options.tangent_scheme == TangentScheme::JacobianFree,
+            )
         }
     };
     tracker.report(1.0);
@@ -369,11 +383,12 @@ fn run_augmented<S: DynamicalSystem + ?Sized>(
     Ok((stats, direct))
 }
 
-/// The Magnus scheme ([`magnus`](super::magnus)): the state `z[..n]` by the chosen
-/// integrator at the state tolerances, the tangent vectors `z[n..n + nk]` by Magnus steps
-/// at the tangent tolerance; returns the integrator's statistics and the number of
-/// Jacobian evaluations.
-fn run_magnus_scheme<S: DynamicalSystem + ?Sized>(
+/// The split schemes ([`magnus`](super::magnus), [`jacobian_free`](super::jacobian_free)):
+/// the state `z[..n]` by the chosen integrator at the state tolerances, the tangent vectors
+/// `z[n..n + nk]` by steps of their own at the tangent tolerance; returns the integrator's
+/// statistics and the number of Jacobian (Magnus) or directional-derivative
+/// (Jacobian-free) evaluations.
+fn run_split_scheme<S: DynamicalSystem + ?Sized>(
     system: &mut S,
     z: &mut [f64],
     n: usize,
@@ -387,12 +402,16 @@ fn run_magnus_scheme<S: DynamicalSystem + ?Sized>(
         max_steps: options.max_steps,
         ..Options::default()
     };
-    let tolerance = options.tangent_rtol.unwrap_or(options.rtol);
     let (x, yq) = z.split_at_mut(n);
     let y = &yq[..n * k];
+    if options.tangent_scheme == TangentScheme::JacobianFree {
+        // Central differences of the right-hand side stand in for the directional
+        // derivatives themselves.
+        return split_with(system, x, y, tracker, options, state_options);
+    }
     match options.jacobian {
-        JacobianMethod::Ad => magnus_with(system, x, y, tracker, options, state_options, tolerance),
-        JacobianMethod::FiniteDifference => magnus_with(
+        JacobianMethod::Ad => split_with(system, x, y, tracker, options, state_options),
+        JacobianMethod::FiniteDifference => split_with(
             &mut FdJacobian {
                 system,
                 fd: FiniteDifference::new(n),
@@ -402,34 +421,53 @@ fn run_magnus_scheme<S: DynamicalSystem + ?Sized>(
             tracker,
             options,
             state_options,
-            tolerance,
         ),
     }
 }
 
-/// [`run_magnus`] with the chosen state integrator.
-fn magnus_with<S: DynamicalSystem + ?Sized>(
+/// [`run_split_scheme`] with the chosen state integrator.
+fn split_with<S: DynamicalSystem + ?Sized>(
     system: &mut S,
     x: &mut [f64],
     y: &[f64],
     tracker: &mut Tracker,
     options: &LyapunovOptions,
     state_options: Options,
-    tolerance: f64,
 ) -> Result<(crate::ode::Stats, usize)> {
     let n = x.len();
     match options.integrator {
         Integrator::Dopri5 => {
             let mut solver = Dopri5::new(n, state_options);
-            let evals = run_magnus(&mut solver, system, x, y, tracker, tolerance)?;
+            let evals = split_tangent(&mut solver, system, x, y, tracker, options)?;
             Ok((solver.stats(), evals))
         }
         Integrator::Dop853 => {
             let mut solver = Dop853::new(n, state_options);
-            let evals = run_magnus(&mut solver, system, x, y, tracker, tolerance)?;
+            let evals = split_tangent(&mut solver, system, x, y, tracker, options)?;
             Ok((solver.stats(), evals))
         }
     }
+}
+
+/// The tangent half of a split scheme over the state integration by `solver`.
+fn split_tangent<M: Method, S: DynamicalSystem + ?Sized>(
+    solver: &mut Solver<M>,
+    system: &mut S,
+    x: &mut [f64],
+    y: &[f64],
+    tracker: &mut Tracker,
+    options: &LyapunovOptions,
+) -> Result<usize> {
+    let rtol = options.tangent_rtol.unwrap_or(options.rtol);
+    if options.tangent_scheme == TangentScheme::Magnus {
+        return run_magnus(solver, system, x, y, tracker, rtol);
+    }
+    let tolerance = TangentTolerance {
+        rtol,
+        atol: options.tangent_atol.unwrap_or(options.atol),
+    };
+    let finite_difference = options.jacobian == JacobianMethod::FiniteDifference;
+    run_jacobian_free(solver, system, x, y, tracker, tolerance, finite_difference)
 }
 
 /// A system whose Jacobian is taken by central differences of its right-hand side.

@@ -54,12 +54,12 @@
 //! buffers, so the run allocates only while that window first grows).
 
 use super::expm::{MatrixExponential, col_major_times_columns, mat_mul};
+use super::state_window::{StateWindow, TangentObserver, integrate_state};
 use super::system::DynamicalSystem;
 use super::tracker::Tracker;
 use crate::error::{Error, Result};
-use crate::ode::{Control, Dense, Integrator as Solver, Method, Observer, StepView};
+use crate::ode::{Control, Integrator as Solver, Method, Observer, StepView};
 use std::cell::RefCell;
-use std::collections::VecDeque;
 
 /// `√3 / 6`: the Gauss points are at `1/2 ∓ √3/6` of the step.
 const GAUSS_OFFSET: f64 = 0.288_675_134_594_812_9;
@@ -108,8 +108,7 @@ pub(super) fn run_magnus<M: Method, S: DynamicalSystem + ?Sized>(
         tracker,
         n,
         k,
-        steps: VecDeque::new(),
-        pool: Vec::new(),
+        window: StateWindow::new(schedule.t0),
         y: y.to_vec(),
         y_save: vec![0.0; n * k],
         y_tmp: vec![0.0; n * k],
@@ -123,31 +122,13 @@ pub(super) fn run_magnus<M: Method, S: DynamicalSystem + ?Sized>(
         expm: MatrixExponential::new(n),
         at: 0,
         h_target: schedule.dt,
-        latest: schedule.t0,
         tolerance,
         trace_since: 0.0,
         stretch: 0.0,
         jacobian_evals: 0,
         error: None,
     };
-    let outcome = solver.integrate(
-        &mut rhs,
-        schedule.t0,
-        x,
-        schedule.t_end,
-        &mut [],
-        &mut tangent,
-    );
-    if let Some(e) = tangent.error.take() {
-        return Err(e);
-    }
-    outcome.map_err(|e| super::engine::integration_error(e, n))?;
-    if tangent.at < schedule.total {
-        return Err(Error::Diverged(format!(
-            "Lyapunov (Magnus): the tangent vectors stopped at QR point {} of {}",
-            tangent.at, schedule.total
-        )));
-    }
+    integrate_state(solver, &mut rhs, x, schedule, &mut tangent, "Magnus")?;
     Ok(tangent.jacobian_evals)
 }
 
@@ -158,9 +139,7 @@ struct TangentStepper<'c, 't, 'p, S: DynamicalSystem + ?Sized> {
     n: usize,
     k: usize,
     /// Dense output of the state steps from the one containing QR point `at` on.
-    steps: VecDeque<Dense>,
-    /// Buffers of dropped steps, for reuse.
-    pool: Vec<Dense>,
+    window: StateWindow,
     /// Tangent vectors at QR point `at` (column-major `n × k`, orthonormal).
     y: Vec<f64>,
     y_save: Vec<f64>,
@@ -179,8 +158,6 @@ struct TangentStepper<'c, 't, 'p, S: DynamicalSystem + ?Sized> {
     at: usize,
     /// Proposed tangent step length.
     h_target: f64,
-    /// End of the last accepted state step.
-    latest: f64,
     tolerance: f64,
     /// Integral of `tr J` since the last QR point handed to the tracker.
     trace_since: f64,
@@ -191,34 +168,26 @@ struct TangentStepper<'c, 't, 'p, S: DynamicalSystem + ?Sized> {
     error: Option<Error>,
 }
 
+impl<S: DynamicalSystem + ?Sized> TangentObserver for TangentStepper<'_, '_, '_, S> {
+    fn take_error(&mut self) -> Option<Error> {
+        self.error.take()
+    }
+    fn reached(&self) -> usize {
+        self.at
+    }
+}
+
 impl<S: DynamicalSystem + ?Sized> Observer for TangentStepper<'_, '_, '_, S> {
     fn step(&mut self, view: &StepView) -> Control {
-        let mut d = match self.pool.pop() {
-            Some(d) => d,
-            None => view.dense.clone(),
-        };
-        d.copy_from(view.dense);
-        self.steps.push_back(d);
-        self.latest = view.t_new;
+        self.window.push(view);
         if let Err(e) = self.advance() {
             self.error = Some(e);
             return Control::Stop;
         }
         // Drop the state steps that end before the current tangent point.
-        let t_at = self.tracker.schedule.time(self.at);
-        while self.steps.len() > 1 && self.steps.front().is_some_and(|d| end_of(d) < t_at) {
-            if let Some(d) = self.steps.pop_front() {
-                self.pool.push(d);
-            }
-        }
+        self.window.drop_before(self.tracker.schedule.time(self.at));
         Control::Continue
     }
-}
-
-/// End time of a state step's interpolant.
-fn end_of(d: &Dense) -> f64 {
-    let (t_old, h) = d.span();
-    t_old + h
 }
 
 impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
@@ -245,7 +214,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             if end == total && last_clipped && end - self.at > 1 {
                 end = total - 1;
             }
-            if schedule.time(end) > self.latest {
+            if schedule.time(end) > self.window.latest() {
                 return Ok(());
             }
             let done = if p == 1 {
@@ -267,7 +236,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         let (a, b) = (schedule.time(self.at), schedule.time(end));
         let h = b - a;
         let m = end - self.at;
-        let cap = STATE_STEP_FACTOR * self.shortest_state_step(a, b);
+        let cap = STATE_STEP_FACTOR * self.window.shortest_step(a, b);
         // (The margin keeps a cap equal to `h` up to rounding from rejecting forever.)
         if m > 1 && h > cap * (1.0 + 1e-9) {
             self.h_target = cap.max(schedule.dt);
@@ -364,7 +333,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
 
     /// `J` at time `t` (state from the dense output) into `j1` (`first`) or `j2`.
     fn jacobian_at(&mut self, t: f64, first: bool) -> Result<()> {
-        self.state_at(t);
+        self.window.state_at(t, &mut self.x_at);
         let out = if first { &mut self.j1 } else { &mut self.j2 };
         self.jacobian_evals += 1;
         self.system
@@ -379,35 +348,6 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
                 self.x_at
             )))
         }
-    }
-
-    /// The state at `t` from the kept dense output, into `x_at`.
-    fn state_at(&mut self, t: f64) {
-        // Mostly the newest step holds `t`; otherwise search back from it.
-        let d = match self.steps.back() {
-            Some(d) if d.span().0 <= t => Some(d),
-            _ => self
-                .steps
-                .iter()
-                .rev()
-                .find(|d| d.span().0 <= t)
-                .or(self.steps.front()),
-        };
-        match (d, self.x_at.first_chunk_mut::<3>()) {
-            // Three-dimensional flows (Lorenz, Rössler): the unrolled interpolant.
-            (Some(d), Some(x)) if self.n == 3 => d.eval_fixed(t, x),
-            (Some(d), _) => d.eval(t, &mut self.x_at),
-            (None, _) => {}
-        }
-    }
-
-    /// The shortest state step overlapping `[a, b]`.
-    fn shortest_state_step(&self, a: f64, b: f64) -> f64 {
-        self.steps
-            .iter()
-            .filter(|d| end_of(d) > a && d.span().0 < b)
-            .map(|d| d.span().1.abs())
-            .fold(f64::INFINITY, f64::min)
     }
 
     /// Fails if the exponential of the step from `t` is not finite.
@@ -451,7 +391,8 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             .process_renormalised(i, &[], &mut self.y, trace)
         {
             Err(Error::Diverged(m)) => {
-                self.state_at(self.tracker.schedule.time(i));
+                self.window
+                    .state_at(self.tracker.schedule.time(i), &mut self.x_at);
                 Err(Error::Diverged(format!("{m}; state {:?}", self.x_at)))
             }
             other => other,

@@ -50,6 +50,14 @@ pub enum TangentScheme {
     /// Rössler, where it needs less work than the augmented scheme needs for Liouville's
     /// identity alone ([`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
     Magnus,
+    /// The state alone by the Runge–Kutta [`Integrator`]; the `k` tangent vectors by
+    /// Bogacki–Shampine 3(2) steps of their own whose stages need only directional
+    /// derivatives `J·y` (one dual-number pass each, or central differences), at the state
+    /// from the dense output (the module docs of `src/lyapunov/jacobian_free.rs`). No
+    /// Jacobian is formed, so there is no `trace_average`. The default of the stability
+    /// map's cells ([`cell_options`](super::sweep::cell_options)), where the state's steps
+    /// on the stiff closed loop are much shorter than the tangent vectors need.
+    JacobianFree,
 }
 
 /// Settings of [`lyapunov_spectrum`](super::lyapunov_spectrum).

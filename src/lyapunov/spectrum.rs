@@ -36,10 +36,13 @@ pub struct Spectrum {
     pub steps_rejected: usize,
     /// Evaluations of the integrated right-hand side: the augmented one (`f` and `J`, or
     /// `f` and `J·Y`) for [`TangentScheme::Augmented`](super::TangentScheme::Augmented), `f`
-    /// alone for [`TangentScheme::Magnus`](super::TangentScheme::Magnus).
+    /// alone for [`TangentScheme::Magnus`](super::TangentScheme::Magnus) and
+    /// [`TangentScheme::JacobianFree`](super::TangentScheme::JacobianFree).
     pub rhs_evals: usize,
-    /// Evaluations of the Jacobian `J` on their own (the Magnus scheme's Gauss points; 0 for
-    /// the augmented scheme, whose Jacobians are part of `rhs_evals`).
+    /// Evaluations of the Jacobian `J` on their own (the Magnus scheme's Gauss points), or
+    /// of directional derivatives `J·Y` (the Jacobian-free scheme's stages: dual-number
+    /// passes, or right-hand sides for central differences); 0 for the augmented scheme,
+    /// whose Jacobians are part of `rhs_evals`.
     pub jacobian_evals: usize,
 }
 

@@ -5,7 +5,7 @@
 //! The default map is the paper's question made quantitative: arm-motion amplitude A (rad)
 //! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
 
-use super::{AdSystem, LyapunovOptions, lyapunov_spectrum};
+use super::{AdSystem, LyapunovOptions, TangentScheme, lyapunov_spectrum};
 use crate::closed_loop::JointReferenceMode;
 use crate::control::Signal;
 use crate::error::{Error, Result};
@@ -129,22 +129,35 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 
 /// The Lyapunov settings of one sweep cell: `k` exponents over `t_end`, QR every `dt_qr`,
 /// without covariant vectors and with a minimal history (a map needs the exponents only),
-/// the state at `rtol = atol = 1e-5`, and the augmented tangent scheme with the tangent
-/// vectors at 1e-3 (the engine's module docs have the convergence study).
+/// the state at `rtol = atol = 2e-5`, and the Jacobian-free tangent scheme with the tangent
+/// vectors at 1e-3 ([`TangentScheme::JacobianFree`]; [`Sweep::cell`] recomputes a cell by
+/// the augmented scheme if that run fails).
 ///
-/// * **Scheme.** For the few exponents of a map the augmented scheme needs only `k`
-///   directional derivatives per stage instead of whole Jacobians, and its joint error
-///   control copes with the saturated, tumbling cells (a 6 × 6 map: 0.4 s augmented, 16 s
-///   Magnus, whose sub-steps pile up at the kinks).
-/// * **State tolerance** (the single spectra use 1e-6). Measured on the default 40 × 40
-///   map against the same map at 1e-7: in the 1 346 cells with λ1 < −0.05 in both, the
-///   median difference of λ1 is 6e-8 (1e-6: 3e-9), 86 cells differ by more than 1e-3
-///   (1e-6: 58), the largest by 0.029 (1e-6: 0.018) — cells at the edge of saturation, whose
-///   slow transients are sensitive to the trajectory; 6 cells change the sign of λ1 (1e-6:
-///   3), all with |λ1| < 0.042 at 1e-7, where a 20-s exponent does not decide stability
-///   anyway. The positive (chaotic, tumbling) cells cannot be reproduced at any tolerance
-///   over 20 s; they agree in sign and size only. For this the map costs 0.58 of its
-///   work at 1e-6 (13.9 against 24.3 s of CPU).
+/// * **Scheme.** A map needs few exponents, so whole Jacobians are wasted on it (a 6 × 6
+///   map: 0.4 s augmented, 16 s Magnus, whose sub-steps pile up at the kinks of rotor
+///   saturation). The augmented scheme takes `J·y` from one dual-number pass per stage of
+///   the state's Dormand–Prince steps; the Jacobian-free scheme integrates the state in
+///   `f64` and gives the tangent vectors their own, longer Bogacki–Shampine steps, three
+///   dual passes each. On every 16th cell of the default map (callgrind) that is 5.9 G
+///   instructions against 7.3 G for the augmented scheme at its former default (state at
+///   1e-5, which in the augmented scheme's root-mean-square norm over 47 components is
+///   about the state-only 1.4e-5).
+/// * **Tolerances.** Measured on the default 40 × 40 map against the augmented scheme with
+///   the state at 1e-7 and the tangent vectors at 1e-5 (1 599 cells; one run diverges in
+///   all settings):
+///
+///   | cell settings | λ1 changes sign | cells with λ1 < −0.05: median \|Δλ1\|, > 1e-3, largest |
+///   |---|---|---|
+///   | augmented, state 1e-5 (the former default) | 7 cells, \|λ1\| ≤ 0.052 | 8e-8, 84, 0.038 |
+///   | Jacobian-free, state 1e-5, tangent 1e-3 | 1 cell, \|λ1\| = 0.005 | 6e-6, 65, 0.021 |
+///   | **Jacobian-free, state 2e-5, tangent 1e-3** | 5 cells, \|λ1\| ≤ 0.078 | 7e-6, 71, 0.020 |
+///   | Jacobian-free, state 2e-5, tangent 2e-3 | 8 cells, \|λ1\| ≤ 0.060 | 1e-5, 104, 0.028 |
+///
+///   The cells that differ by more than 1e-3 sit at the edge of saturation, whose slow
+///   transients are sensitive to the trajectory; the sign changes are all where a 20-s
+///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
+///   cannot be reproduced at any tolerance over 20 s; they agree in sign and size only.
+///   The state at 1e-5 costs 17 % more state evaluations than at 2e-5.
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,
@@ -153,9 +166,9 @@ pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> Lyapuno
         k: Some(k),
         clv: false,
         history_max: 2,
-        tangent_scheme: super::TangentScheme::Augmented,
-        rtol: 1e-5,
-        atol: 1e-5,
+        tangent_scheme: TangentScheme::JacobianFree,
+        rtol: 2e-5,
+        atol: 2e-5,
         tangent_rtol: Some(1e-3),
         tangent_atol: Some(1e-3),
         ..super::hold_benchmark_options()
@@ -256,8 +269,10 @@ impl Sweep {
         v
     }
 
-    /// Computes one cell: the spectrum of the closed loop with both parameters set. A run
-    /// that fails (diverges) gives no exponents rather than stopping the sweep.
+    /// Computes one cell: the spectrum of the closed loop with both parameters set. A
+    /// Jacobian-free run that fails is repeated by the augmented scheme (see the comment
+    /// inside); a run that still fails (diverges) gives no exponents rather than stopping
+    /// the sweep.
     pub fn cell(&self, i: usize, j: usize) -> Result<Cell> {
         let (xv, yv) = (self.x.value(i), self.y.value(j));
         let mut sc = self.base.clone();
@@ -266,7 +281,21 @@ impl Sweep {
         let sys = sc.closed_loop(None)?;
         let x0 = sys.initial_state(&sc.initial_plant_state());
         let mut ad = AdSystem::new(sys);
-        let exponents = match lyapunov_spectrum(&mut ad, &x0, &self.options) {
+        let mut run = lyapunov_spectrum(&mut ad, &x0, &self.options);
+        if matches!(run, Err(Error::Diverged(_)))
+            && self.options.tangent_scheme == TangentScheme::JacobianFree
+        {
+            // The tangent steps read the state between the integrator's own stages; where a
+            // tumbling vehicle grazes the Euler angles' singularity (pitch ±90°) such a
+            // state can fail where the integrator's stages did not. The augmented scheme
+            // evaluates only at those stages.
+            let augmented = LyapunovOptions {
+                tangent_scheme: TangentScheme::Augmented,
+                ..self.options.clone()
+            };
+            run = lyapunov_spectrum(&mut ad, &x0, &augmented);
+        }
+        let exponents = match run {
             Ok(s) => s.exponents,
             Err(Error::Input(m)) => return Err(Error::Input(m)),
             Err(_) => Vec::new(),

@@ -257,8 +257,17 @@ impl<'p> Tracker<'p> {
     /// are scratch here.
     fn spread_at(&mut self, z: &[f64]) -> f64 {
         let (n, k) = (self.n, self.k);
-        self.q.copy_from_slice(&z[n..n + n * k]);
-        match gram_schmidt(n, k, &mut self.q, &mut self.r_tmp) {
+        self.spread_of(&z[n..n + n * k])
+    }
+
+    /// Largest `|ln R̃_jj|` of the tangent vectors `y` (`n × k`, propagated from the
+    /// orthonormal vectors of the last renormalisation): the renormalisation test, also of
+    /// the Jacobian-free scheme ([`jacobian_free`](super::jacobian_free)); `q` and `r_tmp`
+    /// are scratch here.
+    pub(super) fn spread_of(&mut self, y: &[f64]) -> f64 {
+        let k = self.k;
+        self.q.copy_from_slice(y);
+        match gram_schmidt(self.n, k, &mut self.q, &mut self.r_tmp) {
             // A breakdown is reported by the renormalisation that this forces.
             Err(_) => f64::INFINITY,
             // One logarithm: max_j |ln r_jj| = ln max_j max(r_jj, 1/r_jj).

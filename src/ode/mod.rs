@@ -99,6 +99,7 @@ mod stages;
 mod stats;
 pub mod tableau;
 
+pub(crate) use controller::Controller;
 pub(crate) use dense::Dense;
 pub use dop853::Dop853;
 pub use dopri5::Dopri5;

@@ -311,6 +311,26 @@ fn lyapunov_linearize_and_sweep_write_their_outputs() {
         assert!(s.get(k).is_some(), "{k}");
     }
     assert!(d.join("convergence.png").exists() && d.join("attribution.png").exists());
+    // every scheme is reachable from the command line; the Jacobian-free one has no trace
+    let jf = d.join("jacobian-free");
+    let o = muav(&[
+        "lyapunov",
+        "--system",
+        "lorenz",
+        "--scheme",
+        "jacobian-free",
+        "--t-end",
+        "60",
+        "--transient",
+        "10",
+        "--out",
+        jf.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(jf.join("spectrum.json")).unwrap()).unwrap();
+    assert!(s["trace_average"].is_null());
+    assert!((s["sum"].as_f64().unwrap() + 13.6667).abs() < 1e-2);
     let o = muav(&["linearize", "--scenario", "lyapunov-hold"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["state_names"].as_array().unwrap().len(), 23);

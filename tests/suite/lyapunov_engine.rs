@@ -524,14 +524,18 @@ impl GenericRhs for RotatingSaddle {
 }
 
 #[test]
-fn time_varying_linear_system_has_the_rotating_frame_spectrum_in_both_schemes() {
+fn time_varying_linear_system_has_the_rotating_frame_spectrum_in_every_scheme() {
     let sys = RotatingSaddle {
         a: 1.0,
         b: -1.0,
         omega: 0.5,
     };
     let expected = (1.0f64 - 0.25).sqrt();
-    for scheme in [TangentScheme::Augmented, TangentScheme::Magnus] {
+    for scheme in [
+        TangentScheme::Augmented,
+        TangentScheme::Magnus,
+        TangentScheme::JacobianFree,
+    ] {
         let o = LyapunovOptions {
             t_end: 510.0,
             transient: 10.0,
@@ -550,8 +554,11 @@ fn time_varying_linear_system_has_the_rotating_frame_spectrum_in_both_schemes() 
         );
         assert!((s.exponents[0] - expected).abs() < 5e-3, "{scheme:?}");
         assert!((s.exponents[1] + expected).abs() < 5e-3, "{scheme:?}");
-        // tr A = a + b = 0 at all times.
-        assert!(s.trace_average.unwrap().abs() < 1e-9);
+        // tr A = a + b = 0 at all times (the Jacobian-free scheme forms no J, so no trace).
+        match s.trace_average {
+            Some(trace) => assert!(trace.abs() < 1e-9, "{scheme:?}"),
+            None => assert_eq!(scheme, TangentScheme::JacobianFree),
+        }
         assert!(s.sum.abs() < 1e-4, "{scheme:?}");
     }
 }

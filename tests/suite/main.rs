@@ -15,6 +15,7 @@ mod lyapunov_engine;
 mod lyapunov_equations;
 mod lyapunov_hover;
 mod lyapunov_jacobian;
+mod lyapunov_jacobian_free;
 mod model_file;
 mod model_roundtrip;
 mod model_urdf;
