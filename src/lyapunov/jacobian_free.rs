@@ -43,8 +43,12 @@
 //! switches its force's derivative off), the plain controller rejected up to 40 % of the
 //! steps, the PI controller a quarter of that at the stability limit and about a third
 //! where rotors saturate. The estimate sees a jump of `J` directly, so no coupling to the
-//! state's steps is needed. A stage whose interpolated state fails to evaluate (a tumbling
-//! vehicle grazing the Euler angles' singularity between the integrator's own stages) is
+//! state's steps is needed. A step ten times shorter than the shortest state step it
+//! spans is taken whatever its error: where a tumbling vehicle grazes the Euler angles'
+//! singularity (pitch ±90°), `J` grows without bound and the controller would otherwise
+//! shrink the step until a stage lands on the singularity itself (16 of the default map's
+//! cells failed so before this floor, none after it; their exponents are artefacts of the
+//! singular coordinates anyway). A stage whose interpolated state fails to evaluate is
 //! retried with a shorter step.
 //!
 //! **QR points.** Tangent steps end where the controller puts them, except that none passes
@@ -75,6 +79,11 @@ const E1: f64 = -5.0 / 72.0;
 const E2: f64 = 1.0 / 12.0;
 const E3: f64 = 1.0 / 9.0;
 const E4: f64 = -1.0 / 8.0;
+/// A tangent step this much shorter than the shortest state step it spans is taken even if
+/// its error estimate exceeds the tolerance: the tangent vectors cannot be resolved more
+/// finely than the trajectory they ride on (a tumbling vehicle grazing the Euler angles'
+/// singularity, where `J` grows without bound).
+const FINEST: f64 = 0.1;
 /// Step ratio of a retry after a stage failed to evaluate.
 const SHRINK_MIN: f64 = 0.2;
 
@@ -287,11 +296,11 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
                 self.x_at
             )));
         }
-        if err > 1.0 {
+        if err > 1.0 && h > FINEST * self.window.shortest_step(t, t + h) {
             self.h_target = self.control.reject(err, h);
             return Ok(false);
         }
-        let proposed = self.control.accept(err, h);
+        let proposed = self.control.accept(err.min(1.0), h);
         self.h_target = self.control.limit(proposed, h, f64::INFINITY);
         std::mem::swap(&mut self.y, &mut self.stage);
         std::mem::swap(&mut self.k1, &mut self.k4);

@@ -150,10 +150,12 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   |---|---|---|
 ///   | augmented, state 1e-5 (the former default) | 7 cells, \|λ1\| ≤ 0.052 | 8e-8, 84, 0.038 |
 ///   | Jacobian-free, state 1e-5, tangent 1e-3 | 1 cell, \|λ1\| = 0.005 | 6e-6, 65, 0.021 |
-///   | **Jacobian-free, state 2e-5, tangent 1e-3** | 5 cells, \|λ1\| ≤ 0.078 | 7e-6, 71, 0.020 |
+///   | **Jacobian-free, state 2e-5, tangent 1e-3** | 5 cells, \|λ1\| ≤ 0.052 | 7e-6, 70, 0.020 |
 ///   | Jacobian-free, state 2e-5, tangent 2e-3 | 8 cells, \|λ1\| ≤ 0.060 | 1e-5, 104, 0.028 |
 ///
-///   The cells that differ by more than 1e-3 sit at the edge of saturation, whose slow
+///   (The other Jacobian-free rows were measured before the scheme's floor on the tangent
+///   step, which changes only tumbling cells.) The cells that differ by more than 1e-3 sit
+///   at the edge of saturation, whose slow
 ///   transients are sensitive to the trajectory; the sign changes are all where a 20-s
 ///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
 ///   cannot be reproduced at any tolerance over 20 s; they agree in sign and size only.
@@ -287,8 +289,9 @@ impl Sweep {
         {
             // The tangent steps read the state between the integrator's own stages; where a
             // tumbling vehicle grazes the Euler angles' singularity (pitch ±90°) such a
-            // state can fail where the integrator's stages did not. The augmented scheme
-            // evaluates only at those stages.
+            // state can fail where the integrator's stages did not (on the default map no
+            // cell does since the tangent step has a floor). The augmented scheme evaluates
+            // only at those stages.
             let augmented = LyapunovOptions {
                 tangent_scheme: TangentScheme::Augmented,
                 ..self.options.clone()
