@@ -286,7 +286,9 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
         let mut sum = 0.0;
         for i in 0..self.y.len() {
             let e = h * (E1 * self.k1[i] + E2 * self.k2[i] + E3 * self.k3[i] + E4 * self.k4[i]);
-            let scale = atol + rtol * self.y[i].abs().max(self.stage[i].abs());
+            // (never 0, as in the integrator's norm: both tolerances may be 0 at a zero entry)
+            let scale =
+                (atol + rtol * self.y[i].abs().max(self.stage[i].abs())).max(f64::MIN_POSITIVE);
             sum += (e / scale) * (e / scale);
         }
         let err = (sum / self.y.len() as f64).sqrt();
