@@ -8,10 +8,10 @@
 //! the tangent vectors along, so each of the six evaluations per step is a dual-number
 //! pass (for the 23-state closed loop about 1.9 times the cost of the `f64` right-hand
 //! side). On the swinging-arm cells of a stability map the state needs short steps (about
-//! 13 ms at Ω = 15 rad/s and a state tolerance of 2e-5, 65 steps a period of the arm),
-//! which the tangent vectors, needed to about 1e-3, do not: here they take steps of their
-//! own, 20–45 ms, up to the stability limit of the fast closed-loop directions
-//! (eigenvalues down to −50 s⁻¹). The state then costs six `f64` evaluations per step and
+//! 14 ms at A = 1.5 rad, Ω = 15 rad/s and a state tolerance of 2e-5, 30 steps a period of
+//! the arm), which the tangent vectors, needed to about 1e-3, do not: there they take
+//! steps of their own of about 38 ms, and 30–50 ms in the other stable cells, up to the
+//! stability limit of the fast closed-loop directions (eigenvalues down to −50 s⁻¹). The state then costs six `f64` evaluations per step and
 //! the tangent three directional derivatives per (longer) step: on the default 40 × 40 map
 //! about a fifth fewer instructions than the augmented scheme at the same accuracy (the
 //! study is in the docs of [`cell_options`](super::sweep::cell_options)).
@@ -39,10 +39,10 @@
 //! **Step-size control.** The error is measured in the root-mean-square norm of Hairer's
 //! codes with the tangent tolerances (`tangent_rtol`, `tangent_atol`, else the state's) and
 //! controlled by `dopri5`'s PI controller with the third-order exponent (no growth right
-//! after a rejection): at the stability limit, and where `J` jumps (a rotor saturating
-//! switches its force's derivative off), the plain controller rejected up to 40 % of the
-//! steps, the PI controller a quarter of that at the stability limit and about a third
-//! where rotors saturate. The estimate sees a jump of `J` directly, so no coupling to the
+//! after a rejection). Where `J` jumps (a rotor saturating switches its force's derivative
+//! off) and at the stability limit a plain controller, `h ← h · clamp(0.9 err^(-1/3), 0.2,
+//! 5)`, rejected 38 % of the steps of the cell above and 4 % on the hover; the PI
+//! controller rejects 27 % and 2 %. The estimate sees a jump of `J` directly, so no coupling to the
 //! state's steps is needed. A step ten times shorter than the shortest state step it
 //! spans is taken whatever its error: where a tumbling vehicle grazes the Euler angles'
 //! singularity (pitch ±90°), `J` grows without bound and the controller would otherwise

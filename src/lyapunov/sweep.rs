@@ -130,8 +130,7 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 /// The Lyapunov settings of one sweep cell: `k` exponents over `t_end`, QR every `dt_qr`,
 /// without covariant vectors and with a minimal history (a map needs the exponents only),
 /// the state at `rtol = atol = 2e-5`, and the Jacobian-free tangent scheme with the tangent
-/// vectors at 1e-3 ([`TangentScheme::JacobianFree`]; [`Sweep::cell`] recomputes a cell by
-/// the augmented scheme if that run fails).
+/// vectors at 1e-3 ([`TangentScheme::JacobianFree`]).
 ///
 /// * **Scheme.** A map needs few exponents, so whole Jacobians are wasted on it (a 6 × 6
 ///   map: 0.4 s augmented, 16 s Magnus, whose sub-steps pile up at the kinks of rotor
@@ -271,10 +270,8 @@ impl Sweep {
         v
     }
 
-    /// Computes one cell: the spectrum of the closed loop with both parameters set. A
-    /// Jacobian-free run that fails is repeated by the augmented scheme (see the comment
-    /// inside); a run that still fails (diverges) gives no exponents rather than stopping
-    /// the sweep.
+    /// Computes one cell: the spectrum of the closed loop with both parameters set. A run
+    /// that fails (diverges) gives no exponents rather than stopping the sweep.
     pub fn cell(&self, i: usize, j: usize) -> Result<Cell> {
         let (xv, yv) = (self.x.value(i), self.y.value(j));
         let mut sc = self.base.clone();
@@ -283,22 +280,7 @@ impl Sweep {
         let sys = sc.closed_loop(None)?;
         let x0 = sys.initial_state(&sc.initial_plant_state());
         let mut ad = AdSystem::new(sys);
-        let mut run = lyapunov_spectrum(&mut ad, &x0, &self.options);
-        if matches!(run, Err(Error::Diverged(_)))
-            && self.options.tangent_scheme == TangentScheme::JacobianFree
-        {
-            // The tangent steps read the state between the integrator's own stages; where a
-            // tumbling vehicle grazes the Euler angles' singularity (pitch ±90°) such a
-            // state can fail where the integrator's stages did not (on the default map no
-            // cell does since the tangent step has a floor). The augmented scheme evaluates
-            // only at those stages.
-            let augmented = LyapunovOptions {
-                tangent_scheme: TangentScheme::Augmented,
-                ..self.options.clone()
-            };
-            run = lyapunov_spectrum(&mut ad, &x0, &augmented);
-        }
-        let exponents = match run {
+        let exponents = match lyapunov_spectrum(&mut ad, &x0, &self.options) {
             Ok(s) => s.exponents,
             Err(Error::Input(m)) => return Err(Error::Input(m)),
             Err(_) => Vec::new(),
