@@ -142,8 +142,8 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   1e-5, which in the augmented scheme's root-mean-square norm over 47 components is
 ///   about the state-only 1.4e-5).
 /// * **Tolerances.** Measured on the default 40 × 40 map against the augmented scheme with
-///   the state at 1e-7 and the tangent vectors at 1e-5 (1 599 cells; one run diverges in
-///   all settings):
+///   the state at 1e-7 and the tangent vectors at 1e-5 (1 599 cells: the reference run of
+///   the corner cell A = 3 rad, Ω = 30 rad/s diverges):
 ///
 ///   | cell settings | λ1 changes sign | cells with λ1 < −0.05: median \|Δλ1\|, > 1e-3, largest |
 ///   |---|---|---|
