@@ -101,11 +101,11 @@ pub struct LyapunovArgs {
 /// `--scheme` values.
 #[derive(clap::ValueEnum, Debug, Clone, Copy)]
 pub(super) enum SchemeArg {
-    /// [`TangentScheme::Augmented`].
+    /// State and tangent vectors as one system, Jacobian products at every stage.
     Augmented,
-    /// [`TangentScheme::Magnus`].
+    /// State alone; tangent vectors by fourth-order Magnus steps (exact for constant J).
     Magnus,
-    /// [`TangentScheme::JacobianFree`].
+    /// State alone; tangent vectors by Bogacki–Shampine steps on directional derivatives.
     JacobianFree,
 }
 

@@ -44,13 +44,13 @@ pub struct SweepArgs {
     /// Exponents per cell (1 = the maximal exponent).
     #[arg(long, default_value_t = 1)]
     k: usize,
-    /// Relative and absolute tolerance of the state (default: the cell's, 1e-5).
+    /// Relative and absolute tolerance of the state (default: the cell's, 2e-5).
     #[arg(long, allow_negative_numbers = true)]
     rtol: Option<f64>,
     /// Relative and absolute tolerance of the tangent vectors (default: the cell's, 1e-3).
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
-    /// How the tangent vectors are integrated (default: the cell's, see `muav::lyapunov::sweep::cell_options`).
+    /// How the tangent vectors are integrated (default: the cell's, jacobian-free).
     #[arg(long, value_enum)]
     scheme: Option<super::lyapunov::SchemeArg>,
     /// Compute shard i of N (`i/N`, 0-based) for a cluster job array; merge with `muav sweep merge`.

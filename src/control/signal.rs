@@ -3,6 +3,8 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
+use crate::spatial::trig::sin_cos_f64;
+
 /// A scalar reference signal r(t).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
@@ -77,7 +79,7 @@ impl Signal {
                 offset,
             } => {
                 let w = TAU * frequency;
-                let (s, c) = (w * t + phase).sin_cos();
+                let (s, c) = sin_cos_f64(w * t + phase);
                 [
                     offset + amplitude * s,
                     amplitude * w * c,
@@ -156,5 +158,29 @@ mod tests {
         assert_eq!(r.eval(-1.0), [0.0, 0.0, 0.0]);
         assert_eq!(r.eval(0.5)[0], 0.1);
         assert!((r.eval(0.25)[0] - 0.05).abs() < 1e-15);
+    }
+
+    /// The sine's fast `sin_cos` agrees with the standard library's to round-off over the
+    /// arguments of long, fast runs (Ω t up to ~10⁴ rad).
+    #[test]
+    fn sine_matches_the_standard_library() {
+        let s = Signal::Sine {
+            amplitude: 1.5,
+            frequency: 30.0 / TAU,
+            phase: 0.3,
+            offset: 0.1,
+        };
+        for k in 0..20_000 {
+            let t = k as f64 * 0.017;
+            let x = 30.0 * t + 0.3;
+            let want = [0.1 + 1.5 * x.sin(), 45.0 * x.cos(), -1350.0 * x.sin()];
+            let got = s.eval(t);
+            for (g, w) in got.iter().zip(want) {
+                assert!(
+                    (g - w).abs() <= 1e-12 * w.abs().max(1.0),
+                    "t = {t}: {got:?} vs {want:?}"
+                );
+            }
+        }
     }
 }

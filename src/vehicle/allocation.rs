@@ -115,12 +115,15 @@ impl RotorSet {
         let f_max = self.f_max();
         let force = self.forces_for_wrench(&[u1.val(), tau.x.val(), tau.y.val(), tau.z.val()]);
         if !force[..n].iter().all(|&f| f > 0.0 && f < f_max) {
-            let a = self.allocate(u1, tau);
+            // allocate's clamp and wrench, without the rotor speeds
+            let (force, saturated) =
+                self.clamp_forces(&self.forces_for_wrench(&[u1, tau.x, tau.y, tau.z]));
+            let (body_force, body_torque) = self.wrench_of_forces(&force[..n]);
             return ProducedWrench {
-                body_force: a.body_force,
-                body_torque: a.body_torque,
-                force: a.force.map(|f| f.val()),
-                saturated: a.any_saturated(),
+                body_force,
+                body_torque,
+                force: force.map(|f| f.val()),
+                saturated: saturated[..n].iter().any(|&s| s),
             };
         }
         let w = [u1, tau.x, tau.y, tau.z];
@@ -148,27 +151,13 @@ impl RotorSet {
     /// of `sqrt` at 0).
     pub fn allocate<T: Scalar>(&self, u1: T, tau: &Vector3<T>) -> Allocation<T> {
         let n = self.len();
-        let f_max = self.f_max();
         let force_unclamped = self.forces_for_wrench(&[u1, tau.x, tau.y, tau.z]);
-        let mut force = [T::zero(); MAX_ROTORS];
+        let (force, saturated) = self.clamp_forces(&force_unclamped);
         let mut speed = [T::zero(); MAX_ROTORS];
-        let mut saturated = [false; MAX_ROTORS];
-        for i in 0..n {
-            let f = force_unclamped[i];
-            let (fc, sat) = if f.val() <= 0.0 {
-                (T::zero(), f.val() < 0.0)
-            } else if f.val() >= f_max {
-                (T::c(f_max), f.val() > f_max)
-            } else {
-                (f, false)
-            };
-            force[i] = fc;
-            saturated[i] = sat;
-            speed[i] = if fc.val() > 0.0 {
-                (fc / self.k_t()).sqrt()
-            } else {
-                T::zero()
-            };
+        for (w, &f) in speed.iter_mut().zip(&force).take(n) {
+            if f.val() > 0.0 {
+                *w = (f / self.k_t()).sqrt();
+            }
         }
         let (body_force, body_torque) = self.wrench_of_forces(&force[..n]);
         Allocation {
@@ -180,6 +169,29 @@ impl RotorSet {
             body_force,
             body_torque,
         }
+    }
+
+    /// The clamp `0 ≤ F_i ≤ k_T w_max²` of rotor forces `f[..n]` (SPEC §4.7), and which
+    /// rotors are beyond a limit. For dual numbers the comparisons use the real parts and a
+    /// clamped force is a constant.
+    #[inline(always)]
+    fn clamp_forces<T: Scalar>(
+        &self,
+        f: &[T; MAX_ROTORS],
+    ) -> ([T; MAX_ROTORS], [bool; MAX_ROTORS]) {
+        let f_max = self.f_max();
+        let mut force = [T::zero(); MAX_ROTORS];
+        let mut saturated = [false; MAX_ROTORS];
+        for ((fc, sat), &f) in force.iter_mut().zip(&mut saturated).zip(f).take(self.len()) {
+            (*fc, *sat) = if f.val() <= 0.0 {
+                (T::zero(), f.val() < 0.0)
+            } else if f.val() >= f_max {
+                (T::c(f_max), f.val() > f_max)
+            } else {
+                (f, false)
+            };
+        }
+        (force, saturated)
     }
 }
 
