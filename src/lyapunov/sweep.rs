@@ -153,7 +153,11 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   | Jacobian-free, state 2e-5, tangent 2e-3 | 8 cells, \|λ1\| ≤ 0.060 | 1e-5, 104, 0.028 |
 ///
 ///   (The other Jacobian-free rows were measured before the scheme's floor on the tangent
-///   step, which changes only tumbling cells.) The cells that differ by more than 1e-3 sit
+///   step, which changes only tumbling cells. After the joint reference's sine moved to the
+///   project's `sin_cos`, one unit in the last place from the C library's, the default row
+///   reads 5 cells, \|λ1\| ≤ 0.018 | 7e-6, 67, 0.068. That change alone flips 4 cells and
+///   moves 59 stable ones by more than 1e-3, up to 0.05 (`docs/lyapunov.md`, "What is
+///   left"), so the last two columns sit at the map's round-off floor.) The cells that differ by more than 1e-3 sit
 ///   at the edge of saturation, whose slow
 ///   transients are sensitive to the trajectory; the sign changes are all where a 20-s
 ///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
