@@ -96,6 +96,10 @@ pub struct LyapunovArgs {
     /// Skip the PNG figures.
     #[arg(long)]
     no_plots: bool,
+    /// Integrate on after the vehicle loses control (tilt beyond 1.45 rad or 100 m from
+    /// its position reference) instead of ending the run and its averages there.
+    #[arg(long)]
+    through_lost_control: bool,
 }
 
 /// `--scheme` values.
@@ -162,6 +166,9 @@ fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
     if a.no_clv {
         o.clv = false;
     }
+    if a.through_lost_control {
+        o.stop_at_envelope = false;
+    }
     Ok(o)
 }
 
@@ -210,7 +217,15 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
         s.sum, s.kaplan_yorke_dimension
     );
     println!("  wrote {} files to {}", files.len(), dir.display());
-    Ok(())
+    match &s.lost_control {
+        // A run that left the envelope is a diverged simulation (exit code 1), its
+        // finite-time spectrum written.
+        Some(l) => Err(Error::Diverged(format!(
+            "{name}: the vehicle lost control at t = {:.6} s ({}); the exponents above average up to then (--through-lost-control integrates on)",
+            l.t, l.reason
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Flags of `muav linearize`.

@@ -3,7 +3,7 @@
 use super::progress::bar;
 use clap::{Args, Subcommand};
 use muav::error::{Error, Result};
-use muav::lyapunov::sweep::{Axis, Sweep, csv_columns, merge_shards};
+use muav::lyapunov::sweep::{Axis, LOST_CONTROL_COLUMN, Row, Sweep, csv_columns, merge_shards};
 use muav::output::{Heatmap, TimeSeriesWriter, plot_heatmap};
 use std::path::{Path, PathBuf};
 
@@ -53,6 +53,10 @@ pub struct SweepArgs {
     /// How the tangent vectors are integrated (default: the cell's, jacobian-free).
     #[arg(long, value_enum)]
     scheme: Option<super::lyapunov::SchemeArg>,
+    /// Integrate each cell on after the vehicle loses control (tilt beyond 1.45 rad or
+    /// 100 m from its position reference) instead of ending it there.
+    #[arg(long)]
+    through_lost_control: bool,
     /// Compute shard i of N (`i/N`, 0-based) for a cluster job array; merge with `muav sweep merge`.
     #[arg(long)]
     shard: Option<String>,
@@ -109,14 +113,22 @@ fn parse_shard(s: &Option<String>) -> Result<(usize, usize)> {
     }
 }
 
-fn heatmap(
-    dir: &Path,
-    xname: &str,
-    yname: &str,
+/// The grid of a map: axis values, the maximal exponent per cell (NaN: none) and the cells
+/// where the vehicle lost control, row-major with y the slow index.
+struct Grid {
     xs: Vec<f64>,
     ys: Vec<f64>,
     values: Vec<f64>,
-) -> Result<PathBuf> {
+    lost: Vec<bool>,
+}
+
+fn heatmap(dir: &Path, xname: &str, yname: &str, grid: Grid) -> Result<PathBuf> {
+    let Grid {
+        xs,
+        ys,
+        values,
+        lost,
+    } = grid;
     let h = Heatmap {
         title: format!("maximal Lyapunov exponent over {xname} × {yname}"),
         x_label: muav::lyapunov::sweep::parameter_label(xname),
@@ -126,13 +138,16 @@ fn heatmap(
         y: ys,
         values,
         contour_zero: true,
+        marked: lost,
+        mark_label: "lost control".into(),
     };
     let p = dir.join("heatmap.png");
     plot_heatmap(&p, &h, (1200, 1000))?;
     Ok(p)
 }
 
-fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+/// The header and rows of a CSV of numbers (an empty field is `None`).
+fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Row>)> {
     let mut r = csv::Reader::from_path(path)
         .map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
     let header: Vec<String> = r
@@ -145,13 +160,13 @@ fn read_rows(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     for (k, rec) in r.records().enumerate() {
         let rec =
             rec.map_err(|e| Error::Input(format!("{}: row {}: {e}", path.display(), k + 1)))?;
-        let row: std::result::Result<Vec<f64>, _> = rec
+        let row: std::result::Result<Row, _> = rec
             .iter()
             .map(|v| {
                 if v.is_empty() {
-                    Ok(f64::NAN)
+                    Ok(None)
                 } else {
-                    v.parse::<f64>()
+                    v.parse::<f64>().map(Some)
                 }
             })
             .collect();
@@ -192,6 +207,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         options.tangent_rtol = Some(v);
         options.tangent_atol = Some(v);
     }
+    options.stop_at_envelope = !a.through_lost_control;
     let sweep = Sweep {
         base,
         x: x.clone(),
@@ -209,38 +225,39 @@ pub fn run(a: SweepArgs) -> Result<()> {
         dir.join(format!("sweep_shard_{shard}_of_{shards}.csv"))
     };
     let mut w = TimeSeriesWriter::create(&file, &csv_columns(&x.name, &y.name, a.k))?;
-    let mut failed = 0;
     for c in &cells {
-        if c.exponents.is_empty() {
-            failed += 1;
-            continue;
-        }
-        let mut row = vec![c.i as f64, c.j as f64, c.x, c.y];
-        row.extend(&c.exponents);
-        w.push(&row)?;
+        w.push_optional(&c.csv_row(a.k))?;
     }
     w.finish()?;
+    let failed = cells.iter().filter(|c| c.exponents.is_empty()).count();
+    let lost = cells.iter().filter(|c| c.lost_control.is_some()).count();
     let meta = serde_json::json!({
         "x": {"name": x.name, "min": x.min, "max": x.max, "count": x.count},
         "y": {"name": y.name, "min": y.min, "max": y.max, "count": y.count},
         "shard": shard, "shards": shards, "t_end": a.t_end, "k": a.k,
+        "stop_at_lost_control": sweep.options.stop_at_envelope,
     });
     muav::output::write_json(file.with_extension("json"), &meta)?;
     println!(
-        "{} cells ({failed} diverged and left out) → {}",
+        "{} cells ({lost} lost control, {failed} failed without exponents) → {}",
         cells.len(),
         file.display()
     );
     if shards == 1 {
-        let mut values = vec![f64::NAN; x.count * y.count];
+        let mut grid = Grid {
+            xs: (0..x.count).map(|i| x.value(i)).collect(),
+            ys: (0..y.count).map(|j| y.value(j)).collect(),
+            values: vec![f64::NAN; x.count * y.count],
+            lost: vec![false; x.count * y.count],
+        };
         for c in &cells {
+            let k = c.j * x.count + c.i;
             if let Some(l) = c.exponents.first() {
-                values[c.j * x.count + c.i] = *l;
+                grid.values[k] = *l;
             }
+            grid.lost[k] = c.lost_control.is_some();
         }
-        let xs = (0..x.count).map(|i| x.value(i)).collect();
-        let ys = (0..y.count).map(|j| y.value(j)).collect();
-        let p = heatmap(&dir, &x.name, &y.name, xs, ys, values)?;
+        let p = heatmap(&dir, &x.name, &y.name, grid)?;
         println!("heatmap → {}", p.display());
     }
     Ok(())
@@ -266,6 +283,12 @@ fn merge(files: &[PathBuf], out: &Option<PathBuf>) -> Result<()> {
         rows.extend(r);
     }
     let header = header.unwrap_or_default();
+    if header.len() < 5 {
+        return Err(Error::input(
+            "merge",
+            "a sweep CSV has the columns i, j, the two parameters and lambda1 at least",
+        ));
+    }
     // the grid size comes from the shards' metadata (written beside each CSV)
     let mut dims: Option<(usize, usize)> = None;
     for f in files {
@@ -293,13 +316,31 @@ fn merge(files: &[PathBuf], out: &Option<PathBuf>) -> Result<()> {
     let dir = out_dir(out)?;
     let mut w = TimeSeriesWriter::create(dir.join("sweep.csv"), &header)?;
     for r in &grid {
-        w.push(r)?;
+        w.push_optional(r)?;
     }
     w.finish()?;
-    let xs: Vec<f64> = (0..nx).map(|i| grid[i][2]).collect();
-    let ys: Vec<f64> = (0..ny).map(|j| grid[j * nx][3]).collect();
-    let values = grid.iter().map(|r| r[4]).collect();
-    let p = heatmap(&dir, &header[2], &header[3], xs, ys, values)?;
+    let value = |r: &[Option<f64>], c: usize| r.get(c).copied().flatten();
+    let coordinate = |r: &[Option<f64>], c: usize| {
+        value(r, c).ok_or_else(|| Error::input("shard", format!("a cell has no {}", header[c])))
+    };
+    let lost_column = header.iter().position(|h| h == LOST_CONTROL_COLUMN);
+    let map = Grid {
+        xs: (0..nx)
+            .map(|i| coordinate(&grid[i], 2))
+            .collect::<Result<_>>()?,
+        ys: (0..ny)
+            .map(|j| coordinate(&grid[j * nx], 3))
+            .collect::<Result<_>>()?,
+        values: grid
+            .iter()
+            .map(|r| value(r, 4).unwrap_or(f64::NAN))
+            .collect(),
+        lost: grid
+            .iter()
+            .map(|r| lost_column.is_some_and(|c| value(r, c).is_some()))
+            .collect(),
+    };
+    let p = heatmap(&dir, &header[2], &header[3], map)?;
     println!(
         "merged {} cells ({nx} × {ny}) → {} and {}",
         grid.len(),

@@ -8,12 +8,14 @@
 //! lag on, the rotor speeds: 23 states for the default model.
 
 mod config;
+mod envelope;
 mod layout;
 mod point_force;
 mod rhs;
 mod signals;
 
 pub use config::{ClosedLoop, ControllerOptions, ImpedanceMode, JointReferenceMode, References};
+pub use envelope::{Envelope, MAX_POSITION_ERROR, MAX_TILT};
 pub use layout::StateLayout;
 pub use rhs::ClosedLoopWorkspace;
 pub use signals::Signals;

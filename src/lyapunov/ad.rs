@@ -310,6 +310,9 @@ impl<S: GenericRhs> DynamicalSystem for AdSystem<S> {
     fn state_names(&self) -> Vec<String> {
         self.system.state_names()
     }
+    fn envelope(&self) -> Option<super::system::EnvelopeTest> {
+        self.system.envelope()
+    }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
         self.system.eval(t, x, dx, &mut self.ws_value)
     }

@@ -213,7 +213,6 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         total,
         transient,
     };
-    let avg_steps = total - transient;
 
     let dim = augmented_dim(n, k);
     let mut z = vec![0.0; dim];
@@ -231,7 +230,12 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     } else {
         None
     };
-    let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, progress);
+    let envelope = if options.stop_at_envelope {
+        system.envelope()
+    } else {
+        None
+    };
+    let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, envelope, progress);
 
     tracker.report(0.0);
     let (stats, jacobian_evals, direct) = match options.tangent_scheme {
@@ -250,7 +254,19 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     };
     tracker.report(1.0);
 
-    let averaging_time = options.t_end - schedule.time(transient);
+    // A run cut short where the state left the envelope ends at its own last QR point.
+    let lost_control = tracker.lost_control.take();
+    let schedule = tracker.schedule;
+    if let Some(l) = &lost_control
+        && schedule.total <= transient
+    {
+        return Err(Error::Diverged(format!(
+            "Lyapunov: the state left the envelope at t = {} ({}), within the transient of {} s: no exponents",
+            l.t, l.reason, options.transient
+        )));
+    }
+    let avg_steps = schedule.total - transient;
+    let averaging_time = schedule.t_end - schedule.time(transient);
     let raw: Vec<f64> = tracker
         .log_sums
         .iter()
@@ -295,6 +311,7 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         steps_rejected: stats.rejected,
         rhs_evals: stats.rhs_evals,
         jacobian_evals,
+        lost_control,
     })
 }
 
@@ -483,6 +500,9 @@ impl<S: DynamicalSystem + ?Sized> DynamicalSystem for FdJacobian<'_, S> {
     fn state_names(&self) -> Vec<String> {
         self.system.state_names()
     }
+    fn envelope(&self) -> Option<super::system::EnvelopeTest> {
+        self.system.envelope()
+    }
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> std::result::Result<(), String> {
         self.system.rhs(t, x, dx)
     }
@@ -513,6 +533,9 @@ fn run_legs<M: Method>(
                 .map_err(|e| integration_error(e, n))?;
             if let Some(e) = tracker.error.take() {
                 return Err(e);
+            }
+            if tracker.lost_control.is_some() {
+                return Ok(solver.stats());
             }
             t = outcome.t;
             solver.set_initial_step(Some(solver.last_step_size()));

@@ -48,7 +48,8 @@
 //! singularity (pitch ±90°), `J` grows without bound and the controller would otherwise
 //! shrink the step until a stage lands on the singularity itself (16 of the default map's
 //! cells failed so before this floor, none after it; their exponents are artefacts of the
-//! singular coordinates anyway). A stage whose interpolated state fails to evaluate is
+//! singular coordinates anyway). By default such runs end earlier, where the vehicle
+//! loses control ([`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)). A stage whose interpolated state fails to evaluate is
 //! retried with a shorter step.
 //!
 //! **QR points.** Tangent steps end where the controller puts them, except that none passes
@@ -196,17 +197,29 @@ impl<S: DynamicalSystem + ?Sized> TangentObserver for Stepper<'_, '_, '_, S> {
     fn reached(&self) -> usize {
         self.at
     }
+    fn last(&self) -> usize {
+        self.tracker.schedule.total
+    }
 }
 
 impl<S: DynamicalSystem + ?Sized> Observer for Stepper<'_, '_, '_, S> {
     fn step(&mut self, view: &StepView) -> Control {
         self.window.push(view);
+        let ends = self.tracker.check_envelope(view.t_new, view.y_new);
+        if ends {
+            // The run now ends at this step's end: the last stop is there.
+            self.stop = self.stop.min(self.tracker.schedule.total);
+        }
         if let Err(e) = self.advance() {
             self.error = Some(e);
             return Control::Stop;
         }
         self.window.drop_before(self.t);
-        Control::Continue
+        if ends {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
     }
 }
 

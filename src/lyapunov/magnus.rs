@@ -175,18 +175,26 @@ impl<S: DynamicalSystem + ?Sized> TangentObserver for TangentStepper<'_, '_, '_,
     fn reached(&self) -> usize {
         self.at
     }
+    fn last(&self) -> usize {
+        self.tracker.schedule.total
+    }
 }
 
 impl<S: DynamicalSystem + ?Sized> Observer for TangentStepper<'_, '_, '_, S> {
     fn step(&mut self, view: &StepView) -> Control {
         self.window.push(view);
+        let ends = self.tracker.check_envelope(view.t_new, view.y_new);
         if let Err(e) = self.advance() {
             self.error = Some(e);
             return Control::Stop;
         }
         // Drop the state steps that end before the current tangent point.
         self.window.drop_before(self.tracker.schedule.time(self.at));
-        Control::Continue
+        if ends {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
     }
 }
 

@@ -59,8 +59,9 @@ pub use options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};
 pub use reference::{LinearSystem, Lorenz, Rossler};
 pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
 pub use spectrum::{
-    Attribution, AttributionMethod, History, Spectrum, StateWeight, kaplan_yorke_dimension,
+    Attribution, AttributionMethod, History, LostControl, Spectrum, StateWeight,
+    kaplan_yorke_dimension,
 };
-pub use system::{DynamicalSystem, GenericRhs};
+pub use system::{DynamicalSystem, EnvelopeTest, GenericRhs};
 pub use target::Target;
 pub use vehicle::{Linearization, OpenLoopPlant, PlantWorkspace, closed_loop_system, linearize};

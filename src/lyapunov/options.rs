@@ -122,6 +122,14 @@ pub struct LyapunovOptions {
     /// Largest number of integrator steps between two renormalisations of the tangent
     /// vectors (default 1 000 000).
     pub max_steps: usize,
+    /// End the run where the state leaves the system's envelope, if it has one
+    /// ([`DynamicalSystem::envelope`](super::DynamicalSystem::envelope); default `true`).
+    /// For the vehicle that is where it loses control (tilt beyond 1.45 rad or 100 m
+    /// from its position reference, the simulator's divergence test,
+    /// [`Envelope`](crate::closed_loop::Envelope)); the exponents are then averaged up to
+    /// that time and the spectrum says so ([`Spectrum::lost_control`](super::Spectrum::lost_control)).
+    /// `false` integrates on, through the tumbling, to `t_end`.
+    pub stop_at_envelope: bool,
 }
 
 impl Default for LyapunovOptions {
@@ -145,6 +153,7 @@ impl Default for LyapunovOptions {
             clv_convergence_steps: 1000,
             history_max: 10_000,
             max_steps: 1_000_000,
+            stop_at_envelope: true,
         }
     }
 }

@@ -136,6 +136,7 @@ pub fn write_spectrum(
         y: (1..=k).map(|c| c as f64).collect(),
         values,
         contour_zero: false,
+        ..Heatmap::default()
     };
     let path = dir.join("attribution.png");
     plot_heatmap(&path, &heat, (1400, 900))?;

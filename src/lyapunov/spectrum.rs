@@ -44,6 +44,21 @@ pub struct Spectrum {
     /// passes, or right-hand sides for central differences); 0 for the augmented scheme,
     /// whose Jacobians are part of `rhs_evals`.
     pub jacobian_evals: usize,
+    /// Where the run ended early because the state left the system's envelope (the
+    /// vehicle lost control; [`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)):
+    /// the exponents are then finite-time exponents up to that time. `None` (JSON `null`)
+    /// for a run to `t_end`.
+    pub lost_control: Option<LostControl>,
+}
+
+/// The end of a run whose state left the system's envelope.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LostControl {
+    /// Time of the first accepted step end outside the envelope (s); the run and the
+    /// averaging window end there.
+    pub t: f64,
+    /// What the envelope test reported (e.g. "tilt beyond 1.45 rad").
+    pub reason: String,
 }
 
 /// Running exponent estimates: `exponents[j][i]` is the estimate of exponent `i` (descending

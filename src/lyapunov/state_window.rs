@@ -14,12 +14,15 @@ pub(super) trait TangentObserver: Observer {
     fn take_error(&mut self) -> Option<Error>;
     /// The QR point the tangent vectors have reached.
     fn reached(&self) -> usize;
+    /// The last QR point of the run (earlier than the schedule's if the state left the
+    /// envelope, [`Tracker::check_envelope`](super::tracker::Tracker::check_envelope)).
+    fn last(&self) -> usize;
 }
 
-/// Integrates the state `x` (in place) with `solver` over the whole `schedule` in one go,
-/// `tangent` observing every accepted step; fails with the tangent's error, the
-/// integrator's, or if the tangent vectors stopped short of the last QR point (`scheme`
-/// names the scheme in that message).
+/// Integrates the state `x` (in place) with `solver` over the whole `schedule` in one go
+/// (or until the tangent observer stops it at the envelope), `tangent` observing every
+/// accepted step; fails with the tangent's error, the integrator's, or if the tangent
+/// vectors stopped short of the last QR point (`scheme` names the scheme in that message).
 pub(super) fn integrate_state<M: Method>(
     solver: &mut Solver<M>,
     rhs: &mut impl Rhs,
@@ -34,11 +37,11 @@ pub(super) fn integrate_state<M: Method>(
         return Err(e);
     }
     outcome.map_err(|e| super::engine::integration_error(e, n))?;
-    if tangent.reached() < schedule.total {
+    if tangent.reached() < tangent.last() {
         return Err(Error::Diverged(format!(
             "Lyapunov ({scheme}): the tangent vectors stopped at QR point {} of {}",
             tangent.reached(),
-            schedule.total
+            tangent.last()
         )));
     }
     Ok(())

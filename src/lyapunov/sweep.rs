@@ -163,6 +163,12 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
 ///   cannot be reproduced at any tolerance over 20 s; they agree in sign and size only.
 ///   The state at 1e-5 costs 17 % more state evaluations than at 2e-5.
+/// * **Loss of control** ([`LyapunovOptions::stop_at_envelope`], on). A run in which the
+///   vehicle leaves the simulator's flight envelope ends there ([`Cell::lost_control`]).
+///   The study above integrated on through the tumbling, as the sweep then did; the runs
+///   that keep control are bitwise the same either way. On the default map 131 cells lose
+///   control (all of them cells with λ1 > 0 both ways), after a median 2.1 s, which saves
+///   about a fifth of the map's work.
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,
@@ -258,6 +264,26 @@ pub struct Cell {
     pub y: f64,
     /// The exponents (descending); empty when the run failed.
     pub exponents: Vec<f64>,
+    /// When the vehicle lost control (left the simulator's flight envelope,
+    /// [`Envelope`](crate::closed_loop::Envelope)): the time (s). The run ended there and the
+    /// exponents are finite-time exponents up to it. `None` when it kept control to the end.
+    pub lost_control: Option<f64>,
+}
+
+impl Cell {
+    /// The cell's CSV row under [`csv_columns`] with `k` exponents: `i, j, x, y, λ1…λk,
+    /// lost_control_s`; a failed run has no exponents, a run that kept control no time.
+    pub fn csv_row(&self, k: usize) -> Row {
+        let mut row = vec![
+            Some(self.i as f64),
+            Some(self.j as f64),
+            Some(self.x),
+            Some(self.y),
+        ];
+        row.extend((0..k).map(|m| self.exponents.get(m).copied()));
+        row.push(self.lost_control);
+        row
+    }
 }
 
 impl Sweep {
@@ -274,8 +300,11 @@ impl Sweep {
         v
     }
 
-    /// Computes one cell: the spectrum of the closed loop with both parameters set. A run
-    /// that fails (diverges) gives no exponents rather than stopping the sweep.
+    /// Computes one cell: the spectrum of the closed loop with both parameters set. A run in
+    /// which the vehicle loses control ends there (with
+    /// [`LyapunovOptions::stop_at_envelope`], the default) and says when; a run that fails
+    /// (or loses control within the transient) gives no exponents rather than stopping the
+    /// sweep.
     pub fn cell(&self, i: usize, j: usize) -> Result<Cell> {
         let (xv, yv) = (self.x.value(i), self.y.value(j));
         let mut sc = self.base.clone();
@@ -284,10 +313,10 @@ impl Sweep {
         let sys = sc.closed_loop(None)?;
         let x0 = sys.initial_state(&sc.initial_plant_state());
         let mut ad = AdSystem::new(sys);
-        let exponents = match lyapunov_spectrum(&mut ad, &x0, &self.options) {
-            Ok(s) => s.exponents,
+        let (exponents, lost_control) = match lyapunov_spectrum(&mut ad, &x0, &self.options) {
+            Ok(s) => (s.exponents, s.lost_control.map(|l| l.t)),
             Err(Error::Input(m)) => return Err(Error::Input(m)),
-            Err(_) => Vec::new(),
+            Err(_) => (Vec::new(), None),
         };
         Ok(Cell {
             i,
@@ -295,6 +324,7 @@ impl Sweep {
             x: xv,
             y: yv,
             exponents,
+            lost_control,
         })
     }
 
@@ -333,7 +363,14 @@ impl Sweep {
     }
 }
 
-/// Column names of a sweep CSV with `k` exponents.
+/// One row of a sweep table, a value per column (`None`: an empty field).
+pub type Row = Vec<Option<f64>>;
+
+/// Name of the CSV column of the time at which the vehicle lost control.
+pub const LOST_CONTROL_COLUMN: &str = "lost_control_s";
+
+/// Column names of a sweep CSV with `k` exponents: `i, j, x, y, lambda1…lambdak,
+/// lost_control_s` (see [`Cell::csv_row`]).
 pub fn csv_columns(x: &str, y: &str, k: usize) -> Vec<String> {
     let mut c = vec![
         "i".to_string(),
@@ -342,22 +379,26 @@ pub fn csv_columns(x: &str, y: &str, k: usize) -> Vec<String> {
         y.to_string(),
     ];
     c.extend((1..=k).map(|m| format!("lambda{m}")));
+    c.push(LOST_CONTROL_COLUMN.to_string());
     c
 }
 
-/// Merges shard tables (rows `i, j, x, y, λ…`, any order) into one complete grid of
-/// `nx × ny` cells; missing or duplicate cells are errors.
-pub fn merge_shards(rows: &[Vec<f64>], nx: usize, ny: usize) -> Result<Vec<Vec<f64>>> {
-    let mut grid: Vec<Option<Vec<f64>>> = vec![None; nx * ny];
+/// Merges shard tables (rows `i, j, x, y, …`, any order; empty fields `None`) into one
+/// complete grid of `nx × ny` cells; missing or duplicate cells are errors.
+pub fn merge_shards(rows: &[Row], nx: usize, ny: usize) -> Result<Vec<Row>> {
+    let mut grid: Vec<Option<Row>> = vec![None; nx * ny];
     for r in rows {
+        let (Some(&Some(ri)), Some(&Some(rj))) = (r.first(), r.get(1)) else {
+            return Err(Error::input("shard", "row without its cell indices i, j"));
+        };
         if r.len() < 4 {
             return Err(Error::input("shard", "row has fewer than 4 columns"));
         }
-        let (i, j) = (r[0] as usize, r[1] as usize);
-        if r[0] != i as f64 || r[1] != j as f64 || i >= nx || j >= ny {
+        let (i, j) = (ri as usize, rj as usize);
+        if ri != i as f64 || rj != j as f64 || i >= nx || j >= ny {
             return Err(Error::input(
                 "shard",
-                format!("cell ({}, {}) is outside the {nx}×{ny} grid", r[0], r[1]),
+                format!("cell ({ri}, {rj}) is outside the {nx}×{ny} grid"),
             ));
         }
         let slot = &mut grid[j * nx + i];

@@ -8,6 +8,12 @@
 
 use crate::scalar::Scalar;
 
+/// A test of whether the state at time `t` lies outside the region in which the system
+/// counts as under control (for the vehicle: its flight envelope,
+/// [`Envelope`](crate::closed_loop::Envelope)): `Some(reason)` outside, `None` inside. It
+/// holds its own copy of what it needs, so it can run while the system is being integrated.
+pub type EnvelopeTest = Box<dyn Fn(f64, &[f64]) -> Option<String>>;
+
 /// A system of ordinary differential equations `x' = f(t, x)` with its Jacobian.
 pub trait DynamicalSystem {
     /// Number of state variables `n`.
@@ -49,6 +55,11 @@ pub trait DynamicalSystem {
         _dy: &mut [f64],
     ) -> Result<(), String> {
         Err("this system has no direct tangent products".into())
+    }
+    /// The system's envelope test, if it has one (default: none, every state counts).
+    /// The engine ends a run whose state leaves it ([`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)).
+    fn envelope(&self) -> Option<EnvelopeTest> {
+        None
     }
 }
 
@@ -99,4 +110,8 @@ pub trait GenericRhs {
         dx: &mut [T],
         ws: &mut Self::Workspace<T>,
     ) -> Result<(), String>;
+    /// The system's envelope test, if it has one (see [`DynamicalSystem::envelope`]).
+    fn envelope(&self) -> Option<EnvelopeTest> {
+        None
+    }
 }

@@ -26,7 +26,8 @@
 
 use super::clv::ClvRecorder;
 use super::qr::{gram_schmidt, right_divide_upper};
-use super::spectrum::History;
+use super::spectrum::{History, LostControl};
+use super::system::EnvelopeTest;
 use crate::error::Error;
 use crate::ode::{Control, Observer, StepView};
 
@@ -94,19 +95,25 @@ pub(super) struct Tracker<'p> {
     stride: usize,
     pub clv: Option<ClvRecorder>,
     pub error: Option<Error>,
+    /// The system's envelope test, checked at every accepted state step end.
+    envelope: Option<EnvelopeTest>,
+    /// Where the state left the envelope (the schedule then ends there).
+    pub lost_control: Option<LostControl>,
     progress: &'p mut dyn FnMut(f64),
     progress_every: usize,
 }
 
 impl<'p> Tracker<'p> {
     /// A tracker for `n` states and `k` tangent vectors, keeping at most `history_max`
-    /// history points; `clv` is the covariant-vector recorder, if wanted.
+    /// history points; `clv` is the covariant-vector recorder, if wanted, and `envelope`
+    /// the test that ends the run early ([`check_envelope`](Self::check_envelope)).
     pub fn new(
         n: usize,
         k: usize,
         schedule: Schedule,
         history_max: usize,
         clv: Option<ClvRecorder>,
+        envelope: Option<EnvelopeTest>,
         progress: &'p mut dyn FnMut(f64),
     ) -> Self {
         let dim = super::variational::augmented_dim(n, k);
@@ -139,9 +146,31 @@ impl<'p> Tracker<'p> {
             stride,
             clv,
             error: None,
+            envelope,
+            lost_control: None,
             progress,
             progress_every: schedule.total.div_ceil(1000).max(1),
         }
+    }
+
+    /// Checks the state `x` at the accepted state step end `t` against the envelope; the
+    /// first time it lies outside, the schedule is cut to end at `t` (the QR point after
+    /// the last one before `t` moves to `t`, and becomes the last) and the covariant-vector
+    /// record, planned for the full run, is dropped. Returns whether the run ends at `t`.
+    pub(super) fn check_envelope(&mut self, t: f64, x: &[f64]) -> bool {
+        if self.lost_control.is_some() {
+            return true;
+        }
+        let Some(reason) = self.envelope.as_ref().and_then(|test| test(t, x)) else {
+            return false;
+        };
+        let s = &mut self.schedule;
+        let last = (((t - s.t0) / s.dt) * (1.0 - 1e-12)).ceil() as usize;
+        s.total = last.clamp(1, s.total);
+        s.t_end = t;
+        self.clv = None;
+        self.lost_control = Some(LostControl { t, reason });
+        true
     }
 
     /// Reports the fraction of the run done to the progress callback.
@@ -310,6 +339,8 @@ impl Observer for Tracker<'_> {
     }
 
     fn step(&mut self, step: &StepView) -> Control {
+        let n = self.n;
+        let ends = self.check_envelope(step.t_new, &step.y_new[..n]);
         while self.next <= self.schedule.total {
             let i = self.next;
             let t = self.schedule.time(i);
@@ -333,6 +364,9 @@ impl Observer for Tracker<'_> {
             }
             self.report_point(i);
             self.next += 1;
+        }
+        if ends {
+            return Control::Stop;
         }
         if self.t_processed != step.t_new {
             self.spread = self.spread_at(step.y_new);

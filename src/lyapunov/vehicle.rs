@@ -3,7 +3,7 @@
 //! driven by its own loop only), both differentiated exactly through [`AdSystem`].
 
 use super::{AdSystem, DynamicalSystem, GenericRhs};
-use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace};
+use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope};
 use crate::control::joint::joint_torque;
 use crate::control::{Pid, Signal};
 use crate::dynamics::{Workspace, state_derivative};
@@ -25,6 +25,12 @@ impl GenericRhs for ClosedLoop {
 
     fn state_names(&self) -> Vec<String> {
         ClosedLoop::state_names(self)
+    }
+
+    /// The flight envelope of the simulator ([`Envelope`]): tilt or position error too large.
+    fn envelope(&self) -> Option<super::system::EnvelopeTest> {
+        let envelope = Envelope::of(self);
+        Some(Box::new(move |t, x| envelope.violation(t, x)))
     }
 
     fn eval<T: Scalar>(

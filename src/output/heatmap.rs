@@ -36,6 +36,11 @@ pub struct Heatmap {
     pub values: Vec<f64>,
     /// Whether to draw the zero level (where the sign changes between neighbouring nodes).
     pub contour_zero: bool,
+    /// Cells marked with a black dot over their colour, same layout as `values` (empty:
+    /// none), e.g. the sweep cells where the vehicle lost control.
+    pub marked: Vec<bool>,
+    /// What a mark means, shown under the colour bar when some cell is marked.
+    pub mark_label: String,
 }
 
 /// Writes `heatmap` to `path` (`.png` or `.svg`), of `size` = (width, height) pixels,
@@ -105,16 +110,21 @@ impl Figure for Heatmap {
         check_grid(file, "x", &self.x)?;
         check_grid(file, "y", &self.y)?;
         let expected = self.x.len() * self.y.len();
-        if self.values.len() != expected {
-            return Err(Error::input(
+        let miscounted = |count: usize, what: &str| {
+            Error::input(
                 file,
                 format!(
-                    "heatmap: {} values for a {}×{} grid ({expected} expected)",
-                    self.values.len(),
+                    "heatmap: {count} {what} for a {}×{} grid ({expected} expected)",
                     self.x.len(),
                     self.y.len()
                 ),
-            ));
+            )
+        };
+        if self.values.len() != expected {
+            return Err(miscounted(self.values.len(), "values"));
+        }
+        if !self.marked.is_empty() && self.marked.len() != expected {
+            return Err(miscounted(self.marked.len(), "marks"));
         }
         Ok(())
     }
@@ -171,6 +181,16 @@ impl Heatmap {
                 scale.colour(v).filled(),
             )
         }))?;
+        if self.marked.contains(&true) {
+            let radius = (fonts.stroke + 1) as i32;
+            chart.draw_series(self.marked.iter().enumerate().filter(|(_, m)| **m).map(
+                |(k, _)| {
+                    let (i, j) = (k % nx, k / nx);
+                    let centre = (0.5 * (xe[i] + xe[i + 1]), 0.5 * (ye[j] + ye[j + 1]));
+                    Circle::new(centre, radius, BLACK.filled())
+                },
+            ))?;
+        }
         if self.contour_zero {
             let level = ShapeStyle {
                 color: BLACK.to_rgba(),
@@ -239,16 +259,30 @@ impl Heatmap {
             .label_style(FontSizes::font(fonts.tick))
             .axis_desc_style(FontSizes::font(fonts.axis))
             .draw()?;
+        let side = fonts.tick.round() as i32;
+        let mut top = h as i32 - fonts.x_label_area() as i32 + 8;
+        let left = bar_left;
         if self.values.iter().any(|v| !v.is_finite()) {
-            let side = fonts.tick.round() as i32;
-            let top = h as i32 - fonts.x_label_area() as i32 + 8;
-            let left = bar_left;
             area.draw(&Rectangle::new(
                 [(left, top), (left + side, top + side)],
                 MISSING.filled(),
             ))?;
             area.draw(&Text::new(
                 "no value",
+                (left + side + 6, top),
+                FontSizes::font(fonts.tick),
+            ))?;
+            top += side + 6;
+        }
+        if self.marked.contains(&true) {
+            let radius = (fonts.stroke + 1) as i32;
+            area.draw(&Circle::new(
+                (left + side / 2, top + side / 2),
+                radius,
+                BLACK.filled(),
+            ))?;
+            area.draw(&Text::new(
+                self.mark_label.as_str(),
                 (left + side + 6, top),
                 FontSizes::font(fonts.tick),
             ))?;

@@ -108,25 +108,38 @@ impl TimeSeriesWriter {
     /// ([`Error::Input`]), a non-finite value ([`Error::Diverged`], naming the column and the
     /// row's time; the row is not written and earlier rows are flushed), or a write failure.
     pub fn push(&mut self, row: &[f64]) -> Result<()> {
-        if row.len() != self.columns.len() {
+        self.write_row(row.len(), |k| Some(row[k]))
+    }
+
+    /// Appends one row in which some fields have no value (`None`, written as an empty
+    /// field: a sweep cell without exponents, a time that did not occur). Errors as
+    /// [`push`](Self::push).
+    pub fn push_optional(&mut self, row: &[Option<f64>]) -> Result<()> {
+        self.write_row(row.len(), |k| row[k])
+    }
+
+    /// Appends the row of `len` fields `field(k)` (`None`: empty).
+    fn write_row(&mut self, len: usize, field: impl Fn(usize) -> Option<f64>) -> Result<()> {
+        if len != self.columns.len() {
             return Err(Error::input(
                 &self.path.display().to_string(),
                 format!(
                     "row {} has {} values for {} columns",
                     self.rows + 1,
-                    row.len(),
+                    len,
                     self.columns.len()
                 ),
             ));
         }
-        if let Some(k) = row.iter().position(|v| !v.is_finite()) {
+        if let Some(k) = (0..len).position(|k| field(k).is_some_and(|v| !v.is_finite())) {
+            let first = field(0).map_or_else(String::new, |v| v.to_string());
             let refusal = Error::Diverged(format!(
                 "{}: column '{}' is {} at {} = {} (row {}); the row was not written",
                 self.path.display(),
                 self.columns[k],
-                row[k],
+                field(k).unwrap_or_default(),
                 self.columns[0],
-                row[0],
+                first,
                 self.rows + 1
             ));
             self.flush()?;
@@ -138,9 +151,11 @@ impl TimeSeriesWriter {
                 "the time series was already finished",
             ));
         };
-        for &v in row {
+        for k in 0..len {
             self.field.clear();
-            write_round_trip(&mut self.field, v);
+            if let Some(v) = field(k) {
+                write_round_trip(&mut self.field, v);
+            }
             writer
                 .write_field(self.field.as_bytes())
                 .map_err(|e| csv_error(&self.path, e))?;

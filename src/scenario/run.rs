@@ -3,7 +3,7 @@
 use super::Scenario;
 use super::metrics::Metrics;
 use super::summary::Summary;
-use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, ImpedanceMode};
+use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, ImpedanceMode};
 use crate::control::impedance::steady_contact_force;
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::error::{Error, Result};
@@ -123,11 +123,6 @@ fn describe_state(names: &[String], y: &[f64]) -> String {
         .join(" ")
 }
 
-/// Largest distance from the position reference, or |roll|/|pitch|, before a run counts as
-/// diverged.
-const DIVERGED_POSITION: f64 = 100.0;
-const DIVERGED_TILT: f64 = 1.45;
-
 /// Simulates the scenario (with coupling compensation overridden by `compensation` when
 /// given), streaming sampled rows into `sink` when given. A diverging run stops with an
 /// [`Error::Diverged`] naming the time and state; what the sink received stays written.
@@ -195,6 +190,7 @@ pub fn simulate(
     let mut diverged: Option<(f64, String, Vec<f64>)> = None;
     let has_joint = sys.model.n_joints() > 0;
     let refs = sys.references.position;
+    let envelope = Envelope::of(&sys);
     let nr = sys.rotors.len();
     let mut observer = |s: &StepView| -> Control {
         metrics.step(
@@ -204,18 +200,8 @@ pub fn simulate(
             has_joint,
             &refs,
         );
-        let y = s.y_new;
-        let e: f64 = (0..3)
-            .map(|k| (refs[k].eval(s.t_new)[0] - y[3 + k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        if e > DIVERGED_POSITION || y[0].abs() > DIVERGED_TILT || y[1].abs() > DIVERGED_TILT {
-            let why = if e > DIVERGED_POSITION {
-                format!("position error {e:.3e} m exceeds {DIVERGED_POSITION} m")
-            } else {
-                format!("tilt beyond {DIVERGED_TILT} rad")
-            };
-            diverged = Some((s.t_new, why, y.to_vec()));
+        if let Some(why) = envelope.violation(s.t_new, s.y_new) {
+            diverged = Some((s.t_new, why, s.y_new.to_vec()));
             return Control::Stop;
         }
         if let Some(sink) = sink.as_deref_mut() {

@@ -285,6 +285,59 @@ fn diverging_run_exits_1_with_time_and_state_and_keeps_the_csv() {
 }
 
 #[test]
+fn lyapunov_run_that_loses_control_exits_1_and_keeps_its_spectrum() {
+    let d = tmp("lost");
+    let f = d.join("tumble.toml");
+    // the arm swinging ±3 rad at 2.13 Hz flips the vehicle over at about 1.46 s
+    std::fs::write(
+        &f,
+        r#"name = "tumbling-arm"
+t_end = 3.0
+[initial]
+position = [1.0, 1.0, 1.0]
+[references]
+position = [1.0, 1.0, 1.0]
+[controller]
+coupling_compensation = false
+joint_reference = [{ kind = "sine", amplitude = 3.0, frequency = 2.126155 }]
+"#,
+    )
+    .unwrap();
+    let out = d.join("out");
+    let args = [
+        "lyapunov",
+        "--config",
+        f.to_str().unwrap(),
+        "--transient",
+        "0",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = muav(&args);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("lost control at t = 1.4") && e.contains("tilt"),
+        "{e}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("spectrum.json")).unwrap()).unwrap();
+    let t = s["lost_control"]["t"].as_f64().unwrap();
+    assert_eq!(s["averaging_time"].as_f64(), Some(t));
+    assert!(s["exponents"][0].as_f64().unwrap() > 0.0);
+    // integrating on through the tumbling: no loss, the whole 3 s
+    let mut through = args.to_vec();
+    through.push("--through-lost-control");
+    let o = muav(&through);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("spectrum.json")).unwrap()).unwrap();
+    assert!(s["lost_control"].is_null());
+    assert_eq!(s["averaging_time"].as_f64(), Some(3.0));
+}
+
+#[test]
 fn lyapunov_linearize_and_sweep_write_their_outputs() {
     let d = tmp("ly");
     let o = muav(&[
@@ -337,11 +390,12 @@ fn lyapunov_linearize_and_sweep_write_their_outputs() {
     assert_eq!(v["eigenvalues"].as_array().unwrap().len(), 23);
     // a sharded sweep merges to the same grid as the whole
     let whole = d.join("whole");
+    // (A = 3 rad at Ω = 13.36 rad/s flips the vehicle over at about 1.46 s)
     let args = [
         "--x",
-        "amplitude:0:1:2",
+        "amplitude:0:3:2",
         "--y",
-        "frequency:0.5:2:2",
+        "frequency:0.5:13.358974358974359:2",
         "--t-end",
         "2",
     ];
@@ -369,6 +423,15 @@ fn lyapunov_linearize_and_sweep_write_their_outputs() {
         std::fs::read_to_string(merged.join("sweep.csv")).unwrap()
     );
     assert!(merged.join("heatmap.png").exists());
+    // the cell that lost control says when; the others have no time
+    let table = std::fs::read_to_string(merged.join("sweep.csv")).unwrap();
+    let mut lines = table.lines();
+    assert!(lines.next().unwrap().ends_with(",lambda1,lost_control_s"));
+    let lost: Vec<&str> = lines.map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(lost.len(), 4);
+    assert!(lost[..3].iter().all(|t| t.is_empty()), "{lost:?}");
+    let t: f64 = lost[3].parse().unwrap();
+    assert!((1.4..1.5).contains(&t), "{t}");
     // a missing shard is an error naming the missing cell
     let o = muav(&[
         "sweep",

@@ -12,6 +12,7 @@ mod dynamics_physics;
 mod environment_wall;
 mod lyapunov_benchmark;
 mod lyapunov_engine;
+mod lyapunov_envelope;
 mod lyapunov_equations;
 mod lyapunov_hover;
 mod lyapunov_jacobian;

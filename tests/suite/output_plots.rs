@@ -606,6 +606,7 @@ fn sweep_heatmap() -> Heatmap {
         y,
         values,
         contour_zero: true,
+        ..Heatmap::default()
     }
 }
 
