@@ -168,7 +168,7 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   The study above integrated on through the tumbling, as the sweep then did; the runs
 ///   that keep control are bitwise the same either way. On the default map 131 cells lose
 ///   control (all of them cells with λ1 > 0 both ways), after a median 2.1 s, which saves
-///   about a fifth of the map's work.
+///   a fifth of the map's work (callgrind: 115.7 G → 93.3 G instructions).
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,

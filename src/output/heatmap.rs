@@ -37,7 +37,8 @@ pub struct Heatmap {
     /// Whether to draw the zero level (where the sign changes between neighbouring nodes).
     pub contour_zero: bool,
     /// Cells marked with a black dot over their colour, same layout as `values` (empty:
-    /// none), e.g. the sweep cells where the vehicle lost control.
+    /// none), e.g. the sweep cells where the vehicle lost control. The colour scale spans
+    /// the unmarked cells' values; marked cells beyond it take the colours of its ends.
     pub marked: Vec<bool>,
     /// What a mark means, shown under the colour bar when some cell is marked.
     pub mark_label: String,
@@ -139,7 +140,7 @@ impl Figure for Heatmap {
             root.margin(6, 0, 0, 0)
                 .titled(&self.title, FontSizes::font(fonts.title))?
         };
-        let scale = ColourScale::for_extent(extent(self.values.iter().copied()));
+        let scale = ColourScale::for_extent(self.scale_extent());
         let value_format = {
             let (lo, hi) = scale.range();
             TickFormat::for_range(lo, hi)
@@ -152,6 +153,18 @@ impl Figure for Heatmap {
 }
 
 impl Heatmap {
+    /// The range the colour scale spans: that of the unmarked cells' values if there are
+    /// any (marked cells beyond it take the colours of its ends), else of all values.
+    fn scale_extent(&self) -> Option<(f64, f64)> {
+        let unmarked = self
+            .values
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !self.marked.get(*k).copied().unwrap_or(false))
+            .map(|(_, v)| *v);
+        extent(unmarked).or_else(|| extent(self.values.iter().copied()))
+    }
+
     /// The grid of coloured cells, its axes and the zero level.
     fn draw_cells<DB: DrawingBackend>(
         &self,
@@ -317,6 +330,36 @@ mod tests {
         map.y[2] = 1.0;
         let e = map.validate("s.png", (400, 300)).unwrap_err().to_string();
         assert!(e.contains("increase"), "{e}");
+    }
+
+    #[test]
+    fn marked_cells_do_not_stretch_the_colour_scale() {
+        let x: Vec<f64> = (0..4).map(|i| i as f64).collect();
+        let y = x.clone();
+        let mut values: Vec<f64> = (0..16).map(|k| (k as f64 - 8.0) / 8.0).collect();
+        values[15] = 100.0;
+        let mut marked = vec![false; 16];
+        marked[15] = true;
+        let map = Heatmap {
+            x,
+            y,
+            values,
+            marked,
+            mark_label: "lost".into(),
+            ..Heatmap::default()
+        };
+        assert_eq!(map.scale_extent(), Some((-1.0, 0.75)));
+        // the most negative cell is the darkest blue of the scale over the unmarked cells
+        let rgb = render_heatmap_rgb(&map, (400, 300)).unwrap();
+        let blue = ColourScale::for_extent(Some((-1.0, 0.75))).colour(-1.0);
+        assert!(rgb.chunks_exact(3).any(|p| p == [blue.0, blue.1, blue.2]));
+        // a wrong number of marks is an error
+        let bad = Heatmap {
+            marked: vec![true; 3],
+            ..map
+        };
+        let e = bad.validate("m.png", (400, 300)).unwrap_err().to_string();
+        assert!(e.contains("3 marks"), "{e}");
     }
 
     #[test]

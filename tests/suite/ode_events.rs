@@ -345,14 +345,17 @@ fn sign_switched_spring(_t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), String
 /// The same bilinear spring with the stiffness chosen from the sign of x inside the
 /// right-hand side (no mode): steps straddling a switch are cut down by the error control
 /// and the Restart events re-evaluate f at each switch. Accuracy is limited by the kink
-/// inside the straddling steps, yet close to the tolerance, and better than without events
-/// (5.9e-9 against 4.1e-8 at tol 1e-10).
+/// inside the straddling steps, yet close to the tolerance. Whether events beat no events
+/// at one tolerance depends on where the steps happen to straddle the kinks (at 1e-10 a
+/// one-ulp change in the step-size factor swings the error with events tenfold), so the
+/// comparison is over four tolerances: better on the whole (geometric mean of the ratios;
+/// measured 3–10 times better from 1e-8 to 1e-11, e.g. 5.9e-9 against 4.1e-8 at 1e-10).
 #[test]
 fn bilinear_spring_switching_on_the_sign_of_x() {
     let periods = 4;
     let t_end = periods as f64 * 1.5 * PI - 0.1;
-    let run = |events: &mut [Event]| {
-        let mut solver = Dopri5::new(2, Options::with_tolerance(1e-10));
+    let run = |tol: f64, events: &mut [Event]| {
+        let mut solver = Dopri5::new(2, Options::with_tolerance(tol));
         let mut y = [0.0, 1.0];
         let out = solver
             .integrate(
@@ -369,16 +372,26 @@ fn bilinear_spring_switching_on_the_sign_of_x() {
             .max((y[1] - (0.2f64).cos()).abs());
         (err, out)
     };
-    let mut events = [Event::new(
-        |_t, y| y[0],
-        Direction::Either,
-        EventAction::Restart,
-    )];
-    let (err, out) = run(&mut events);
-    eprintln!("with events: error {err:e}, {:?}", out.stats);
-    assert_eq!(out.fired.len(), 2 * periods - 1);
-    assert!(err < 1e-8, "{err:e}");
-    let (err_plain, plain) = run(&mut []);
-    eprintln!("without events: error {err_plain:e}, {:?}", plain.stats);
-    assert!(err < err_plain && err_plain < 1e-7, "{err_plain:e}");
+    let mut log_ratio = 0.0;
+    let tolerances = [1e-8, 1e-9, 1e-10, 1e-11];
+    for tol in tolerances {
+        let mut events = [Event::new(
+            |_t, y| y[0],
+            Direction::Either,
+            EventAction::Restart,
+        )];
+        let (err, out) = run(tol, &mut events);
+        let (err_plain, plain) = run(tol, &mut []);
+        eprintln!(
+            "tol {tol:e}: error {err:e} with events ({} steps), {err_plain:e} without ({} steps)",
+            out.stats.accepted, plain.stats.accepted
+        );
+        assert_eq!(out.fired.len(), 2 * periods - 1);
+        assert!(err < 1e3 * tol && err_plain < 1e4 * tol, "tol {tol:e}");
+        log_ratio += (err / err_plain).ln();
+    }
+    assert!(
+        log_ratio < 0.0,
+        "events do not pay on the whole: {log_ratio}"
+    );
 }
