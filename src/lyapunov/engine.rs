@@ -144,6 +144,14 @@
 //! docs of [`cell_options`](super::sweep::cell_options)); it forms no Jacobian, so it has
 //! no trace and no Liouville check.
 //!
+//! **Envelope** ([`LyapunovOptions::stop_at_envelope`]). A system may say where it stops
+//! counting as under control ([`DynamicalSystem::envelope`]; the vehicle: the simulator's
+//! flight envelope, [`Envelope`](crate::closed_loop::Envelope)). Every scheme checks the
+//! state at each accepted state step end ([`Tracker::check_envelope`]); at the first one
+//! outside, the QR schedule is cut to end there, the tangent vectors are carried to that
+//! time and factored, and the run stops: the exponents are finite-time exponents over the
+//! shortened window, and [`Spectrum::lost_control`] says when and why.
+//!
 //! The inner loop allocates nothing: the augmented vector, the Jacobian and the QR buffers
 //! are allocated once per run, and the integrator's own buffers once in `Integrator::new`.
 //! The variational right-hand side calls `rhs_and_jacobian` once per stage.
