@@ -49,7 +49,9 @@
 //! shrink the step until a stage lands on the singularity itself (16 of the default map's
 //! cells failed so before this floor, none after it; their exponents are artefacts of the
 //! singular coordinates anyway). By default such runs end earlier, where the vehicle
-//! loses control ([`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)). A stage whose interpolated state fails to evaluate is
+//! loses control
+//! ([`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)).
+//! A stage whose interpolated state fails to evaluate is
 //! retried with a shorter step.
 //!
 //! **QR points.** Tangent steps end where the controller puts them, except that none passes
