@@ -103,6 +103,11 @@ fn cell_edges(grid: &[f64]) -> Vec<f64> {
     edges
 }
 
+/// Radius (pixels) of a cell's mark, in the map and in its legend.
+fn mark_radius(fonts: &FontSizes) -> i32 {
+    (fonts.stroke + 1) as i32
+}
+
 /// Slices of the colour bar.
 const BAR_STEPS: usize = 128;
 
@@ -195,12 +200,11 @@ impl Heatmap {
             )
         }))?;
         if self.marked.contains(&true) {
-            let radius = (fonts.stroke + 1) as i32;
             chart.draw_series(self.marked.iter().enumerate().filter(|(_, m)| **m).map(
                 |(k, _)| {
                     let (i, j) = (k % nx, k / nx);
                     let centre = (0.5 * (xe[i] + xe[i + 1]), 0.5 * (ye[j] + ye[j + 1]));
-                    Circle::new(centre, radius, BLACK.filled())
+                    Circle::new(centre, mark_radius(fonts), BLACK.filled())
                 },
             ))?;
         }
@@ -288,10 +292,9 @@ impl Heatmap {
             top += side + 6;
         }
         if self.marked.contains(&true) {
-            let radius = (fonts.stroke + 1) as i32;
             area.draw(&Circle::new(
                 (left + side / 2, top + side / 2),
-                radius,
+                mark_radius(fonts),
                 BLACK.filled(),
             ))?;
             area.draw(&Text::new(
