@@ -1,6 +1,6 @@
 //! The closed-loop system's description: plant, controller options, references.
 
-use super::StateLayout;
+use super::{EnvelopeLimits, StateLayout};
 use crate::control::{Gains, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
@@ -84,6 +84,9 @@ pub struct ClosedLoop {
     pub options: ControllerOptions,
     /// Reference signals.
     pub references: References,
+    /// Where the flight envelope ends (default [`EnvelopeLimits::default`]): the simulator
+    /// stops there, and a Lyapunov run counts the vehicle as having lost control.
+    pub envelope_limits: EnvelopeLimits,
     pub(crate) layout: StateLayout,
     pub(crate) tip_frame: usize,
     pub(crate) arm_length: f64,
@@ -169,6 +172,7 @@ impl ClosedLoop {
             gains,
             options,
             references,
+            envelope_limits: EnvelopeLimits::default(),
             layout,
             tip_frame,
             arm_length,

@@ -15,7 +15,9 @@ mod rhs;
 mod signals;
 
 pub use config::{ClosedLoop, ControllerOptions, ImpedanceMode, JointReferenceMode, References};
-pub use envelope::{Envelope, MAX_POSITION_ERROR, MAX_TILT};
+pub use envelope::{
+    DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,
+};
 pub use layout::StateLayout;
 pub use rhs::ClosedLoopWorkspace;
 pub use signals::Signals;

@@ -1,7 +1,9 @@
 //! The built-in scenarios of SPEC §6.
 
 use super::{InitialState, Scenario, SolverSettings};
-use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, References};
+use crate::closed_loop::{
+    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+};
 use crate::control::{Gains, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
@@ -70,6 +72,7 @@ fn hover(name: &str, joint: Signal) -> Scenario {
         solver: SolverSettings::default(),
         output_rate: 1000.0,
         compare_compensation: false,
+        envelope: EnvelopeLimits::default(),
     }
 }
 

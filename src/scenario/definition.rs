@@ -1,6 +1,6 @@
 //! The scenario description.
 
-use crate::closed_loop::{ClosedLoop, ControllerOptions, References};
+use crate::closed_loop::{ClosedLoop, ControllerOptions, Envelope, EnvelopeLimits, References};
 use crate::control::Gains;
 use crate::environment::Wall;
 use crate::error::{Error, Result};
@@ -68,6 +68,9 @@ pub struct Scenario {
     pub output_rate: f64,
     /// Run twice, without and with coupling compensation, and compare (paper Fig. 7).
     pub compare_compensation: bool,
+    /// Where the flight envelope ends: the simulator stops there (exit code 1), and a
+    /// Lyapunov run counts the vehicle as having lost control.
+    pub envelope: EnvelopeLimits,
 }
 
 impl Scenario {
@@ -123,7 +126,22 @@ impl Scenario {
             ));
         }
         self.model.validate()?;
+        self.envelope.validate()?;
         Ok(())
+    }
+
+    /// Fails if the initial state lies outside the flight envelope (a run would end at its
+    /// first step); `sys` is this scenario's closed loop.
+    fn check_initial_in_envelope(&self, sys: &ClosedLoop) -> Result<()> {
+        match Envelope::of(sys).violation(0.0, &self.initial_plant_state()) {
+            None => Ok(()),
+            Some(why) => Err(Error::input(
+                "initial",
+                format!(
+                    "the initial state lies outside the flight envelope ({why}); see [envelope]"
+                ),
+            )),
+        }
     }
 
     /// The closed-loop system of this scenario, with `compensation` overriding the option
@@ -133,14 +151,18 @@ impl Scenario {
         if let Some(c) = compensation {
             options.coupling_compensation = c;
         }
-        ClosedLoop::new(
+        let mut sys = ClosedLoop::new(
             self.model.clone(),
             self.rotors.clone(),
             self.wall,
             self.gains,
             options,
             self.references.clone(),
-        )
+        )?;
+        self.envelope.validate()?;
+        sys.envelope_limits = self.envelope;
+        self.check_initial_in_envelope(&sys)?;
+        Ok(sys)
     }
 
     /// The initial plant state of paper eq. (8) (at rest).

@@ -1,7 +1,7 @@
 //! Scenario files (TOML): every parameter of a run, the model included.
 //!
 //! A scenario file has the scenario's own keys (`name`, `t_end`, `output_rate`, `[solver]`,
-//! `[initial]`, `[references]`, `[controller]`, `[gains]`, `[wall]`) and the model either
+//! `[initial]`, `[references]`, `[controller]`, `[gains]`, `[wall]`, `[envelope]`) and the model either
 //! inline as a `[model]` table (a model file's content, `[model.base]`, `[[model.link]]`,
 //! `[model.rotors]`, …) or by reference, `model_file = "vehicle.toml"` (relative to the
 //! scenario file). Without either, the paper's model. `muav config default --scenario NAME`
@@ -13,7 +13,9 @@
 //! `{ kind = "sine", amplitude = 0.5, frequency = 0.5, phase = 0.0, offset = 0.0 }` (Hz).
 
 use super::{InitialState, Scenario, SolverSettings};
-use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, References};
+use crate::closed_loop::{
+    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+};
 use crate::control::{Gains, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
@@ -119,6 +121,16 @@ pub struct WallSpec {
     pub friction_velocity: Option<f64>,
 }
 
+/// `[envelope]`: where the flight envelope ends (defaults 1.45 rad, 100 m).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvelopeSpec {
+    /// Largest roll or pitch angle (rad).
+    pub max_tilt: Option<f64>,
+    /// Largest distance from the position reference (m).
+    pub max_position_error: Option<f64>,
+}
+
 /// A scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -145,6 +157,8 @@ pub struct ScenarioSpec {
     pub gains: Option<Gains>,
     /// The wall, if any.
     pub wall: Option<WallSpec>,
+    /// The flight envelope (default: [`EnvelopeLimits::default`]).
+    pub envelope: Option<EnvelopeSpec>,
     /// A model file, relative to the scenario file.
     pub model_file: Option<String>,
     /// The model inline.
@@ -284,6 +298,16 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
         },
         output_rate: spec.output_rate.unwrap_or(1000.0),
         compare_compensation: spec.compare_compensation.unwrap_or(false),
+        envelope: {
+            let d = EnvelopeLimits::default();
+            let e = spec.envelope.as_ref();
+            EnvelopeLimits {
+                max_tilt: e.and_then(|e| e.max_tilt).unwrap_or(d.max_tilt),
+                max_position_error: e
+                    .and_then(|e| e.max_position_error)
+                    .unwrap_or(d.max_position_error),
+            }
+        },
     };
     sc.validate().map_err(pre)?;
     sc.closed_loop(None).map_err(pre)?;
@@ -512,6 +536,12 @@ pub fn scenario_file(sc: &Scenario) -> String {
             s += "# [wall]   # absent: free flight. point = [..], normal = [..], stiffness = 100.0\n\n"
         }
     }
+    s += "[envelope]                 # the simulator stops (exit code 1) and a Lyapunov run counts control as lost beyond\n";
+    s += &format!(
+        "max_tilt = {}            # |roll| or |pitch| (rad), at most 1.5\nmax_position_error = {}   # distance from the position reference (m)\n\n",
+        num(sc.envelope.max_tilt),
+        num(sc.envelope.max_position_error)
+    );
     s += "# The model (a model file's content under [model]; or model_file = \"vehicle.toml\")\n";
     let model_text = if sc.model == Model::paper() {
         default_model_toml()

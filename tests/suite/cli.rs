@@ -129,6 +129,7 @@ fn scenario_file_round_trips_through_config_default() {
         assert_eq!(sc.references, b.references);
         assert_eq!(sc.initial, b.initial);
         assert_eq!(sc.wall, b.wall);
+        assert_eq!(sc.envelope, b.envelope);
         assert_eq!(
             (sc.t_end, sc.output_rate, sc.compare_compensation),
             (b.t_end, b.output_rate, b.compare_compensation)
@@ -231,6 +232,23 @@ fn bad_flags_values_and_files_are_one_line_with_exit_code_2() {
             "joint_reference",
         ),
         (good.replace("w_max = 1000.0", "w_max = 0.0"), "w_max"),
+        (
+            good.replace("max_tilt = 1.45", "max_tilt = 2.0"),
+            "envelope.max_tilt",
+        ),
+        (
+            good.replace("max_position_error = 100.0", "max_position_error = 0.0"),
+            "envelope.max_position_error",
+        ),
+        (
+            good.replace("max_tilt = 1.45", "max_tilt = 0.2")
+                .replace("attitude = [0.0, 0.0, 0.0]", "attitude = [0.3, 0.0, 0.0]"),
+            "outside the flight envelope",
+        ),
+        (
+            good.replace("[envelope]", "[envelope]\nmax_roll = 1.0"),
+            "max_roll",
+        ),
         ("t_end = [".to_string(), "1:"),
     ] {
         let f = d.join("bad.toml");

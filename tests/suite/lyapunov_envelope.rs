@@ -164,3 +164,67 @@ fn a_stable_cell_keeps_control() {
     assert!(cell.lost_control.is_none());
     assert!(cell.exponents[0] < 0.0);
 }
+
+#[test]
+fn a_tighter_envelope_moves_the_loss_of_control_earlier_in_both_tools() {
+    // The flipping cell above (A = 3 rad, Ω = 13.36 rad/s) with max_tilt 0.6 rad instead of
+    // 1.45: the same trajectory, so it leaves the smaller envelope first, and the simulator
+    // and the sweep cell still agree on the step end where it does.
+    let omega = 0.5 + 29.5 * 17.0 / 39.0;
+    let loss = |max_tilt: f64| {
+        let mut base = muav::scenario::builtin("lyapunov-sine").unwrap();
+        base.envelope.max_tilt = max_tilt;
+        let sweep = Sweep {
+            base: base.clone(),
+            x: Axis::parse("amplitude:3:3:1", "x").unwrap(),
+            y: Axis::parse(&format!("frequency:{omega}:{omega}:1"), "y").unwrap(),
+            options: cell_options(20.0, 0.0, 0.01, 1),
+        };
+        let lost = sweep
+            .cell(0, 0)
+            .unwrap()
+            .lost_control
+            .expect("loses control");
+        muav::lyapunov::sweep::apply_parameter(&mut base, "amplitude", 3.0).unwrap();
+        muav::lyapunov::sweep::apply_parameter(&mut base, "frequency", omega).unwrap();
+        base.solver.rtol = 2e-5;
+        base.solver.atol = 2e-5;
+        let e = muav::scenario::simulate(&base, None, None).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains(&format!("tilt beyond {max_tilt} rad")),
+            "{e}"
+        );
+        assert!((lost - diverged_at(&e)).abs() < 1e-6, "{lost} vs {e}");
+        lost
+    };
+    let (wide, tight) = (loss(1.45), loss(0.6));
+    println!("lost control at {wide} s (1.45 rad), {tight} s (0.6 rad)");
+    assert!(tight < wide, "{tight} vs {wide}");
+}
+
+#[test]
+fn a_scenario_file_sets_the_envelope() {
+    let sc = muav::scenario::builtin("lyapunov-sine").unwrap();
+    let text = muav::scenario::scenario_file(&sc)
+        .replace("max_tilt = 1.45", "max_tilt = 0.6")
+        .replace("max_position_error = 100.0", "max_position_error = 5.0");
+    let (loaded, _) =
+        muav::scenario::load_scenario(&text, std::path::Path::new("sine.toml")).unwrap();
+    assert_eq!(loaded.envelope.max_tilt, 0.6);
+    assert_eq!(loaded.envelope.max_position_error, 5.0);
+    assert_eq!(
+        loaded.closed_loop(None).unwrap().envelope_limits,
+        loaded.envelope
+    );
+    // without the table: the defaults
+    let start = text.find("[envelope]").unwrap();
+    let end = start + text[start..].find("\n\n").unwrap();
+    let without = format!("{}{}", &text[..start], &text[end..]);
+    let (loaded, _) =
+        muav::scenario::load_scenario(&without, std::path::Path::new("sine.toml")).unwrap();
+    assert_eq!(
+        loaded.envelope,
+        muav::closed_loop::EnvelopeLimits::default()
+    );
+}
