@@ -1,7 +1,8 @@
 //! Runs one of the `muav bench` whole-run workloads once, for profilers
 //! (`valgrind --tool=callgrind target/release/examples/profile_run lorenz`).
 //!
-//! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `sine` and
+//! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `lorenz-noclv` (the
+//! first without covariant vectors), `sine` and
 //! `sine-augmented` (the `lyapunov-sine` spectrum with the benchmark's settings, by the
 //! Magnus and the augmented scheme), `cell` and `cell-augmented` (one cell of the default
 //! stability map, A = 1.5 rad, Ω = 15 rad/s, with the sweep's settings, by its
@@ -18,6 +19,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         match which.as_str() {
             "lorenz" => {
                 let s = muav::lyapunov::lorenz_benchmark_run()?;
+                println!("{:?} evals {}", s.exponents, s.rhs_evals);
+            }
+            "lorenz-noclv" => {
+                let lorenz = muav::lyapunov::Lorenz::default();
+                let o = muav::lyapunov::LyapunovOptions {
+                    clv: false,
+                    ..muav::lyapunov::lorenz_benchmark_options()
+                };
+                let s = muav::lyapunov::lyapunov_spectrum(
+                    &mut muav::lyapunov::AdSystem::new(lorenz),
+                    &lorenz.initial_state(),
+                    &o,
+                )?;
                 println!("{:?} evals {}", s.exponents, s.rhs_evals);
             }
             "hold" => {

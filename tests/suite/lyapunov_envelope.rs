@@ -3,7 +3,7 @@
 //! is the simulator's divergence test.
 
 use muav::error::Error;
-use muav::lyapunov::sweep::{Axis, Sweep, cell_options};
+use muav::lyapunov::sweep::{self, Axis, Sweep, cell_options};
 use muav::lyapunov::*;
 use muav::scalar::Scalar;
 
@@ -110,31 +110,43 @@ fn diverged_at(e: &Error) -> f64 {
     rest.split(' ').next().unwrap().parse().unwrap()
 }
 
-#[test]
-fn a_sweep_cell_loses_control_where_the_simulator_diverges() {
-    // A = 3 rad, Ω = 13.36 rad/s (a cell of the default map): the arm's swing flips the
-    // vehicle over at about 1.46 s. The sweep cell's state integration (DOPRI5 at 2e-5) is
-    // the simulator's at the same tolerances, so both stop at the same step end.
-    let omega = 0.5 + 29.5 * 17.0 / 39.0;
-    let mut base = muav::scenario::builtin("lyapunov-sine").unwrap();
-    let sweep = |base: &muav::scenario::Scenario, stop: bool| Sweep {
+/// Ω of the default map's cell A = 3 rad, Ω = 13.36 rad/s, whose arm swing flips the
+/// vehicle over at about 1.46 s.
+const FLIP_OMEGA: f64 = 0.5 + 29.5 * 17.0 / 39.0;
+
+/// That cell of a map over `base`, ending where the vehicle loses control if `stop`.
+fn flipping_cell(base: &muav::scenario::Scenario, stop: bool) -> sweep::Cell {
+    let sweep = Sweep {
         base: base.clone(),
         x: Axis::parse("amplitude:3:3:1", "x").unwrap(),
-        y: Axis::parse(&format!("frequency:{omega}:{omega}:1"), "y").unwrap(),
+        y: Axis::parse(&format!("frequency:{FLIP_OMEGA}:{FLIP_OMEGA}:1"), "y").unwrap(),
         options: LyapunovOptions {
             stop_at_envelope: stop,
             ..cell_options(20.0, 0.0, 0.01, 1)
         },
     };
-    let cell = sweep(&base, true).cell(0, 0).unwrap();
-    let lost = cell.lost_control.expect("this cell loses control");
+    sweep.cell(0, 0).unwrap()
+}
 
-    muav::lyapunov::sweep::apply_parameter(&mut base, "amplitude", 3.0).unwrap();
-    muav::lyapunov::sweep::apply_parameter(&mut base, "frequency", omega).unwrap();
+/// The simulator's run of that cell at the sweep's state tolerance: its divergence.
+fn flipping_simulation(mut base: muav::scenario::Scenario) -> Error {
+    sweep::apply_parameter(&mut base, "amplitude", 3.0).unwrap();
+    sweep::apply_parameter(&mut base, "frequency", FLIP_OMEGA).unwrap();
     base.solver.rtol = 2e-5;
     base.solver.atol = 2e-5;
     let e = muav::scenario::simulate(&base, None, None).unwrap_err();
     assert!(matches!(e, Error::Diverged(_)), "{e}");
+    e
+}
+
+#[test]
+fn a_sweep_cell_loses_control_where_the_simulator_diverges() {
+    // The sweep cell's state integration (DOPRI5 at 2e-5) is the simulator's at the same
+    // tolerances, so both stop at the same step end.
+    let base = muav::scenario::builtin("lyapunov-sine").unwrap();
+    let cell = flipping_cell(&base, true);
+    let lost = cell.lost_control.expect("this cell loses control");
+    let e = flipping_simulation(base.clone());
     println!(
         "sweep cell lost control at {lost}, λ1 {:?}; simulator: {e}",
         cell.exponents
@@ -146,8 +158,7 @@ fn a_sweep_cell_loses_control_where_the_simulator_diverges() {
     assert_eq!(row.last().copied().flatten(), Some(lost));
 
     // integrating on: 20 s of tumbling, no loss reported
-    let base = muav::scenario::builtin("lyapunov-sine").unwrap();
-    let through = sweep(&base, false).cell(0, 0).unwrap();
+    let through = flipping_cell(&base, false);
     assert!(through.lost_control.is_none());
     assert_eq!(through.csv_row(1).last().copied(), Some(None));
 }
@@ -167,29 +178,16 @@ fn a_stable_cell_keeps_control() {
 
 #[test]
 fn a_tighter_envelope_moves_the_loss_of_control_earlier_in_both_tools() {
-    // The flipping cell above (A = 3 rad, Ω = 13.36 rad/s) with max_tilt 0.6 rad instead of
-    // 1.45: the same trajectory, so it leaves the smaller envelope first, and the simulator
-    // and the sweep cell still agree on the step end where it does.
-    let omega = 0.5 + 29.5 * 17.0 / 39.0;
+    // The flipping cell with max_tilt 0.6 rad instead of 1.45: the same trajectory, so it
+    // leaves the smaller envelope first, and the simulator and the sweep cell still agree
+    // on the step end where it does.
     let loss = |max_tilt: f64| {
         let mut base = muav::scenario::builtin("lyapunov-sine").unwrap();
         base.envelope.max_tilt = max_tilt;
-        let sweep = Sweep {
-            base: base.clone(),
-            x: Axis::parse("amplitude:3:3:1", "x").unwrap(),
-            y: Axis::parse(&format!("frequency:{omega}:{omega}:1"), "y").unwrap(),
-            options: cell_options(20.0, 0.0, 0.01, 1),
-        };
-        let lost = sweep
-            .cell(0, 0)
-            .unwrap()
+        let lost = flipping_cell(&base, true)
             .lost_control
             .expect("loses control");
-        muav::lyapunov::sweep::apply_parameter(&mut base, "amplitude", 3.0).unwrap();
-        muav::lyapunov::sweep::apply_parameter(&mut base, "frequency", omega).unwrap();
-        base.solver.rtol = 2e-5;
-        base.solver.atol = 2e-5;
-        let e = muav::scenario::simulate(&base, None, None).unwrap_err();
+        let e = flipping_simulation(base);
         assert!(
             e.to_string()
                 .contains(&format!("tilt beyond {max_tilt} rad")),
