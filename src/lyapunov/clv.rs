@@ -12,6 +12,8 @@
 //! Memory: `(window + convergence) k²` plus `window · n k` numbers (for `n = k = 23` and the
 //! defaults 2000 + 1000, about 21 MB).
 
+use super::qr::dot;
+
 /// Storage of `R_j` and `Q_j` over the end of the run and the backward pass over them.
 #[derive(Debug, Clone)]
 pub(super) struct ClvRecorder {
@@ -100,16 +102,20 @@ impl ClvRecorder {
             if j < self.first + self.samples {
                 let q = &self.q[(j - self.first) * n * k..(j - self.first + 1) * n * k];
                 for i in 0..k {
-                    v.fill(0.0);
-                    for l in 0..=i {
+                    // v = Σ_{l ≤ i} c_li q_l, the covariant vector in state coordinates
+                    let c0i = c[i];
+                    for (vc, qc) in v.iter_mut().zip(&q[..n]) {
+                        *vc = qc * c0i;
+                    }
+                    for l in 1..=i {
                         let cli = c[l * k + i];
                         for (vc, qc) in v.iter_mut().zip(&q[l * n..(l + 1) * n]) {
                             *vc += qc * cli;
                         }
                     }
-                    let norm2: f64 = v.iter().map(|x| x * x).sum();
+                    let inv_norm2 = 1.0 / dot(&v, &v);
                     for (wc, vc) in w[i * n..(i + 1) * n].iter_mut().zip(&v) {
-                        *wc += vc * vc / norm2;
+                        *wc += vc * vc * inv_norm2;
                     }
                 }
             }
@@ -125,16 +131,21 @@ impl ClvRecorder {
     }
 }
 
-/// `C ← R^{-1} C` for upper-triangular `R` and `C` (row-major `k × k`), by back substitution.
+/// `C ← R^{-1} C` for upper-triangular `R` and `C` (row-major `k × k`), by back substitution
+/// a row at a time from the bottom: `row_a ← (row_a − Σ_{l>a} R_al row_l) / R_aa`, whose
+/// inner loops run along contiguous rows.
 fn solve_upper_in_place(k: usize, r: &[f64], c: &mut [f64]) {
-    for b in 0..k {
-        for a in (0..=b).rev() {
-            let mut s = c[a * k + b];
-            for l in a + 1..=b {
-                s -= r[a * k + l] * c[l * k + b];
+    for a in (0..k).rev() {
+        let (upper, solved) = c.split_at_mut((a + 1) * k);
+        let row_a = &mut upper[a * k..];
+        for (l, row_l) in (a + 1..k).zip(solved.chunks_exact(k)) {
+            let r_al = r[a * k + l];
+            for (x, y) in row_a[l..].iter_mut().zip(&row_l[l..]) {
+                *x -= r_al * y;
             }
-            c[a * k + b] = s / r[a * k + a];
         }
+        let r_aa = r[a * k + a];
+        row_a[a..].iter_mut().for_each(|x| *x /= r_aa);
     }
 }
 
@@ -146,7 +157,8 @@ fn normalise_columns(k: usize, c: &mut [f64]) {
             .sum::<f64>()
             .sqrt();
         if norm > 0.0 {
-            (0..k).for_each(|a| c[a * k + b] /= norm);
+            let inv = 1.0 / norm;
+            (0..k).for_each(|a| c[a * k + b] *= inv);
         }
     }
 }

@@ -140,6 +140,43 @@ mod tests {
     }
 
     #[test]
+    fn the_second_pass_keeps_q_orthonormal_where_one_pass_would_not() {
+        // 23 columns `y_j = q_{j−1} + 0.012 q_j` for an orthonormal `q`: each keeps only
+        // 1.2 % of its norm after projection, and their condition number is about 83²²,
+        // so one-pass Gram–Schmidt compounds the loss of orthogonality column by column
+        // (with a second pass only where less than 1 % is kept, |QᵀQ − I| reaches 0.88).
+        // Q must still be orthonormal, and Q R reproduce Y.
+        let (n, k) = (23, 23);
+        let mut rng = crate::lyapunov::clv::SplitMix(7);
+        let mut q: Vec<f64> = (0..n * k).map(|_| rng.unit() - 0.5).collect();
+        gram_schmidt(n, k, &mut q, &mut vec![0.0; k * k]).unwrap();
+        let mut y = q.clone();
+        for j in 1..k {
+            for i in 0..n {
+                y[j * n + i] = q[(j - 1) * n + i] + 0.012 * q[j * n + i];
+            }
+        }
+        let y0 = y.clone();
+        let mut r = vec![0.0; k * k];
+        gram_schmidt(n, k, &mut y, &mut r).unwrap();
+        let mut worst = 0.0f64;
+        for a in 0..k {
+            for b in 0..k {
+                let d = dot(&y[a * n..(a + 1) * n], &y[b * n..(b + 1) * n]);
+                worst = worst.max((d - if a == b { 1.0 } else { 0.0 }).abs());
+            }
+        }
+        assert!(worst < 1e-13, "|QᵀQ − I| = {worst:e}");
+        for j in 0..k {
+            let scale = dot(&y0[j * n..(j + 1) * n], &y0[j * n..(j + 1) * n]).sqrt();
+            for i in 0..n {
+                let qr: f64 = (0..=j).map(|l| y[l * n + i] * r[l * k + j]).sum();
+                assert!((qr - y0[j * n + i]).abs() < 1e-15 * scale * n as f64);
+            }
+        }
+    }
+
+    #[test]
     fn right_division_inverts_the_product() {
         let k = 3;
         let a = [2.0, 1.0, -1.0, 0.0, 3.0, 0.5, 0.0, 0.0, 4.0];
