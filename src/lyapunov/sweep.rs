@@ -162,7 +162,12 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 ///   transients are sensitive to the trajectory; the sign changes are all where a 20-s
 ///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
 ///   cannot be reproduced at any tolerance over 20 s; they agree in sign and size only.
-///   The state at 1e-5 costs 17 % more state evaluations than at 2e-5.
+///   The state at 1e-5 costs 17 % more state evaluations than at 2e-5. Looser, with the
+///   cells ending at the loss of control: 3e-5 and 5e-5 stay at the floor (4 flips,
+///   \|λ1\| ≤ 0.047 and 0.023; stable median 6e-6, 62 and 59 cells > 1e-3), 5e-5 for 9 %
+///   fewer instructions (every 16th cell: 4.65 G against 5.10 G); 1e-4 leaves it (9 flips,
+///   \|λ1\| up to 0.11) and 2e-4 more so (6 flips up to 0.21, 78 cells > 1e-3). The
+///   default keeps a factor of five from where the map degrades, at 10 % more instructions.
 /// * **Loss of control** ([`LyapunovOptions::stop_at_envelope`], on). A run in which the
 ///   vehicle leaves the simulator's flight envelope ends there ([`Cell::lost_control`]).
 ///   The study above integrated on through the tumbling, as the sweep then did; the runs
