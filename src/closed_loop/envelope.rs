@@ -12,7 +12,6 @@
 use super::ClosedLoop;
 use crate::control::Signal;
 use crate::error::{Error, Result};
-use serde::{Deserialize, Serialize};
 
 /// Default largest roll or pitch angle (rad) inside the envelope.
 pub const DEFAULT_MAX_TILT: f64 = 1.45;
@@ -23,7 +22,7 @@ pub const DEFAULT_MAX_POSITION_ERROR: f64 = 100.0;
 pub const TILT_LIMIT: f64 = 1.5;
 
 /// Where the flight envelope ends (scenario file `[envelope]`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EnvelopeLimits {
     /// Largest roll or pitch angle |φ|, |θ| (rad), in (0, 1.5].
     pub max_tilt: f64,

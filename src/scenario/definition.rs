@@ -1,6 +1,8 @@
 //! The scenario description.
 
-use crate::closed_loop::{ClosedLoop, ControllerOptions, Envelope, EnvelopeLimits, References};
+use crate::closed_loop::{
+    ClosedLoop, ControllerOptions, Envelope, EnvelopeLimits, References, TILT_LIMIT,
+};
 use crate::control::Gains;
 use crate::environment::Wall;
 use crate::error::{Error, Result};
@@ -119,10 +121,12 @@ impl Scenario {
         if !all.clone().all(|v| v.is_finite()) {
             return Err(Error::input("initial", "values must be finite"));
         }
-        if self.initial.attitude[1].abs() >= 1.5 {
+        if self.initial.attitude[1].abs() >= TILT_LIMIT {
             return Err(Error::input(
                 "initial.attitude",
-                "pitch must be within ±1.5 rad (Euler angles are singular at ±90°)",
+                format!(
+                    "pitch must be within ±{TILT_LIMIT} rad (Euler angles are singular at ±90°)"
+                ),
             ));
         }
         self.model.validate()?;
