@@ -51,6 +51,10 @@ pub(crate) fn scaled_norm(v: &[f64], y0: &[f64], y1: &[f64], rtol: &[f64], atol:
     (sum / n as f64).sqrt()
 }
 
+/// `ln 1e-4`: the error of an accepted step enters the next step's control as at least
+/// 1e-4 (`dopri5`'s `facold`).
+const LN_ERR_OLD_MIN: f64 = -9.210_340_371_976_182;
+
 /// The PI step-size controller of `dopri5` / `dop853`: with `err` the scaled error of a step
 /// of size `h`, `fac = err^expo1 / err_old^beta / safety` (`expo1 = 1/5 - 0.75 beta` in
 /// `dopri5`, `1/8 - 0.2 beta` in `dop853`), clipped to
@@ -66,8 +70,8 @@ pub(crate) struct Controller {
     facc1: f64,
     /// 1 / fac_max
     facc2: f64,
-    /// Error of the last accepted step (at least 1e-4).
-    err_old: f64,
+    /// Logarithm of the error of the last accepted step (at least `ln 1e-4`).
+    ln_err_old: f64,
     /// Whether the last attempt was rejected.
     rejected: bool,
 }
@@ -81,18 +85,21 @@ impl Controller {
             safety: o.safety,
             facc1: 1.0 / o.fac_min,
             facc2: 1.0 / o.fac_max,
-            err_old: 1e-4,
+            ln_err_old: LN_ERR_OLD_MIN,
             rejected: false,
         }
     }
 
     /// Step size proposed after accepting a step of size `h` with error `err <= 1` (not yet
     /// limited by `h_max` or the no-growth-after-rejection rule; see [`Controller::limit`]).
+    /// The powers are taken as `exp(expo1 ln err − beta ln err_old)`: one logarithm and one
+    /// exponential per step instead of two `powf` (a zero error gives `ln = −∞`, `fac = 0`,
+    /// the maximal growth, as `0^expo1` does).
     pub(crate) fn accept(&mut self, err: f64, h: f64) -> f64 {
-        let fac11 = err.powf(self.expo1);
-        let fac = fac11 / self.err_old.powf(self.beta);
+        let ln_err = err.ln();
+        let fac = (self.expo1 * ln_err - self.beta * self.ln_err_old).exp();
         let fac = self.facc2.max(self.facc1.min(fac / self.safety));
-        self.err_old = err.max(1e-4);
+        self.ln_err_old = ln_err.max(LN_ERR_OLD_MIN);
         h / fac
     }
 
@@ -109,7 +116,7 @@ impl Controller {
 
     /// Step size for retrying a rejected step of size `h` with error `err > 1`.
     pub(crate) fn reject(&mut self, err: f64, h: f64) -> f64 {
-        let fac11 = err.powf(self.expo1);
+        let fac11 = (self.expo1 * err.ln()).exp();
         self.rejected = true;
         h / self.facc1.min(fac11 / self.safety)
     }

@@ -18,8 +18,11 @@
 /// The coefficient vectors of the interpolant of the last accepted step.
 #[derive(Debug, Clone)]
 pub struct Dense {
-    /// `r1..r_terms` (storage for the largest number of terms of the method).
-    r: Vec<Vec<f64>>,
+    /// `r1..r_terms`, one after the other, `dim` entries each (storage for the largest
+    /// number of terms of the method): one contiguous buffer, so that a copy is one move.
+    r: Vec<f64>,
+    /// Dimension of the system.
+    dim: usize,
     /// Number of coefficients in use (4: Hermite, 5: `contd5`, 8: `contd8`).
     terms: usize,
     t_old: f64,
@@ -30,7 +33,8 @@ impl Dense {
     /// Storage for a system of dimension `dim` and at most `max_terms` (≥ 4) coefficients.
     pub(crate) fn new(dim: usize, max_terms: usize) -> Self {
         Dense {
-            r: (0..max_terms.max(4)).map(|_| vec![0.0; dim]).collect(),
+            r: vec![0.0; max_terms.max(4) * dim],
+            dim,
             terms: 4,
             t_old: 0.0,
             h: 1.0,
@@ -51,14 +55,14 @@ impl Dense {
         self.t_old = t_old;
         self.h = h;
         self.terms = 4;
-        // `new` allocates at least four coefficients.
-        let [r1, r2, r3, r4, ..] = &mut self.r[..] else {
-            return;
-        };
-        // Everything cut to one length first, so the loop runs without bounds checks.
-        let n = y0.len();
-        let (r1, r2, r3, r4) = (&mut r1[..n], &mut r2[..n], &mut r3[..n], &mut r4[..n]);
-        let (y1, f0, f1) = (&y1[..n], &f0[..n], &f1[..n]);
+        // `new` allocates at least four coefficients. Everything cut to one length first,
+        // so the loop runs without bounds checks.
+        let n = self.dim;
+        let (r1, rest) = self.r.split_at_mut(n);
+        let (r2, rest) = rest.split_at_mut(n);
+        let (r3, rest) = rest.split_at_mut(n);
+        let r4 = &mut rest[..n];
+        let (y0, y1, f0, f1) = (&y0[..n], &y1[..n], &f0[..n], &f1[..n]);
         for i in 0..n {
             let ydiff = y1[i] - y0[i];
             let bspl = h * f0[i] - ydiff;
@@ -70,20 +74,31 @@ impl Dense {
     }
 
     /// The higher coefficients `r5..r_terms`, to be filled by the method after
-    /// [`Dense::hermite`]; the interpolant then uses `terms` coefficients.
-    pub(crate) fn higher_mut(&mut self, terms: usize) -> &mut [Vec<f64>] {
-        self.terms = terms.clamp(4, self.r.len());
-        &mut self.r[4..self.terms]
+    /// [`Dense::hermite`], one after the other (`dim` entries each); the interpolant then
+    /// uses `terms` coefficients.
+    pub(crate) fn higher_mut(&mut self, terms: usize) -> &mut [f64] {
+        self.terms = terms.clamp(4, self.max_terms());
+        &mut self.r[4 * self.dim..self.terms * self.dim]
+    }
+
+    /// Number of coefficients the storage holds.
+    fn max_terms(&self) -> usize {
+        self.r.len().checked_div(self.dim).unwrap_or(4)
+    }
+
+    /// Coefficient `r_{j+1}` (0-based `j`).
+    #[inline(always)]
+    fn coefficient(&self, j: usize) -> &[f64] {
+        &self.r[j * self.dim..(j + 1) * self.dim]
     }
 
     /// Makes `self` a copy of `other` (same dimension and term storage), reusing its
     /// buffers, so that a consumer can keep past steps' interpolants without allocating.
     pub(crate) fn copy_from(&mut self, other: &Dense) {
-        self.r.resize_with(other.r.len(), Vec::new);
-        for (a, b) in self.r.iter_mut().zip(&other.r[..other.terms]) {
-            a.clear();
-            a.extend_from_slice(b);
-        }
+        let used = other.terms * other.dim;
+        self.r.resize(other.r.len(), 0.0);
+        self.r[..used].copy_from_slice(&other.r[..used]);
+        self.dim = other.dim;
         self.terms = other.terms;
         self.t_old = other.t_old;
         self.h = other.h;
@@ -91,7 +106,7 @@ impl Dense {
 
     /// Dimension of the system.
     pub(crate) fn dim(&self) -> usize {
-        self.r[0].len()
+        self.dim
     }
 
     /// Start time and (full) size of the step the interpolant belongs to.
@@ -108,11 +123,11 @@ impl Dense {
     /// with `f_j = θ` for even `j` (0-based) and `θ1` for odd `j`.
     #[inline]
     fn nested(&self, i: usize, th: f64, th1: f64) -> f64 {
-        let r = &self.r[..self.terms];
-        let mut acc = r[self.terms - 1][i];
+        let n = self.dim;
+        let mut acc = self.r[(self.terms - 1) * n + i];
         for j in (0..self.terms - 1).rev() {
             let f = if j % 2 == 0 { th } else { th1 };
-            acc = r[j][i] + f * acc;
+            acc = self.r[j * n + i] + f * acc;
         }
         acc
     }
@@ -125,15 +140,14 @@ impl Dense {
     /// Interpolated state at `t` into `out` (the first `min(out.len(), dim)` components).
     pub(crate) fn eval(&self, t: f64, out: &mut [f64]) {
         let (th, th1) = self.thetas(t);
-        let r = &self.r[..self.terms];
-        let len = out.len().min(self.dim());
+        let len = out.len().min(self.dim);
         let out = &mut out[..len];
         // The nested form of `nested`, one coefficient vector at a time (contiguous, so the
         // loop vectorises); the same operations in the same order per component.
-        out.copy_from_slice(&r[self.terms - 1][..len]);
+        out.copy_from_slice(&self.coefficient(self.terms - 1)[..len]);
         for j in (0..self.terms - 1).rev() {
             let f = if j % 2 == 0 { th } else { th1 };
-            for (o, c) in out.iter_mut().zip(&r[j][..len]) {
+            for (o, c) in out.iter_mut().zip(&self.coefficient(j)[..len]) {
                 *o = c + f * *o;
             }
         }
@@ -144,15 +158,17 @@ impl Dense {
     /// dimension is smaller than `N`.
     #[inline]
     pub(crate) fn eval_fixed<const N: usize>(&self, t: f64, out: &mut [f64; N]) {
+        if N > self.dim {
+            return;
+        }
         let (th, th1) = self.thetas(t);
-        let r = &self.r[..self.terms];
-        let Some(&last) = r[self.terms - 1].first_chunk::<N>() else {
+        let Some(&last) = self.coefficient(self.terms - 1).first_chunk::<N>() else {
             return;
         };
         let mut acc = last;
         for j in (0..self.terms - 1).rev() {
             let f = if j % 2 == 0 { th } else { th1 };
-            let Some(c) = r[j].first_chunk::<N>() else {
+            let Some(c) = self.coefficient(j).first_chunk::<N>() else {
                 return;
             };
             for (a, c) in acc.iter_mut().zip(c) {
@@ -180,7 +196,7 @@ mod tests {
         let mut d = Dense::new(1, 8);
         d.hermite(2.0, 0.5, &[3.0], &[3.5], &one, &one);
         for terms in [4, 5, 8] {
-            d.higher_mut(terms).iter_mut().for_each(|r| r[0] = 0.0);
+            d.higher_mut(terms).iter_mut().for_each(|r| *r = 0.0);
             assert_eq!(d.degree(), terms - 1);
             for j in 0..=10 {
                 let t = 2.0 + 0.05 * j as f64;
@@ -205,7 +221,7 @@ mod tests {
             &[1.0, 0.2, -3.0],
             &[0.9, 0.1, -2.0],
         );
-        for (j, r) in d.higher_mut(8).iter_mut().enumerate() {
+        for (j, r) in d.higher_mut(8).chunks_exact_mut(3).enumerate() {
             r.iter_mut()
                 .enumerate()
                 .for_each(|(i, v)| *v = 0.1 * (j + i) as f64 - 0.3);
@@ -228,7 +244,7 @@ mod tests {
         let mut d = Dense::new(1, 8);
         d.hermite(0.0, 1.0, &[0.0], &[0.0], &[0.0], &[0.0]);
         let c = [0.3, -1.1, 0.7, 2.0, -0.4, 0.9, 1.3, -0.6];
-        d.r.iter_mut().zip(c).for_each(|(r, c)| r[0] = c);
+        d.r.iter_mut().zip(c).for_each(|(r, c)| *r = c);
         d.higher_mut(8);
         let (th, th1) = (0.37, 0.63);
         let mut sum = 0.0;

@@ -124,39 +124,12 @@ impl Method for Dopri5Stages {
         h: f64,
         t_new: f64,
     ) -> Result<(), OdeError> {
-        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let (y1, ysti, err) = (&mut self.y1, &mut self.ysti, &mut self.err);
-        // `(h a21) k1`, as `dopri5` groups it (not `h (a21 k1)` as in the later stages).
-        for ((y1i, &yi), &k1i) in y1.iter_mut().zip(y).zip(k1.iter()) {
-            *y1i = yi + h * A21 * k1i;
+        // Three-dimensional flows (Lorenz, Rössler): the same arithmetic on a slice of
+        // constant length, so the stage loops unroll.
+        match y.first_chunk::<3>() {
+            Some(y3) if y.len() == 3 => self.attempt_body(rhs, stats, t, y3, h, t_new),
+            _ => self.attempt_body(rhs, stats, t, y, h, t_new),
         }
-        eval_rhs(rhs, stats, t + C2 * h, y1, k2, t, y)?;
-        combine(y1, y, h, [(A31, &k1[..]), (A32, k2)]);
-        eval_rhs(rhs, stats, t + C3 * h, y1, k3, t, y)?;
-        combine(y1, y, h, [(A41, &k1[..]), (A42, k2), (A43, k3)]);
-        eval_rhs(rhs, stats, t + C4 * h, y1, k4, t, y)?;
-        let w5 = [(A51, &k1[..]), (A52, k2), (A53, k3), (A54, k4)];
-        combine(y1, y, h, w5);
-        eval_rhs(rhs, stats, t + C5 * h, y1, k5, t, y)?;
-        let w6 = [(A61, &k1[..]), (A62, k2), (A63, k3), (A64, k4), (A65, k5)];
-        combine(ysti, y, h, w6);
-        eval_rhs(rhs, stats, t_new, ysti, k6, t, y)?;
-        let w7 = [(A71, &k1[..]), (A73, k3), (A74, k4), (A75, k5), (A76, k6)];
-        combine(y1, y, h, w7);
-        if !all_finite(y1) {
-            return Err(OdeError::NonFinite { t, y: y.to_vec() });
-        }
-        eval_rhs(rhs, stats, t_new, y1, k7, t, y)?;
-        let we = [
-            (E1, &k1[..]),
-            (E3, k3),
-            (E4, k4),
-            (E5, k5),
-            (E6, k6),
-            (E7, k7),
-        ];
-        scaled_sum(err, h, we);
-        Ok(())
     }
 
     /// Scaled error `||h (e1 k1 + e3 k3 + ... + e7 k7)||` of the last attempt (Hairer I,
@@ -188,7 +161,8 @@ impl Method for Dopri5Stages {
         if !full {
             return Ok(());
         }
-        if let [r5] = dense.higher_mut(5) {
+        let r5 = dense.higher_mut(5);
+        if r5.len() == y.len() {
             let wd = [
                 (D1, &k1[..]),
                 (D3, k3),
@@ -205,5 +179,55 @@ impl Method for Dopri5Stages {
     /// FSAL: the last stage of an accepted step becomes the first of the next.
     fn advance(&mut self) {
         self.k.swap(0, 6);
+    }
+}
+
+impl Dopri5Stages {
+    /// The body of [`Method::attempt`], inlined so that a constant length of `y` propagates
+    /// into the stage loops.
+    #[inline(always)]
+    fn attempt_body(
+        &mut self,
+        rhs: &mut impl Rhs,
+        stats: &mut Stats,
+        t: f64,
+        y: &[f64],
+        h: f64,
+        t_new: f64,
+    ) -> Result<(), OdeError> {
+        let n = y.len();
+        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+        let (y1, ysti, err) = (&mut self.y1[..n], &mut self.ysti[..n], &mut self.err[..n]);
+        // `(h a21) k1`, as `dopri5` groups it (not `h (a21 k1)` as in the later stages).
+        for ((y1i, &yi), &k1i) in y1.iter_mut().zip(y).zip(k1.iter()) {
+            *y1i = yi + h * A21 * k1i;
+        }
+        eval_rhs(rhs, stats, t + C2 * h, y1, k2, t, y)?;
+        combine(y1, y, h, [(A31, &k1[..]), (A32, k2)]);
+        eval_rhs(rhs, stats, t + C3 * h, y1, k3, t, y)?;
+        combine(y1, y, h, [(A41, &k1[..]), (A42, k2), (A43, k3)]);
+        eval_rhs(rhs, stats, t + C4 * h, y1, k4, t, y)?;
+        let w5 = [(A51, &k1[..]), (A52, k2), (A53, k3), (A54, k4)];
+        combine(y1, y, h, w5);
+        eval_rhs(rhs, stats, t + C5 * h, y1, k5, t, y)?;
+        let w6 = [(A61, &k1[..]), (A62, k2), (A63, k3), (A64, k4), (A65, k5)];
+        combine(ysti, y, h, w6);
+        eval_rhs(rhs, stats, t_new, ysti, k6, t, y)?;
+        let w7 = [(A71, &k1[..]), (A73, k3), (A74, k4), (A75, k5), (A76, k6)];
+        combine(y1, y, h, w7);
+        if !all_finite(y1) {
+            return Err(OdeError::NonFinite { t, y: y.to_vec() });
+        }
+        eval_rhs(rhs, stats, t_new, y1, k7, t, y)?;
+        let we = [
+            (E1, &k1[..]),
+            (E3, k3),
+            (E4, k4),
+            (E5, k5),
+            (E6, k6),
+            (E7, k7),
+        ];
+        scaled_sum(err, h, we);
+        Ok(())
     }
 }

@@ -243,7 +243,12 @@ impl Method for Dop853Stages {
         stage(rhs, stats, k, ys, 15, w16, t, y, h, tc(C16))?;
         // The weights D_j run over stages 1, 6, 7, ..., 16.
         let stage_of = |m: usize| if m == 0 { 0 } else { m + 4 };
-        for (r, d) in dense.higher_mut(8).iter_mut().zip([&D4, &D5, &D6, &D7]) {
+        let n = y.len();
+        for (r, d) in dense
+            .higher_mut(8)
+            .chunks_exact_mut(n.max(1))
+            .zip([&D4, &D5, &D6, &D7])
+        {
             for (i, ri) in r.iter_mut().enumerate() {
                 let mut acc = 0.0;
                 for (m, dm) in d.iter().enumerate() {
