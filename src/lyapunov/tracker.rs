@@ -212,7 +212,13 @@ impl<'p> Tracker<'p> {
             let log_cum = self.r_cum[j * k + j].ln();
             self.spread = self.spread.max(log_cum.abs());
             if averaging {
-                self.log_sums[j] += log_cum - self.r_prev[j * k + j].ln();
+                // (`ln 1 = 0`: after a Magnus QR step the previous factor is the identity.)
+                let log_prev = if self.prev_is_identity {
+                    0.0
+                } else {
+                    self.r_prev[j * k + j].ln()
+                };
+                self.log_sums[j] += log_cum - log_prev;
             }
         }
         if let Some(c) = self.clv.as_mut()

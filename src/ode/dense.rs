@@ -43,6 +43,7 @@ impl Dense {
 
     /// Sets the cubic Hermite part `r1..r4` of the step `t_old -> t_old + h`, `y0 -> y1`,
     /// with the derivatives `f0` at the start and `f1` at the end, and uses only it.
+    #[inline]
     pub(crate) fn hermite(
         &mut self,
         t_old: f64,
@@ -56,8 +57,11 @@ impl Dense {
         self.h = h;
         self.terms = 4;
         // `new` allocates at least four coefficients. Everything cut to one length first,
-        // so the loop runs without bounds checks.
-        let n = self.dim;
+        // so the loop runs without bounds checks (and unrolls for a constant length).
+        if y0.len() != self.dim {
+            return;
+        }
+        let n = y0.len();
         let (r1, rest) = self.r.split_at_mut(n);
         let (r2, rest) = rest.split_at_mut(n);
         let (r3, rest) = rest.split_at_mut(n);

@@ -55,8 +55,12 @@ fn weighted_sum<const M: usize>(i: usize, terms: &[(f64, &[f64]); M]) -> f64 {
 /// The stage vectors of `terms` cut to length `n` up front, so that loops over `0..n`
 /// index them without bounds checks.
 #[inline(always)]
-fn cut<const M: usize>(n: usize, terms: [(f64, &[f64]); M]) -> [(f64, &[f64]); M] {
-    terms.map(|(w, k)| (w, &k[..n]))
+fn cut<const M: usize>(n: usize, mut terms: [(f64, &[f64]); M]) -> [(f64, &[f64]); M] {
+    // (A loop in place rather than `array::map`, which is not always inlined.)
+    for term in &mut terms {
+        term.1 = &term.1[..n];
+    }
+    terms
 }
 
 /// `out = h Σ_j w_j k_j` (the error estimate, a dense-output coefficient).
@@ -156,22 +160,10 @@ impl Method for Dopri5Stages {
         dense: &mut Dense,
         full: bool,
     ) -> Result<(), OdeError> {
-        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
-        dense.hermite(t, h, y, &self.y1, k1, k7);
-        if !full {
-            return Ok(());
-        }
-        let r5 = dense.higher_mut(5);
-        if r5.len() == y.len() {
-            let wd = [
-                (D1, &k1[..]),
-                (D3, k3),
-                (D4, k4),
-                (D5, k5),
-                (D6, k6),
-                (D7, k7),
-            ];
-            scaled_sum(r5, h, wd);
+        // Three-dimensional flows: a slice of constant length, so the loops unroll.
+        match y.first_chunk::<3>() {
+            Some(y3) if y.len() == 3 => self.complete_body(t, y3, h, dense, full),
+            _ => self.complete_body(t, y, h, dense, full),
         }
         Ok(())
     }
@@ -183,6 +175,24 @@ impl Method for Dopri5Stages {
 }
 
 impl Dopri5Stages {
+    /// The body of [`Method::complete`], inlined so that a constant length of `y`
+    /// propagates into its loops.
+    #[inline(always)]
+    fn complete_body(&self, t: f64, y: &[f64], h: f64, dense: &mut Dense, full: bool) {
+        let n = y.len();
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        dense.hermite(t, h, y, &self.y1[..n], k1, k7);
+        if !full {
+            return;
+        }
+        let r5 = dense.higher_mut(5);
+        if r5.len() == n {
+            let wd = [(D1, k1), (D3, k3), (D4, k4), (D5, k5), (D6, k6), (D7, k7)];
+            scaled_sum(&mut r5[..n], h, wd);
+        }
+    }
+
     /// The body of [`Method::attempt`], inlined so that a constant length of `y` propagates
     /// into the stage loops.
     #[inline(always)]
