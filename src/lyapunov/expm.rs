@@ -49,6 +49,16 @@ pub(super) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
 /// The body of [`mat_mul`], inlined so that a constant `n` propagates into it.
 #[inline(always)]
 fn mat_mul_body(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+    if n == 3
+        && let (Some(a), Some(b), Some(c)) = (
+            a.first_chunk::<9>(),
+            b.first_chunk::<9>(),
+            c.first_chunk_mut::<9>(),
+        )
+    {
+        *c = mul3(a, b);
+        return;
+    }
     for (c_row, a_row) in c.chunks_exact_mut(n).zip(a.chunks_exact(n)).take(n) {
         c_row.fill(0.0);
         for (&a_il, b_row) in a_row.iter().zip(b.chunks_exact(n)) {
@@ -57,6 +67,17 @@ fn mat_mul_body(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
             }
         }
     }
+}
+
+/// `a · b` for row-major 3 × 3 matrices, written out so that it compiles to straight-line
+/// code: each entry summed in the order of the general loop (`a_i0 b_0j + a_i1 b_1j +
+/// a_i2 b_2j`, the loop's leading `0 +` being exact), so both give the same bits.
+#[inline(always)]
+fn mul3(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
+    std::array::from_fn(|idx| {
+        let (i, j) = (idx / 3, idx % 3);
+        a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j]
+    })
 }
 
 /// `out = A Y` for `A` stored **column-major** (`a[l*n + i] = A[i, l]`; equivalently the
@@ -313,6 +334,21 @@ mod tests {
         for (o, w) in out.iter().zip(r.as_slice()) {
             assert!((o - w).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn three_by_three_product_matches_the_loop_bit_for_bit() {
+        let a: [f64; 9] = std::array::from_fn(|i| (i as f64 * 0.731).sin() * 3.1);
+        let b: [f64; 9] = std::array::from_fn(|i| (i as f64 * 0.417).cos() - 0.2);
+        let mut general = [0.0; 9];
+        for (c_row, a_row) in general.chunks_exact_mut(3).zip(a.chunks_exact(3)) {
+            for (&a_il, b_row) in a_row.iter().zip(b.chunks_exact(3)) {
+                for (c_ij, b_lj) in c_row.iter_mut().zip(b_row) {
+                    *c_ij += a_il * b_lj;
+                }
+            }
+        }
+        assert_eq!(mul3(&a, &b), general);
     }
 
     #[test]

@@ -58,7 +58,7 @@ use super::state_window::{StateWindow, TangentObserver, integrate_state};
 use super::system::DynamicalSystem;
 use super::tracker::Tracker;
 use crate::error::{Error, Result};
-use crate::ode::{Control, Integrator as Solver, Method, Observer, StepView};
+use crate::ode::{Control, Integrator as Solver, Method, Observer, StepView, all_finite};
 use std::cell::RefCell;
 
 /// `√3 / 6`: the Gauss points are at `1/2 ∓ √3/6` of the step.
@@ -348,7 +348,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             .borrow_mut()
             .jacobian(t, &self.x_at, out)
             .map_err(|m| Error::Diverged(format!("Lyapunov: Jacobian failed at t = {t}: {m}")))?;
-        if out.iter().all(|v| v.is_finite()) {
+        if all_finite(out) {
             Ok(())
         } else {
             Err(Error::Diverged(format!(
@@ -360,7 +360,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
 
     /// Fails if the exponential of the step from `t` is not finite.
     fn check_finite(&self, t: f64) -> Result<()> {
-        if self.e.iter().all(|v| v.is_finite()) {
+        if all_finite(&self.e) {
             Ok(())
         } else {
             Err(Error::Diverged(format!(

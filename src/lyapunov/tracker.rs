@@ -101,6 +101,12 @@ pub(super) struct Tracker<'p> {
     pub lost_control: Option<LostControl>,
     progress: &'p mut dyn FnMut(f64),
     progress_every: usize,
+    /// The next QR point at which progress is reported.
+    next_progress: usize,
+    /// The first history point after the last reported QR point: the cursor that spares
+    /// [`needed`](Self::needed) an integer division per point (10–20 cycles each, at
+    /// every QR point of a long run).
+    next_history: usize,
 }
 
 impl<'p> Tracker<'p> {
@@ -150,6 +156,8 @@ impl<'p> Tracker<'p> {
             lost_control: None,
             progress,
             progress_every: schedule.total.div_ceil(1000).max(1),
+            next_progress: 0,
+            next_history: schedule.transient + stride,
         }
     }
 
@@ -178,10 +186,28 @@ impl<'p> Tracker<'p> {
         (self.progress)(fraction);
     }
 
-    /// Reports progress at QR point `i` (every `progress_every`-th point).
+    /// Reports progress at QR point `i` (about every `progress_every`-th point), the points
+    /// coming in order; moves the history cursor past `i`.
     pub(super) fn report_point(&mut self, i: usize) {
-        if i.is_multiple_of(self.progress_every) {
+        if i >= self.next_progress {
+            self.next_progress = (i / self.progress_every + 1) * self.progress_every;
             (self.progress)(i as f64 / self.schedule.total as f64);
+        }
+        if i >= self.next_history {
+            let tr = self.schedule.transient;
+            self.next_history = tr + ((i - tr) / self.stride + 1) * self.stride;
+        }
+    }
+
+    /// Whether QR point `i` (not yet reported) is a history point: every `stride`-th
+    /// point after the transient. Points before the cursor are not; beyond it (a tangent
+    /// step looking several points ahead) the division decides.
+    fn is_history_point(&self, i: usize) -> bool {
+        let tr = self.schedule.transient;
+        match i.cmp(&self.next_history) {
+            std::cmp::Ordering::Less => false,
+            std::cmp::Ordering::Equal => true,
+            std::cmp::Ordering::Greater => (i - tr).is_multiple_of(self.stride),
         }
     }
 
@@ -283,7 +309,7 @@ impl<'p> Tracker<'p> {
         let tr = self.schedule.transient;
         i == tr
             || i == self.schedule.total
-            || (i > tr && (i - tr).is_multiple_of(self.stride))
+            || self.is_history_point(i)
             || self.clv.as_ref().is_some_and(|c| c.wants(i))
     }
 

@@ -111,4 +111,5 @@ pub use observer::{Control, Observer, StepView};
 pub use options::{Options, Tolerance};
 pub use rhs::Rhs;
 pub use sampler::Sampler;
+pub(crate) use stages::all_finite;
 pub use stats::Stats;
