@@ -42,7 +42,8 @@ impl Dense {
     }
 
     /// Sets the cubic Hermite part `r1..r4` of the step `t_old -> t_old + h`, `y0 -> y1`,
-    /// with the derivatives `f0` at the start and `f1` at the end, and uses only it.
+    /// with the derivatives `f0` at the start and `f1` at the end, and uses only it. (The
+    /// integrators pass vectors of the interpolant's dimension; others leave it unchanged.)
     #[inline]
     pub(crate) fn hermite(
         &mut self,
