@@ -31,24 +31,10 @@ const SCALED_NORM: f64 = 0.125;
 
 /// `c = a · b` for row-major `n × n` matrices (`c` must not alias `a` or `b`). The inner
 /// loop runs along contiguous rows of `b` and `c`, so it vectorises.
-#[inline]
-pub(super) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
-    // Three-dimensional flows (Lorenz, Rössler): the same arithmetic with constant sizes.
-    if let (3, Some(a), Some(b), Some(c)) = (
-        n,
-        a.first_chunk::<9>(),
-        b.first_chunk::<9>(),
-        c.first_chunk_mut::<9>(),
-    ) {
-        mat_mul_body(3, a, b, c)
-    } else {
-        mat_mul_body(n, a, b, c)
-    }
-}
-
-/// The body of [`mat_mul`], inlined so that a constant `n` propagates into it.
+/// Inlined, so that a constant `n` propagates into it.
 #[inline(always)]
-fn mat_mul_body(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+pub(super) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+    // Three-dimensional flows (Lorenz, Rössler): the product written out.
     if n == 3
         && let (Some(a), Some(b), Some(c)) = (
             a.first_chunk::<9>(),
@@ -59,6 +45,12 @@ fn mat_mul_body(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
         *c = mul3(a, b);
         return;
     }
+    mat_mul_loop(n, a, b, c)
+}
+
+/// The general product loop of [`mat_mul`].
+#[inline(always)]
+fn mat_mul_loop(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
     for (c_row, a_row) in c.chunks_exact_mut(n).zip(a.chunks_exact(n)).take(n) {
         c_row.fill(0.0);
         for (&a_il, b_row) in a_row.iter().zip(b.chunks_exact(n)) {
@@ -203,8 +195,8 @@ fn exponential(
     for (s, v) in scaled.iter_mut().zip(b) {
         *s = v * scale;
     }
-    mat_mul_body(n, scaled, scaled, b2);
-    mat_mul_body(n, b2, scaled, b3);
+    mat_mul(n, scaled, scaled, b2);
+    mat_mul(n, b2, scaled, b3);
     let c = &TAYLOR;
     // A_i + (carry) into `dst`, where `carry` is already in `dst`.
     let add_block = |dst: &mut [f64], i: usize, scaled: &[f64], b2: &[f64]| {
@@ -219,14 +211,14 @@ fn exponential(
     }
     add_block(acc, 2, scaled, b2);
     // tmp = A₁ + B₃ acc
-    mat_mul_body(n, b3, acc, tmp);
+    mat_mul(n, b3, acc, tmp);
     add_block(tmp, 1, scaled, b2);
     // out = A₀ + B₃ tmp
-    mat_mul_body(n, b3, tmp, out);
+    mat_mul(n, b3, tmp, out);
     add_block(out, 0, scaled, b2);
     for _ in 0..squarings {
         tmp.copy_from_slice(out);
-        mat_mul_body(n, tmp, tmp, out);
+        mat_mul(n, tmp, tmp, out);
     }
     norm
 }
@@ -341,13 +333,7 @@ mod tests {
         let a: [f64; 9] = std::array::from_fn(|i| (i as f64 * 0.731).sin() * 3.1);
         let b: [f64; 9] = std::array::from_fn(|i| (i as f64 * 0.417).cos() - 0.2);
         let mut general = [0.0; 9];
-        for (c_row, a_row) in general.chunks_exact_mut(3).zip(a.chunks_exact(3)) {
-            for (&a_il, b_row) in a_row.iter().zip(b.chunks_exact(3)) {
-                for (c_ij, b_lj) in c_row.iter_mut().zip(b_row) {
-                    *c_ij += a_il * b_lj;
-                }
-            }
-        }
+        mat_mul_loop(3, &a, &b, &mut general);
         assert_eq!(mul3(&a, &b), general);
     }
 

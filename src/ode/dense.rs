@@ -163,9 +163,6 @@ impl Dense {
     /// dimension is smaller than `N`.
     #[inline]
     pub(crate) fn eval_fixed<const N: usize>(&self, t: f64, out: &mut [f64; N]) {
-        if N > self.dim {
-            return;
-        }
         let (th, th1) = self.thetas(t);
         let Some(&last) = self.coefficient(self.terms - 1).first_chunk::<N>() else {
             return;
