@@ -15,6 +15,13 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    if let Some(f) = cli::cpu::missing_feature() {
+        eprintln!(
+            "error: this build of muav was compiled for a CPU with {f}, which this one lacks; \
+             rebuild here (cargo build --release) or with RUSTFLAGS=\"-C target-cpu=x86-64\""
+        );
+        return ExitCode::from(2);
+    }
     let args = match cli::Cli::try_parse() {
         Ok(a) => a,
         Err(e) if !e.use_stderr() => {

@@ -90,6 +90,10 @@ pub struct LyapunovArgs {
     /// Attribute by Gram–Schmidt vectors instead of covariant Lyapunov vectors.
     #[arg(long)]
     no_clv: bool,
+    /// Most points in the convergence history of spectrum.json and its figure (default
+    /// 10 000, 2 000 for Lorenz and Rössler; the QR points are decimated evenly to fit).
+    #[arg(long)]
+    history: Option<usize>,
     /// Output directory; default ./out/lyapunov-<name>/.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -165,6 +169,11 @@ fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
     }
     if a.no_clv {
         o.clv = false;
+    }
+    match a.history {
+        Some(0) => return Err(Error::input("--history", "must be at least 1 (got 0)")),
+        Some(h) => o.history_max = h,
+        None => {}
     }
     if a.through_lost_control {
         o.stop_at_envelope = false;

@@ -2,6 +2,7 @@
 
 mod bench;
 mod config;
+pub mod cpu;
 mod dynamics;
 mod lyapunov;
 mod progress;

@@ -14,8 +14,15 @@ use crate::error::Result;
 /// a transient of 10 (the start `(1, 1, 1)` reaches the attractor within a few time units),
 /// then T = 1000 averaged, QR every 0.01, covariant vectors on, and the Magnus tangent
 /// scheme ([`TangentScheme::Magnus`]) at a tangent tolerance of 5e-3 over the state
-/// integrated by DOPRI5 at `rtol = atol = 1e-5`.
+/// integrated by DOPRI5 at `rtol = atol = 1e-5`, with 2 000 points of convergence history
+/// (every 50th QR point).
 ///
+/// * **History.** Each history point is a QR factorisation that the Magnus scheme's lazy
+///   QR points could otherwise skip, and it splits the tangent step that spans it. The
+///   general default of 10 000 points (one every 0.1 time units) made 12 700
+///   factorisations and split 8 300 of the 38 000 Magnus steps; 2 000 points (still more
+///   than one per pixel column of the convergence figure) make the run 6.4 % cheaper, and
+///   the exponents differ in the fourteenth digit (the `ln R_jj` telescope).
 /// * **Tangent tolerance.** Along one state trajectory (the state integration does not see
 ///   the tangent tolerance), the exponents at 5e-3 are within 3.3e-4 of those at 1e-5
 ///   (3.2e-4, 3.3e-4, 1.4e-5 for λ1, λ2, λ3; 3e-3: 2.1e-4; 1e-3: 8e-6; 1e-2: 1.1e-3), a
@@ -41,6 +48,7 @@ pub fn lorenz_benchmark_options() -> LyapunovOptions {
         tangent_atol: Some(5e-3),
         tangent_scheme: TangentScheme::Magnus,
         integrator: Integrator::Dopri5,
+        history_max: 2_000,
         ..LyapunovOptions::default()
     }
 }

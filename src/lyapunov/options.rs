@@ -117,7 +117,11 @@ pub struct LyapunovOptions {
     /// before sampling starts (default 1000).
     pub clv_convergence_steps: usize,
     /// Most points kept in the convergence history (default 10 000; the QR steps are
-    /// decimated evenly to fit, the last one always kept).
+    /// decimated evenly to fit, the last one always kept). Every history point is a QR
+    /// factorisation: in the augmented and Jacobian-free schemes also a renormalisation
+    /// (so fewer points can cost accuracy there), in the Magnus scheme one that its lazy QR
+    /// points could otherwise skip (there the exponents change only at round-off, and
+    /// the reference systems keep 2 000, [`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
     pub history_max: usize,
     /// Largest number of integrator steps between two renormalisations of the tangent
     /// vectors (default 1 000 000).
@@ -218,6 +222,9 @@ impl LyapunovOptions {
         }
         if self.max_steps == 0 {
             return Err(Error::input("max_steps", "must be at least 1"));
+        }
+        if self.history_max == 0 {
+            return Err(Error::input("history_max", "must be at least 1"));
         }
         Ok(k)
     }

@@ -205,6 +205,10 @@ fn bad_flags_values_and_files_are_one_line_with_exit_code_2() {
     assert_input_error(&muav(&["simulate", "--t-end", "abc"]), "--t-end");
     assert_input_error(&muav(&["simulate", "--bogus"]), "--bogus");
     assert_input_error(&muav(&["lyapunov", "--system", "henon"]), "unknown system");
+    assert_input_error(
+        &muav(&["lyapunov", "--system", "lorenz", "--history", "0"]),
+        "--history",
+    );
     assert_input_error(&muav(&["sweep", "--x", "mass:0:1"]), "--x");
     assert_input_error(&muav(&["sweep", "--shard", "3/2"]), "--shard");
     let d = tmp("bad");
@@ -382,6 +386,28 @@ fn lyapunov_linearize_and_sweep_write_their_outputs() {
         assert!(s.get(k).is_some(), "{k}");
     }
     assert!(d.join("convergence.png").exists() && d.join("attribution.png").exists());
+    // Lorenz's history is capped at 2000 points; `--history` sets the cap
+    assert!(s["history"]["t"].as_array().unwrap().len() <= 2001);
+    let h = d.join("history");
+    let o = muav(&[
+        "lyapunov",
+        "--system",
+        "lorenz",
+        "--t-end",
+        "40",
+        "--transient",
+        "10",
+        "--history",
+        "50",
+        "--no-plots",
+        "--out",
+        h.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let sh: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(h.join("spectrum.json")).unwrap()).unwrap();
+    let n = sh["history"]["t"].as_array().unwrap().len();
+    assert!((40..=51).contains(&n), "{n} history points");
     // every scheme is reachable from the command line; the Jacobian-free one has no trace
     let jf = d.join("jacobian-free");
     let o = muav(&[
