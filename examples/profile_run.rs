@@ -1,5 +1,7 @@
 //! Runs one of the `muav bench` whole-run workloads once, for profilers
-//! (`valgrind --tool=callgrind target/release/examples/profile_run lorenz`).
+//! (`valgrind --tool=callgrind target/release/examples/profile_run lorenz`). The repository
+//! builds for the host CPU; valgrind 3.19 does not decode every AVX instruction of such a
+//! build, so for instruction counts build with `RUSTFLAGS="-C target-cpu=x86-64"`.
 //!
 //! Workloads: `lorenz`, `hold` (the two Lyapunov benchmark runs), `lorenz-noclv` (the
 //! first without covariant vectors), `sine` and
