@@ -296,6 +296,13 @@ fn bad_options_are_input_errors() {
             },
             "transient",
         ),
+        (
+            LyapunovOptions {
+                history_max: 0,
+                ..Default::default()
+            },
+            "history_max",
+        ),
     ];
     for (o, field) in cases {
         match lyapunov_spectrum(&mut sys, &x0, &o) {
