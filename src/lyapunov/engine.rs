@@ -129,11 +129,11 @@
 //! On Lorenz (T = 1000 after 10, QR every 0.01, covariant vectors on) the Magnus scheme
 //! needs about 38 000 tangent steps at 5e-3 (two Jacobians, one 3 × 3 exponential, and the
 //! products for the QR points in each) over 193 000 evaluations of f by DOPRI5 at 1e-5,
-//! about 210 M instructions in all (156 M since the reference systems' history of 2 000 points
-//! and the host-CPU build, `docs/lyapunov.md`) against 422 M for the augmented DOP853 run at 1e-7, and
-//! `|sum − trace|` is 1.5e-12 instead of 3e-7. The small-system kernels (3 × 3 generator,
-//! exponential, interpolant and products on stack arrays with constant bounds, the
-//! exponential by Paterson–Stockmeyer) and the lazy QR points of [`magnus`](super::magnus)
+//! about 210 M instructions in all (156 M since the reference systems' history of 2 000
+//! points and the host-CPU build, `docs/lyapunov.md`) against 422 M for the augmented
+//! DOP853 run at 1e-7, and `|sum − trace|` is 1.5e-12 instead of 3e-7. The small-system
+//! kernels (3 × 3 generator, exponential, interpolant and products on stack arrays with
+//! constant bounds, the exponential by Paterson–Stockmeyer) and the lazy QR points of [`magnus`](super::magnus)
 //! make up most of that: the first Magnus run of Lorenz took 792 M instructions.
 //!
 //! For maps of the maximal exponent the Jacobian-free scheme ([`TangentScheme::JacobianFree`],

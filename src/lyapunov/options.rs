@@ -120,8 +120,9 @@ pub struct LyapunovOptions {
     /// decimated evenly to fit, the last one always kept). Every history point is a QR
     /// factorisation: in the augmented and Jacobian-free schemes also a renormalisation
     /// (so fewer points can cost accuracy there), in the Magnus scheme one that its lazy QR
-    /// points could otherwise skip (there the exponents change only at round-off, and
-    /// the reference systems keep 2 000, [`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
+    /// points could otherwise skip (there the exponents change only at round-off, and the
+    /// reference systems keep 2 000:
+    /// [`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
     pub history_max: usize,
     /// Largest number of integrator steps between two renormalisations of the tangent
     /// vectors (default 1 000 000).
