@@ -11,6 +11,9 @@ pub enum Error {
     /// the time and state where it stopped.
     #[error("{}", printable(.0))]
     Diverged(String),
+    /// The computation was cancelled through a [`crate::cancel::Cancel`] flag.
+    #[error("interrupted")]
+    Interrupted,
     /// An I/O failure, with the path involved.
     #[error("{}: {}", printable(.path), printable(&.source.to_string()))]
     Io {

@@ -20,10 +20,12 @@
 //! | analysis | [`lyapunov`] | Lyapunov spectra, vectors, reference systems, sweeps |
 //! | scenarios | [`scenario`] | the paper's scenarios and scenario files |
 //! | output | [`output`] | CSV, JSON and PNG plots |
-//! | tooling | [`bench`](mod@bench), [`error`] | the timings of `muav bench`; the error type (input vs. divergence) |
+//! | tasks | [`task`] | the wall-contact task stepped as an environment (the Gymnasium environments' physics) |
+//! | tooling | [`bench`](mod@bench), [`error`], [`cancel`] | the timings of `muav bench`; the error type (input vs. divergence); cancelling long runs |
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod cancel;
 pub mod closed_loop;
 pub mod control;
 pub mod dynamics;
@@ -36,4 +38,5 @@ pub mod output;
 pub mod scalar;
 pub mod scenario;
 pub mod spatial;
+pub mod task;
 pub mod vehicle;

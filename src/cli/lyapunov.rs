@@ -1,12 +1,11 @@
 //! `muav lyapunov` and `muav linearize`.
 
 use super::progress::fraction_bar;
-use super::simulate::{check_rtol, short};
+use super::simulate::short;
 use clap::Args;
 use muav::error::{Error, Result};
 use muav::lyapunov::{
-    AdSystem, EquationSystem, JacobianMethod, LyapunovOptions, TangentScheme, Target, linearize,
-    write_spectrum,
+    EquationSystem, LyapunovOptions, OptionOverrides, TangentScheme, Target, write_spectrum,
 };
 use muav::output::{OutputEstimate, OutputLimit};
 use std::path::PathBuf;
@@ -133,60 +132,23 @@ impl SchemeArg {
     }
 }
 
-fn positive(flag: &str, v: Option<f64>, allow_zero: bool) -> Result<Option<f64>> {
-    match v {
-        Some(x) if !x.is_finite() || x < 0.0 || (!allow_zero && x == 0.0) => Err(Error::input(
-            flag,
-            format!("must be a positive number (got {x})"),
-        )),
-        v => Ok(v),
-    }
-}
-
 /// Applies the flags over the target's defaults.
 fn options(a: &LyapunovArgs, target: &Target) -> Result<LyapunovOptions> {
-    let mut o = match a.scheme {
-        Some(s) => target.default_options_for(s.scheme()),
-        None => target.default_options(),
-    };
-    if let Some(v) = positive("--t-end", a.t_end, false)? {
-        o.t_end = v;
+    OptionOverrides {
+        t_end: a.t_end,
+        dt_qr: a.dt_qr,
+        transient: a.transient,
+        k: a.k,
+        rtol: a.rtol,
+        atol: a.atol,
+        tangent_rtol: a.tangent_rtol,
+        scheme: a.scheme.map(SchemeArg::scheme),
+        finite_difference: a.fd,
+        no_clv: a.no_clv,
+        history: a.history,
+        through_lost_control: a.through_lost_control,
     }
-    if let Some(v) = positive("--dt-qr", a.dt_qr, false)? {
-        o.dt_qr = v;
-    }
-    if let Some(v) = positive("--transient", a.transient, true)? {
-        o.transient = v;
-    }
-    if let Some(v) = check_rtol("--rtol", positive("--rtol", a.rtol, false)?)? {
-        o.rtol = v;
-    }
-    if let Some(v) = positive("--atol", a.atol, false)? {
-        o.atol = v;
-    }
-    if let Some(v) = check_rtol(
-        "--tangent-rtol",
-        positive("--tangent-rtol", a.tangent_rtol, false)?,
-    )? {
-        o.tangent_rtol = Some(v);
-        o.tangent_atol = Some(v);
-    }
-    o.k = a.k;
-    if a.fd {
-        o.jacobian = JacobianMethod::FiniteDifference;
-    }
-    if a.no_clv {
-        o.clv = false;
-    }
-    match a.history {
-        Some(0) => return Err(Error::input("--history", "must be at least 1 (got 0)")),
-        Some(h) => o.history_max = h,
-        None => {}
-    }
-    if a.through_lost_control {
-        o.stop_at_envelope = false;
-    }
-    Ok(o)
+    .apply(target, &|field| format!("--{}", field.replace('_', "-")))
 }
 
 /// The settings behind the size of the convergence history, as the refusal names them.
@@ -336,7 +298,7 @@ pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
             } else {
                 (0.0, sys.initial_state(&sc.initial_plant_state()))
             };
-            let lin = linearize(&mut AdSystem::new(sys), t, &x)?;
+            let lin = muav::lyapunov::linearize(&mut muav::lyapunov::AdSystem::new(sys), t, &x)?;
             if a.at_end || a.state.is_some() {
                 at = Some((t, x));
             }
@@ -348,23 +310,7 @@ pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
                 "needs a closed-loop scenario (--scenario or --config)",
             ));
         }
-        Target::Lorenz => {
-            let l = muav::lyapunov::Lorenz::default();
-            linearize(&mut AdSystem::new(l), 0.0, &l.initial_state())?
-        }
-        Target::Rossler => {
-            let r = muav::lyapunov::Rossler::default();
-            linearize(&mut AdSystem::new(r), 0.0, &r.initial_state())?
-        }
-        Target::Equations(e, _) => {
-            linearize(&mut AdSystem::new((*e).clone()), 0.0, &e.initial_state())?
-        }
-        Target::Plant(_) => {
-            return Err(Error::input(
-                "--plant",
-                "linearize the closed loop (drop --plant)",
-            ));
-        }
+        other => other.linearize()?,
     };
     let mut v = serde_json::to_value(&lin).map_err(|e| Error::Input(e.to_string()))?;
     if let (Some((t, x)), serde_json::Value::Object(o)) = (at, &mut v) {

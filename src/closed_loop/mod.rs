@@ -30,5 +30,6 @@ pub use envelope::{
     DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,
 };
 pub use layout::{OptionalStates, StateLayout};
+pub use point_force::add_tip_force;
 pub use rhs::ClosedLoopWorkspace;
 pub use signals::Signals;

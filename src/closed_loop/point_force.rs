@@ -65,6 +65,25 @@ pub fn add_gravity_torque<T: Scalar>(model: &Model, ws: &Workspace<T>, tau: &mut
     }
 }
 
+/// Adds a force at the tip, in full: `τ += J_linᵀ F` for the vehicle's rotation (`moment =
+/// r_b × f_b`), translation (`f_b`) and the arm ([`add_arm_point_force`]); `moment` is passed
+/// in because the closed loop's contact feed-forward has it at hand.
+pub fn add_tip_force<T: Scalar>(
+    model: &Model,
+    ws: &Workspace<T>,
+    frame: usize,
+    r_b: &Vec3<T>,
+    f_b: &Vec3<T>,
+    moment: &Vec3<T>,
+    tau: &mut [T],
+) {
+    for k in 0..3 {
+        tau[k] += moment[k];
+        tau[3 + k] += f_b[k];
+    }
+    add_arm_point_force(model, ws, frame, r_b, f_b, tau);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

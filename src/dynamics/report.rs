@@ -27,24 +27,30 @@ impl DynamicsInput {
                 strip_position(&e.to_string())
             ))
         })?;
+        input.checked(&format!("{source}: "), model)
+    }
+
+    /// Checks the lengths of `state` and `tau` for `model` and that the pitch is short of
+    /// ±90°; messages start with `prefix` (a file name and `": "`, or nothing).
+    pub fn checked(self, prefix: &str, model: &Model) -> Result<Self> {
         let check = |name: &str, v: &[f64], n: usize| -> Result<()> {
             if v.len() != n {
                 return Err(Error::Input(format!(
-                    "{source}: {name}: expected {n} numbers, got {}",
+                    "{prefix}{name}: expected {n} numbers, got {}",
                     v.len()
                 )));
             }
             Ok(())
         };
-        check("state", &input.state, model.n_state())?;
-        check("tau", &input.tau, model.nv())?;
-        if input.state[1].abs() >= std::f64::consts::FRAC_PI_2 - 1e-6 {
+        check("state", &self.state, model.n_state())?;
+        check("tau", &self.tau, model.nv())?;
+        if self.state[1].abs() >= std::f64::consts::FRAC_PI_2 - 1e-6 {
             return Err(Error::Input(format!(
-                "{source}: state[1]: pitch theta = {} is at or beyond ±90°, where the Euler rates are singular",
-                input.state[1]
+                "{prefix}state[1]: pitch theta = {} is at or beyond ±90°, where the Euler rates are singular",
+                self.state[1]
             )));
         }
-        Ok(input)
+        Ok(self)
     }
 }
 

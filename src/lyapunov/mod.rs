@@ -63,5 +63,5 @@ pub use spectrum::{
     kaplan_yorke_dimension,
 };
 pub use system::{DynamicalSystem, EnvelopeTest, GenericRhs};
-pub use target::Target;
+pub use target::{OptionOverrides, Target};
 pub use vehicle::{Linearization, OpenLoopPlant, PlantWorkspace, closed_loop_system, linearize};

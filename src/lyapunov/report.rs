@@ -29,6 +29,38 @@ pub struct SpectrumReport<'a> {
     pub spectrum: &'a Spectrum,
 }
 
+impl<'a> SpectrumReport<'a> {
+    /// The report of spectrum `s` of `system` computed with `options`.
+    pub fn new(system: &str, s: &'a Spectrum, options: &'a LyapunovOptions) -> Self {
+        let mut by_state = BTreeMap::new();
+        for st in paper_states(s) {
+            if let Some(i) = exponent_index_of_state(s, st) {
+                by_state.insert(st.to_string(), s.exponents[i]);
+            }
+        }
+        SpectrumReport {
+            system: system.to_string(),
+            options,
+            exponent_of_state: by_state,
+            spectrum: s,
+        }
+    }
+}
+
+/// The states whose exponents the paper's figures show: the Euler angles and the joint
+/// angle(s), `a` for the paper's arm, `q_<joint>` for several joints.
+fn paper_states(s: &Spectrum) -> Vec<&str> {
+    let joints = s
+        .state_names
+        .iter()
+        .filter(|n| n.starts_with("q_") && !n.starts_with("q_d_"))
+        .map(String::as_str);
+    ["phi", "theta", "psi", "a"]
+        .into_iter()
+        .chain(joints)
+        .collect()
+}
+
 /// The index of the exponent whose vector puts the largest weight on `state`.
 pub fn exponent_index_of_state(s: &Spectrum, state: &str) -> Option<usize> {
     let weight = |i: usize| {
@@ -55,18 +87,7 @@ pub fn write_spectrum(
     options: &LyapunovOptions,
     outputs: &Outputs,
 ) -> Result<Vec<PathBuf>> {
-    let mut by_state = BTreeMap::new();
-    for st in paper_states(s) {
-        if let Some(i) = exponent_index_of_state(s, st) {
-            by_state.insert(st.to_string(), s.exponents[i]);
-        }
-    }
-    let report = SpectrumReport {
-        system: system.to_string(),
-        options,
-        exponent_of_state: by_state,
-        spectrum: s,
-    };
+    let report = SpectrumReport::new(system, s, options);
     let mut files = vec![dir.join("spectrum.json")];
     write_json(&files[0], &report)?;
     if s.history.t.is_empty() {
@@ -81,20 +102,6 @@ pub fn write_spectrum(
         files.push(path);
     }
     Ok(files)
-}
-
-/// The states whose exponents the paper's figures show: the Euler angles and the joint
-/// angle(s), `a` for the paper's arm, `q_<joint>` for several joints.
-fn paper_states(s: &Spectrum) -> Vec<&str> {
-    let joints = s
-        .state_names
-        .iter()
-        .filter(|n| n.starts_with("q_") && !n.starts_with("q_d_"))
-        .map(String::as_str);
-    ["phi", "theta", "psi", "a"]
-        .into_iter()
-        .chain(joints)
-        .collect()
 }
 
 /// The legend entry of exponent `i`: its value and dominant state.

@@ -8,6 +8,7 @@
 //! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
 
 use super::{AdSystem, LyapunovOptions, TangentScheme, lyapunov_spectrum};
+use crate::cancel::Cancel;
 use crate::closed_loop::JointReferenceMode;
 use crate::control::Signal;
 use crate::error::{Error, Result};
@@ -434,6 +435,18 @@ impl Sweep {
         shards: usize,
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<Vec<Cell>> {
+        self.run_with(shard, shards, progress, &Cancel::new())
+    }
+
+    /// [`Sweep::run`], checking `cancel` before each cell: a raised flag ends the sweep with
+    /// [`Error::Interrupted`] once the cells under way are done.
+    pub fn run_with(
+        &self,
+        shard: usize,
+        shards: usize,
+        progress: &(dyn Fn(usize, usize) + Sync),
+        cancel: &Cancel,
+    ) -> Result<Vec<Cell>> {
         if shards == 0 || shard >= shards {
             return Err(Error::input(
                 "--shard",
@@ -451,6 +464,7 @@ impl Sweep {
         let mut out: Vec<Cell> = cells
             .par_iter()
             .map(|&(i, j)| {
+                cancel.check()?;
                 let c = self.cell(i, j);
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 c

@@ -2,8 +2,8 @@
 //! reference system, or a user's equation file — with sensible default settings for each.
 
 use super::{
-    AdSystem, DynamicalSystem, EquationSystem, Lorenz, LyapunovOptions, OpenLoopPlant, Rossler,
-    Spectrum, TangentScheme, lyapunov_spectrum_with_progress,
+    AdSystem, DynamicalSystem, EquationSystem, Linearization, Lorenz, LyapunovOptions,
+    OpenLoopPlant, Rossler, Spectrum, TangentScheme, linearize, lyapunov_spectrum_with_progress,
 };
 use crate::closed_loop::JointReferenceMode;
 use crate::error::{Error, Result};
@@ -171,6 +171,124 @@ impl Target {
                 progress,
             ),
         }
+    }
+
+    /// The exact Jacobian at the initial state and its eigenvalues (`muav linearize`); the
+    /// open-loop plant is not offered.
+    pub fn linearize(&self) -> Result<Linearization> {
+        match self {
+            Target::ClosedLoop(sc) => {
+                let sys = sc.closed_loop(None)?;
+                let x0 = sys.initial_state(&sc.initial_plant_state());
+                linearize(&mut AdSystem::new(sys), 0.0, &x0)
+            }
+            Target::Lorenz => {
+                let l = Lorenz::default();
+                linearize(&mut AdSystem::new(l), 0.0, &l.initial_state())
+            }
+            Target::Rossler => {
+                let r = Rossler::default();
+                linearize(&mut AdSystem::new(r), 0.0, &r.initial_state())
+            }
+            Target::Equations(e, _) => {
+                linearize(&mut AdSystem::new((**e).clone()), 0.0, &e.initial_state())
+            }
+            Target::Plant(_) => Err(Error::input(
+                "--plant",
+                "linearize the closed loop (drop --plant)",
+            )),
+        }
+    }
+}
+
+/// Settings that replace a [`Target`]'s defaults, as `muav lyapunov`'s flags and the Python
+/// package's keywords give them (`None` and `false`: the default).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OptionOverrides {
+    /// End time (s).
+    pub t_end: Option<f64>,
+    /// Re-orthonormalisation interval (s).
+    pub dt_qr: Option<f64>,
+    /// Transient discarded (s, may be 0).
+    pub transient: Option<f64>,
+    /// Number of exponents.
+    pub k: Option<usize>,
+    /// Relative tolerance of the state.
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the state.
+    pub atol: Option<f64>,
+    /// Relative and absolute tolerance of the tangent vectors.
+    pub tangent_rtol: Option<f64>,
+    /// Tangent scheme (its own default tolerances, see [`Target::default_options_for`]).
+    pub scheme: Option<TangentScheme>,
+    /// Jacobian by central finite differences.
+    pub finite_difference: bool,
+    /// Attribution by Gram–Schmidt vectors instead of covariant Lyapunov vectors.
+    pub no_clv: bool,
+    /// Most points of the convergence history (≥ 1).
+    pub history: Option<usize>,
+    /// Integrate on after the vehicle leaves the flight envelope.
+    pub through_lost_control: bool,
+}
+
+impl OptionOverrides {
+    /// The options for `target` with these overrides; `name` turns a setting's name
+    /// (`"t_end"`) into the one the user typed (`"--t-end"`) for error messages.
+    pub fn apply(&self, target: &Target, name: &dyn Fn(&str) -> String) -> Result<LyapunovOptions> {
+        let positive = |field: &str, v: Option<f64>, allow_zero: bool| match v {
+            Some(x) if !x.is_finite() || x < 0.0 || (!allow_zero && x == 0.0) => Err(Error::input(
+                &name(field),
+                format!("must be a positive number (got {x})"),
+            )),
+            v => Ok(v),
+        };
+        // a positive relative tolerance the integrators can meet
+        let tolerance = |field: &str, v: Option<f64>| {
+            let v = positive(field, v, false)?;
+            match v.and_then(crate::ode::rtol_problem) {
+                Some(problem) => Err(Error::input(&name(field), problem)),
+                None => Ok(v),
+            }
+        };
+        let mut o = match self.scheme {
+            Some(s) => target.default_options_for(s),
+            None => target.default_options(),
+        };
+        if let Some(v) = positive("t_end", self.t_end, false)? {
+            o.t_end = v;
+        }
+        if let Some(v) = positive("dt_qr", self.dt_qr, false)? {
+            o.dt_qr = v;
+        }
+        if let Some(v) = positive("transient", self.transient, true)? {
+            o.transient = v;
+        }
+        if let Some(v) = tolerance("rtol", self.rtol)? {
+            o.rtol = v;
+        }
+        if let Some(v) = positive("atol", self.atol, false)? {
+            o.atol = v;
+        }
+        if let Some(v) = tolerance("tangent_rtol", self.tangent_rtol)? {
+            o.tangent_rtol = Some(v);
+            o.tangent_atol = Some(v);
+        }
+        o.k = self.k;
+        if self.finite_difference {
+            o.jacobian = super::JacobianMethod::FiniteDifference;
+        }
+        if self.no_clv {
+            o.clv = false;
+        }
+        match self.history {
+            Some(0) => return Err(Error::input(&name("history"), "must be at least 1 (got 0)")),
+            Some(h) => o.history_max = h,
+            None => {}
+        }
+        if self.through_lost_control {
+            o.stop_at_envelope = false;
+        }
+        Ok(o)
     }
 }
 

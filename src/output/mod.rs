@@ -13,6 +13,8 @@
 //!   exponents), [`plot_heatmap`] a parameter sweep's maximal Lyapunov exponent as a colour
 //!   map with colour bar and zero level; both to PNG, SVG or PDF ([`ImageFormat`]).
 //! - [`report`] writes the self-contained interactive HTML reports (`report.html`).
+//! - [`render_side_view_rgb`] draws a [`SideView`] of the vehicle, arm and wall into pixels
+//!   (the picture of the Gymnasium environments).
 //!
 //! Plots need no system library: plotters draws SVG, resvg rasterises it anti-aliased
 //! (PNG at twice the nominal size), svg2pdf converts it to PDF, all pure Rust, and the font
@@ -30,6 +32,7 @@ pub mod heatmap;
 pub mod json;
 pub mod plot;
 pub mod report;
+mod side_view;
 pub mod timeseries;
 
 pub use budget::{OutputEstimate, OutputLimit};
@@ -37,6 +40,7 @@ pub use figure::{ImageFormat, PNG_SCALE};
 pub use heatmap::{Heatmap, MapKind, plot_heatmap, render_heatmap_rgb};
 pub use json::write_json;
 pub use plot::{Line, LineStyle, Panel, plot_panels, render_panels_rgb};
+pub use side_view::{SideView, render_side_view_rgb};
 pub use timeseries::TimeSeriesWriter;
 
 /// Which of the optional outputs a command writes.

@@ -380,6 +380,74 @@ fn joint_reference_of(c: &ControllerSpec, model: &Model) -> Result<JointReferenc
     }
 }
 
+/// The value of the scenario-file field at the dotted `key` (`"wall.stiffness"`,
+/// `"gains.joint.kp"`, `"initial.position.2"` for an array entry) of `sc`'s file, `None` if
+/// the file has no such field.
+pub fn get_field(sc: &Scenario, key: &str) -> Option<toml::Value> {
+    let doc: toml::Value = toml::from_str(&scenario_file(sc)).ok()?;
+    key.split('.').try_fold(doc, |v, part| match v {
+        toml::Value::Table(mut t) => t.remove(part),
+        toml::Value::Array(mut a) => {
+            let i: usize = part.parse().ok()?;
+            (i < a.len()).then(|| a.swap_remove(i))
+        }
+        _ => None,
+    })
+}
+
+/// `sc` with the scenario-file field at the dotted `key` set to `value`, loaded again through
+/// [`load_scenario`] so that the value meets the checks (and messages) of a file; `path`
+/// names the source in messages and anchors relative paths (an arm's URDF file). Tables on
+/// the way are created when missing.
+pub fn set_field(sc: &Scenario, key: &str, value: toml::Value, path: &Path) -> Result<Scenario> {
+    let mut doc: toml::Value = toml::from_str(&scenario_file(sc))
+        .map_err(|e| Error::Input(format!("{key}: {}", e.message().trim())))?;
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(Error::input(
+            key,
+            "is not a dotted key (e.g. wall.stiffness)",
+        ));
+    }
+    let (last, ways) = parts.split_last().unwrap_or((&"", &[]));
+    let mut at = &mut doc;
+    for (k, part) in ways.iter().enumerate() {
+        let here = parts[..=k].join(".");
+        at = match at {
+            toml::Value::Table(t) => t
+                .entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+            toml::Value::Array(a) => {
+                let i = index(part, a.len(), &here)?;
+                &mut a[i]
+            }
+            _ => return Err(Error::input(&here, "is a value, not a table")),
+        };
+    }
+    match at {
+        toml::Value::Table(t) => {
+            t.insert(last.to_string(), value);
+        }
+        toml::Value::Array(a) => {
+            let i = index(last, a.len(), key)?;
+            a[i] = value;
+        }
+        _ => return Err(Error::input(&ways.join("."), "is a value, not a table")),
+    }
+    let text = toml::to_string(&doc).map_err(|e| Error::input(key, e))?;
+    load_scenario(&text, path).map(|(sc, _)| sc)
+}
+
+fn index(part: &str, len: usize, key: &str) -> Result<usize> {
+    match part.parse::<usize>() {
+        Ok(i) if i < len => Ok(i),
+        _ => Err(Error::input(
+            key,
+            format!("'{part}' is not an index of this array of {len} entries"),
+        )),
+    }
+}
+
 /// The controller options of `[controller]` for `model`.
 fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOptions> {
     let joint_reference = joint_reference_of(c, model)?;

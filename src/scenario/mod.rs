@@ -16,11 +16,12 @@ mod summary;
 pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
 pub use definition::{InitialState, Scenario, SolverSettings};
 pub use file::{
-    ScenarioSpec, SignalSpec, default_model_file, load_model_file, load_scenario, scenario_file,
+    ScenarioSpec, SignalSpec, default_model_file, get_field, load_model_file, load_scenario,
+    scenario_file, set_field,
 };
 pub use outputs::{
-    CurveSpec, DirOptions, FigureSpec, PanelSpec, Written, figure_specs, output_estimate,
-    run_to_dir, run_to_dir_with, write_figures,
+    CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,
+    output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,
 };
-pub use run::{RunResult, SampleSink, TimeSeries, simulate, timeseries_columns};
+pub use run::{RunResult, SampleSink, TimeSeries, simulate, simulate_with, timeseries_columns};
 pub use summary::Summary;

@@ -1,7 +1,9 @@
 //! Writing a scenario's results: `timeseries.csv`, `summary.json`, the paper's figures and
 //! the interactive report.
 
+use super::simulate_with;
 use super::{Scenario, Summary, TimeSeries, run::SampleSink, simulate};
+use crate::cancel::Cancel;
 use crate::closed_loop::ImpedanceMode;
 use crate::error::Result;
 use crate::output::{
@@ -189,27 +191,123 @@ pub fn run_to_dir_with(sc: &Scenario, dir: &Path, o: &mut DirOptions) -> Result<
         let (s_off, ts_off) = run_one(sc, Some(false), &unc_path, o, (0, 2))?;
         files.push(unc_path);
         let (mut s_on, ts_on) = run_one(sc, Some(true), &files[0], o, (1, 2))?;
-        s_on.pitch_rms_uncompensated = Some(s_off.pitch_rms);
-        s_on.pitch_rms_compensated = Some(s_on.pitch_rms);
-        s_on.wall_time_s += s_off.wall_time_s;
+        s_on.add_comparison(&s_off);
         uncompensated = Some(ts_off);
         (s_on, ts_on)
     } else {
         run_one(sc, None, &files[0], o, (0, 1))?
     };
+    files.extend(write_summary_and_figures(
+        sc,
+        &summary,
+        (&ts, uncompensated.as_ref()),
+        dir,
+        outputs,
+    )?);
+    Ok(Written { summary, files })
+}
+
+/// Writes `summary.json`, the figures (in `outputs.figures`, if any) and `report.html` (if
+/// `outputs.report`) of a run of `sc` sampled in `ts` (and, for the coupling comparison, the
+/// run without compensation) into `dir`; returns the files.
+fn write_summary_and_figures(
+    sc: &Scenario,
+    summary: &Summary,
+    (ts, uncompensated): (&TimeSeries, Option<&TimeSeries>),
+    dir: &Path,
+    outputs: &Outputs,
+) -> Result<Vec<PathBuf>> {
     let sp = dir.join("summary.json");
-    write_json(&sp, &summary)?;
-    files.push(sp);
-    let specs = figure_specs(sc, &ts, uncompensated.as_ref());
+    write_json(&sp, summary)?;
+    let mut files = vec![sp];
+    let specs = figure_specs(sc, ts, uncompensated);
     if let Some(format) = outputs.figures {
         files.extend(write_figures(&specs, dir, format)?);
     }
     if outputs.report {
         let path = dir.join("report.html");
-        super::report::write_simulate_report(&path, sc, &summary, &ts, &specs)?;
+        super::report::write_simulate_report(&path, sc, summary, ts, &specs)?;
         files.push(path);
     }
-    Ok(Written { summary, files })
+    Ok(files)
+}
+
+/// What [`simulate_in_memory`] returns: the summary, the samples, and for the coupling
+/// comparison the samples of the run without compensation.
+#[derive(Clone, Debug)]
+pub struct MemoryRun {
+    /// The summary (`summary.json`).
+    pub summary: Summary,
+    /// The samples (`timeseries.csv`).
+    pub samples: TimeSeries,
+    /// The run without compensation (`timeseries_uncompensated.csv`), if compared.
+    pub uncompensated: Option<TimeSeries>,
+}
+
+/// Runs `sc` as [`run_to_dir`] does but keeps every sample in memory (no files), checking
+/// `cancel` after every step.
+pub fn simulate_in_memory(sc: &Scenario, cancel: &Cancel) -> Result<MemoryRun> {
+    let one = |compensation: Option<bool>| -> Result<(Summary, TimeSeries)> {
+        let sys = sc.closed_loop(compensation)?;
+        let mut ts = TimeSeries::new(super::timeseries_columns(&sys));
+        let r = simulate_with(sc, compensation, Some(&mut ts), cancel)?;
+        Ok((r.summary, ts))
+    };
+    if sc.compare_compensation {
+        let (s_off, ts_off) = one(Some(false))?;
+        let (mut summary, samples) = one(Some(true))?;
+        summary.add_comparison(&s_off);
+        Ok(MemoryRun {
+            summary,
+            samples,
+            uncompensated: Some(ts_off),
+        })
+    } else {
+        let (summary, samples) = one(None)?;
+        Ok(MemoryRun {
+            summary,
+            samples,
+            uncompensated: None,
+        })
+    }
+}
+
+/// Writes a run kept in memory as [`run_to_dir`] would have: `timeseries.csv` (and
+/// `timeseries_uncompensated.csv`), `summary.json`, and the figures and report `outputs`
+/// asks for. Returns the files.
+pub fn write_run(
+    sc: &Scenario,
+    run: &MemoryRun,
+    dir: &Path,
+    outputs: &Outputs,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::error::Error::Io {
+        path: dir.display().to_string(),
+        source: e,
+    })?;
+    let mut files = Vec::new();
+    let mut csv = |name: &str, ts: &TimeSeries| -> Result<()> {
+        let p = dir.join(name);
+        let mut w = TimeSeriesWriter::create(&p, &ts.columns)?;
+        for row in ts.data.chunks(ts.columns.len().max(1)) {
+            w.push(row)?;
+        }
+        w.finish()?;
+        files.push(p);
+        Ok(())
+    };
+    csv("timeseries.csv", &run.samples)?;
+    if let Some(u) = &run.uncompensated {
+        csv("timeseries_uncompensated.csv", u)?;
+    }
+    files.extend(write_summary_and_figures(
+        sc,
+        &run.summary,
+        (&run.samples, run.uncompensated.as_ref()),
+        dir,
+        outputs,
+    )?);
+    Ok(files)
 }
 
 /// One curve of a figure: a column of a time series (of the run, or of the comparison run

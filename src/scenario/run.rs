@@ -3,6 +3,7 @@
 use super::Scenario;
 use super::metrics::Metrics;
 use super::summary::Summary;
+use crate::cancel::Cancel;
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, JointReferenceMode};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::error::{Error, Result};
@@ -102,7 +103,18 @@ fn describe_state(names: &[String], y: &[f64]) -> String {
 pub fn simulate(
     sc: &Scenario,
     compensation: Option<bool>,
+    sink: Option<&mut dyn SampleSink>,
+) -> Result<RunResult> {
+    simulate_with(sc, compensation, sink, &Cancel::new())
+}
+
+/// [`simulate`], checking `cancel` after every accepted step: a raised flag ends the run with
+/// [`Error::Interrupted`] (what the sink received stays written).
+pub fn simulate_with(
+    sc: &Scenario,
+    compensation: Option<bool>,
     mut sink: Option<&mut dyn SampleSink>,
+    cancel: &Cancel,
 ) -> Result<RunResult> {
     sc.validate()?;
     let sys = sc.closed_loop(compensation)?;
@@ -163,7 +175,12 @@ pub fn simulate(
     let has_joint = sys.model.n_joints() > 0;
     let refs = sys.references.position.clone();
     let envelope = Envelope::of(&sys);
+    let mut interrupted = false;
     let mut observer = |s: &StepView| -> Control {
+        if cancel.is_cancelled() {
+            interrupted = true;
+            return Control::Stop;
+        }
         metrics.step(
             s.t_old,
             s.t_new,
@@ -191,6 +208,9 @@ pub fn simulate(
     };
     let outcome = solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer);
     drop(events);
+    if interrupted {
+        return Err(Error::Interrupted);
+    }
     if let Some(e) = sink_error {
         return Err(e);
     }

@@ -54,3 +54,13 @@ pub struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch_rms_compensated: Option<f64>,
 }
+
+impl Summary {
+    /// Completes the summary of a compensated run with the run `uncompensated` (the coupling
+    /// comparison, paper Fig. 7): both pitch RMS values, the wall time of both.
+    pub fn add_comparison(&mut self, uncompensated: &Summary) {
+        self.pitch_rms_uncompensated = Some(uncompensated.pitch_rms);
+        self.pitch_rms_compensated = Some(self.pitch_rms);
+        self.wall_time_s += uncompensated.wall_time_s;
+    }
+}

@@ -34,4 +34,5 @@ mod output_plots;
 mod output_timeseries;
 mod scenario_physics;
 mod sweep_resume;
+mod task_wall_contact;
 mod vehicle_allocation;

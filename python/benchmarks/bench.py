@@ -1,0 +1,116 @@
+"""Speed of the Python package: single-environment step(), the vector environment, and
+muav.simulate against the command-line program. Prints one line per figure and a JSON
+object at the end (the figures quoted in docs/performance.md).
+
+    python python/benchmarks/bench.py [--cli target/release/muav] [--envs 256]
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+import muav
+from muav.envs import WallContactEnv, WallContactVectorEnv
+
+
+def best_of(repeats, f):
+    """The fastest of `repeats` wall-clock timings of f() (s)."""
+    return timed(repeats, f)[0]
+
+
+def timed(repeats, f):
+    """The fastest of `repeats` runs of f(): (wall-clock s, CPU s of the whole process, all
+    threads). On a machine shared with other work the CPU time tells what the code costs."""
+    out = []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        f()
+        out.append((time.perf_counter() - t0, time.process_time() - c0))
+    return min(out)
+
+
+def single_env(steps, mode):
+    env = WallContactEnv(action_mode=mode)
+    env.reset(seed=0)
+    a = np.zeros(env.action_space.shape, dtype=np.float32)
+    if mode == "setpoint":
+        a[:] = [-0.2, -0.5]  # tip reference 0.094 m, force reference 1 N: contact, held
+    else:
+        a[:4] = -0.555  # near hover thrust
+
+    def run():
+        for _ in range(steps):
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+
+    wall, cpu = timed(3, run)
+    return steps / wall, steps / cpu
+
+
+def vector_env(n, steps, mode):
+    env = WallContactVectorEnv(num_envs=n, action_mode=mode)
+    env.reset(seed=0)
+    a = np.tile(np.array([-0.2, -0.5] if mode == "setpoint" else [-0.555] * 4 + [0.0],
+                         dtype=np.float32), (n, 1))
+
+    def run():
+        for _ in range(steps):
+            env.step(a)
+
+    wall, cpu = timed(3, run)
+    return n * steps / wall, n * steps / cpu
+
+
+def simulate_vs_cli(cli):
+    sc = muav.Scenario.builtin("force-tracking")
+    py = best_of(5, lambda: muav.simulate(sc))
+    inner = min(muav.simulate(sc).summary["wall_time_s"] for _ in range(5))
+    with tempfile.TemporaryDirectory() as d:
+        args = [cli, "simulate", "--scenario", "force-tracking", "--no-plots", "--out", d]
+        c = best_of(5, lambda: subprocess.run(args, check=True, capture_output=True))
+        cli_inner = []
+        for _ in range(5):
+            subprocess.run(args, check=True, capture_output=True)
+            with open(os.path.join(d, "summary.json")) as f:
+                cli_inner.append(json.load(f)["wall_time_s"])
+    return py, c, inner, min(cli_inner)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    here = os.path.dirname(os.path.abspath(__file__))
+    p.add_argument("--cli", default=os.path.join(here, "..", "..", "target", "release", "muav"))
+    p.add_argument("--envs", type=int, default=256)
+    p.add_argument("--steps", type=int, default=20000)
+    a = p.parse_args()
+    fig = {}
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+    for key, label, f in [
+        ("single_setpoint", "single env, setpoint, 0.01 s", lambda: single_env(a.steps, "setpoint")),
+        ("single_actuators", "single env, actuators", lambda: single_env(a.steps, "actuators")),
+        ("vector_setpoint", f"vector env, {a.envs} envs, setpoint", lambda: vector_env(a.envs, 200, "setpoint")),
+        ("vector_actuators", f"vector env, {a.envs} envs, actuators", lambda: vector_env(a.envs, 200, "actuators")),
+    ]:
+        wall, cpu = f()
+        fig[key + "_steps_per_s"] = wall
+        fig[key + "_steps_per_cpu_s"] = cpu
+        print(f"{label:<34} {wall:>10,.0f} steps/s wall-clock, {cpu:>10,.0f} per CPU-second")
+    py, cli, inner, cli_inner = simulate_vs_cli(a.cli)
+    fig["simulate_force_tracking_s"] = py
+    fig["cli_force_tracking_s"] = cli
+    fig["simulate_wall_time_s"] = inner
+    fig["cli_wall_time_s"] = cli_inner
+    print(f"force-tracking 20 s: muav.simulate {py * 1e3:.1f} ms, CLI (--no-plots, whole process) "
+          f"{cli * 1e3:.1f} ms ({py / cli:.2f}x); the runs alone (summary wall_time_s, the CLI's "
+          f"streaming 1 kHz CSV) {inner * 1e3:.1f} ms and {cli_inner * 1e3:.1f} ms ({inner / cli_inner:.2f}x)")
+    print(json.dumps(fig))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,154 @@
+"""The Gymnasium environments: the checker passes in both modes, episodes are reproducible
+by seed, the vector environment equals its environments stepped one by one, autoreset
+follows Gymnasium's next-step mode, and the built-in controllers as a scripted setpoint
+policy reach the wall and hold F_d within 5 %."""
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import muav
+from muav.envs import WallContactEnv, WallContactVectorEnv
+
+
+def quintic(s):
+    s = min(max(s, 0.0), 1.0)
+    return s**3 * (10 - 15 * s + 6 * s * s)
+
+
+def scripted_action(env, info):
+    """The built-in controllers as the policy: the tip reference ramps (quintic, 0.5 s) to
+    F_d / k_e inside the wall, where the impedance law settles at exactly F_d, and the force
+    reference is F_d."""
+    s = env.unwrapped.settings
+    target = info["wall_distance"] + info["force_desired"] / info["stiffness"]
+    tip = target * quintic(info["t"] / 0.5)
+    return np.array(
+        [2 * tip / s["tip_range"] - 1, 2 * info["force_desired"] / s["force_range"] - 1],
+        dtype=np.float32,
+    )
+
+
+@pytest.mark.parametrize("mode", ["setpoint", "actuators"])
+def test_check_env_passes(mode):
+    env = gymnasium.make("muav/WallContact-v0", action_mode=mode, render_mode="rgb_array")
+    check_env(env.unwrapped, skip_render_check=False)
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (360, 480, 3) and frame.dtype == np.uint8
+    assert frame.min() < 100 < frame.max()  # something is drawn on the white background
+
+
+@pytest.mark.parametrize("mode", ["setpoint", "actuators"])
+def test_the_same_seed_gives_the_same_episode(mode):
+    def episode(seed):
+        env = WallContactEnv(action_mode=mode)
+        obs, info = env.reset(seed=seed)
+        out = [obs.copy()]
+        rng = np.random.default_rng(1)
+        for _ in range(40):
+            obs, r, term, trunc, info = env.step(env.action_space.sample() * 0 + rng.uniform(-1, 1, env.action_space.shape))
+            out.append(np.append(obs, r))
+        return info, np.concatenate(out)
+
+    (ia, a), (ib, b) = episode(11), episode(11)
+    assert ia == ib and a.tobytes() == b.tobytes()
+    ic, _ = episode(12)
+    assert ic["wall_distance"] != ia["wall_distance"]
+    # the next episode without a seed continues the stream: again reproducible
+    e1, e2 = WallContactEnv(), WallContactEnv()
+    e1.reset(seed=3), e2.reset(seed=3)
+    assert e1.reset()[1] == e2.reset()[1]
+
+
+def test_options_override_the_drawn_parameters():
+    env = WallContactEnv()
+    _, info = env.reset(seed=0, options={"wall_distance": 0.09, "stiffness": 100.0, "force_desired": 1.0})
+    assert (info["wall_distance"], info["stiffness"], info["force_desired"]) == (0.09, 100.0, 1.0)
+    with pytest.raises(ValueError, match="force_desired"):
+        env.reset(options={"force_desired": -1.0})
+    with pytest.raises(ValueError, match="action: entry 0 must be finite"):
+        env.step(np.array([np.nan, 0.0]))
+
+
+def test_scripted_setpoint_policy_holds_the_desired_force():
+    env = gymnasium.make("muav/WallContact-v0", action_mode="setpoint")
+    for seed in range(3):
+        obs, info = env.reset(seed=seed)
+        forces = []
+        for _ in range(990):  # up to the 10-s time limit
+            obs, r, term, trunc, info = env.step(scripted_action(env, info))
+            assert not term
+            forces.append(info["contact_force"])
+        f_d = info["force_desired"]
+        assert max(forces) > 0
+        last = np.array(forces[-100:])
+        assert np.all(np.abs(last - f_d) < 0.05 * f_d), (seed, f_d, last.min(), last.max())
+        assert obs[-1] == f_d and obs[-2] == info["contact_force"]
+
+
+@pytest.mark.parametrize("mode", ["setpoint", "actuators"])
+def test_the_vector_env_equals_single_envs(mode):
+    n = 4
+    venv = WallContactVectorEnv(num_envs=n, action_mode=mode)
+    obs, _ = venv.reset(seed=100)
+    singles = [WallContactEnv(action_mode=mode) for _ in range(n)]
+    for i, e in enumerate(singles):
+        o, _ = e.reset(seed=100 + i)
+        np.testing.assert_array_equal(obs[i], o)
+    rng = np.random.default_rng(0)
+    ended = [False] * n
+    resets = 0
+    for _ in range(60):
+        a = rng.uniform(-1, 1, venv.action_space.shape).astype(np.float32)
+        obs, rew, term, trunc, _ = venv.step(a)
+        for i, e in enumerate(singles):
+            if ended[i]:  # next-step autoreset: the single env is reset by hand
+                o, _ = e.reset()
+                r, te, tr = 0.0, False, False
+                resets += 1
+            else:
+                o, r, te, tr, _ = e.step(a[i])
+            assert obs[i].tobytes() == o.tobytes() and rew[i] == r
+            assert (term[i], trunc[i]) == (te, tr)
+            ended[i] = te or tr
+    if mode == "actuators":
+        assert resets > 0  # random thrusts end episodes: autoreset was exercised
+
+
+def test_autoreset_is_next_step():
+    venv = WallContactVectorEnv(num_envs=3, time_limit=0.05, infos=True)
+    if hasattr(gymnasium.vector, "AutoresetMode"):
+        assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.NEXT_STEP
+    obs0, info0 = venv.reset(seed=5)
+    a = np.zeros(venv.action_space.shape, dtype=np.float32)
+    for k in range(4):
+        obs, rew, term, trunc, info = venv.step(a)
+        assert not trunc.any() and not term.any()
+    obs, rew, term, trunc, info = venv.step(a)  # step 5: t = 0.05 s, truncated
+    assert trunc.all() and not term.any()
+    ended = info["wall_distance"].copy()
+    obs, rew, term, trunc, info = venv.step(a)  # the reset step
+    assert not trunc.any() and not term.any() and np.all(rew == 0)
+    assert np.all(info["t"] == 0) and np.all(info["wall_distance"] != ended)
+    # the new episodes are those a single env draws after its first
+    singles = [WallContactEnv(time_limit=0.05) for _ in range(3)]
+    for i, e in enumerate(singles):
+        e.reset(seed=5 + i)
+        o, inf = e.reset()
+        np.testing.assert_array_equal(obs[i], o)
+        assert inf["wall_distance"] == info["wall_distance"][i]
+
+
+def test_a_user_scenario_sets_the_task():
+    sc = muav.Scenario.builtin("force-tracking")
+    sc["wall.stiffness"] = 300.0
+    env = WallContactEnv(scenario=sc, wall_distance=(0.08, 0.08))
+    assert env.settings["stiffness"] == (150.0, 1500.0)
+    _, info = env.reset(seed=1)
+    assert info["wall_distance"] == 0.08
+    with pytest.raises(ValueError, match="wall"):
+        WallContactEnv(scenario=muav.Scenario.builtin("lyapunov-hold"))
+    with pytest.raises(TypeError, match="unknown setting"):
+        WallContactEnv(stifness=(1, 2))

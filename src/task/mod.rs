@@ -1,0 +1,54 @@
+//! # Contact tasks: the closed loop as a stepped environment
+//!
+//! The wall-contact task of the Python package's Gymnasium environments, in Rust so that any
+//! front end (Python, a Rust learner, a benchmark) steps the same physics: a vehicle hovers
+//! in front of a wall at its *station* (the scenario's position reference); each episode draws
+//! the wall's distance, its stiffness and a desired normal force F_d; the agent must bring
+//! the tip into contact and hold F_d while the vehicle stays near its station.
+//!
+//! * [`WallContactTask`]: the immutable template, built from any [`Scenario`](crate::scenario::Scenario)
+//!   with a wall, so a user's vehicle, arm (URDF included) and gains work unchanged, plus a
+//!   [`TaskConfig`] (action mode, control period, parameter ranges, reward weights, limits).
+//! * [`TaskEnv`]: one episode at a time: [`TaskEnv::reset`] draws the parameters from its own
+//!   seeded generator, [`TaskEnv::step`] applies an action for one control period and
+//!   returns the reward and the termination flags, writing the observation into a slice.
+//! * [`TaskBatch`]: N environments stepped in parallel (rayon), with the "next step"
+//!   autoreset of Gymnasium ≥ 1.0.
+//!
+//! ## Actions (each entry in [−1, 1]; values outside are clipped)
+//! * [`ActionMode::Setpoint`] (2 entries): the built-in flight, joint and impedance
+//!   controllers run; `a[0]` sets the tip reference x_r (world x from the station) to
+//!   `tip_range · (a[0] + 1)/2`, `a[1]` the force reference of the impedance filter
+//!   (paper eq. 25) to `force_range · (a[1] + 1)/2`. Both are held for the control period.
+//! * [`ActionMode::Actuators`] (one entry per rotor, then per joint): the plant alone; rotor
+//!   i produces the thrust `F_max (a_i + 1)/2` (`F_max = k_T w_max²`), joint j the torque
+//!   `max_joint_torque · a_j`. A motor lag of the scenario is not modelled in this mode.
+//!
+//! ## Observation (`2 (6 + n) + 2` entries for n joints)
+//! The plant state of paper eq. (8) with the position taken relative to the station,
+//! `[φ, θ, ψ, x − x_s, y − y_s, z − z_s, q…, p, q, r, u, v, w, q̇…]`, then the measured contact
+//! force f (N) and the episode's F_d (N).
+//!
+//! ## Reward, termination, truncation
+//! Per step `r = −(w_f (f − F_d)² + w_s |p − p_s|² + w_a |a|²)` with the weights of
+//! [`RewardWeights`] (defaults 1 /N², 100 /m², 0.01). An episode terminates when the vehicle
+//! leaves the flight envelope (tilt beyond the scenario's `envelope.max_tilt`, or farther than
+//! [`TaskConfig::max_position_error`] from its station) or the integration fails, and is
+//! truncated at [`TaskConfig::time_limit`].
+//!
+//! ## Integration
+//! One Dormand–Prince 5(4) integration per control period with the tolerances of
+//! [`TaskConfig::rtol`] and [`TaskConfig::atol`] (defaults 1e-5 and 1e-7), the step size
+//! carried over from period to period, and no contact-event location: the step-size control
+//! handles the kink of the contact force. The action changes only at period boundaries,
+//! where every integration starts afresh.
+
+mod batch;
+mod config;
+mod env;
+mod plant;
+mod random;
+
+pub use batch::{BatchOutput, TaskBatch};
+pub use config::{ActionMode, EpisodeParameters, Overrides, Range, RewardWeights, TaskConfig};
+pub use env::{StepOutcome, TaskEnv, WallContactTask};

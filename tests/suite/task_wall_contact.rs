@@ -1,0 +1,162 @@
+//! The wall-contact task: the built-in controllers as a scripted setpoint policy reach the
+//! wall and hold F_d, episodes are reproducible by seed, a batch steps exactly as its
+//! environments one by one, the plant of actuator mode hovers on the hover thrusts, and the
+//! task's loose integration agrees with a tight one.
+
+use muav::scenario::builtin;
+use muav::task::{
+    ActionMode, BatchOutput, Overrides, TaskBatch, TaskConfig, TaskEnv, WallContactTask,
+};
+use std::sync::Arc;
+
+fn task(mode: ActionMode) -> Arc<WallContactTask> {
+    let sc = builtin("force-tracking").unwrap();
+    let config = WallContactTask::default_config(&sc, mode).unwrap();
+    Arc::new(WallContactTask::new(&sc, config).unwrap())
+}
+
+/// The scripted setpoint policy: a quintic ramp of the tip reference over 0.5 s to
+/// `F_d / k_e` inside the wall (where the impedance law settles at exactly F_d), force
+/// reference F_d.
+fn scripted(env: &TaskEnv, config: &TaskConfig) -> [f64; 2] {
+    let p = env.parameters();
+    let target = p.wall_distance + p.force_desired / p.stiffness;
+    let s = (env.time() / 0.5).min(1.0);
+    let ramp = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+    [
+        2.0 * target * ramp / config.tip_range - 1.0,
+        2.0 * p.force_desired / config.force_range - 1.0,
+    ]
+}
+
+/// Runs the scripted policy for `seconds`; returns the contact forces of every step.
+fn run_scripted(env: &mut TaskEnv, seconds: f64) -> Vec<f64> {
+    let config = env.task().config().clone();
+    let steps = (seconds / config.control_period).round() as usize;
+    (0..steps)
+        .map(|_| {
+            let a = scripted(env, &config);
+            let s = env.step(&a).unwrap();
+            assert!(!s.terminated, "{:?}", s.failure);
+            env.contact_force()
+        })
+        .collect()
+}
+
+#[test]
+fn scripted_setpoint_policy_holds_the_desired_force() {
+    let task = task(ActionMode::Setpoint);
+    for seed in 0..4 {
+        let mut env = TaskEnv::new(task.clone(), seed).unwrap();
+        let f_d = env.parameters().force_desired;
+        let forces = run_scripted(&mut env, 9.9);
+        assert!(forces.iter().any(|&f| f > 0.0), "seed {seed}: no contact");
+        let last_second = &forces[forces.len() - 100..];
+        for &f in last_second {
+            assert!(
+                (f - f_d).abs() < 0.05 * f_d,
+                "seed {seed}: f = {f} N, F_d = {f_d} N ({:?})",
+                env.parameters()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_loose_integration_agrees_with_a_tight_one() {
+    let sc = builtin("force-tracking").unwrap();
+    let loose = WallContactTask::default_config(&sc, ActionMode::Setpoint).unwrap();
+    let tight = TaskConfig {
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..loose.clone()
+    };
+    let run = |c: TaskConfig| {
+        let mut env = TaskEnv::new(Arc::new(WallContactTask::new(&sc, c).unwrap()), 7).unwrap();
+        run_scripted(&mut env, 3.0)
+    };
+    let (a, b) = (run(loose), run(tight));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 5e-3, "contact force differs by up to {worst} N");
+}
+
+#[test]
+fn episodes_are_reproducible_by_seed() {
+    for mode in [ActionMode::Setpoint, ActionMode::Actuators] {
+        let task = task(mode);
+        let na = task.action_dim();
+        let run = |seed| {
+            let mut env = TaskEnv::new(task.clone(), 99).unwrap();
+            env.reset(Some(seed), &Overrides::default()).unwrap();
+            let mut obs = vec![0.0; task.observation_dim()];
+            let mut out = Vec::new();
+            for k in 0..50 {
+                let a: Vec<f64> = (0..na).map(|i| ((k + i) as f64 * 0.37).sin()).collect();
+                let s = env.step(&a).unwrap();
+                env.observe(&mut obs);
+                out.extend(obs.iter().map(|v| v.to_bits()));
+                out.push(s.reward.to_bits());
+            }
+            (env.parameters(), out)
+        };
+        assert_eq!(run(5), run(5));
+        assert_ne!(run(5).0, run(6).0);
+    }
+}
+
+#[test]
+fn a_batch_steps_as_its_environments_one_by_one() {
+    let task = task(ActionMode::Setpoint);
+    let (n, na, no) = (5, task.action_dim(), task.observation_dim());
+    let mut batch = TaskBatch::new(task.clone(), n, 0).unwrap();
+    let mut obs = vec![0.0; n * no];
+    batch
+        .reset(Some(40), &Overrides::default(), &mut obs)
+        .unwrap();
+    let mut singles: Vec<TaskEnv> = (0..n)
+        .map(|i| {
+            let mut e = TaskEnv::new(task.clone(), 0).unwrap();
+            e.reset(Some(40 + i as u64), &Overrides::default()).unwrap();
+            e
+        })
+        .collect();
+    let (mut r, mut te, mut tr) = (vec![0.0; n], vec![false; n], vec![false; n]);
+    let mut one = vec![0.0; no];
+    for k in 0..30 {
+        let actions: Vec<f64> = (0..n * na).map(|i| ((k * 7 + i) as f64).cos()).collect();
+        let out = BatchOutput {
+            observations: &mut obs,
+            rewards: &mut r,
+            terminated: &mut te,
+            truncated: &mut tr,
+        };
+        batch.step(&actions, out).unwrap();
+        for (i, e) in singles.iter_mut().enumerate() {
+            let s = e.step(&actions[i * na..(i + 1) * na]).unwrap();
+            e.observe(&mut one);
+            assert_eq!(&obs[i * no..(i + 1) * no], &one[..]);
+            assert_eq!(r[i].to_bits(), s.reward.to_bits());
+        }
+    }
+}
+
+#[test]
+fn the_plant_hovers_on_the_hover_thrusts() {
+    let task = task(ActionMode::Actuators);
+    let sys = task.closed_loop();
+    let mut env = TaskEnv::new(task.clone(), 1).unwrap();
+    // each rotor carries a quarter of the weight; the arm hangs, the joint is unloaded
+    let hover = sys.model.total_mass() * sys.model.gravity / 4.0;
+    let a = 2.0 * hover / sys.rotors.f_max() - 1.0;
+    let start = env.state().to_vec();
+    for _ in 0..100 {
+        assert!(!env.step(&[a, a, a, a, 0.0]).unwrap().terminated);
+    }
+    for (k, (x, x0)) in env.state().iter().zip(&start).enumerate() {
+        assert!((x - x0).abs() < 1e-9, "state {k}: {x} vs {x0}");
+    }
+}
