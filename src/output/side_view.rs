@@ -120,7 +120,7 @@ impl Figure for SideView {
         root.draw(&Circle::new(at(self.tip), px(5), tip_colour.filled()))?;
         let fonts = FontSizes::for_panel((w, h));
         let text = format!(
-            "t = {:.2} s   f = {:.3} N   F_d = {:.3} N",
+            "t = {:.2} s, f = {:.3} N, F_d = {:.3} N",
             self.time, self.contact_force, self.force_desired
         );
         root.draw(&Text::new(
