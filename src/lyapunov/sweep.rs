@@ -497,8 +497,11 @@ pub fn csv_columns(x: &str, y: &str, k: usize) -> Vec<String> {
 
 /// Merges shard tables (rows `i, j, x, y, …`, any order; empty fields `None`) into one
 /// complete grid of `nx × ny` cells; missing or duplicate cells are errors.
+///
+/// Memory grows with the rows read, never with the grid size the metadata claims, so a
+/// corrupt count cannot make the merge allocate more than the shards hold.
 pub fn merge_shards(rows: &[Row], nx: usize, ny: usize) -> Result<Vec<Row>> {
-    let mut grid: Vec<Option<Row>> = vec![None; nx * ny];
+    let mut cells = std::collections::BTreeMap::new();
     for r in rows {
         let (Some(&Some(ri)), Some(&Some(rj))) = (r.first(), r.get(1)) else {
             return Err(Error::input("shard", "row without its cell indices i, j"));
@@ -513,28 +516,30 @@ pub fn merge_shards(rows: &[Row], nx: usize, ny: usize) -> Result<Vec<Row>> {
                 format!("cell ({ri}, {rj}) is outside the {nx}×{ny} grid"),
             ));
         }
-        let slot = &mut grid[j * nx + i];
-        if slot.is_some() {
+        if cells.insert((j, i), r).is_some() {
             return Err(Error::input(
                 "shard",
                 format!("cell ({i}, {j}) appears twice"),
             ));
         }
-        *slot = Some(r.clone());
     }
-    grid.into_iter()
-        .enumerate()
-        .map(|(k, c)| {
-            c.ok_or_else(|| {
-                Error::input(
-                    "shard",
-                    format!(
-                        "cell ({}, {}) is missing: merge every shard",
-                        k % nx,
-                        k / nx
-                    ),
-                )
-            })
-        })
-        .collect()
+    // Cells are unique and inside the grid, so the grid is complete exactly when their
+    // count is nx·ny; otherwise the first gap in (j, i) order names a missing cell.
+    if nx.checked_mul(ny) != Some(cells.len()) {
+        let first_missing = cells
+            .keys()
+            .map(|&(j, i)| j.saturating_mul(nx).saturating_add(i))
+            .enumerate()
+            .find(|&(k, cell)| k != cell)
+            .map_or(cells.len(), |(k, _)| k);
+        return Err(Error::input(
+            "shard",
+            format!(
+                "cell ({}, {}) is missing: merge every shard",
+                first_missing % nx.max(1),
+                first_missing / nx.max(1)
+            ),
+        ));
+    }
+    Ok(cells.into_values().cloned().collect())
 }

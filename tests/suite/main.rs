@@ -33,6 +33,7 @@ mod output_json;
 mod output_plots;
 mod output_timeseries;
 mod scenario_physics;
+mod sweep_merge;
 mod sweep_resume;
 mod task_wall_contact;
 mod vehicle_allocation;
