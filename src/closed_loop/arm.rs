@@ -84,13 +84,17 @@ impl ClosedLoop {
         dx: &mut [T],
     ) {
         let lay = &self.layout;
-        let nv = self.model.nv();
-        for k in 0..lay.n_joints {
-            let e = ws.q_d[k] - x[6 + k];
-            dx[lay.int_joint + k] = e;
-            let e_dot = ws.q_d_dot[k] - x[nv + 6 + k];
+        let (n, nv) = (lay.n_joints, self.model.nv());
+        let (q, q_dot) = (&x[6..6 + n], &x[nv + 6..nv + 6 + n]);
+        let integral = &x[lay.int_joint..lay.int_joint + n];
+        let e_rate = &mut dx[lay.int_joint..lay.int_joint + n];
+        let torques = &mut ws.tau[6..6 + n];
+        for k in 0..n {
+            let e = ws.q_d[k] - q[k];
+            e_rate[k] = e;
+            let e_dot = ws.q_d_dot[k] - q_dot[k];
             let g = self.gains.joint.of(k);
-            ws.tau[6 + k] = joint_torque(&g, e, x[lay.int_joint + k], e_dot);
+            torques[k] = joint_torque(&g, e, integral[k], e_dot);
         }
         if self.options.joint_feedforward {
             self.joint_feedforward(x, kin, contact, ws, dx);

@@ -45,15 +45,16 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
     }
 }
 
-/// What the stages of one evaluation hand to the signals stage.
-pub(crate) struct Evaluation<T: Scalar> {
-    pub kin: Kinematics<T>,
-    pub contact: ContactState<T>,
-    pub refs: ReferencePoint,
-    pub corr: Correction<T>,
-    pub arm: ArmReference,
-    pub cmd: PositionCommand<T>,
-    pub wrench: ProducedWrench<T>,
+/// What the stages of one evaluation hand to the signals and plant stages (borrowed: the
+/// stages' results stay where they were computed).
+pub(crate) struct Evaluation<'a, T: Scalar> {
+    pub kin: &'a Kinematics<T>,
+    pub contact: &'a ContactState<T>,
+    pub refs: &'a ReferencePoint,
+    pub corr: &'a Correction<T>,
+    pub arm: &'a ArmReference,
+    pub cmd: &'a PositionCommand<T>,
+    pub wrench: &'a ProducedWrench<T>,
 }
 
 impl ClosedLoop {
@@ -92,13 +93,13 @@ impl ClosedLoop {
         );
         let wrench = self.allocation_stage(x, u1, &tau_b, dx, s);
         let ev = Evaluation {
-            kin,
-            contact,
-            refs,
-            corr,
-            arm,
-            cmd,
-            wrench,
+            kin: &kin,
+            contact: &contact,
+            refs: &refs,
+            corr: &corr,
+            arm: &arm,
+            cmd: &cmd,
+            wrench: &wrench,
         };
         self.record_signals(x, &ev, ws);
         self.plant_stage(x, &ev, ws, dx)
@@ -109,7 +110,7 @@ impl ClosedLoop {
     fn plant_stage<T: Scalar>(
         &self,
         x: &[T],
-        ev: &Evaluation<T>,
+        ev: &Evaluation<'_, T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) -> Result<()> {
@@ -151,7 +152,7 @@ impl ClosedLoop {
     fn record_signals<T: Scalar>(
         &self,
         x: &[T],
-        ev: &Evaluation<T>,
+        ev: &Evaluation<'_, T>,
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
         let s = &mut ws.signals;
@@ -167,9 +168,11 @@ impl ClosedLoop {
         ];
         s.thrust_constant = self.rotors.k_t();
         s.n_rotors = self.rotors.len();
-        for k in 0..self.layout.n_joints {
-            s.joint_ref[k] = ws.q_d[k].val();
-            s.joint_torque[k] = ws.tau[6 + k].val();
+        for (r, q_d) in s.joint_ref.iter_mut().zip(&ws.q_d) {
+            *r = q_d.val();
+        }
+        for (t, tau) in s.joint_torque.iter_mut().zip(&ws.tau[6..]) {
+            *t = tau.val();
         }
         let corr = ev.corr.c.val();
         for k in 0..3 {

@@ -53,7 +53,20 @@ impl Signal {
     }
 
     /// `(r, r', r'')` at time t.
+    ///
+    /// Inlined for constants, which most references are, so the closed loop pays no call
+    /// for them.
+    #[inline]
     pub fn eval(&self, t: f64) -> [f64; 3] {
+        match *self {
+            Signal::Constant { value } => [value, 0.0, 0.0],
+            _ => self.eval_varying(t),
+        }
+    }
+
+    /// `(r, r', r'')` at time t of a signal that varies.
+    #[inline(never)]
+    fn eval_varying(&self, t: f64) -> [f64; 3] {
         match *self {
             Signal::Sum { ref terms } => terms.iter().fold([0.0; 3], |acc, s| {
                 let v = s.eval(t);
