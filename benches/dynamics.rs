@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the dynamics hot paths on the default model (`Model::paper()`):
-//! the figures of `muav::bench::dynamics_figures` (forward dynamics, mass matrix, inverse
+//! the dynamics figures of `muav bench` (forward dynamics, mass matrix, inverse
 //! dynamics, coupling wrench, AD state Jacobian) plus the articulated body algorithm.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -9,11 +9,14 @@ use muav::dynamics::{
 use muav::model::Model;
 use std::hint::black_box;
 
+#[path = "../src/cli/bench/sample.rs"]
+mod sample;
+
 fn dynamics(c: &mut Criterion) {
     let m = Model::paper();
     let nv = m.nv();
     let n = m.n_state();
-    let (x, tau) = muav::bench::sample(&m);
+    let (x, tau) = sample::sample(&m);
     let (q, nu) = x.split_at(nv);
     let mut ws = Workspace::<f64>::new(&m);
     let mut out = vec![0.0; nv];

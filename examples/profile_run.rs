@@ -20,24 +20,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..reps {
         match which.as_str() {
             "lorenz" => {
-                let s = muav::lyapunov::lorenz_benchmark_run()?;
+                let s = lorenz(lorenz_options())?;
                 println!("{:?} evals {}", s.exponents, s.rhs_evals);
             }
             "lorenz-noclv" => {
-                let lorenz = muav::lyapunov::Lorenz::default();
-                let o = muav::lyapunov::LyapunovOptions {
+                let s = lorenz(muav::lyapunov::LyapunovOptions {
                     clv: false,
-                    ..muav::lyapunov::lorenz_benchmark_options()
-                };
-                let s = muav::lyapunov::lyapunov_spectrum(
-                    &mut muav::lyapunov::AdSystem::new(lorenz),
-                    &lorenz.initial_state(),
-                    &o,
-                )?;
+                    ..lorenz_options()
+                })?;
                 println!("{:?} evals {}", s.exponents, s.rhs_evals);
             }
             "hold" => {
-                let s = muav::lyapunov::hold_benchmark_run()?;
+                let s = spectrum(
+                    &muav::scenario::builtin("lyapunov-hold")?,
+                    &muav::analysis::default_vehicle_options(),
+                )?;
                 println!(
                     "{:?} sum {} trace {:?} evals {} jac {} acc {} rej {}",
                     &s.exponents,
@@ -51,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "sine" | "sine-augmented" => {
                 let sc = muav::scenario::builtin("lyapunov-sine")?;
-                let mut o = muav::lyapunov::hold_benchmark_options();
+                let mut o = muav::analysis::default_vehicle_options();
                 if which == "sine-augmented" {
                     o.tangent_scheme = muav::lyapunov::TangentScheme::Augmented;
                 }
@@ -68,9 +65,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "cell" | "cell-augmented" => {
                 let mut sc = muav::scenario::builtin("lyapunov-sine")?;
-                muav::lyapunov::sweep::apply_parameter(&mut sc, "amplitude", 1.5)?;
-                muav::lyapunov::sweep::apply_parameter(&mut sc, "frequency", 15.0)?;
-                let mut o = muav::lyapunov::sweep::cell_options(20.0, 0.0, 0.01, 1);
+                muav::analysis::sweep::apply_parameter(&mut sc, "amplitude", 1.5)?;
+                muav::analysis::sweep::apply_parameter(&mut sc, "frequency", 15.0)?;
+                let mut o = muav::analysis::sweep::cell_options(20.0, 0.0, 0.01, 1);
                 if which == "cell-augmented" {
                     o.tangent_scheme = muav::lyapunov::TangentScheme::Augmented;
                 }
@@ -102,5 +99,27 @@ fn spectrum(
         &mut muav::lyapunov::AdSystem::new(sys),
         &x0,
         o,
+    )?)
+}
+
+/// The settings of the Lorenz workload of `muav bench`: the reference systems' defaults over
+/// T = 1000 after a transient of 10.
+fn lorenz_options() -> muav::lyapunov::LyapunovOptions {
+    muav::lyapunov::LyapunovOptions {
+        t_end: 1010.0,
+        transient: 10.0,
+        ..muav::lyapunov::default_reference_options()
+    }
+}
+
+/// The Lorenz spectrum from `(1, 1, 1)`.
+fn lorenz(
+    o: muav::lyapunov::LyapunovOptions,
+) -> Result<muav::lyapunov::Spectrum, Box<dyn std::error::Error>> {
+    let lorenz = muav::lyapunov::Lorenz::default();
+    Ok(muav::lyapunov::lyapunov_spectrum(
+        &mut muav::lyapunov::AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &o,
     )?)
 }

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Every test of the project: formatting and lints, the Rust test suite, then each stage in
+# Every test of the project: formatting, lints and the API docs (warnings denied: a broken or
+# ambiguous doc link fails), the Rust test suite, then each stage in
 # scripts/test.d/ in name order (each stage installs what it needs and says what it skips).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 cargo test --release
 for stage in scripts/test.d/*.sh; do
     [ -e "$stage" ] || continue

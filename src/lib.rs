@@ -17,14 +17,15 @@
 //! | control | [`control`] | position/attitude loops, joint loop with IK, impedance and force control |
 //! | closed loop | [`closed_loop`] | the one right-hand side every analysis shares |
 //! | integration | [`ode`] | Dormand–Prince 5(4) with dense output and events |
-//! | analysis | [`lyapunov`] | Lyapunov spectra, vectors, reference systems, sweeps |
-//! | scenarios | [`scenario`] | the paper's scenarios and scenario files |
-//! | output | [`output`] | CSV, JSON and PNG plots |
+//! | Lyapunov engine | [`lyapunov`] | spectra, covariant vectors, reference systems, equation files of any ODE system |
+//! | output | [`output`] | CSV, JSON, figures and HTML reports |
+//! | scenarios | [`scenario`] | the paper's scenarios, scenario files, the simulation driver |
+//! | vehicle analyses | [`analysis`] | closed-loop and plant spectra, stability maps and their shards, linearization |
 //! | tasks | [`task`] | the wall-contact task stepped as an environment (the Gymnasium environments' physics) |
-//! | tooling | [`bench`](mod@bench), [`error`], [`cancel`] | the timings of `muav bench`; the error type (input vs. divergence); cancelling long runs |
+//! | tooling | [`error`], [`cancel`] | the error type (input vs. divergence); cancelling long runs |
 #![warn(missing_docs)]
 
-pub mod bench;
+pub mod analysis;
 pub mod cancel;
 pub mod closed_loop;
 pub mod control;

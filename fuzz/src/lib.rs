@@ -6,12 +6,12 @@
 //! The fuzz targets in `fuzz_targets/` call these functions; the test suite calls them on
 //! every file of the kept corpus (`fuzz/corpus/<target>/`), so a regression fails `cargo test`.
 
+use muav::analysis::sweep::{ShardTable, grid_size, merge_shards};
 use muav::closed_loop::ClosedLoopWorkspace;
 use muav::dynamics::{DynamicsInput, Workspace, dynamics_report, state_derivative};
 use muav::error::Error;
 use muav::lyapunov::EquationSystem;
 use muav::lyapunov::GenericRhs;
-use muav::lyapunov::sweep::{ShardTable, grid_size, merge_shards};
 use muav::model::{Model, UrdfOptions, load_urdf_arm};
 use std::path::Path;
 

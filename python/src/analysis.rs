@@ -2,10 +2,9 @@
 
 use crate::errors::{IntoPyResult, interruptible};
 use crate::scenario::Scenario;
-use muav::lyapunov::sweep::{Axis, Sweep};
-use muav::lyapunov::{
-    EquationSystem, LyapunovOptions, OptionOverrides, SpectrumReport, TangentScheme, Target,
-};
+use muav::analysis::sweep::{Axis, Sweep, SweepSettings};
+use muav::analysis::{OptionOverrides, SpectrumReport, Target};
+use muav::lyapunov::{EquationSystem, LyapunovOptions, TangentScheme};
 use muav::output::{ImageFormat, Outputs};
 use muav::scenario::{MemoryRun, simulate_in_memory, write_run};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
@@ -354,7 +353,7 @@ impl Spectrum {
                 path: dir.display().to_string(),
                 source: e,
             })?;
-            muav::lyapunov::write_spectrum(&dir, &self.name, &self.spectrum, &self.options, &o)
+            muav::analysis::write_spectrum(&dir, &self.name, &self.spectrum, &self.options, &o)
         })
         .py()
     }
@@ -573,24 +572,21 @@ pub fn sweep(
     through_lost_control: bool,
 ) -> PyResult<SweepResult> {
     let (xa, ya) = (axis(x, "x")?, axis(y, "y")?);
-    let mut options = muav::lyapunov::sweep::cell_options(t_end, transient, dt_qr, k);
-    if let Some(s) = self::scheme(scheme)? {
-        options.tangent_scheme = s;
-    }
-    if let Some(v) = rtol {
-        options.rtol = v;
-        options.atol = v;
-    }
-    if let Some(v) = tangent_rtol {
-        options.tangent_rtol = Some(v);
-        options.tangent_atol = Some(v);
-    }
-    options.stop_at_envelope = !through_lost_control;
+    let settings = SweepSettings {
+        t_end,
+        transient,
+        dt_qr,
+        k,
+        rtol,
+        tangent_rtol,
+        scheme: self::scheme(scheme)?,
+        stop_at_lost_control: !through_lost_control,
+    };
     let sw = Sweep {
         base: scenario.inner.clone(),
         x: xa.clone(),
         y: ya.clone(),
-        options,
+        options: settings.options(),
     };
     let cells = interruptible(py, move |cancel| sw.run_with(0, 1, &|_, _| {}, cancel))?;
     let (nx, ny) = (xa.count, ya.count);

@@ -3,10 +3,9 @@
 use super::progress::fraction_bar;
 use super::simulate::short;
 use clap::Args;
+use muav::analysis::{OptionOverrides, Target, write_spectrum};
 use muav::error::{Error, Result};
-use muav::lyapunov::{
-    EquationSystem, LyapunovOptions, OptionOverrides, TangentScheme, Target, write_spectrum,
-};
+use muav::lyapunov::{EquationSystem, LyapunovOptions, TangentScheme};
 use muav::output::{OutputEstimate, OutputLimit};
 use std::path::PathBuf;
 
@@ -286,31 +285,23 @@ fn read_state(path: &std::path::Path, dim: usize) -> Result<(f64, Vec<f64>)> {
 /// Runs `muav linearize`: the exact Jacobian and its eigenvalues, JSON, at the initial state,
 /// the end of the run (`--at-end`) or a given state (`--state`).
 pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
-    let mut at: Option<(f64, Vec<f64>)> = None;
-    let lin = match a.source.target()? {
-        Target::ClosedLoop(sc) => {
-            let sys = sc.closed_loop(None)?;
-            let (t, x) = if a.at_end {
-                let r = muav::scenario::simulate(&sc, None, None)?;
-                (r.summary.t_end, r.final_state)
-            } else if let Some(p) = &a.state {
-                read_state(p, sys.dim())?
-            } else {
-                (0.0, sys.initial_state(&sc.initial_plant_state()))
-            };
-            let lin = muav::lyapunov::linearize(&mut muav::lyapunov::AdSystem::new(sys), t, &x)?;
-            if a.at_end || a.state.is_some() {
-                at = Some((t, x));
-            }
-            lin
-        }
-        _ if a.at_end || a.state.is_some() => {
-            return Err(Error::input(
-                if a.at_end { "--at-end" } else { "--state" },
-                "needs a closed-loop scenario (--scenario or --config)",
-            ));
-        }
-        other => other.linearize()?,
+    let target = a.source.target()?;
+    if (a.at_end || a.state.is_some()) && !matches!(target, Target::ClosedLoop(_)) {
+        return Err(Error::input(
+            if a.at_end { "--at-end" } else { "--state" },
+            "needs a closed-loop scenario (--scenario or --config)",
+        ));
+    }
+    let at = if a.at_end {
+        Some(target.end_state()?)
+    } else if let Some(p) = &a.state {
+        Some(read_state(p, target.dim()?)?)
+    } else {
+        None
+    };
+    let lin = match &at {
+        Some((t, x)) => target.linearize_at(*t, x)?,
+        None => target.linearize()?,
     };
     let mut v = serde_json::to_value(&lin).map_err(|e| Error::Input(e.to_string()))?;
     if let (Some((t, x)), serde_json::Value::Object(o)) = (at, &mut v) {

@@ -3,13 +3,10 @@
 use super::progress::bar;
 use super::simulate::check_rtol;
 use clap::{Args, Subcommand};
+use muav::analysis::sweep::{Axis, MapGrid, Shard, Sweep, SweepSettings, merge_to_dir, write_map};
 use muav::error::{Error, Result};
-use muav::lyapunov::sweep::{Axis, MapGrid, Shard, Sweep, csv_columns, merge_files};
-use muav::output::report::{HeatmapData, Page, PageKind, write_report};
-use muav::output::{
-    Heatmap, MapKind, OutputEstimate, OutputLimit, Outputs, TimeSeriesWriter, plot_heatmap,
-};
-use std::path::{Path, PathBuf};
+use muav::output::{OutputLimit, Outputs};
+use std::path::PathBuf;
 
 /// Flags of `muav sweep`.
 #[derive(Args, Debug)]
@@ -106,99 +103,27 @@ fn out_dir(out: &Option<PathBuf>) -> Result<PathBuf> {
     Ok(dir)
 }
 
-/// The data of a sweep's report page.
-#[derive(serde::Serialize)]
-struct SweepData {
-    map: HeatmapData,
-    lost_control_s: Vec<Option<f64>>,
-}
-
-/// Writes the heatmap (in the format of `outputs.figures`) and `report.html` of `grid` into
-/// `dir`; returns the files.
-fn heatmap(dir: &Path, grid: MapGrid, outputs: &Outputs) -> Result<Vec<PathBuf>> {
-    let MapGrid {
-        x_name,
-        y_name,
-        xs,
-        ys,
-        lambda1: values,
-        lost,
-    } = grid;
-    let (xname, yname) = (x_name.as_str(), y_name.as_str());
-    let h = Heatmap {
-        title: format!(
-            "maximal Lyapunov exponent over {} × {}",
-            xname.replace('_', " "),
-            yname.replace('_', " ")
-        ),
-        x_label: muav::lyapunov::sweep::parameter_label(xname),
-        y_label: muav::lyapunov::sweep::parameter_label(yname),
-        value_label: "λ1 [1/s]".into(),
-        x: xs,
-        y: ys,
-        values,
-        contour_zero: true,
-        marked: lost.iter().map(Option::is_some).collect(),
-        mark_label: "lost control".into(),
-        // Maps of the same exponent compare: always the diverging map, white at zero.
-        map: MapKind::Diverging,
-        ..Heatmap::default()
-    };
-    let mut files = Vec::new();
-    if let Some(format) = outputs.figures {
-        let p = dir.join(format!("heatmap.{}", format.extension()));
-        plot_heatmap(&p, &h, (1200, 1000))?;
-        files.push(p);
-    }
-    if outputs.report {
-        let positive = h.values.iter().filter(|v| **v > 0.0).count();
-        let lost_count = lost.iter().filter(|l| l.is_some()).count();
-        let page = Page {
-            title: format!("muav sweep: {xname} × {yname}"),
-            kind: PageKind::Sweep,
-            notes: vec![format!(
-                "{} cells: {positive} with λ1 > 0, {lost_count} where the vehicle lost control (ringed; \
-                 their exponent averages up to the loss). Zero level: where λ1 changes sign.",
-                h.values.len()
-            )],
-            data: SweepData {
-                map: HeatmapData::new(&h, true),
-                lost_control_s: lost,
-            },
-        };
-        let p = dir.join("report.html");
-        write_report(&p, &page)?;
-        files.push(p);
-    }
-    Ok(files)
-}
-
 /// The sweep of the flags, checked before any cell is computed.
 fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
     let base = match (&a.scenario, &a.config) {
         (None, None) => muav::scenario::builtin("lyapunov-sine")?,
         (s, c) => super::simulate::load(s, c)?,
     };
-    let x = Axis::parse(&a.x, "--x")?;
-    let y = Axis::parse(&a.y, "--y")?;
-    let mut options = muav::lyapunov::sweep::cell_options(a.t_end, a.transient, a.dt_qr, a.k);
-    if let Some(s) = a.scheme {
-        options.tangent_scheme = s.scheme();
-    }
-    if let Some(v) = check_rtol("--rtol", a.rtol)? {
-        options.rtol = v;
-        options.atol = v;
-    }
-    if let Some(v) = check_rtol("--tangent-rtol", a.tangent_rtol)? {
-        options.tangent_rtol = Some(v);
-        options.tangent_atol = Some(v);
-    }
-    options.stop_at_envelope = !a.through_lost_control;
+    let settings = SweepSettings {
+        t_end: a.t_end,
+        transient: a.transient,
+        dt_qr: a.dt_qr,
+        k: a.k,
+        rtol: check_rtol("--rtol", a.rtol)?,
+        tangent_rtol: check_rtol("--tangent-rtol", a.tangent_rtol)?,
+        scheme: a.scheme.map(|s| s.scheme()),
+        stop_at_lost_control: !a.through_lost_control,
+    };
     let sweep = Sweep {
         base,
-        x,
-        y,
-        options,
+        x: Axis::parse(&a.x, "--x")?,
+        y: Axis::parse(&a.y, "--y")?,
+        options: settings.options(),
     };
     sweep.check(["--x", "--y"])?;
     Ok(sweep)
@@ -207,7 +132,7 @@ fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
 /// Runs `muav sweep`.
 pub fn run(a: SweepArgs) -> Result<()> {
     if a.list {
-        for (n, d) in muav::lyapunov::sweep::PARAMETERS {
+        for (n, d) in muav::analysis::sweep::PARAMETERS {
             println!("{n:<16} {d}");
         }
         return Ok(());
@@ -221,14 +146,13 @@ pub fn run(a: SweepArgs) -> Result<()> {
     };
     let limit = OutputLimit::parse(&a.max_output, "--max-output")?;
     let sweep = sweep_of(&a)?;
-    let total = sweep.shard_cells(shard.index, shard.count).len();
-    let columns = csv_columns(&sweep.x.name, &sweep.y.name, a.k).len();
-    limit.check(
-        &OutputEstimate::csv(shard.csv_name(), total as f64, columns),
-        &format!("--x {} × --y {}", a.x, a.y),
-    )?;
+    let estimate = sweep.output_estimate(shard);
+    limit.check(&estimate, &format!("--x {} × --y {}", a.x, a.y))?;
     let dir = out_dir(&a.out)?;
-    let pb = bar(total as u64, "sweep");
+    let pb = bar(
+        sweep.shard_cells(shard.index, shard.count).len() as u64,
+        "sweep",
+    );
     let run = sweep.run_to_dir(shard, &dir, a.resume, &|done, _| {
         pb.set_position(done as u64)
     });
@@ -266,7 +190,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         run.csv.display()
     );
     if shard.count == 1 {
-        for p in heatmap(
+        for p in write_map(
             &dir,
             MapGrid::from_cells(&sweep.x, &sweep.y, cells),
             &a.outputs.outputs(),
@@ -277,23 +201,20 @@ pub fn run(a: SweepArgs) -> Result<()> {
     Ok(())
 }
 
+/// Runs `muav sweep merge`.
 fn merge(files: &[PathBuf], out: &Option<PathBuf>, outputs: &Outputs) -> Result<()> {
-    let map = merge_files(files)?;
-    let dir = out_dir(out)?;
-    let mut w = TimeSeriesWriter::create(dir.join("sweep.csv"), &map.header)?;
-    for r in &map.rows {
-        w.push_optional(r)?;
-    }
-    w.finish()?;
-    let written = heatmap(&dir, MapGrid::from_merged(&map)?, outputs)?;
+    let dir = out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join("sweep"));
+    let merged = merge_to_dir(files, &dir, outputs)?;
     println!(
         "merged {} cells ({} × {}) → {}",
-        map.rows.len(),
-        map.nx,
-        map.ny,
-        dir.join("sweep.csv").display(),
+        merged.map.rows.len(),
+        merged.map.nx,
+        merged.map.ny,
+        merged.csv.display(),
     );
-    for p in written {
+    for p in merged.files {
         println!("  → {}", p.display());
     }
     Ok(())

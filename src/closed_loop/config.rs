@@ -288,6 +288,11 @@ impl ClosedLoop {
         &self.layout
     }
 
+    /// The nominal joint posture (see the field's docs; empty before arm control is set up).
+    pub fn posture(&self) -> &[f64] {
+        &self.posture
+    }
+
     /// Length of the closed-loop state.
     pub fn dim(&self) -> usize {
         self.layout.len

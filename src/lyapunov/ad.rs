@@ -10,11 +10,9 @@
 //!   `⌈n / 8⌉` evaluations (23 states: 3 passes); the real part, including every
 //!   transcendental function, is computed once per chunk instead of once per column.
 //!
-//! Measured (the `strategy_timing` test, a loaded 2-core machine, so ±30 %): on Lorenz the
-//! two are within noise of each other, and so is a whole Lorenz spectrum run; on a test
-//! system with one `sin` per component, chunks are 1.5–2× faster from `n = 6` and 4–6×
-//! at `n = 23`. [`AdSystem::new`] therefore uses columns only up to [`COLUMNS_UP_TO`] = 3
-//! states and chunks above; [`AdSystem::with_strategy`] overrides the choice. Either way
+//! [`AdSystem::new`] uses columns only up to [`COLUMNS_UP_TO`] = 3 states and chunks above,
+//! where the shared real part makes chunks several times faster (measurements:
+//! `docs/performance.md`); [`AdSystem::with_strategy`] overrides the choice. Either way
 //! `f` itself comes from the real parts of the first pass, so `rhs_and_jacobian` costs no
 //! extra evaluation.
 

@@ -1,7 +1,7 @@
 //! The Benettin/QR spectrum engine (paper Sec. 3, eq. (6) made rigorous).
 //!
 //! The augmented system `[x; Y; q]` (see [`variational`](super::variational)) is integrated
-//! with the project's Dormand–Prince 5(4) or 8(5,3) integrator (see **Integrator** below), `Y` started orthonormal (fixed
+//! with the project's Dormand–Prince 5(4) or 8(5,3) integrator, `Y` started orthonormal (fixed
 //! pseudo-random columns). At every QR point `t_i = t0 + i Δt` the tangent vectors are factored,
 //! `Y = Q R`, and after the transient the `ln R_jj` are accumulated; the exponents are the sums
 //! divided by the elapsed averaging time, `λ_j = Σ ln R_jj / (t_N − t_{N_tr})`. The QR points
@@ -11,143 +11,47 @@
 //! The transient and the whole run end exactly on a QR point (the integrator stops there).
 //!
 //! **Error control.** The state and the tangent vectors are both error-controlled with the
-//! same tolerances (the tangent columns are kept within a factor `e^2` of unit length, see
-//! [`tracker`](super::tracker), so their entries are O(1) and a common absolute tolerance
-//! fits them). Controlling the state alone would let the
-//! step size follow only `x`, leaving the tangent dynamics, which carry the quantity being
-//! measured, unchecked. Measured on Lorenz (T = 300, rtol = atol = 1e-7, the test
-//! `tangent_error_control_pays_for_itself`): controlling state and tangent vectors gives
-//! `|sum − trace| = 1.8e-6` for 163 000 evaluations, the state alone 4.0e-5 for 116 000 —
-//! 40 % more work for a 20 times smaller error. [`LyapunovOptions::control_tangent_error`]
-//! switches to the state-only variant.
+//! same tolerances (the tangent columns are kept within a factor `e^2` of unit length, so
+//! their entries are O(1) and a common absolute tolerance fits them): the tangent vectors
+//! carry the quantity being measured, and controlling the state alone leaves their error
+//! unchecked (20 times the Liouville error on Lorenz for 30 % less work).
+//! [`LyapunovOptions::control_tangent_error`] switches to the state-only variant.
 //!
 //! **Trace.** `q' = tr J` is an extra quadrature state (reset at each renormalisation, read
-//! at each QR point), so
-//! `trace_average` is integrated to the same accuracy as the rest; with `k = n`,
-//! Liouville's formula `d ln det Y / dt = tr J` makes `sum == trace_average` up to the
-//! integration error — the engine's built-in consistency check.
+//! at each QR point), so `trace_average` is integrated to the same accuracy as the rest;
+//! with `k = n`, Liouville's formula `d ln det Y / dt = tr J` makes `sum == trace_average`
+//! up to the integration error — the engine's built-in consistency check.
 //!
 //! **Separate tangent tolerances** ([`LyapunovOptions::tangent_rtol`],
 //! [`tangent_atol`](LyapunovOptions::tangent_atol)). The exponents are rates needed to about
-//! 1e-3 relative accuracy, and for a stiff closed loop the tangent block sets the step size:
-//! on the `lyapunov-hold` hover (23 states, fastest eigenvalue ≈ −50, 20 s, state at 1e-6)
-//! the tangent vectors at 1e-6 cost 22 600 evaluations and at 1e-3 9 400, while every
-//! exponent moves by at most 0.13 (0.26 % of the fastest, −50.2), far below the finite-time
-//! bias at 20 s (up to 0.48 against the eigenvalues' real parts, 0.18 at 60 s), and
-//! `|sum − trace|` grows from 1.4e-4 to 0.13 (7e-4 of the trace −181.6); at 1e-4: 10 100
-//! evaluations, 1.5e-2. Renormalising only at a spread of 4 instead of 2 saves a further
-//! 30 % there but triples the Liouville error, so [`RENORMALISE_SPREAD`](super::tracker)
-//! stays 2. (`tests/lyapunov_hover.rs` holds the check.) For chaotic Lorenz the tangent
-//! block binds too (state at 1e-3, tangent 1e-7: the same work and error as both at
-//! 1e-7), and the Liouville check `|sum − trace| < 1e-6` needs 3e-8: the error is the
-//! systematic defect of the Runge–Kutta stability function along the contracting
-//! direction, proportional to the tolerance (1.9e-5 at 1e-6, 1.7e-6 at 1e-7, 5e-7 at
-//! 3e-8, 690 000 evaluations for T = 1000).
+//! 1e-3 relative accuracy, and for a stiff system the tangent block sets the step size, so
+//! a looser tangent tolerance saves most of the work at an error far below the finite-time
+//! bias of the exponents.
 //!
-//! **Integrator** ([`LyapunovOptions::integrator`]). Because that Liouville error is
-//! proportional to the tolerance, tight tolerances are needed, and there the 8th-order
-//! DOP853 wins. Lorenz, T = 1000 after a transient of 10, QR every 0.01, covariant vectors
-//! on (medians of 3–5 runs on the shared, loaded 2-core machine, load average ≈ 4):
-//!
-//! | integrator, control          | tol  | evaluations | acc / rej      | ms  | λ1, λ2, λ3              | \|sum − trace\| |
-//! |------------------------------|------|-------------|----------------|-----|-------------------------|---------|
-//! | DOPRI5                       | 3e-8 | 690 542     | 109 981 / 3 921 | 104 | 0.9070, 0.0008, −14.5745 | 5.1e-7 |
-//! | DOP853, dop853's control     | 1e-7 | 351 826     | 21 426 / 5 235 | 53  | 0.9056, 0.0005, −14.5728 | 5.1e-7 |
-//! | DOP853, dopri5's control     | 1e-6 | 279 679     | 18 805 / 1 568 | 47  | 0.9087, 0.0003, −14.5757 | 2.8e-6 |
-//! | DOP853, dopri5's control     | 3e-7 | 307 487     | 21 578 / 1 049 | 42  | 0.9156, −0.0004, −14.5819 | 8.7e-7 |
-//! | DOP853, dopri5's control     | 1e-7 | 338 120     | 24 451 / 672   | 38  | 0.9127, −0.0003, −14.5791 | 3.2e-7 |
-//! | DOP853, dopri5's control     | 5e-8 | 360 240     | 26 376 / 554   | 54  | 0.8995, 0.0005, −14.5666 | 1.5e-7 |
-//! | DOP853, dopri5's control     | 3e-8 | 381 780     | 28 131 / 575   | 51  | 0.9108, 0.0003, −14.5778 | 8.5e-8 |
-//!
-//! The DOP853 Liouville error is also proportional to the tolerance, but about 5 times
-//! smaller at equal tolerance, so `|sum − trace| < 1e-6` needs 3e-7 (1e-7 with margin)
-//! instead of 3e-8: half the evaluations, 2.5 times less time. `dop853`'s own control
-//! parameters (β = 0, step ratio in [0.333, 6]) reject a quarter of the steps here —
-//! the run restarts at every renormalisation (about every 0.14 time units, the decay
-//! of the λ3 direction by e^2), and the unstabilised controller oscillates — so the
-//! engine runs DOP853 with `dopri5`'s PI control (β = 0.04, [0.2, 10]): 672 rejections
-//! and 4 % fewer evaluations. The spread of λ1 between these runs (0.8995–0.9156) is the
-//! statistical spread of a T = 1000 average over different (chaotically diverging)
-//! numerical trajectories, not integration error. Of the 338 120 evaluations, 12 per
-//! accepted step are the method's; the rest are the restarts (one evaluation each, no
-//! FSAL across a renormalisation) and the dense-output stages, which DOP853 computes
-//! only for the steps that contain a factored QR point ([`Observer::dense_needed`](crate::ode::Observer::dense_needed) of
-//! the tracker). By this scheme the ≤ 20 ms goal is out of reach: at about 95 ns per
-//! evaluation (f, J by AD, the tangent product and the 12-stage arithmetic on 13
-//! components) 338 000 evaluations cost ~33 ms. The Lorenz benchmark therefore runs the
-//! Magnus scheme below, whose Liouville error is round-off at any tolerance (see
-//! [`lorenz_benchmark_options`](super::lorenz_benchmark_options)); DOP853 stays the
-//! integrator of the augmented scheme on equation files, DOPRI5 the default elsewhere
-//! ([`Integrator::Dopri5`]): for the stiff vehicle loops and the Magnus scheme's state the
-//! 5th-order method, whose dense output costs nothing, is the cheaper one.
-//!
-//! **Where the time goes** (issue 4; [`lorenz_benchmark_run`](super::lorenz_benchmark_run),
-//! [`hold_benchmark_run`](super::hold_benchmark_run)). QR points are factored only where
-//! their factors are used (see [`tracker`](super::tracker)); the tangent product and
-//! Gram–Schmidt use a vectorisable dot product; small systems get an unrolled product and
-//! the column-seeded AD loop is inlined (Lorenz f + J: 49 → 16 ns); the 3 × 3 tangent
-//! product and Gram–Schmidt are unrolled, DOP853's loops run without bounds checks.
-//! Lorenz now costs about 1 250 instructions per evaluation (callgrind; 1 600 before the
-//! last round), the largest parts the AD column passes (≈ 230), the stage arithmetic and
-//! error norm, and the finiteness check of every derivative (≈ 100). For the hover by the augmented scheme, one evaluation was
-//! about 36 µs, of which the three `DualSVec64<8>` passes through the multibody dynamics
-//! were about 30 µs (the `f64` right-hand side 0.65 µs), the 23 × 23 × 23 product 2.5 µs:
-//! the dual-number dynamics bound that run, which is why the vehicle moved to the Magnus
-//! scheme below (about 250 M instructions for the whole hover run, against 1.9 G; the
-//! rest is now Gram–Schmidt and the covariant-vector iteration at the 1 000 QR points).
+//! **Integrator** ([`LyapunovOptions::integrator`]). The Liouville error of the augmented
+//! scheme is the systematic defect of the Runge–Kutta stability function along the
+//! contracting directions, proportional to the tolerance; at the tight tolerances that
+//! needs, DOP853 takes about half DOPRI5's evaluations. DOP853 runs with `dopri5`'s PI
+//! control parameters (β = 0.04, step ratio in [0.2, 10]): the run restarts at every
+//! renormalisation, and `dop853`'s own unstabilised controller rejects a quarter of the
+//! steps there. DOPRI5, whose dense output costs nothing, is the default.
 //!
 //! **Tangent scheme** ([`LyapunovOptions::tangent_scheme`]). Everything above is the
 //! augmented scheme ([`TangentScheme::Augmented`]), the library default, the right tool
-//! where `J` has kinks (saturated, tumbling sweep cells) or nothing is known about it
-//! (equation files), and the only one that can take `J·Y` from directional derivatives
-//! (`k < n`).
-//! For the full spectrum of the vehicle, whose stiff closed loop makes the 23 × 23
-//! Jacobian at every stage the whole cost, the Magnus scheme ([`TangentScheme::Magnus`],
+//! where `J` has kinks or nothing is known about it, and the only one that can take `J·Y`
+//! from directional derivatives (`k < n`). The Magnus scheme ([`TangentScheme::Magnus`],
 //! [`magnus`](super::magnus)) integrates the state alone and propagates the tangent
 //! vectors by matrix exponentials over whole QR intervals, with `J` at two Gauss points
-//! per tangent step. Measured (20 s, state at 1e-6, QR every 0.02 s, all 23 exponents):
-//!
-//! | run | scheme, tangent tolerance | f evaluations | Jacobians | λ23 | \|sum − trace\| |
-//! |---|---|---|---|---|---|
-//! | `lyapunov-hold` | augmented, 1e-3 | 9 407 | (in each f) | −50.226 | 0.13 |
-//! | `lyapunov-hold` | augmented, 1e-6 | 22 596 | (in each f) | −50.355 | 1.1e-4 |
-//! | `lyapunov-hold` | Magnus, 1e-2 | 56 | 12 | −50.355 | 1e-11 |
-//! | `lyapunov-sine` | augmented, 1e-3 | 7 121 | (in each f) | −50.760 | 0.10 |
-//! | `lyapunov-sine` | augmented, 1e-6 | 22 699 | (in each f) | −50.858 | 1.1e-4 |
-//! | `lyapunov-sine` | Magnus, 1e-3 | 6 836 | 3 466 | −50.858 | 3e-12 |
-//! | `lyapunov-sine` | Magnus, 1e-2 | 6 836 | 1 608 | −50.858 | 3e-12 |
-//!
-//! Every other exponent agrees between all these runs to 1e-3 or better; the fastest one,
-//! in the direction that decays by e^−50 per second, is where the augmented scheme's
-//! tangent tolerance shows, and the Magnus runs match its tight-tolerance result. On the
-//! hover (an equilibrium: `J` constant, Magnus exact at any step) the run takes about
-//! 20 ms instead of about 200 ms; on the swinging arm, 130–140 ms against 150–180 ms for
-//! the loose augmented run, at the accuracy of the tight one (about 340 ms). The vehicle
-//! targets therefore default to Magnus at 1e-2 ([`hold_benchmark_options`](super::hold_benchmark_options));
-//! the `--scheme` flag chooses.
-//!
-//! On Lorenz (T = 1000 after 10, QR every 0.01, covariant vectors on) the Magnus scheme
-//! needs about 38 000 tangent steps at 5e-3 (two Jacobians, one 3 × 3 exponential, and the
-//! products for the QR points in each) over 193 000 evaluations of f by DOPRI5 at 1e-5,
-//! about 210 M instructions in all (156 M since the reference systems' history of 2 000
-//! points and the host-CPU build, `docs/lyapunov.md`) against 422 M for the augmented
-//! DOP853 run at 1e-7, and `|sum − trace|` is 1.5e-12 instead of 3e-7. The small-system
-//! kernels (3 × 3 generator, exponential, interpolant and products on stack arrays with
-//! constant bounds, the exponential by Paterson–Stockmeyer) and the lazy QR points of [`magnus`](super::magnus)
-//! make up most of that: the first Magnus run of Lorenz took 792 M instructions.
-//!
-//! For maps of the maximal exponent the Jacobian-free scheme ([`TangentScheme::JacobianFree`],
-//! [`jacobian_free`](super::jacobian_free)) also integrates the state alone, in `f64`, and
-//! gives the `k` tangent vectors Bogacki–Shampine steps of their own whose stages are
-//! directional derivatives at the interpolated state: six plain evaluations per state step
-//! and three dual passes per (longer) tangent step, instead of six dual passes per state
-//! step. On the default map that is about a fifth less work at the same accuracy (the
-//! docs of [`cell_options`](super::sweep::cell_options)); it forms no Jacobian, so it has
-//! no trace and no Liouville check.
+//! per tangent step: exact for a constant Jacobian, and `sum == trace_average` to
+//! round-off, for systems where `J` at every stage would be the whole cost. The
+//! Jacobian-free scheme ([`TangentScheme::JacobianFree`], [`jacobian_free`](super::jacobian_free))
+//! also integrates the state alone and gives the `k` tangent vectors Runge–Kutta steps of
+//! their own on directional derivatives, for the few leading exponents of a stiff system;
+//! it forms no Jacobian, so it has no trace. The measured cost and accuracy of the three
+//! on the reference systems and the vehicle are in `docs/performance.md`.
 //!
 //! **Envelope** ([`LyapunovOptions::stop_at_envelope`]). A system may say where it stops
-//! counting as under control ([`DynamicalSystem::envelope`]; the vehicle: the simulator's
-//! flight envelope, [`Envelope`](crate::closed_loop::Envelope)). Every scheme checks the
+//! counting as under control ([`DynamicalSystem::envelope`]). Every scheme checks the
 //! state at each accepted state step end ([`Tracker::check_envelope`]); at the first one
 //! outside, the QR schedule is cut to end there, the tangent vectors are carried to that
 //! time and factored, and the run stops: the exponents are finite-time exponents over the
@@ -191,6 +95,39 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
 ) -> Result<Spectrum> {
     let n = system.dim();
     let k = options.check(n)?;
+    let names = checked_names(system, x0)?;
+    let schedule = qr_schedule(options);
+    let mut z = vec![0.0; augmented_dim(n, k)];
+    z[..n].copy_from_slice(x0);
+    random_orthonormal(n, k, &mut z[n..n + n * k]);
+    let clv = if options.clv {
+        ClvRecorder::plan(
+            n,
+            k,
+            schedule.transient,
+            schedule.total,
+            options.clv_steps,
+            options.clv_convergence_steps,
+        )
+    } else {
+        None
+    };
+    let envelope = if options.stop_at_envelope {
+        system.envelope()
+    } else {
+        None
+    };
+    let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, envelope, progress);
+    tracker.report(0.0);
+    let run = run_scheme(system, &mut z, n, k, &mut tracker, options)?;
+    tracker.report(1.0);
+    assemble_spectrum(tracker, run, names, options)
+}
+
+/// Checks the initial state against the system (length, finiteness) and returns the
+/// system's state names, one per state.
+fn checked_names<S: DynamicalSystem + ?Sized>(system: &S, x0: &[f64]) -> Result<Vec<String>> {
+    let n = system.dim();
     if x0.len() != n {
         return Err(Error::input(
             "initial state",
@@ -210,62 +147,75 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
             format!("{} names for dimension {n}", names.len()),
         ));
     }
+    Ok(names)
+}
 
-    // QR schedule: t_i = t0 + i dt for i = 0..=total (the last point clipped to t_end).
+/// The QR schedule of `options`: `t_i = t0 + i dt` for `i = 0..=total` (the last point
+/// clipped to `t_end`), the first `transient` intervals not averaged.
+fn qr_schedule(options: &LyapunovOptions) -> Schedule {
     let span = options.t_end - options.t0;
-    let total = ((span / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize;
-    let transient = ((options.transient / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize;
-    let schedule = Schedule {
+    Schedule {
         t0: options.t0,
         dt: options.dt_qr,
         t_end: options.t_end,
-        total,
-        transient,
-    };
+        total: ((span / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize,
+        transient: ((options.transient / options.dt_qr) * (1.0 - 1e-12)).ceil() as usize,
+    }
+}
 
-    let dim = augmented_dim(n, k);
-    let mut z = vec![0.0; dim];
-    z[..n].copy_from_slice(x0);
-    random_orthonormal(n, k, &mut z[n..n + n * k]);
-    let clv = if options.clv {
-        ClvRecorder::plan(
-            n,
-            k,
-            transient,
-            total,
-            options.clv_steps,
-            options.clv_convergence_steps,
-        )
-    } else {
-        None
-    };
-    let envelope = if options.stop_at_envelope {
-        system.envelope()
-    } else {
-        None
-    };
-    let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, envelope, progress);
+/// What a tangent scheme's run reports besides the tracker's sums.
+struct SchemeRun {
+    /// The state integrator's statistics.
+    stats: crate::ode::Stats,
+    /// Separate Jacobian (Magnus) or directional-derivative (Jacobian-free) evaluations.
+    jacobian_evals: usize,
+    /// Whether no Jacobian was formed (so there is no trace).
+    direct: bool,
+}
 
-    tracker.report(0.0);
-    let (stats, jacobian_evals, direct) = match options.tangent_scheme {
+/// Integrates `z` by the tangent scheme of `options`, feeding `tracker`.
+fn run_scheme<S: DynamicalSystem + ?Sized>(
+    system: &mut S,
+    z: &mut [f64],
+    n: usize,
+    k: usize,
+    tracker: &mut Tracker,
+    options: &LyapunovOptions,
+) -> Result<SchemeRun> {
+    Ok(match options.tangent_scheme {
         TangentScheme::Augmented => {
-            let (stats, direct) = run_augmented(system, &mut z, n, k, &mut tracker, options)?;
-            (stats, 0, direct)
+            let (stats, direct) = run_augmented(system, z, n, k, tracker, options)?;
+            SchemeRun {
+                stats,
+                jacobian_evals: 0,
+                direct,
+            }
         }
         TangentScheme::Magnus | TangentScheme::JacobianFree => {
-            let (stats, evals) = run_split_scheme(system, &mut z, n, k, &mut tracker, options)?;
-            (
+            let (stats, jacobian_evals) = run_split_scheme(system, z, n, k, tracker, options)?;
+            SchemeRun {
                 stats,
-                evals,
-                options.tangent_scheme == TangentScheme::JacobianFree,
-            )
+                jacobian_evals,
+                direct: options.tangent_scheme == TangentScheme::JacobianFree,
+            }
         }
-    };
-    tracker.report(1.0);
+    })
+}
 
-    // A run cut short where the state left the envelope ends at its own last QR point.
+/// The spectrum from the tracker's sums after the run: the exponents in descending order,
+/// with the history and attribution in the same order. A run cut short where the state left
+/// the envelope ends at its own last QR point; one cut within the transient has no
+/// exponents.
+fn assemble_spectrum(
+    mut tracker: Tracker<'_>,
+    run: SchemeRun,
+    names: Vec<String>,
+    options: &LyapunovOptions,
+) -> Result<Spectrum> {
+    let (n, k) = (names.len(), tracker.log_sums.len());
     let lost_control = tracker.lost_control.take();
     let schedule = tracker.schedule;
+    let transient = schedule.transient;
     if let Some(l) = &lost_control
         && schedule.total <= transient
     {
@@ -274,7 +224,6 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
             l.t, l.reason, options.transient
         )));
     }
-    let avg_steps = schedule.total - transient;
     let averaging_time = schedule.t_end - schedule.time(transient);
     let raw: Vec<f64> = tracker
         .log_sums
@@ -291,10 +240,7 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
             )
         }
     };
-    let trace_sum = tracker.trace_sum;
     let mut history = std::mem::take(&mut tracker.history);
-
-    // Descending order; the history and attribution follow the same permutation.
     let mut order: Vec<usize> = (0..k).collect();
     order.sort_by(|&a, &b| raw[b].total_cmp(&raw[a]));
     let exponents: Vec<f64> = order.iter().map(|&j| raw[j]).collect();
@@ -307,7 +253,7 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         .collect();
     Ok(Spectrum {
         sum: exponents.iter().sum(),
-        trace_average: (!direct).then(|| trace_sum / averaging_time),
+        trace_average: (!run.direct).then(|| tracker.trace_sum / averaging_time),
         kaplan_yorke_dimension: kaplan_yorke_dimension(&exponents),
         exponents,
         history,
@@ -315,11 +261,11 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         attribution_method,
         state_names: names,
         averaging_time,
-        qr_steps: avg_steps,
-        steps_accepted: stats.accepted,
-        steps_rejected: stats.rejected,
-        rhs_evals: stats.rhs_evals,
-        jacobian_evals,
+        qr_steps: schedule.total - transient,
+        steps_accepted: run.stats.accepted,
+        steps_rejected: run.stats.rejected,
+        rhs_evals: run.stats.rhs_evals,
+        jacobian_evals: run.jacobian_evals,
         lost_control,
     })
 }

@@ -6,15 +6,11 @@
 //!
 //! **Why.** In the augmented scheme every stage of the state's Dormand–Prince step carries
 //! the tangent vectors along, so each of the six evaluations per step is a dual-number
-//! pass (for the 23-state closed loop about 1.9 times the cost of the `f64` right-hand
-//! side). On the swinging-arm cells of a stability map the state needs short steps (about
-//! 14 ms at A = 1.5 rad, Ω = 15 rad/s and a state tolerance of 2e-5, 30 steps a period of
-//! the arm), which the tangent vectors, needed to about 1e-3, do not: there they take
-//! steps of their own of about 38 ms, and 30–50 ms in the other stable cells, up to the
-//! stability limit of the fast closed-loop directions (eigenvalues down to −50 s⁻¹). The state then costs six `f64` evaluations per step and
-//! the tangent three directional derivatives per (longer) step: on the default 40 × 40 map
-//! about a fifth fewer instructions than the augmented scheme at the same accuracy (the
-//! study is in the docs of [`cell_options`](super::sweep::cell_options)).
+//! pass. Where a stiff or fast-moving state needs much shorter steps than the tangent
+//! vectors (needed to about 1e-3) do, the state here costs six `f64` evaluations per step
+//! and the tangent vectors three directional derivatives per (longer) step of their own,
+//! up to the stability limit of the fast directions. On the vehicle's stability map that is
+//! about a fifth less work at the same accuracy (`docs/performance.md`).
 //!
 //! **Step.** Bogacki & Shampine's 3(2) pair (Appl. Math. Lett. 2, 1989; the method of
 //! MATLAB's `ode23`) on `y' = J(x(t)) y`:
@@ -32,27 +28,23 @@
 //! or, for [`JacobianMethod::FiniteDifference`](super::JacobianMethod::FiniteDifference)
 //! or a system without directional derivatives, a central difference of two evaluations
 //! per vector. Of the third-order methods with three evaluations per step this one has
-//! the common stability interval `[−2.51, 0]` on the real axis; the eigenvalue −50 then
-//! caps the step at 50 ms, which is where the tangent steps of the slowly swinging cells
-//! sit.
+//! the common stability interval `[−2.51, 0]` on the real axis (an eigenvalue of −50 caps
+//! the step at 50 ms).
 //!
 //! **Step-size control.** The error is measured in the root-mean-square norm of Hairer's
 //! codes with the tangent tolerances (`tangent_rtol`, `tangent_atol`, else the state's) and
 //! controlled by `dopri5`'s PI controller with the third-order exponent (no growth right
-//! after a rejection). Where `J` jumps (a rotor saturating switches its force's derivative
-//! off) and at the stability limit a plain controller, `h ← h · clamp(0.9 err^(-1/3), 0.2,
-//! 5)`, rejected 38 % of the steps of the cell above and 4 % on the hover; the PI
-//! controller rejects 27 % and 2 %. The estimate sees a jump of `J` directly, so no coupling to the
-//! state's steps is needed. A step ten times shorter than the shortest state step it
-//! spans is taken whatever its error: where a tumbling vehicle grazes the Euler angles'
-//! singularity (pitch ±90°), `J` grows without bound and the controller would otherwise
-//! shrink the step until a stage lands on the singularity itself (16 of the default map's
-//! cells failed so before this floor, none after it; their exponents are artefacts of the
-//! singular coordinates anyway). By default such runs end earlier, where the vehicle
-//! loses control
-//! ([`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)).
-//! A stage whose interpolated state fails to evaluate is
-//! retried with a shorter step.
+//! after a rejection), which rejects fewer steps than a plain controller where `J` jumps
+//! (a rotor saturating switches its force's derivative off) and at the stability limit.
+//! The estimate sees a jump of `J` directly, so no coupling to the state's steps is needed.
+//! A step ten times shorter than the shortest state step it spans is taken whatever its
+//! error: where a tumbling vehicle grazes the Euler angles' singularity (pitch ±90°), `J`
+//! grows without bound and the controller would otherwise shrink the step until a stage
+//! lands on the singularity itself (the exponents there are artefacts of the singular
+//! coordinates anyway; by default such runs end earlier, where the state leaves the
+//! system's envelope,
+//! [`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)).
+//! A stage whose interpolated state fails to evaluate is retried with a shorter step.
 //!
 //! **QR points.** Tangent steps end where the controller puts them, except that none passes
 //! the next QR point whose factors are used ([`Tracker::needed`]: history points, the end

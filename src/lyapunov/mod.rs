@@ -1,4 +1,5 @@
-//! Lyapunov analysis (paper Sec. 3).
+//! The Lyapunov engine (paper Sec. 3): spectra of any system of ordinary differential
+//! equations.
 //!
 //! The paper judges the stability of the manipulating UAV by its Lyapunov exponents, eq. (6):
 //! the average exponential rates at which nearby trajectories separate. This module computes
@@ -17,6 +18,14 @@
 //!   Kaplan–Yorke dimension, the convergence history and, for each exponent, the state
 //!   coordinates that dominate its (covariant) Lyapunov vector.
 //!
+//!
+//! The engine knows nothing of vehicles: its code uses only [`ode`](crate::ode) (the
+//! integrators), [`error`](crate::error) and [`scalar`](crate::scalar) (the dual numbers), and
+//! `tests/suite/lyapunov_engine_alone.rs` compiles it with only those modules beside it. The
+//! manipulating UAV as a system for it, and the studies of the vehicle (closed-loop and
+//! plant spectra, stability maps, linearization, their reports), are in
+//! [`analysis`](crate::analysis).
+//!
 //! ```
 //! use muav::lyapunov::{AdSystem, Lorenz, LyapunovOptions, lyapunov_spectrum};
 //! let lorenz = Lorenz::default();
@@ -27,7 +36,6 @@
 //! assert!((s.sum - lorenz.trace()).abs() < 1e-6); // Liouville: sum = tr J = -(σ + 1 + β)
 //! ```
 mod ad;
-mod benchmark;
 mod clv;
 mod engine;
 pub mod equations;
@@ -38,30 +46,20 @@ mod magnus;
 mod options;
 mod qr;
 pub mod reference;
-mod report;
 mod spectrum;
 mod state_window;
-pub mod sweep;
 mod system;
-mod target;
 mod tracker;
 mod variational;
-mod vehicle;
 
 pub use ad::{AdStrategy, AdSystem, CHUNK, COLUMNS_UP_TO};
-pub use benchmark::{
-    hold_benchmark_options, hold_benchmark_run, lorenz_benchmark_options, lorenz_benchmark_run,
-};
 pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress};
 pub use equations::{EquationSystem, SyntaxError};
 pub use finite_difference::{FiniteDifference, jacobian_discrepancy};
 pub use options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};
-pub use reference::{LinearSystem, Lorenz, Rossler};
-pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
+pub use reference::{LinearSystem, Lorenz, Rossler, default_reference_options};
 pub use spectrum::{
     Attribution, AttributionMethod, History, LostControl, Spectrum, StateWeight,
     kaplan_yorke_dimension,
 };
 pub use system::{DynamicalSystem, EnvelopeTest, GenericRhs};
-pub use target::{OptionOverrides, Target};
-pub use vehicle::{Linearization, OpenLoopPlant, PlantWorkspace, closed_loop_system, linearize};

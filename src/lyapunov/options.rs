@@ -25,13 +25,12 @@ pub enum Integrator {
     Dopri5,
     /// Dormand–Prince 8(5,3), [`Dop853`](crate::ode::Dop853), run with `dopri5`'s PI
     /// control parameters (fewer rejections on the restarted runs of the engine): half the
-    /// evaluations at tight tolerances (see the engine's module docs for the Lorenz
-    /// measurements).
+    /// evaluations at tight tolerances.
     Dop853,
 }
 
-/// How the variational equation `Y' = J Y` is integrated (see the engine's module docs for
-/// the measured trade-off).
+/// How the variational equation `Y' = J Y` is integrated (measured trade-off:
+/// `docs/performance.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TangentScheme {
@@ -43,20 +42,19 @@ pub enum TangentScheme {
     Augmented,
     /// The state alone by the Runge–Kutta [`Integrator`]; `Y` by the fourth-order Magnus
     /// method with `J` at two Gauss points of its own, longer steps (whole QR intervals),
-    /// applied as matrix exponentials (the module docs of `src/lyapunov/magnus.rs`). Exact for a constant
-    /// Jacobian, free of any stability limit, and the sum of the exponents equals the
-    /// quadrature of `tr J` by construction. The default of the vehicle targets, whose
-    /// stiff closed loops make `J` at every stage the dominant cost, and of Lorenz and
-    /// Rössler, where it needs less work than the augmented scheme needs for Liouville's
-    /// identity alone ([`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
+    /// applied as matrix exponentials (the module docs of `src/lyapunov/magnus.rs`). Exact for
+    /// a constant Jacobian, free of any stability limit, and the sum of the exponents equals the
+    /// quadrature of `tr J` by construction. For stiff systems, where `J` at every stage
+    /// would be the dominant cost, and the default of the reference systems
+    /// ([`default_reference_options`](super::default_reference_options)), where it needs
+    /// less work than the augmented scheme needs for Liouville's identity alone.
     Magnus,
     /// The state alone by the Runge–Kutta [`Integrator`]; the `k` tangent vectors by
     /// Bogacki–Shampine 3(2) steps of their own whose stages need only directional
     /// derivatives `J·y` (one dual-number pass each, or central differences), at the state
     /// from the dense output (the module docs of `src/lyapunov/jacobian_free.rs`). No
-    /// Jacobian is formed, so there is no `trace_average`. The default of the stability
-    /// map's cells ([`cell_options`](super::sweep::cell_options)), where the state's steps
-    /// on the stiff closed loop are much shorter than the tangent vectors need.
+    /// Jacobian is formed, so there is no `trace_average`. For the few leading exponents of
+    /// a stiff system, whose state steps are much shorter than the tangent vectors need.
     JacobianFree,
 }
 
@@ -81,16 +79,13 @@ pub struct LyapunovOptions {
     /// Number of exponents `k ≤ n` (default all, `None`).
     pub k: Option<usize>,
     /// Relative tolerance of the integrator, on the state and (unless `tangent_rtol` is
-    /// set) the tangent vectors (default
-    /// 1e-8; on Lorenz, 1e-6 already gives the exponents to well within their statistical
-    /// spread at T = 1000, and `|sum − trace|` ≈ 2e-5, at less than half the cost).
+    /// set) the tangent vectors (default 1e-8).
     pub rtol: f64,
     /// Absolute tolerance of the integrator (default 1e-8).
     pub atol: f64,
     /// Relative tolerance of the tangent vectors and the trace quadrature (default `None`:
     /// the same as [`rtol`](Self::rtol)). The exponents are rates, needed to about 1e-3
-    /// relative accuracy, while a chaotic or stiff state may need tighter control; see the
-    /// engine's module docs for the measured trade-off.
+    /// relative accuracy, while a chaotic or stiff state may need tighter control.
     pub tangent_rtol: Option<f64>,
     /// Absolute tolerance of the tangent vectors and the trace quadrature (default `None`:
     /// the same as [`atol`](Self::atol)). The tangent columns are kept within a factor `e^2`
@@ -99,7 +94,7 @@ pub struct LyapunovOptions {
     /// Error-control the tangent vectors and the trace quadrature as well as the state
     /// (default `true`). `false` controls the state alone (the tangent part gets
     /// tolerances of 1e6, i.e. none), which is cheaper but leaves the accuracy of the
-    /// exponents to chance; kept for the comparison in `tests/lyapunov_engine.rs`.
+    /// exponents to chance.
     pub control_tangent_error: bool,
     /// Source of the Jacobian (default [`JacobianMethod::Ad`]).
     pub jacobian: JacobianMethod,
@@ -122,18 +117,16 @@ pub struct LyapunovOptions {
     /// (so fewer points can cost accuracy there), in the Magnus scheme one that its lazy QR
     /// points could otherwise skip (there the exponents change only at round-off, and the
     /// reference systems keep 2 000:
-    /// [`lorenz_benchmark_options`](super::lorenz_benchmark_options)).
+    /// [`default_reference_options`](super::default_reference_options)).
     pub history_max: usize,
     /// Largest number of integrator steps between two renormalisations of the tangent
     /// vectors (default 1 000 000).
     pub max_steps: usize,
     /// End the run where the state leaves the system's envelope, if it has one
     /// ([`DynamicalSystem::envelope`](super::DynamicalSystem::envelope); default `true`).
-    /// For the vehicle that is where it loses control (tilt beyond 1.45 rad or 100 m
-    /// from its position reference, the simulator's divergence test,
-    /// [`Envelope`](crate::closed_loop::Envelope)); the exponents are then averaged up to
-    /// that time and the spectrum says so ([`Spectrum::lost_control`](super::Spectrum::lost_control)).
-    /// `false` integrates on, through the tumbling, to `t_end`.
+    /// The exponents are then averaged up to that time and the spectrum says so
+    /// ([`Spectrum::lost_control`](super::Spectrum::lost_control)). `false` integrates on
+    /// to `t_end`.
     pub stop_at_envelope: bool,
 }
 

@@ -44,8 +44,8 @@ pub struct Spectrum {
     /// passes, or right-hand sides for central differences); 0 for the augmented scheme,
     /// whose Jacobians are part of `rhs_evals`.
     pub jacobian_evals: usize,
-    /// Where the run ended early because the state left the system's envelope (the
-    /// vehicle lost control; [`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)):
+    /// Where the run ended early because the state left the system's envelope (it lost
+    /// control; [`LyapunovOptions::stop_at_envelope`](super::LyapunovOptions::stop_at_envelope)):
     /// the exponents are then finite-time exponents up to that time. `None` (JSON `null`)
     /// for a run to `t_end`.
     pub lost_control: Option<LostControl>,

@@ -9,8 +9,8 @@
 use crate::scalar::Scalar;
 
 /// A test of whether the state at time `t` lies outside the region in which the system
-/// counts as under control (for the vehicle: its flight envelope,
-/// [`Envelope`](crate::closed_loop::Envelope)): `Some(reason)` outside, `None` inside. It
+/// counts as under control (for a vehicle, its flight envelope): `Some(reason)` outside,
+/// `None` inside. It
 /// holds its own copy of what it needs, so it can run while the system is being integrated.
 pub type EnvelopeTest = Box<dyn Fn(f64, &[f64]) -> Option<String>>;
 

@@ -4,10 +4,11 @@
 //! stability. Each check follows from the equations (the settled force, the vehicle's lean)
 //! or compares two independent paths.
 
+use muav::analysis::linearize;
 use muav::closed_loop::{ClikSettings, ImpedanceMode, JointReferenceMode};
 use muav::control::{GainRule, JointGains};
 use muav::environment::Wall;
-use muav::lyapunov::{AdSystem, linearize};
+use muav::lyapunov::AdSystem;
 use muav::scenario::{RunResult, Scenario, TimeSeries, builtin, simulate, timeseries_columns};
 use rayon::prelude::*;
 
@@ -351,7 +352,7 @@ fn example_scenario_files_are_the_built_ins() {
 /// Sweeps vary one joint's gains or link mass by the joint's name.
 #[test]
 fn sweep_parameters_per_joint() {
-    use muav::lyapunov::sweep::apply_parameter;
+    use muav::analysis::sweep::apply_parameter;
     let mut sc = builtin("arm2-force").unwrap();
     let before = sc.closed_loop(None).unwrap().gains.joint;
     apply_parameter(&mut sc, "joint_kp.elbow", 3.0).unwrap();
@@ -406,7 +407,7 @@ fn lyapunov_and_jacobian_on_n_joint_loops() {
     assert!(s.exponents[0] < 0.0);
     let dir = std::env::temp_dir().join("muav-arm2-spectrum");
     std::fs::create_dir_all(&dir).unwrap();
-    muav::lyapunov::write_spectrum(
+    muav::analysis::write_spectrum(
         &dir,
         "arm2-force",
         &s,

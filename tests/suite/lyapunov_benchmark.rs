@@ -1,6 +1,36 @@
-//! The benchmark runs of issue 4 keep the accuracy of the engine's own checks.
+//! The whole-run workloads of `muav bench` (the Lorenz spectrum with the reference systems'
+//! defaults over T = 1000 after 10, the `lyapunov-hold` spectrum with the vehicle defaults)
+//! keep the accuracy of the engine's own checks.
 
+use muav::analysis::default_vehicle_options;
 use muav::lyapunov::*;
+
+/// The settings of the Lorenz workload of `muav bench`.
+fn lorenz_benchmark_options() -> LyapunovOptions {
+    LyapunovOptions {
+        t_end: 1010.0,
+        transient: 10.0,
+        ..default_reference_options()
+    }
+}
+
+/// The Lorenz workload of `muav bench`.
+fn lorenz_benchmark_run() -> muav::error::Result<Spectrum> {
+    let lorenz = Lorenz::default();
+    lyapunov_spectrum(
+        &mut AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &lorenz_benchmark_options(),
+    )
+}
+
+/// The `lyapunov-hold` workload of `muav bench`.
+fn hold_benchmark_run() -> muav::error::Result<Spectrum> {
+    let sc = muav::scenario::builtin("lyapunov-hold")?;
+    let sys = sc.closed_loop(None)?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    lyapunov_spectrum(&mut AdSystem::new(sys), &x0, &default_vehicle_options())
+}
 
 #[test]
 fn lorenz_benchmark_run_matches_the_literature_and_liouville() {
@@ -67,7 +97,7 @@ fn magnus_benchmark_agrees_with_the_augmented_scheme() {
 }
 
 /// DOP853 meets the Liouville check at 1e-7 with about half the evaluations DOPRI5 needs
-/// for it at 3e-8 (the engine's module docs: 338 000 against 690 000).
+/// for it at 3e-8 (`docs/performance.md`: 338 000 against 690 000).
 #[test]
 fn dop853_halves_the_work_at_equal_liouville_accuracy() {
     let lorenz = Lorenz::default();

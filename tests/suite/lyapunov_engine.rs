@@ -193,7 +193,7 @@ fn assert_rossler_spectrum(s: &Spectrum, liouville: f64) {
 }
 
 /// The reference systems' default settings (the Magnus scheme at a tangent tolerance of
-/// 5e-3 over the state by DOPRI5 at 1e-5, see `lorenz_benchmark_options`) on Rössler.
+/// 5e-3 over the state by DOPRI5 at 1e-5, `default_reference_options`) on Rössler.
 #[test]
 fn rossler_by_the_magnus_scheme() {
     let r = Rossler::default();
@@ -201,7 +201,7 @@ fn rossler_by_the_magnus_scheme() {
         t_end: 5200.0,
         transient: 200.0,
         dt_qr: 0.1,
-        ..lorenz_benchmark_options()
+        ..default_reference_options()
     };
     assert_eq!(o.tangent_scheme, TangentScheme::Magnus);
     let s = lyapunov_spectrum(&mut AdSystem::new(r), &r.initial_state(), &o).unwrap();
@@ -465,7 +465,7 @@ fn maximal_exponent_by_directional_derivatives_equals_the_full_jacobian_run() {
         k: Some(1),
         clv: false,
         tangent_scheme: TangentScheme::Augmented,
-        ..muav::lyapunov::hold_benchmark_options()
+        ..muav::analysis::default_vehicle_options()
     };
     let direct = lyapunov_spectrum(&mut AdSystem::new(sys.clone()), &x0, &o).unwrap();
     assert!(direct.trace_average.is_none());

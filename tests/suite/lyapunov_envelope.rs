@@ -2,8 +2,8 @@
 //! finite-time exponents up to that time, in every tangent scheme; the vehicle's envelope
 //! is the simulator's divergence test.
 
+use muav::analysis::sweep::{self, Axis, Sweep, cell_options};
 use muav::error::Error;
-use muav::lyapunov::sweep::{self, Axis, Sweep, cell_options};
 use muav::lyapunov::*;
 use muav::scalar::Scalar;
 

@@ -4,6 +4,7 @@
 //! time-averaged trace (Liouville); and the closed loop's AD Jacobian must agree with
 //! central differences, also in wall contact.
 
+use muav::analysis::{default_vehicle_options, linearize};
 use muav::lyapunov::*;
 
 fn hold() -> (AdSystem<muav::closed_loop::ClosedLoop>, Vec<f64>) {
@@ -42,7 +43,7 @@ fn hover_spectrum_approaches_the_real_parts_of_the_eigenvalues() {
     let mut run = |t_end: f64| {
         let o = LyapunovOptions {
             t_end,
-            ..hold_benchmark_options()
+            ..default_vehicle_options()
         };
         lyapunov_spectrum(&mut ad, &x0, &o).unwrap()
     };
@@ -83,7 +84,7 @@ fn tighter_tangent_tolerance_changes_the_hover_spectrum_little() {
         tangent_scheme: TangentScheme::Augmented,
         tangent_rtol: Some(1e-3),
         tangent_atol: Some(1e-3),
-        ..hold_benchmark_options()
+        ..default_vehicle_options()
     };
     let loose = lyapunov_spectrum(&mut ad, &x0, &augmented).unwrap();
     let tight = lyapunov_spectrum(
@@ -142,7 +143,7 @@ fn magnus_against_tight_augmented(scenario: &str) -> (Spectrum, Spectrum) {
     let sys = sc.closed_loop(None).unwrap();
     let x0 = sys.initial_state(&sc.initial_plant_state());
     let mut ad = AdSystem::new(sys);
-    let magnus = lyapunov_spectrum(&mut ad, &x0, &hold_benchmark_options()).unwrap();
+    let magnus = lyapunov_spectrum(&mut ad, &x0, &default_vehicle_options()).unwrap();
     let reference = lyapunov_spectrum(
         &mut ad,
         &x0,
@@ -150,7 +151,7 @@ fn magnus_against_tight_augmented(scenario: &str) -> (Spectrum, Spectrum) {
             tangent_scheme: TangentScheme::Augmented,
             tangent_rtol: None,
             tangent_atol: None,
-            ..hold_benchmark_options()
+            ..default_vehicle_options()
         },
     )
     .unwrap();

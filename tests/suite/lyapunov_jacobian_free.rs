@@ -1,7 +1,7 @@
 //! The Jacobian-free tangent scheme (`TangentScheme::JacobianFree`) against the augmented
 //! scheme and known spectra.
 
-use muav::lyapunov::sweep::{apply_parameter, cell_options};
+use muav::analysis::sweep::{apply_parameter, cell_options};
 use muav::lyapunov::*;
 
 #[test]

@@ -1,12 +1,14 @@
 //! What `muav lyapunov` analyses: a scenario's closed loop or open-loop plant, a built-in
 //! reference system, or a user's equation file — with sensible default settings for each.
 
-use super::{
-    AdSystem, DynamicalSystem, EquationSystem, Linearization, Lorenz, LyapunovOptions,
-    OpenLoopPlant, Rossler, Spectrum, TangentScheme, linearize, lyapunov_spectrum_with_progress,
-};
+use super::{Linearization, OpenLoopPlant, default_vehicle_options, linearize};
 use crate::closed_loop::JointReferenceMode;
 use crate::error::{Error, Result};
+use crate::lyapunov::{
+    AdSystem, DynamicalSystem, EquationSystem, GenericRhs, Integrator, JacobianMethod, Lorenz,
+    LyapunovOptions, Rossler, Spectrum, TangentScheme, default_reference_options,
+    lyapunov_spectrum_with_progress,
+};
 use crate::scenario::Scenario;
 
 /// A system to analyse.
@@ -55,32 +57,24 @@ impl Target {
             Target::ClosedLoop(sc) => sc.closed_loop(None)?.dim(),
             Target::Plant(sc) => sc.initial_plant_state().len() + sc.model.n_joints(),
             Target::Lorenz | Target::Rossler => 3,
-            Target::Equations(e, _) => super::GenericRhs::dim(e.as_ref()),
+            Target::Equations(e, _) => GenericRhs::dim(e.as_ref()),
         })
     }
 
-    /// Default settings: for the vehicle those of [`super::hold_benchmark_options`] (from
-    /// t = 0 with no transient, as the paper's Figs. 3–6 start at hover; QR every 0.02 s; state
-    /// at 1e-6, tangent vectors by the Magnus scheme at 1e-2) over the scenario's duration; for
-    /// Lorenz and Rössler those of [`super::lorenz_benchmark_options`] (Magnus at 5e-3, the
-    /// state by DOPRI5 at 1e-5) with T = 1000 after a transient of 100; for equation files
-    /// [`LyapunovOptions::default`] (the same times) with the augmented scheme and the DOP853
-    /// integrator at 1e-8, since nothing is known there about how smooth `J` is.
+    /// Default settings: for the vehicle [`default_vehicle_options`] over the scenario's
+    /// duration; for Lorenz and Rössler [`default_reference_options`]; for equation files
+    /// [`LyapunovOptions::default`] with the DOP853 integrator (the augmented scheme at 1e-8,
+    /// since nothing is known there about how smooth `J` is, where DOP853 needs about half
+    /// DOPRI5's evaluations).
     pub fn default_options(&self) -> LyapunovOptions {
         match self {
             Target::ClosedLoop(s) | Target::Plant(s) => LyapunovOptions {
                 t_end: s.t_end,
-                ..super::hold_benchmark_options()
+                ..default_vehicle_options()
             },
-            Target::Lorenz | Target::Rossler => LyapunovOptions {
-                t_end: LyapunovOptions::default().t_end,
-                transient: LyapunovOptions::default().transient,
-                ..super::lorenz_benchmark_options()
-            },
-            // An arbitrary system at the default 1e-8: DOP853 needs about half DOPRI5's
-            // evaluations there (see the engine's module docs).
-            _ => LyapunovOptions {
-                integrator: super::Integrator::Dop853,
+            Target::Lorenz | Target::Rossler => default_reference_options(),
+            Target::Equations(..) => LyapunovOptions {
+                integrator: Integrator::Dop853,
                 ..LyapunovOptions::default()
             },
         }
@@ -90,8 +84,7 @@ impl Target {
     /// if it is the target's own; otherwise the times and QR interval of those defaults with
     /// the tangent tolerance reset to the state's (a Magnus tolerance bounds a commutator
     /// term, not a Runge–Kutta error), and, for Lorenz and Rössler by the augmented scheme,
-    /// DOP853 at 1e-8 (the accuracy that scheme needs for Liouville's identity; see the
-    /// engine's module docs).
+    /// DOP853 at 1e-8 (the accuracy that scheme needs for Liouville's identity).
     pub fn default_options_for(&self, scheme: TangentScheme) -> LyapunovOptions {
         let own = self.default_options();
         if own.tangent_scheme == scheme {
@@ -99,7 +92,7 @@ impl Target {
         }
         let base = match self {
             Target::Lorenz | Target::Rossler => LyapunovOptions {
-                integrator: super::Integrator::Dop853,
+                integrator: Integrator::Dop853,
                 ..LyapunovOptions::default()
             },
             _ => own.clone(),
@@ -199,6 +192,31 @@ impl Target {
             )),
         }
     }
+
+    /// The closed loop's linearization at the state `x` at time `t` (one entry per closed-loop
+    /// state, [`dim`](Self::dim)); only a closed-loop target has such states.
+    pub fn linearize_at(&self, t: f64, x: &[f64]) -> Result<Linearization> {
+        let sc = self.closed_loop_scenario()?;
+        linearize(&mut AdSystem::new(sc.closed_loop(None)?), t, x)
+    }
+
+    /// The time and closed-loop state at the end of the scenario's run (the settled state,
+    /// e.g. the contact equilibrium), to linearize at.
+    pub fn end_state(&self) -> Result<(f64, Vec<f64>)> {
+        let run = crate::scenario::simulate(self.closed_loop_scenario()?, None, None)?;
+        Ok((run.summary.t_end, run.final_state))
+    }
+
+    /// The scenario of a closed-loop target.
+    fn closed_loop_scenario(&self) -> Result<&Scenario> {
+        match self {
+            Target::ClosedLoop(sc) => Ok(sc),
+            _ => Err(Error::input(
+                "target",
+                "needs a closed-loop scenario (--scenario or --config)",
+            )),
+        }
+    }
 }
 
 /// Settings that replace a [`Target`]'s defaults, as `muav lyapunov`'s flags and the Python
@@ -275,7 +293,7 @@ impl OptionOverrides {
         }
         o.k = self.k;
         if self.finite_difference {
-            o.jacobian = super::JacobianMethod::FiniteDifference;
+            o.jacobian = JacobianMethod::FiniteDifference;
         }
         if self.no_clv {
             o.clv = false;
@@ -306,7 +324,7 @@ mod tests {
         );
         let aug = Target::Rossler.default_options_for(TangentScheme::Augmented);
         assert_eq!(aug.tangent_scheme, TangentScheme::Augmented);
-        assert_eq!(aug.integrator, super::super::Integrator::Dop853);
+        assert_eq!(aug.integrator, Integrator::Dop853);
         assert_eq!((aug.rtol, aug.tangent_rtol), (1e-8, None));
         assert_eq!(
             (aug.t_end, aug.transient, aug.dt_qr),

@@ -1,8 +1,18 @@
-//! Timing of the hot paths for `muav bench`: each figure is the median, over many batches,
-//! of the mean time per call within a batch.
+//! The workloads `muav bench` times: each figure is the median, over many batches, of the mean
+//! time per call within a batch (see `docs/performance.md` for what each one measures).
 
-use crate::dynamics::{StateJacobian, Workspace, coupling_wrench, crba, forward_dynamics, rnea};
-use crate::model::Model;
+use super::sample::sample;
+use muav::analysis::default_vehicle_options;
+use muav::closed_loop::{ClosedLoop, ClosedLoopWorkspace};
+use muav::dynamics::{
+    StateJacobian, Workspace, aba, coupling_wrench, crba, forward_dynamics, rnea,
+};
+use muav::error::Result;
+use muav::lyapunov::{
+    AdSystem, Lorenz, LyapunovOptions, Spectrum, default_reference_options, lyapunov_spectrum,
+};
+use muav::model::Model;
+use muav::scenario::{builtin, simulate};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -22,15 +32,6 @@ pub fn median_ns(batches: usize, per_batch: usize, mut f: impl FnMut()) -> f64 {
         .collect();
     t.sort_by(f64::total_cmp);
     t[t.len() / 2]
-}
-
-/// A representative moving state of the default model and a generalized force (shared with
-/// the criterion benchmarks).
-pub fn sample(model: &Model) -> (Vec<f64>, Vec<f64>) {
-    let nv = model.nv();
-    let x: Vec<f64> = (0..2 * nv).map(|k| 0.1 + 0.05 * k as f64).collect();
-    let tau: Vec<f64> = (0..nv).map(|k| 0.2 - 0.03 * k as f64).collect();
-    (x, tau)
 }
 
 /// The dynamics figures of the default model: `forward_dynamics_ns`, `mass_matrix_ns`,
@@ -54,8 +55,7 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
     res.push((
         "forward_dynamics_aba_ns".to_string(),
         median_ns(51, 20_000, || {
-            crate::dynamics::aba(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau))
-                .unwrap();
+            aba(&m, &mut ws, black_box(q), black_box(nu), black_box(&tau)).unwrap();
             black_box(&ws.nudot);
         }),
     ));
@@ -111,8 +111,7 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
 /// `closed_loop_rhs_arm3_ns` (the same for `arm2-force` and `arm3-slide`: CLIK, force
 /// integral and joint feed-forwards, in contact at the nominal posture), and
 /// `scenario_trajectory_tracking_ms` (the whole 20-s run at rtol 1e-6, no file output).
-pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
-    use crate::scenario::{builtin, simulate};
+pub fn closed_loop_figures() -> Result<Vec<(String, f64)>> {
     let sc = builtin("trajectory-tracking")?;
     let sys = sc.closed_loop(None)?;
     // a state in contact with the wall, arm swung forward
@@ -131,11 +130,11 @@ pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
         let sys = sc.closed_loop(None)?;
         let mut plant = sc.initial_plant_state();
         let n = sys.model.n_joints();
-        plant[6..6 + n].copy_from_slice(&sys.posture);
+        plant[6..6 + n].copy_from_slice(sys.posture());
         plant[1] = 0.05;
         plant[6 + n + 7] = 0.01;
         let mut x = sys.initial_state(&plant);
-        x[sys.layout.impedance] = 0.002;
+        x[sys.layout().impedance] = 0.002;
         out.push((key.to_string(), rhs_ns(&sys, &x)));
     }
     let run = median_ms(15, || simulate(&sc, None, None))?;
@@ -144,8 +143,7 @@ pub fn closed_loop_figures() -> crate::error::Result<Vec<(String, f64)>> {
 }
 
 /// Median time of one closed-loop right-hand side at `x` (ns).
-fn rhs_ns(sys: &crate::closed_loop::ClosedLoop, x: &[f64]) -> f64 {
-    use crate::closed_loop::ClosedLoopWorkspace;
+fn rhs_ns(sys: &ClosedLoop, x: &[f64]) -> f64 {
     let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
     let mut dx = vec![0.0; x.len()];
     median_ns(51, 20_000, || {
@@ -156,10 +154,7 @@ fn rhs_ns(sys: &crate::closed_loop::ClosedLoop, x: &[f64]) -> f64 {
 }
 
 /// Median wall time in milliseconds of `runs` calls of `f`.
-fn median_ms<R>(
-    runs: usize,
-    mut f: impl FnMut() -> crate::error::Result<R>,
-) -> crate::error::Result<f64> {
+fn median_ms<R>(runs: usize, mut f: impl FnMut() -> Result<R>) -> Result<f64> {
     let mut t = Vec::with_capacity(runs);
     for _ in 0..runs {
         let s = Instant::now();
@@ -170,24 +165,43 @@ fn median_ms<R>(
     Ok(t[t.len() / 2])
 }
 
-/// The Lyapunov figures: `lyapunov_lorenz_ms` (T = 1000, QR every 0.01) and
-/// `lyapunov_hold_ms` (20-s closed loop, all 23 exponents), with the settings of
-/// [`crate::lyapunov::lorenz_benchmark_run`] and [`crate::lyapunov::hold_benchmark_run`].
-pub fn lyapunov_figures() -> crate::error::Result<Vec<(String, f64)>> {
+/// `lyapunov_lorenz_ms`: the Lorenz spectrum from `(1, 1, 1)` with the reference systems'
+/// defaults ([`default_reference_options`]) over T = 1000 after a transient of 10 (the start
+/// reaches the attractor within a few time units).
+pub fn lorenz_run() -> Result<Spectrum> {
+    let lorenz = Lorenz::default();
+    let options = LyapunovOptions {
+        t_end: 1010.0,
+        transient: 10.0,
+        ..default_reference_options()
+    };
+    lyapunov_spectrum(
+        &mut AdSystem::new(lorenz),
+        &lorenz.initial_state(),
+        &options,
+    )
+}
+
+/// `lyapunov_hold_ms`: the 23 exponents of the `lyapunov-hold` closed loop with the vehicle
+/// defaults ([`default_vehicle_options`]), as `muav lyapunov` computes them.
+pub fn hold_run() -> Result<Spectrum> {
+    let sc = builtin("lyapunov-hold")?;
+    let sys = sc.closed_loop(None)?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    lyapunov_spectrum(&mut AdSystem::new(sys), &x0, &default_vehicle_options())
+}
+
+/// The Lyapunov figures: `lyapunov_lorenz_ms` ([`lorenz_run`]) and `lyapunov_hold_ms`
+/// ([`hold_run`]).
+pub fn lyapunov_figures() -> Result<Vec<(String, f64)>> {
     Ok(vec![
-        (
-            "lyapunov_lorenz_ms".into(),
-            median_ms(5, crate::lyapunov::lorenz_benchmark_run)?,
-        ),
-        (
-            "lyapunov_hold_ms".into(),
-            median_ms(5, crate::lyapunov::hold_benchmark_run)?,
-        ),
+        ("lyapunov_lorenz_ms".into(), median_ms(5, lorenz_run)?),
+        ("lyapunov_hold_ms".into(), median_ms(5, hold_run)?),
     ])
 }
 
 /// Every figure of `muav bench`, in a fixed order.
-pub fn all_figures() -> crate::error::Result<Vec<(String, f64)>> {
+pub fn all_figures() -> Result<Vec<(String, f64)>> {
     let mut v = dynamics_figures();
     v.extend(closed_loop_figures()?);
     v.extend(lyapunov_figures()?);

@@ -7,19 +7,21 @@
 //! The default map is the paper's question made quantitative: arm-motion amplitude A (rad)
 //! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
 
-use super::{AdSystem, LyapunovOptions, TangentScheme, lyapunov_spectrum};
 use crate::cancel::Cancel;
 use crate::closed_loop::JointReferenceMode;
 use crate::control::Signal;
 use crate::error::{Error, Result};
+use crate::lyapunov::{AdSystem, LyapunovOptions, TangentScheme, lyapunov_spectrum};
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod check;
+mod map;
 mod merge;
 mod shard;
 mod store;
+pub use map::{MergeWritten, map_heatmap, merge_to_dir, write_map};
 pub use merge::{MapGrid, MergedMap, merge_files};
 pub use shard::Shard;
 pub use store::ShardRun;
@@ -209,50 +211,14 @@ fn apply_joint_parameter(
 /// The Lyapunov settings of one sweep cell: `k` exponents over `t_end`, QR every `dt_qr`,
 /// without covariant vectors and with a minimal history (a map needs the exponents only),
 /// the state at `rtol = atol = 2e-5`, and the Jacobian-free tangent scheme with the tangent
-/// vectors at 1e-3 ([`TangentScheme::JacobianFree`]).
+/// vectors at 1e-3 ([`TangentScheme::JacobianFree`]); a run ends where the vehicle loses
+/// control ([`LyapunovOptions::stop_at_envelope`], [`Cell::lost_control`]).
 ///
-/// * **Scheme.** A map needs few exponents, so whole Jacobians are wasted on it (a 6 × 6
-///   map: 0.4 s augmented, 16 s Magnus, whose sub-steps pile up at the kinks of rotor
-///   saturation). The augmented scheme takes `J·y` from one dual-number pass per stage of
-///   the state's Dormand–Prince steps; the Jacobian-free scheme integrates the state in
-///   `f64` and gives the tangent vectors their own, longer Bogacki–Shampine steps, three
-///   dual passes each. On every 16th cell of the default map (callgrind) that is 5.9 G
-///   instructions against 7.3 G for the augmented scheme at its former default (state at
-///   1e-5, which in the augmented scheme's root-mean-square norm over 47 components is
-///   about the state-only 1.4e-5).
-/// * **Tolerances.** Measured on the default 40 × 40 map against the augmented scheme with
-///   the state at 1e-7 and the tangent vectors at 1e-5 (1 599 cells: the reference run of
-///   the corner cell A = 3 rad, Ω = 30 rad/s diverges):
-///
-///   | cell settings | λ1 changes sign | cells with λ1 < −0.05: median \|Δλ1\|, > 1e-3, largest |
-///   |---|---|---|
-///   | augmented, state 1e-5 (the former default) | 7 cells, \|λ1\| ≤ 0.052 | 8e-8, 84, 0.038 |
-///   | Jacobian-free, state 1e-5, tangent 1e-3 | 1 cell, \|λ1\| = 0.005 | 6e-6, 65, 0.021 |
-///   | **Jacobian-free, state 2e-5, tangent 1e-3** | 5 cells, \|λ1\| ≤ 0.052 | 7e-6, 70, 0.020 |
-///   | Jacobian-free, state 2e-5, tangent 2e-3 | 8 cells, \|λ1\| ≤ 0.060 | 1e-5, 104, 0.028 |
-///
-///   (The other Jacobian-free rows were measured before the scheme's floor on the tangent
-///   step, which changes only tumbling cells. After the joint reference's sine moved to the
-///   project's `sin_cos`, one unit in the last place from the C library's, the default row
-///   reads 5 cells, \|λ1\| ≤ 0.018 | 7e-6, 67, 0.068. That change alone flips 4 cells and
-///   moves 59 stable ones by more than 1e-3, up to 0.05 (`docs/lyapunov.md`, "What is
-///   left"), so the last two columns sit at the map's round-off floor.) The cells that differ by more than 1e-3 sit
-///   at the edge of saturation, whose slow
-///   transients are sensitive to the trajectory; the sign changes are all where a 20-s
-///   exponent does not decide stability anyway. The positive (chaotic, tumbling) cells
-///   cannot be reproduced at any tolerance over 20 s; they agree in sign and size only.
-///   The state at 1e-5 costs 17 % more state evaluations than at 2e-5. Looser, with the
-///   cells ending at the loss of control: 3e-5 and 5e-5 stay at the floor (4 flips,
-///   \|λ1\| ≤ 0.047 and 0.023; stable median 6e-6, 62 and 59 cells > 1e-3), 5e-5 for 9 %
-///   fewer instructions (every 16th cell: 4.65 G against 5.10 G); 1e-4 leaves it (9 flips,
-///   \|λ1\| up to 0.11) and 2e-4 more so (6 flips up to 0.21, 78 cells > 1e-3). The
-///   default keeps a factor of five from where the map degrades, at 10 % more instructions.
-/// * **Loss of control** ([`LyapunovOptions::stop_at_envelope`], on). A run in which the
-///   vehicle leaves the simulator's flight envelope ends there ([`Cell::lost_control`]).
-///   The study above integrated on through the tumbling, as the sweep then did; the runs
-///   that keep control are bitwise the same either way. On the default map 131 cells lose
-///   control (all of them cells with λ1 > 0 both ways), after a median 2.1 s, which saves
-///   a fifth of the map's work (callgrind: 115.7 G → 93.3 G instructions).
+/// A map needs few exponents, so whole Jacobians are wasted on it, and the Jacobian-free
+/// scheme's own tangent steps cost about a fifth less than the augmented scheme's at the same
+/// accuracy; the state tolerance keeps a factor of five from where the map starts to change,
+/// and ending the tumbling runs saves another fifth (method and figures:
+/// `docs/performance.md`).
 pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> LyapunovOptions {
     LyapunovOptions {
         t_end,
@@ -266,7 +232,66 @@ pub fn cell_options(t_end: f64, transient: f64, dt_qr: f64, k: usize) -> Lyapuno
         atol: 2e-5,
         tangent_rtol: Some(1e-3),
         tangent_atol: Some(1e-3),
-        ..super::hold_benchmark_options()
+        ..LyapunovOptions::default()
+    }
+}
+
+/// The settings of a stability map as `muav sweep` (and the Python package) take them; the
+/// defaults are those of the flags: 20 s per cell, no transient, QR every 0.01 s, the maximal
+/// exponent, the tolerances and scheme of [`cell_options`], runs ending where the vehicle
+/// loses control.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSettings {
+    /// Duration of each run (s).
+    pub t_end: f64,
+    /// Transient discarded (s).
+    pub transient: f64,
+    /// QR interval (s).
+    pub dt_qr: f64,
+    /// Exponents per cell.
+    pub k: usize,
+    /// Relative and absolute tolerance of the state (`None`: the cell's).
+    pub rtol: Option<f64>,
+    /// Relative and absolute tolerance of the tangent vectors (`None`: the cell's).
+    pub tangent_rtol: Option<f64>,
+    /// The tangent scheme (`None`: the cell's).
+    pub scheme: Option<TangentScheme>,
+    /// End each cell where the vehicle loses control.
+    pub stop_at_lost_control: bool,
+}
+
+impl Default for SweepSettings {
+    fn default() -> Self {
+        SweepSettings {
+            t_end: 20.0,
+            transient: 0.0,
+            dt_qr: 0.01,
+            k: 1,
+            rtol: None,
+            tangent_rtol: None,
+            scheme: None,
+            stop_at_lost_control: true,
+        }
+    }
+}
+
+impl SweepSettings {
+    /// The Lyapunov settings of every cell: [`cell_options`] with these overrides.
+    pub fn options(&self) -> LyapunovOptions {
+        let mut options = cell_options(self.t_end, self.transient, self.dt_qr, self.k);
+        if let Some(s) = self.scheme {
+            options.tangent_scheme = s;
+        }
+        if let Some(v) = self.rtol {
+            options.rtol = v;
+            options.atol = v;
+        }
+        if let Some(v) = self.tangent_rtol {
+            options.tangent_rtol = Some(v);
+            options.tangent_atol = Some(v);
+        }
+        options.stop_at_envelope = self.stop_at_lost_control;
+        options
     }
 }
 
@@ -384,6 +409,14 @@ impl Cell {
 }
 
 impl Sweep {
+    /// The size of the table that shard `shard` writes, for an [`OutputLimit`](crate::output::OutputLimit)
+    /// to check before any cell is computed.
+    pub fn output_estimate(&self, shard: Shard) -> crate::output::OutputEstimate {
+        let cells = self.shard_cells(shard.index, shard.count).len();
+        let columns = csv_columns(&self.x.name, &self.y.name, self.options.k.unwrap_or(1)).len();
+        crate::output::OutputEstimate::csv(shard.csv_name(), cells as f64, columns)
+    }
+
     /// Grid cell indices of shard `shard` of `shards` (interleaved, for balance).
     pub fn shard_cells(&self, shard: usize, shards: usize) -> Vec<(usize, usize)> {
         let mut v = Vec::new();

@@ -2,8 +2,8 @@
 //! paper's Figs. 3–6, and the attribution of each exponent to state coordinates) and the
 //! interactive report.
 
-use super::{LyapunovOptions, Spectrum};
 use crate::error::Result;
+use crate::lyapunov::{LyapunovOptions, Spectrum};
 use crate::output::report::{
     HeatmapData, Page, PageKind, decimation, display_values, write_report, y_range_from,
 };

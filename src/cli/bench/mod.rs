@@ -1,4 +1,8 @@
-//! `muav bench`.
+//! `muav bench`: times the hot paths. The workloads live here, behind the command, and not in
+//! the library.
+
+mod figures;
+mod sample;
 
 use clap::Args;
 use muav::error::Result;
@@ -13,7 +17,7 @@ pub struct BenchArgs {
 
 /// Runs `muav bench`.
 pub fn run(a: BenchArgs) -> Result<()> {
-    let figures = muav::bench::all_figures()?;
+    let figures = figures::all_figures()?;
     if a.json {
         let map: serde_json::Map<String, serde_json::Value> = figures
             .iter()

@@ -1,16 +1,14 @@
 //! The manipulating UAV as a system for the Lyapunov engine: the closed loop
 //! (plant + controller states) and the open-loop plant (constant hover thrust, the joint
-//! driven by its own loop only), both differentiated exactly through [`AdSystem`].
+//! driven by its own loop only), both differentiated exactly through [`AdSystem`](crate::lyapunov::AdSystem).
 
-use super::{AdSystem, DynamicalSystem, GenericRhs};
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope};
 use crate::control::Signal;
 use crate::control::joint::joint_torque;
 use crate::dynamics::{Workspace, state_derivative};
-use crate::error::{Error, Result};
+use crate::lyapunov::{EnvelopeTest, GenericRhs, LyapunovOptions, TangentScheme};
 use crate::model::Model;
 use crate::scalar::Scalar;
-use serde::Serialize;
 
 impl GenericRhs for ClosedLoop {
     type Workspace<T: Scalar> = ClosedLoopWorkspace<T>;
@@ -28,7 +26,7 @@ impl GenericRhs for ClosedLoop {
     }
 
     /// The flight envelope of the simulator ([`Envelope`]): tilt or position error too large.
-    fn envelope(&self) -> Option<super::system::EnvelopeTest> {
+    fn envelope(&self) -> Option<EnvelopeTest> {
         let envelope = Envelope::of(self);
         Some(Box::new(move |t, x| envelope.violation(t, x)))
     }
@@ -121,41 +119,25 @@ impl GenericRhs for OpenLoopPlant {
     }
 }
 
-/// The linearization of a system at one state (`muav linearize`).
-#[derive(Clone, Debug, Serialize)]
-pub struct Linearization {
-    /// State names, in order.
-    pub state_names: Vec<String>,
-    /// The Jacobian `∂f/∂x`, row by row.
-    pub jacobian: Vec<Vec<f64>>,
-    /// Eigenvalues `[re, im]`, sorted by descending real part (then imaginary part).
-    pub eigenvalues: Vec<[f64; 2]>,
-}
-
-/// The exact Jacobian of `sys` at `(t, x)` and its eigenvalues.
-pub fn linearize<S: DynamicalSystem + ?Sized>(
-    sys: &mut S,
-    t: f64,
-    x: &[f64],
-) -> Result<Linearization> {
-    let n = sys.dim();
-    let mut j = vec![0.0; n * n];
-    sys.jacobian(t, x, &mut j).map_err(Error::Diverged)?;
-    let m = nalgebra::DMatrix::from_row_slice(n, n, &j);
-    let mut eig: Vec<[f64; 2]> = m
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| [c.re, c.im])
-        .collect();
-    eig.sort_by(|a, b| b[0].total_cmp(&a[0]).then(b[1].total_cmp(&a[1])));
-    Ok(Linearization {
-        state_names: sys.state_names(),
-        jacobian: (0..n).map(|r| j[r * n..(r + 1) * n].to_vec()).collect(),
-        eigenvalues: eig,
-    })
-}
-
-/// Convenience: the closed loop wrapped for the engine.
-pub fn closed_loop_system(sys: ClosedLoop) -> AdSystem<ClosedLoop> {
-    AdSystem::new(sys)
+/// The default settings of every vehicle spectrum: 20 s from t = 0 with no transient (the
+/// paper's Figs. 3–6 start at hover), QR every 0.02 s, all exponents, covariant vectors on,
+/// the state at `rtol = atol = 1e-6`, and the tangent vectors by the Magnus scheme
+/// ([`TangentScheme::Magnus`]) at a tangent tolerance of 1e-2.
+///
+/// The stiff closed loop makes `J` at every stage of the augmented scheme the whole cost;
+/// the Magnus scheme needs `J` only at its own, longer steps, and its tolerance bounds a
+/// conservative commutator term, so 1e-2 gives every exponent to about 1e-4 (method and
+/// figures: `docs/performance.md`).
+pub fn default_vehicle_options() -> LyapunovOptions {
+    LyapunovOptions {
+        t_end: 20.0,
+        transient: 0.0,
+        dt_qr: 0.02,
+        rtol: 1e-6,
+        atol: 1e-6,
+        tangent_rtol: Some(1e-2),
+        tangent_atol: Some(1e-2),
+        tangent_scheme: TangentScheme::Magnus,
+        ..LyapunovOptions::default()
+    }
 }
