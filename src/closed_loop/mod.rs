@@ -3,12 +3,12 @@
 //! analysis.
 //!
 //! [`ClosedLoop::rhs`] is a pipeline of stages, each a short function testable alone:
-//! kinematics, contact, references, impedance filter ([`stages`]), joint references by
+//! kinematics, contact, references, impedance filter (`stages.rs`), joint references by
 //! analytic inverse kinematics, closed-loop inverse kinematics or direct signals, joint loops
-//! with their feed-forwards ([`arm`], [`clik`]), force integral, position and attitude loops,
+//! with their feed-forwards (`arm.rs`, `clik.rs`), force integral, position and attitude loops,
 //! vehicle feed-forwards, allocation, plant and signals. [`StateLayout`] gives the state's
 //! offsets and names (23 states for the paper's model); the time-series columns are defined,
-//! name and value together, in [`columns`].
+//! name and value together, in `columns.rs`.
 
 pub(crate) mod arm;
 pub(crate) mod clik;
