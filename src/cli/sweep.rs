@@ -109,6 +109,8 @@ fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
         (None, None) => muav::scenario::builtin("lyapunov-sine")?,
         (s, c) => super::simulate::load(s, c)?,
     };
+    let x = Axis::parse(&a.x, "--x")?;
+    let y = Axis::parse(&a.y, "--y")?;
     let settings = SweepSettings {
         t_end: a.t_end,
         transient: a.transient,
@@ -121,8 +123,8 @@ fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
     };
     let sweep = Sweep {
         base,
-        x: Axis::parse(&a.x, "--x")?,
-        y: Axis::parse(&a.y, "--y")?,
+        x,
+        y,
         options: settings.options(),
     };
     sweep.check(["--x", "--y"])?;
