@@ -66,7 +66,7 @@ pub fn add_gravity_torque<T: Scalar>(model: &Model, ws: &Workspace<T>, tau: &mut
 }
 
 /// Adds a force at the tip, in full: `τ += J_linᵀ F` for the vehicle's rotation (`moment =
-/// r_b × f_b`), translation (`f_b`) and the arm ([`add_arm_point_force`]); `moment` is passed
+/// r_b × f_b`), translation (`f_b`) and the arm (`add_arm_point_force`); `moment` is passed
 /// in because the closed loop's contact feed-forward has it at hand.
 pub fn add_tip_force<T: Scalar>(
     model: &Model,
