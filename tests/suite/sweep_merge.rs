@@ -1,8 +1,8 @@
 //! Merging shard tables: cells in any order come out row-major, and a grid size in the
 //! metadata that the rows cannot fill is a clear error, however large the claimed size.
 
+use muav::analysis::sweep::{merge_files, merge_shards};
 use muav::error::Error;
-use muav::lyapunov::sweep::{merge_files, merge_shards};
 use std::path::PathBuf;
 
 /// A row `i, j, x, y, λ1` of a sweep table.
