@@ -91,17 +91,43 @@ pub struct ControllerOptions {
     pub clik: ClikSettings,
 }
 
-impl Default for ControllerOptions {
-    fn default() -> Self {
+/// Default gain K_fi of the force integral with CLIK force tracking (1/s).
+pub const DEFAULT_FORCE_INTEGRAL: f64 = 30.0;
+
+impl ControllerOptions {
+    /// The defaults for an arm of `n_joints` joints with this joint reference and impedance
+    /// input: with CLIK the joint feed-forwards on and, for force tracking, the force
+    /// integral at [`DEFAULT_FORCE_INTEGRAL`]; otherwise the paper's controller.
+    pub fn defaults_for(
+        joint_reference: JointReferenceMode,
+        impedance: ImpedanceMode,
+        n_joints: usize,
+    ) -> Self {
+        let clik = joint_reference == JointReferenceMode::Clik;
+        let force = matches!(impedance, ImpedanceMode::Force { .. });
         Self {
             coupling_compensation: false,
             contact_feedforward: true,
-            joint_reference: JointReferenceMode::InverseKinematics,
-            impedance: ImpedanceMode::Trajectory,
-            force_integral: 0.0,
-            joint_feedforward: false,
-            clik: ClikSettings::for_joints(1),
+            joint_reference,
+            impedance,
+            force_integral: if clik && force {
+                DEFAULT_FORCE_INTEGRAL
+            } else {
+                0.0
+            },
+            joint_feedforward: clik,
+            clik: ClikSettings::for_joints(n_joints),
         }
+    }
+}
+
+impl Default for ControllerOptions {
+    fn default() -> Self {
+        Self::defaults_for(
+            JointReferenceMode::InverseKinematics,
+            ImpedanceMode::Trajectory,
+            1,
+        )
     }
 }
 

@@ -23,8 +23,8 @@ pub(crate) mod stages;
 
 pub use clik::{REACH_TOLERANCE, tip_rule_gains};
 pub use config::{
-    ClikSettings, ClosedLoop, ControllerOptions, ForceLawPrediction, ImpedanceMode,
-    JointReferenceMode, References,
+    ClikSettings, ClosedLoop, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ForceLawPrediction,
+    ImpedanceMode, JointReferenceMode, References,
 };
 pub use envelope::{
     DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,

@@ -133,6 +133,16 @@ impl Default for Gains {
 }
 
 impl Gains {
+    /// The default gains: the paper's, with the joint gains by the tip rule under CLIK
+    /// (`clik`), whose arms the paper's one-joint gains do not fit.
+    pub fn defaults_for(clik: bool) -> Self {
+        let mut gains = Self::default();
+        if clik {
+            gains.joint = JointGains::TipRule(GainRule::TipRule);
+        }
+        gains
+    }
+
     /// The position-loop gains of world axis `j` (0 = x, 1 = y, 2 = z).
     pub fn position(&self, j: usize) -> Pid {
         if j == 2 {

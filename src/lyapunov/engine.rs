@@ -542,24 +542,9 @@ fn attribution_of(exponent: f64, weights: &[f64], names: &[String]) -> Attributi
 
 /// A failed integration as a library error naming the time and the (physical) state.
 pub(super) fn integration_error(e: OdeError, n: usize) -> Error {
-    let state = |y: &[f64]| format!("{:?}", &y[..n.min(y.len())]);
-    match e {
-        OdeError::Rhs { t, message } => Error::Diverged(format!(
-            "Lyapunov: right-hand side failed at t = {t}: {message}"
-        )),
-        OdeError::NonFinite { t, y } => Error::Diverged(format!(
-            "Lyapunov: non-finite state or tangent vector in the step from t = {t}; state {}",
-            state(&y)
-        )),
-        OdeError::StepSizeTooSmall { t, h, y } => Error::Diverged(format!(
-            "Lyapunov: step size too small (h = {h:e}) at t = {t}; state {}",
-            state(&y)
-        )),
-        OdeError::TooManySteps { t, y } => Error::Diverged(format!(
-            "Lyapunov: too many steps at t = {t} (raise max_steps); state {}",
-            state(&y)
-        )),
-        OdeError::InvalidInput { message } => Error::Input(format!("Lyapunov: {message}")),
-        other => Error::Diverged(format!("Lyapunov: {other}")),
-    }
+    e.into_error(
+        "Lyapunov integration",
+        |y| format!("{:?}", &y[..n.min(y.len())]),
+        &[],
+    )
 }

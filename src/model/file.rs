@@ -37,13 +37,15 @@
 
 pub(in crate::model) mod build;
 pub(in crate::model) mod checks;
+mod commented;
 mod spec;
 mod toml_error;
 mod write;
 
+pub use commented::{DocTables, FieldDoc, commented_toml};
 pub use spec::{ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, ModelSpec};
 pub use toml_error::{describe_toml_error, parse_toml};
-pub use write::default_model_toml;
+pub use write::{DEFAULT_MODEL_HEADER, MODEL_DOCS, default_model_toml};
 
 use crate::error::{Error, Result};
 use crate::model::{Model, Warning};

@@ -14,9 +14,9 @@ mod validate;
 
 pub use body::{Body, Frame, Joint, JointKind, Link};
 pub use file::{
-    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, ModelSpec,
-    default_model_toml, describe_toml_error, load_model_file, load_model_toml, load_model_toml_in,
-    parse_toml,
+    ArmSpec, BaseSpec, DEFAULT_MODEL_HEADER, DocTables, FieldDoc, FrameSpec, InertiaSpec,
+    JointKindSpec, LinkSpec, MODEL_DOCS, ModelSpec, commented_toml, default_model_toml,
+    describe_toml_error, load_model_file, load_model_toml, load_model_toml_in, parse_toml,
 };
 pub use paper::PaperParameters;
 pub use urdf::{RootMass, UrdfArm, UrdfOptions, load_urdf_arm};

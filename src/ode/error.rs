@@ -117,6 +117,49 @@ impl From<OdeError> for crate::error::Error {
 }
 
 impl OdeError {
+    /// The failure as the library's user-facing error, the one translation every driver
+    /// uses: bad input is [`Error::Input`](crate::error::Error::Input), every other failure
+    /// [`Error::Diverged`](crate::error::Error::Diverged) naming `what` failed, the time, why
+    /// and the state as `describe` writes it (`fallback` when the error carries no state).
+    pub fn into_error(
+        self,
+        what: &str,
+        describe: impl Fn(&[f64]) -> String,
+        fallback: &[f64],
+    ) -> crate::error::Error {
+        use crate::error::Error;
+        let t = self
+            .time()
+            .map_or_else(|| "?".to_string(), |t| format!("{t:.6}"));
+        let why = match &self {
+            OdeError::InvalidInput { message } => {
+                return Error::Input(format!("{what}: {message}"));
+            }
+            OdeError::Rhs { message, .. } => format!("right-hand side failed: {message}"),
+            OdeError::NonFinite { .. } => "non-finite state or derivative in the step".into(),
+            OdeError::StepSizeTooSmall { h, .. } => format!("step size too small (h = {h:e})"),
+            OdeError::TooManySteps { .. } => {
+                "maximum number of steps reached (raise solver.max_steps)".into()
+            }
+            OdeError::EventNonFinite { index, .. } => {
+                format!("event function {index} returned a non-finite value")
+            }
+        };
+        let state = describe(self.state().unwrap_or(fallback));
+        Error::Diverged(format!("{what} failed at t = {t} s: {why}; state: {state}"))
+    }
+
+    /// The last state the error carries, if any.
+    pub fn state(&self) -> Option<&[f64]> {
+        match self {
+            OdeError::NonFinite { y, .. }
+            | OdeError::StepSizeTooSmall { y, .. }
+            | OdeError::TooManySteps { y, .. }
+            | OdeError::EventNonFinite { y, .. } => Some(y),
+            OdeError::Rhs { .. } | OdeError::InvalidInput { .. } => None,
+        }
+    }
+
     /// The time at which integration stopped, if the error has one.
     pub fn time(&self) -> Option<f64> {
         match self {

@@ -1,11 +1,10 @@
 //! The built-in scenarios (docs/scenarios.md).
 
-use super::file::DEFAULT_FORCE_INTEGRAL;
 use super::{InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ClikSettings, ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
 };
-use crate::control::{GainRule, Gains, JointGains, Signal};
+use crate::control::{Gains, Signal};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::environment::{DEFAULT_FRICTION_VELOCITY, PAPER_WALL_STIFFNESS, Wall};
 use crate::error::{Error, Result};
@@ -82,7 +81,7 @@ fn hover(name: &str, joint: Signal) -> Scenario {
         },
         t_end: 20.0,
         solver: SolverSettings::default(),
-        output_rate: 1000.0,
+        output_rate: super::DEFAULT_OUTPUT_RATE,
         compare_compensation: false,
         envelope: EnvelopeLimits::default(),
     }
@@ -179,12 +178,9 @@ fn clik_force_scenario(
     let start = tip_offset(&model, &joints);
     s.model = model;
     s.initial.joints = joints;
-    s.options.joint_reference = JointReferenceMode::Clik;
-    s.options.clik = ClikSettings::for_joints(n);
-    s.options.impedance = ImpedanceMode::Force { f_d };
-    s.options.force_integral = DEFAULT_FORCE_INTEGRAL;
-    s.options.joint_feedforward = true;
-    s.gains.joint = JointGains::TipRule(GainRule::TipRule);
+    s.options =
+        ControllerOptions::defaults_for(JointReferenceMode::Clik, ImpedanceMode::Force { f_d }, n);
+    s.gains = Gains::defaults_for(true);
     s.references.tip = std::array::from_fn(|k| Signal::QuinticRamp {
         from: start[k],
         to: tip[k],

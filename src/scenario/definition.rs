@@ -20,6 +20,9 @@ pub struct InitialState {
     pub joints: Vec<f64>,
 }
 
+/// The default output sampling rate of a scenario (Hz).
+pub const DEFAULT_OUTPUT_RATE: f64 = 1000.0;
+
 /// Integrator settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverSettings {
@@ -42,7 +45,7 @@ impl Default for SolverSettings {
 }
 
 /// A complete, runnable scenario.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
     /// Name (built-in name or the file's).
     pub name: String,

@@ -13,14 +13,15 @@
 //! `{ kind = "sine", amplitude = 0.5, frequency = 0.5, phase = 0.0, offset = 0.0 }` (Hz),
 //! `{ kind = "sum", terms = [ ... ] }` (the sum of signal tables).
 
-use super::{InitialState, Scenario, SolverSettings};
+use super::file_write::scenario_file;
+use super::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ClikSettings, ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
 };
-use crate::control::{GainRule, Gains, ImpedanceGains, JointGains, Pid, Signal};
+use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
-use crate::model::{Model, ModelSpec, Warning, default_model_toml, parse_toml};
+use crate::model::{Model, ModelSpec, Warning, parse_toml};
 use crate::vehicle::{RotorSet, RotorsSpec};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -233,19 +234,32 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
     let source = path.display().to_string();
     let spec: ScenarioSpec = parse_toml(text, &source)?;
     let pre = |e: Error| prefixed(e, &format!("{source}: "));
-    let (model, rotors, warnings) = match (&spec.model_file, &spec.model) {
-        (Some(_), Some(_)) => {
-            return Err(Error::Input(format!(
-                "{source}: model_file: give either model_file or a [model] table, not both"
-            )));
-        }
+    let (model, rotors, warnings) = model_of(&spec, path, &source)?;
+    let wall = spec.wall.as_ref().map(wall_of).transpose().map_err(pre)?;
+    let sc = scenario_of(&spec, model, rotors, wall).map_err(pre)?;
+    sc.validate().map_err(pre)?;
+    sc.closed_loop(None).map_err(pre)?;
+    Ok((sc, warnings))
+}
+
+/// The model and rotors of a scenario file: from `model_file`, the `[model]` table, or the
+/// paper's.
+fn model_of(
+    spec: &ScenarioSpec,
+    path: &Path,
+    source: &str,
+) -> Result<(Model, RotorSet, Vec<Warning>)> {
+    match (&spec.model_file, &spec.model) {
+        (Some(_), Some(_)) => Err(Error::Input(format!(
+            "{source}: model_file: give either model_file or a [model] table, not both"
+        ))),
         (Some(f), None) => {
             let p = path.parent().unwrap_or(Path::new(".")).join(f);
             let t = std::fs::read_to_string(&p).map_err(|e| Error::Io {
                 path: p.display().to_string(),
                 source: e,
             })?;
-            load_model_file(&t, &p)?
+            load_model_file(&t, &p)
         }
         (None, Some(v)) => {
             let m: ModelSpec = v.clone().try_into().map_err(|e: toml::de::Error| {
@@ -255,50 +269,51 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
             let r = RotorsSpec::from_value(m.rotors.clone())
                 .and_then(|r| r.to_rotor_set())
                 .map_err(|e| prefixed(e, &format!("{source}: model.")))?;
-            (model, r, w)
+            Ok((model, r, w))
         }
-        (None, None) => (Model::paper(), RotorSet::paper_default(), Vec::new()),
-    };
-    let wall = match &spec.wall {
-        None => None,
-        Some(w) => {
-            let mut wall = Wall::new(w.point, w.normal, w.stiffness)
-                .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
-            if let Some(d) = w.damping {
-                wall = wall
-                    .with_damping(d)
-                    .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
-            }
-            if let Some(mu) = w.friction {
-                let v = w
-                    .friction_velocity
-                    .unwrap_or(crate::environment::DEFAULT_FRICTION_VELOCITY);
-                wall = wall
-                    .with_friction(mu, v)
-                    .map_err(|e| prefixed(e, &format!("{source}: wall.")))?;
-            }
-            Some(wall)
-        }
-    };
+        (None, None) => Ok((Model::paper(), RotorSet::paper_default(), Vec::new())),
+    }
+}
+
+/// The wall of `[wall]`; errors name the field (`wall.…`).
+fn wall_of(w: &WallSpec) -> Result<Wall> {
+    let pre = |e: Error| prefixed(e, "wall.");
+    let mut wall = Wall::new(w.point, w.normal, w.stiffness).map_err(pre)?;
+    if let Some(d) = w.damping {
+        wall = wall.with_damping(d).map_err(pre)?;
+    }
+    if let Some(mu) = w.friction {
+        let v = w
+            .friction_velocity
+            .unwrap_or(crate::environment::DEFAULT_FRICTION_VELOCITY);
+        wall = wall.with_friction(mu, v).map_err(pre)?;
+    }
+    Ok(wall)
+}
+
+/// The scenario of a file's keys, every absent key from its default.
+fn scenario_of(
+    spec: &ScenarioSpec,
+    model: Model,
+    rotors: RotorSet,
+    wall: Option<Wall>,
+) -> Result<Scenario> {
     let n = model.n_joints();
-    let options = controller_options(&spec.controller, &model).map_err(pre)?;
+    let options = controller_options(&spec.controller, &model)?;
     let clik = options.joint_reference == JointReferenceMode::Clik;
-    let gains = gains_of(spec.gains.as_ref(), clik);
-    let solver = spec.solver.clone().unwrap_or(SolverSpec {
-        rtol: None,
-        atol: None,
-        max_steps: None,
-    });
-    let defaults = SolverSettings::default();
-    let sc = Scenario {
+    let solver = spec.solver.as_ref();
+    let solver_default = SolverSettings::default();
+    let envelope = spec.envelope.as_ref();
+    let envelope_default = EnvelopeLimits::default();
+    Ok(Scenario {
         name: spec.name.clone(),
         description: spec.description.clone().unwrap_or_default(),
         model,
         rotors,
         wall,
-        gains,
+        gains: gains_of(spec.gains.as_ref(), clik),
         options,
-        references: references_of(&spec.references).map_err(pre)?,
+        references: references_of(&spec.references)?,
         initial: InitialState {
             position: spec.initial.position,
             attitude: spec.initial.attitude.unwrap_or([0.0; 3]),
@@ -306,26 +321,23 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
         },
         t_end: spec.t_end,
         solver: SolverSettings {
-            rtol: solver.rtol.unwrap_or(defaults.rtol),
-            atol: solver.atol.unwrap_or(defaults.atol),
-            max_steps: solver.max_steps.unwrap_or(defaults.max_steps),
+            rtol: solver.and_then(|s| s.rtol).unwrap_or(solver_default.rtol),
+            atol: solver.and_then(|s| s.atol).unwrap_or(solver_default.atol),
+            max_steps: solver
+                .and_then(|s| s.max_steps)
+                .unwrap_or(solver_default.max_steps),
         },
-        output_rate: spec.output_rate.unwrap_or(1000.0),
+        output_rate: spec.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE),
         compare_compensation: spec.compare_compensation.unwrap_or(false),
-        envelope: {
-            let d = EnvelopeLimits::default();
-            let e = spec.envelope.as_ref();
-            EnvelopeLimits {
-                max_tilt: e.and_then(|e| e.max_tilt).unwrap_or(d.max_tilt),
-                max_position_error: e
-                    .and_then(|e| e.max_position_error)
-                    .unwrap_or(d.max_position_error),
-            }
+        envelope: EnvelopeLimits {
+            max_tilt: envelope
+                .and_then(|e| e.max_tilt)
+                .unwrap_or(envelope_default.max_tilt),
+            max_position_error: envelope
+                .and_then(|e| e.max_position_error)
+                .unwrap_or(envelope_default.max_position_error),
         },
-    };
-    sc.validate().map_err(pre)?;
-    sc.closed_loop(None).map_err(pre)?;
-    Ok((sc, warnings))
+    })
 }
 
 /// The references of `[references]`: `tip` or its shorthand `tip_x`.
@@ -448,15 +460,16 @@ fn index(part: &str, len: usize, key: &str) -> Result<usize> {
     }
 }
 
-/// The controller options of `[controller]` for `model`.
+/// The controller options of `[controller]` for `model`, absent keys from
+/// [`ControllerOptions::defaults_for`].
 fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOptions> {
-    let joint_reference = joint_reference_of(c, model)?;
-    let is_clik = joint_reference == JointReferenceMode::Clik;
     let impedance = match c.force_reference {
         Some(f_d) => ImpedanceMode::Force { f_d },
         None => ImpedanceMode::Trajectory,
     };
-    let mut clik = ClikSettings::for_joints(model.n_joints());
+    let d =
+        ControllerOptions::defaults_for(joint_reference_of(c, model)?, impedance, model.n_joints());
+    let mut clik = d.clik;
     if let Some(axes) = &c.task_axes {
         clik.task_axes = task_axes_of(axes)?;
     }
@@ -466,24 +479,15 @@ fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOpt
         clik.epsilon = k.epsilon.unwrap_or(clik.epsilon);
         clik.k_0 = k.k_0.unwrap_or(clik.k_0);
     }
-    let default_integral = if is_clik && c.force_reference.is_some() {
-        DEFAULT_FORCE_INTEGRAL
-    } else {
-        0.0
-    };
     Ok(ControllerOptions {
-        coupling_compensation: c.coupling_compensation.unwrap_or(false),
-        contact_feedforward: c.contact_feedforward.unwrap_or(true),
-        joint_reference,
-        impedance,
-        force_integral: c.force_integral.unwrap_or(default_integral),
-        joint_feedforward: c.joint_feedforward.unwrap_or(is_clik),
+        coupling_compensation: c.coupling_compensation.unwrap_or(d.coupling_compensation),
+        contact_feedforward: c.contact_feedforward.unwrap_or(d.contact_feedforward),
+        force_integral: c.force_integral.unwrap_or(d.force_integral),
+        joint_feedforward: c.joint_feedforward.unwrap_or(d.joint_feedforward),
         clik,
+        ..d
     })
 }
-
-/// Default gain K_fi of the force integral with CLIK force tracking (1/s).
-pub const DEFAULT_FORCE_INTEGRAL: f64 = 30.0;
 
 /// `["x", "z"]` → `[true, false, true]`.
 fn task_axes_of(axes: &[String]) -> Result<[bool; 3]> {
@@ -505,13 +509,9 @@ fn task_axes_of(axes: &[String]) -> Result<[bool; 3]> {
     Ok(on)
 }
 
-/// The gains of `[gains]`, missing entries from the defaults (joint gains by the tip rule
-/// with CLIK).
+/// The gains of `[gains]`, missing entries from [`Gains::defaults_for`].
 fn gains_of(g: Option<&GainsSpec>, clik: bool) -> Gains {
-    let mut gains = Gains::default();
-    if clik {
-        gains.joint = JointGains::TipRule(GainRule::TipRule);
-    }
+    let mut gains = Gains::defaults_for(clik);
     let Some(g) = g else { return gains };
     gains.position_xy = g.position_xy.unwrap_or(gains.position_xy);
     gains.position_z = g.position_z.unwrap_or(gains.position_z);
@@ -521,299 +521,4 @@ fn gains_of(g: Option<&GainsSpec>, clik: bool) -> Gains {
         gains.joint = j.clone();
     }
     gains
-}
-
-/// The default model file: the paper's multibody model and rotors, every field commented.
-pub fn default_model_file() -> String {
-    format!(
-        "{}\n{}",
-        default_model_toml(),
-        crate::vehicle::default_rotors_toml()
-    )
-}
-
-/// Moves a model file's tables under `[model]` (headers and commented-out headers alike).
-fn nest_model(text: &str) -> String {
-    let mut out = String::from("[model]\n");
-    for line in text.lines() {
-        let (lead, rest) = match line.strip_prefix("# ") {
-            Some(r) if r.starts_with('[') => ("# ", r),
-            _ => ("", line),
-        };
-        let nested = if let Some(r) = rest.strip_prefix("[[") {
-            format!("{lead}[[model.{r}")
-        } else if rest.starts_with('[') && !rest.starts_with("[0") && rest.ends_with(']')
-            || rest.starts_with('[')
-                && rest.contains("] ")
-                && rest.find(']') == rest.rfind(']')
-                && !rest.contains(',')
-        {
-            format!("{lead}[model.{}", &rest[1..])
-        } else {
-            line.to_string()
-        };
-        out.push_str(&nested);
-        out.push('\n');
-    }
-    out
-}
-
-fn num(x: f64) -> String {
-    format!("{x:?}")
-}
-
-fn signal_toml(s: &Signal) -> String {
-    match *s {
-        Signal::Sum { ref terms } => format!(
-            "{{ kind = \"sum\", terms = [{}] }}",
-            terms
-                .iter()
-                .map(|t| match t {
-                    Signal::Constant { value } =>
-                        format!("{{ kind = \"constant\", value = {} }}", num(*value)),
-                    t => signal_toml(t),
-                })
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        Signal::Constant { value } => num(value),
-        Signal::QuinticRamp {
-            from,
-            to,
-            start,
-            duration,
-        } => format!(
-            "{{ kind = \"quintic-ramp\", from = {}, to = {}, start = {}, duration = {} }}",
-            num(from),
-            num(to),
-            num(start),
-            num(duration)
-        ),
-        Signal::Sine {
-            amplitude,
-            frequency,
-            phase,
-            offset,
-        } => format!(
-            "{{ kind = \"sine\", amplitude = {}, frequency = {}, phase = {}, offset = {} }}",
-            num(amplitude),
-            num(frequency),
-            num(phase),
-            num(offset)
-        ),
-    }
-}
-
-fn pid(p: &crate::control::Pid) -> String {
-    format!(
-        "{{ kp = {}, ki = {}, kd = {} }}",
-        num(p.kp),
-        num(p.ki),
-        num(p.kd)
-    )
-}
-
-/// A complete, commented scenario file for `sc` that loads back to the same scenario.
-pub fn scenario_file(sc: &Scenario) -> String {
-    let mut s = String::new();
-    let r = &sc.references;
-    s += &format!(
-        "# muav scenario file: {}\n# {}\n\n",
-        sc.name, sc.description
-    );
-    s += &format!("name = {}\n", toml::Value::String(sc.name.clone()));
-    s += &format!(
-        "description = {}\n",
-        toml::Value::String(sc.description.clone())
-    );
-    s += &format!("t_end = {}              # duration (s)\n", num(sc.t_end));
-    s += &format!(
-        "output_rate = {}      # timeseries.csv sampling rate (Hz), from the dense output\n",
-        num(sc.output_rate)
-    );
-    s += &format!(
-        "compare_compensation = {} # run without and with coupling compensation (paper Fig. 7)\n\n",
-        sc.compare_compensation
-    );
-    s += "[solver]                   # Dormand-Prince 5(4) with Hairer's step control (like ode45)\n";
-    s += &format!(
-        "rtol = {}\natol = {}\nmax_steps = {}\n\n",
-        num(sc.solver.rtol),
-        num(sc.solver.atol),
-        sc.solver.max_steps
-    );
-    s += "[initial]                  # the vehicle starts at rest\n";
-    let i = &sc.initial;
-    s += &format!(
-        "position = [{}, {}, {}]   # world (m), z up\n",
-        num(i.position[0]),
-        num(i.position[1]),
-        num(i.position[2])
-    );
-    s += &format!(
-        "attitude = [{}, {}, {}]   # Euler angles phi, theta, psi (rad), ZYX\n",
-        num(i.attitude[0]),
-        num(i.attitude[1]),
-        num(i.attitude[2])
-    );
-    s += &format!(
-        "joints = [{}]            # joint angles (rad)\n\n",
-        i.joints
-            .iter()
-            .map(|v| num(*v))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    s += "# A signal is a number (constant) or a table: { kind = \"constant\", value = .. },\n";
-    s += "# { kind = \"quintic-ramp\", from, to, start, duration }, { kind = \"sine\", amplitude, frequency (Hz), phase, offset },\n# { kind = \"sum\", terms = [signal tables] }\n";
-    s += "[references]\n";
-    s += &format!(
-        "position = [{}, {}, {}]   # vehicle position reference per world axis (m)\n",
-        signal_toml(&r.position[0]),
-        signal_toml(&r.position[1]),
-        signal_toml(&r.position[2])
-    );
-    s += &format!("yaw = {}                  # psi_r (rad)\n", num(r.yaw));
-    s += &format!(
-        "tip = [{}, {}, {}]   # tip reference x_r per world axis from the position reference (m); tip_x = .. is short for [tip_x, 0, 0]\n\n",
-        signal_toml(&r.tip[0]),
-        signal_toml(&r.tip[1]),
-        signal_toml(&r.tip[2])
-    );
-    s += "[controller]\n";
-    s += &format!(
-        "coupling_compensation = {}   # Newton-Euler coupling feed-forward (paper Fig. 7)\n",
-        sc.options.coupling_compensation
-    );
-    s += &format!(
-        "contact_feedforward = {}     # cancel the measured wall force and torque at the vehicle; false = the paper's plain controller\n",
-        sc.options.contact_feedforward
-    );
-    let o = &sc.options;
-    match &o.joint_reference {
-        JointReferenceMode::InverseKinematics => {
-            s += "joint_reference = \"inverse-kinematics\"   # IK of the desired tip, or a list of signals a_d(t), one per joint\n";
-            s += "arm_control = \"analytic\"   # the paper's arm; \"clik\": closed-loop inverse kinematics for any arm\n";
-        }
-        JointReferenceMode::Clik => {
-            s += "joint_reference = \"inverse-kinematics\"   # IK of the desired tip, or a list of signals a_d(t), one per joint\n";
-            s += "arm_control = \"clik\"   # closed-loop inverse kinematics (damped least squares); \"analytic\": the paper's arm only\n";
-            let axes: Vec<String> = ["x", "y", "z"]
-                .iter()
-                .zip(o.clik.task_axes)
-                .filter(|(_, on)| *on)
-                .map(|(a, _)| format!("\"{a}\""))
-                .collect();
-            s += &format!(
-                "task_axes = [{}]   # world axes the tip follows\n",
-                axes.join(", ")
-            );
-            let c = &o.clik;
-            s += &format!(
-                "clik = {{ k_ik = {}, lambda_max = {}, epsilon = {}, k_0 = {} }}   # tip-error gain (1/s), damping, its singular-value threshold, null-space gain (1/s)\n",
-                num(c.k_ik),
-                num(c.lambda_max),
-                num(c.epsilon),
-                num(c.k_0)
-            );
-        }
-        JointReferenceMode::Direct(v) => {
-            s += &format!(
-                "joint_reference = [{}]   # a_d(t) per joint, or \"inverse-kinematics\"\n",
-                v.iter().map(signal_toml).collect::<Vec<_>>().join(", ")
-            )
-        }
-    }
-    match sc.options.impedance {
-        ImpedanceMode::Force { f_d } => {
-            s += &format!(
-                "force_reference = {}   # F_d (N): force tracking, E = F_d - f (eq. 25) + K_fi z_f\n",
-                num(f_d)
-            )
-        }
-        ImpedanceMode::Trajectory => {
-            s += "# force_reference = 1.0   # F_d (N): force tracking (eq. 25); absent = trajectory tracking, E = -f\n"
-        }
-    }
-    s += &format!(
-        "force_integral = {}   # K_fi (1/s): integral action on F_d - f while in contact; 0 = the paper's eq. 25\n",
-        num(o.force_integral)
-    );
-    s += &format!(
-        "joint_feedforward = {}   # gravity torque, desired force and friction mapped to the joints\n\n",
-        o.joint_feedforward
-    );
-    let g = &sc.gains;
-    s += "[gains]                    # the paper's defaults; a = Kp e + Ki ∫e + Kd ė per loop\n";
-    s += &format!(
-        "position_xy = {}\nposition_z = {}\n",
-        pid(&g.position_xy),
-        pid(&g.position_z)
-    );
-    s += &format!(
-        "attitude = [{}, {}, {}]   # phi, theta, psi\n",
-        pid(&g.attitude[0]),
-        pid(&g.attitude[1]),
-        pid(&g.attitude[2])
-    );
-    let joint = match &g.joint {
-        JointGains::All(p) => pid(p),
-        JointGains::Each(v) => format!("[{}]", v.iter().map(pid).collect::<Vec<_>>().join(", ")),
-        JointGains::TipRule(_) => "\"tip-rule\"".to_string(),
-    };
-    s += &format!(
-        "joint = {joint}   # paper eq. (22): one triple, one per joint, or \"tip-rule\"\n"
-    );
-    s += &format!(
-        "impedance = {{ m_d = {}, b_d = {}, k_d = {} }}   # M_d c'' + B_d c' + K_d c = E (eqs. 17-21)\n\n",
-        num(g.impedance.m_d),
-        num(g.impedance.b_d),
-        num(g.impedance.k_d)
-    );
-    match &sc.wall {
-        Some(w) => {
-            let (p, n) = (w.point(), w.normal());
-            s += "[wall]                     # a plane fixed in the world: F = k_e depth n (+ damping, friction) while the tip is inside\n";
-            s += &format!(
-                "point = [{}, {}, {}]\nnormal = [{}, {}, {}]   # out of the wall, into free space\n",
-                num(p[0]),
-                num(p[1]),
-                num(p[2]),
-                num(n[0]),
-                num(n[1]),
-                num(n[2])
-            );
-            s += &format!(
-                "stiffness = {}   # k_e (N/m)\ndamping = {}\nfriction = {}\n",
-                num(w.stiffness()),
-                num(w.damping()),
-                num(w.friction())
-            );
-            if w.friction() > 0.0 {
-                s += &format!("friction_velocity = {}\n", num(w.friction_velocity()));
-            }
-            s += "\n";
-        }
-        None => {
-            s += "# [wall]   # absent: free flight. point = [..], normal = [..], stiffness = 100.0\n\n"
-        }
-    }
-    s += "[envelope]                 # the simulator stops (exit code 1) and a Lyapunov run counts control as lost beyond\n";
-    s += &format!(
-        "max_tilt = {}            # |roll| or |pitch| (rad), at most 1.5\nmax_position_error = {}   # distance from the position reference (m)\n\n",
-        num(sc.envelope.max_tilt),
-        num(sc.envelope.max_position_error)
-    );
-    s += "# The model (a model file's content under [model]; or model_file = \"vehicle.toml\")\n";
-    let model_text = if sc.model == Model::paper() {
-        default_model_toml()
-    } else {
-        ModelSpec::from_model(&sc.model).to_toml_commented()
-    };
-    s += &nest_model(&format!(
-        "{}\n{}",
-        model_text,
-        RotorsSpec::from_rotor_set(&sc.rotors).to_toml()
-    ));
-    s
 }

@@ -7,6 +7,7 @@
 mod builtin;
 mod definition;
 mod file;
+mod file_write;
 mod metrics;
 mod outputs;
 mod report;
@@ -14,11 +15,9 @@ mod run;
 mod summary;
 
 pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
-pub use definition::{InitialState, Scenario, SolverSettings};
-pub use file::{
-    ScenarioSpec, SignalSpec, default_model_file, get_field, load_model_file, load_scenario,
-    scenario_file, set_field,
-};
+pub use definition::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
+pub use file::{ScenarioSpec, SignalSpec, get_field, load_model_file, load_scenario, set_field};
+pub use file_write::{SCENARIO_DOCS, default_model_file, scenario_file};
 pub use outputs::{
     CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,
     output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,

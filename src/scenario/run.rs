@@ -8,7 +8,8 @@ use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, JointReferen
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::error::{Error, Result};
 use crate::ode::{
-    Control, Direction, Dopri5, Event, EventAction, OdeError, Options, Sampler, StepView, Tolerance,
+    Control, Direction, Dopri5, Event, EventAction, Options, Outcome, Sampler, Stats, StepView,
+    Tolerance,
 };
 use crate::spatial::Vec3;
 use std::time::Instant;
@@ -113,22 +114,15 @@ pub fn simulate(
 pub fn simulate_with(
     sc: &Scenario,
     compensation: Option<bool>,
-    mut sink: Option<&mut dyn SampleSink>,
+    sink: Option<&mut dyn SampleSink>,
     cancel: &Cancel,
 ) -> Result<RunResult> {
     sc.validate()?;
     let sys = sc.closed_loop(compensation)?;
     let started = Instant::now();
-    let n = sys.dim();
     let names = sys.state_names();
     let mut x = sys.initial_state(&sc.initial_plant_state());
-    let options = Options {
-        rtol: Tolerance::Scalar(sc.solver.rtol),
-        atol: Tolerance::Scalar(sc.solver.atol),
-        max_steps: sc.solver.max_steps,
-        ..Options::default()
-    };
-    let mut solver = Dopri5::new(n, options);
+    let mut solver = Dopri5::new(sys.dim(), solver_options(sc));
     let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
     let mut saturated = false;
     let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
@@ -136,23 +130,7 @@ pub fn simulate_with(
         saturated |= ws.signals.saturated;
         r
     };
-
-    // contact onset and exit: zero crossings of the wall penetration depth
-    let mut kin = Workspace::<f64>::new(&sys.model);
-    let nv = sys.model.nv();
-    let tip = sys.tip_frame();
-    let model = &sys.model;
-    let wall = sys.wall;
-    let mut depth = move |y: &[f64]| -> f64 {
-        match &wall {
-            Some(w) => {
-                joint_transforms(model, &mut kin, &y[..nv]);
-                let p = frame_position(model, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
-                w.depth(&[p[0], p[1], p[2]])
-            }
-            None => -1.0,
-        }
-    };
+    let mut depth = contact_depth(&sys);
     let depth0 = depth(&x);
     let mut events = Vec::new();
     if sys.wall.is_some() {
@@ -162,91 +140,169 @@ pub fn simulate_with(
             EventAction::Restart,
         ));
     }
-
-    // observer: summary metrics on every step, fixed-rate samples into the sink
-    let mut metrics = Metrics::default();
-    let mut sampler =
-        Sampler::new(0.0, 1.0 / sc.output_rate).map_err(|e| Error::input("output_rate", e))?;
-    let mut sample_ws = ClosedLoopWorkspace::<f64>::new(&sys);
-    let mut dbuf = vec![0.0; n];
-    let mut row = Vec::with_capacity(sys.output_columns().len());
-    let mut sink_error: Option<Error> = None;
-    let mut diverged: Option<(f64, String, Vec<f64>)> = None;
-    let has_joint = sys.model.n_joints() > 0;
-    let refs = sys.references.position.clone();
-    let envelope = Envelope::of(&sys);
-    let mut interrupted = false;
-    let mut observer = |s: &StepView| -> Control {
-        if cancel.is_cancelled() {
-            interrupted = true;
-            return Control::Stop;
-        }
-        metrics.step(
-            s.t_old,
-            s.t_new,
-            |t, i| s.eval_component(i, t),
-            has_joint,
-            &refs,
-        );
-        if let Some(why) = envelope.violation(s.t_new, s.y_new) {
-            diverged = Some((s.t_new, why, s.y_new.to_vec()));
-            return Control::Stop;
-        }
-        if let Some(sink) = sink.as_deref_mut() {
-            let r = sampler.try_sample(s, |t, ys| {
-                sys.rhs(t, ys, &mut dbuf, &mut sample_ws)?;
-                sys.output_row(t, ys, &sample_ws.signals, &mut row);
-                sink.push(&row)
-            });
-            if let Err(e) = r {
-                sink_error = Some(e);
-                return Control::Stop;
-            }
-            sink.progress(s.t_new / sc.t_end);
-        }
-        Control::Continue
-    };
+    let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
+    let mut observer = |s: &StepView| watch.observe(s);
     let outcome = solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer);
     drop(events);
-    if interrupted {
-        return Err(Error::Interrupted);
-    }
-    if let Some(e) = sink_error {
-        return Err(e);
-    }
-    if let Some((t, why, y)) = diverged {
-        return Err(Error::Diverged(format!(
-            "simulation diverged at t = {t:.6} s ({why}); state: {}",
-            describe_state(&names, &y)
-        )));
-    }
-    let outcome = outcome.map_err(|e| {
-        let t = e
-            .time()
-            .map(|t| format!("{t:.6}"))
-            .unwrap_or_else(|| "?".into());
-        let state = match &e {
-            OdeError::NonFinite { y, .. }
-            | OdeError::StepSizeTooSmall { y, .. }
-            | OdeError::TooManySteps { y, .. } => describe_state(&names, y),
-            _ => describe_state(&names, &x),
-        };
-        Error::Diverged(format!(
-            "simulation failed at t = {t} s: {e}; state: {state}"
-        ))
-    })?;
+    watch.stopped()?;
+    let outcome =
+        outcome.map_err(|e| e.into_error("simulation", |y| describe_state(&names, y), &x))?;
+    let end = EndOfRun {
+        outcome: &outcome,
+        x: &x,
+        stats: solver.stats(),
+        metrics: &watch.metrics,
+        initially_in_contact: depth0 > 0.0,
+        saturated,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    };
+    let summary = summarize(sc, &sys, &end)?;
+    Ok(RunResult {
+        summary,
+        final_state: x,
+        state_names: names,
+    })
+}
 
-    // final signals
-    let mut ws_final = ClosedLoopWorkspace::<f64>::new(&sys);
-    sys.rhs(sc.t_end, &x, &mut dbuf, &mut ws_final)?;
-    let sg = ws_final.signals;
+/// The integrator settings of the scenario.
+fn solver_options(sc: &Scenario) -> Options {
+    Options {
+        rtol: Tolerance::Scalar(sc.solver.rtol),
+        atol: Tolerance::Scalar(sc.solver.atol),
+        max_steps: sc.solver.max_steps,
+        ..Options::default()
+    }
+}
+
+/// The penetration depth of the tip into the wall at a closed-loop state (negative: free;
+/// always −1 without a wall): its zero crossings are contact onset and exit.
+fn contact_depth(sys: &ClosedLoop) -> impl FnMut(&[f64]) -> f64 + '_ {
+    let mut kin = Workspace::<f64>::new(&sys.model);
+    let nv = sys.model.nv();
+    let tip = sys.tip_frame();
+    let model = &sys.model;
+    let wall = sys.wall;
+    move |y: &[f64]| -> f64 {
+        match &wall {
+            Some(w) => {
+                joint_transforms(model, &mut kin, &y[..nv]);
+                let p = frame_position(model, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
+                w.depth(&[p[0], p[1], p[2]])
+            }
+            None => -1.0,
+        }
+    }
+}
+
+/// Watches the accepted steps: the cancel flag, summary metrics on every step, the flight
+/// envelope, and fixed-rate samples into the sink.
+struct RunObserver<'a, 'b> {
+    sc: &'a Scenario,
+    sys: &'a ClosedLoop,
+    sink: Option<&'a mut (dyn SampleSink + 'b)>,
+    cancel: &'a Cancel,
+    metrics: Metrics,
+    sampler: Sampler,
+    sample_ws: ClosedLoopWorkspace<f64>,
+    dbuf: Vec<f64>,
+    row: Vec<f64>,
+    envelope: Envelope,
+    /// Why the run stopped early: cancelled, the sink failed, or the state left the envelope.
+    stop: Option<Error>,
+}
+
+impl<'a, 'b> RunObserver<'a, 'b> {
+    fn new(
+        sc: &'a Scenario,
+        sys: &'a ClosedLoop,
+        sink: Option<&'a mut (dyn SampleSink + 'b)>,
+        cancel: &'a Cancel,
+    ) -> Result<Self> {
+        Ok(Self {
+            sc,
+            sys,
+            sink,
+            cancel,
+            metrics: Metrics::default(),
+            sampler: Sampler::new(0.0, 1.0 / sc.output_rate)
+                .map_err(|e| Error::input("output_rate", e))?,
+            sample_ws: ClosedLoopWorkspace::<f64>::new(sys),
+            dbuf: vec![0.0; sys.dim()],
+            row: Vec::with_capacity(sys.output_columns().len()),
+            envelope: Envelope::of(sys),
+            stop: None,
+        })
+    }
+
+    fn observe(&mut self, s: &StepView) -> Control {
+        if self.cancel.is_cancelled() {
+            self.stop = Some(Error::Interrupted);
+            return Control::Stop;
+        }
+        let sys = self.sys;
+        let has_joint = sys.model.n_joints() > 0;
+        let refs = &sys.references.position;
+        let eval = |t, i| s.eval_component(i, t);
+        self.metrics.step(s.t_old, s.t_new, eval, has_joint, refs);
+        if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
+            self.stop = Some(Error::Diverged(format!(
+                "simulation diverged at t = {:.6} s ({why}); state: {}",
+                s.t_new,
+                describe_state(&sys.state_names(), s.y_new)
+            )));
+            return Control::Stop;
+        }
+        if let Err(e) = self.sample(s) {
+            self.stop = Some(e);
+            return Control::Stop;
+        }
+        Control::Continue
+    }
+
+    /// Pushes the output rows falling in the step into the sink.
+    fn sample(&mut self, s: &StepView) -> Result<()> {
+        let Some(sink) = self.sink.as_deref_mut() else {
+            return Ok(());
+        };
+        let (sys, dbuf, ws, row) = (self.sys, &mut self.dbuf, &mut self.sample_ws, &mut self.row);
+        self.sampler.try_sample(s, |t, ys| {
+            sys.rhs(t, ys, dbuf, ws)?;
+            sys.output_row(t, ys, &ws.signals, row);
+            sink.push(row)
+        })?;
+        sink.progress(s.t_new / self.sc.t_end);
+        Ok(())
+    }
+
+    /// The error that stopped the run early, if any.
+    fn stopped(&mut self) -> Result<()> {
+        self.stop.take().map_or(Ok(()), Err)
+    }
+}
+
+/// What the integration left for the summary.
+struct EndOfRun<'a> {
+    outcome: &'a Outcome,
+    x: &'a [f64],
+    stats: Stats,
+    metrics: &'a Metrics,
+    initially_in_contact: bool,
+    saturated: bool,
+    wall_time_s: f64,
+}
+
+/// The summary of a finished run: measured values beside the force law's predictions.
+fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary> {
+    let (x, outcome, metrics) = (end.x, end.outcome, end.metrics);
+    let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
+    sys.rhs(sc.t_end, x, &mut vec![0.0; sys.dim()], &mut ws)?;
+    let sg = ws.signals;
     let fired: Vec<f64> = outcome.fired.iter().map(|&(_, t)| t).collect();
-    let onset = if depth0 > 0.0 {
+    let onset = if end.initially_in_contact {
         None
     } else {
         fired.first().copied()
     };
-    let stats = solver.stats();
     let p_ref = sg.position_ref;
     let pos_err = (0..3)
         .map(|k| (p_ref[k] - x[3 + k]).powi(2))
@@ -255,13 +311,13 @@ pub fn simulate_with(
     let mass = sys.model.total_mass();
     let expected_f = sys.force_law_prediction(sc.t_end).map(|p| p.force);
     let expected_pitch = expected_f.map(|_| (sg.contact_force / (mass * sys.model.gravity)).atan());
-    let summary = Summary {
+    Ok(Summary {
         scenario: sc.name.clone(),
         t_end: outcome.t,
-        steps_accepted: stats.accepted,
-        steps_rejected: stats.rejected,
-        rhs_evals: stats.rhs_evals,
-        wall_time_s: started.elapsed().as_secs_f64(),
+        steps_accepted: end.stats.accepted,
+        steps_rejected: end.stats.rejected,
+        rhs_evals: end.stats.rhs_evals,
+        wall_time_s: end.wall_time_s,
         contact_onset_s: onset,
         contact_events_s: fired,
         contact_force_final: sg.contact_force,
@@ -271,17 +327,12 @@ pub fn simulate_with(
         max_joint_angle: metrics.max_joint_angle,
         pitch_rms: (metrics.pitch_sq_integral / outcome.t).sqrt(),
         max_abs_pitch: metrics.max_abs_pitch,
-        saturated,
+        saturated: end.saturated,
         contact_force_expected: expected_f,
         tip_target_reachable: (sys.options.joint_reference == JointReferenceMode::Clik)
             .then_some(sg.reachable),
         pitch_expected: expected_pitch,
         pitch_rms_uncompensated: None,
         pitch_rms_compensated: None,
-    };
-    Ok(RunResult {
-        summary,
-        final_state: x,
-        state_names: names,
     })
 }

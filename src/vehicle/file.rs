@@ -2,6 +2,7 @@
 
 use super::{Aero, DEFAULT_W_MAX, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, Rotor, RotorSet, Spin};
 use crate::error::{Error, Result};
+use crate::model::FieldDoc;
 use serde::{Deserialize, Serialize};
 
 /// One rotor of a `layout = "custom"` set.
@@ -146,32 +147,46 @@ impl RotorsSpec {
     }
 }
 
-/// The commented `[rotors]` table of the default model (paper Table 1).
-pub fn default_rotors_toml() -> String {
-    format!(
-        r#"# Rotors (paper eq. 4). Thrust F_i = k_t w_i², reaction torque Q_i = k_q w_i².
-# Table 1's C_T and C_Q are used directly as k_t and k_q: the paper's formula
-# F = ½ ρ A C_T R_q² w² read literally needs ~7,000 rad/s to hover. To use that formula
-# instead, replace k_t and k_q by rho, radius, c_t and c_q.
-[rotors]
-layout = "quad-plus"     # quad-plus (paper: 1 at +x, 2 at +y, 3 at -x, 4 at -y), quad-x, hexa, custom
-arm_length = {l:?}       # centre to rotor axis L (m)
-k_t = {kt:?}          # thrust constant (N s²)
-k_q = {kq:?}          # reaction-torque constant (N m s²)
-w_max = {w:?}           # rotor speed limit (rad/s); forces are clamped to [0, k_t w_max²]
-# motor_time_constant = 0.02   # first-order motor lag (s); absent = none
-# For layout = "custom", list every rotor:
-# [[rotors.rotor]]
-# position = [0.225, 0.0, 0.0]   # body frame (m)
-# axis = [0.0, 0.0, 1.0]         # thrust direction (body)
-# spin = "cw"                    # propeller spin about its axis: cw or ccw
-"#,
-        l = PAPER_ARM_LENGTH,
-        kt = PAPER_K_T,
-        kq = PAPER_K_Q,
-        w = DEFAULT_W_MAX
+/// The comment on every field of the `[rotors]` table (paths relative to the table).
+pub const ROTORS_DOCS: &[FieldDoc] = &[
+    FieldDoc::new(
+        "layout",
+        "quad-plus (paper: 1 at +x, 2 at +y, 3 at -x, 4 at -y), quad-x, hexa, custom",
+    ),
+    FieldDoc::new("arm_length", "centre to rotor axis L (m)"),
+    FieldDoc::new("k_t", "thrust constant (N s²)").above(
+        "Table 1's C_T and C_Q are used directly as k_t and k_q: the paper's formula\n\
+         F = ½ ρ A C_T R_q² w² read literally needs ~7,000 rad/s to hover. To use that formula\n\
+         instead, replace k_t and k_q by rho, radius, c_t and c_q.",
+    ),
+    FieldDoc::new("k_q", "reaction-torque constant (N m s²)"),
+    FieldDoc::new(
+        "rho",
+        "air density (kg/m³), with radius, c_t, c_q instead of k_t, k_q",
+    ),
+    FieldDoc::new("radius", "rotor radius R_q (m)"),
+    FieldDoc::new("c_t", "thrust coefficient C_T of the paper's formula"),
+    FieldDoc::new("c_q", "torque coefficient C_Q of the paper's formula"),
+    FieldDoc::new(
+        "w_max",
+        "rotor speed limit (rad/s); forces are clamped to [0, k_t w_max²]",
+    ),
+    FieldDoc::new(
+        "motor_time_constant",
+        "first-order motor lag (s); absent = none",
     )
-}
+    .absent("0.02"),
+    FieldDoc::section("rotor", "").absent(
+        "For layout = \"custom\", list every rotor:\n\
+         [[{path}]]\n\
+         position = [0.225, 0.0, 0.0]   # body frame (m)\n\
+         axis = [0.0, 0.0, 1.0]         # thrust direction (body)\n\
+         spin = \"cw\"                    # propeller spin about its axis: cw or ccw",
+    ),
+    FieldDoc::new("rotor.position", "body frame (m)"),
+    FieldDoc::new("rotor.axis", "thrust direction (body)"),
+    FieldDoc::new("rotor.spin", "propeller spin about its axis: cw or ccw"),
+];
 
 impl RotorsSpec {
     /// The spec of an existing rotor set: `layout = "custom"` with every rotor listed (the
@@ -209,21 +224,6 @@ impl RotorsSpec {
             ..base
         }
     }
-
-    /// This spec as a `[rotors]` TOML table (commented for the paper's default set).
-    pub fn to_toml(&self) -> String {
-        if self.to_rotor_set().ok().as_ref() == Some(&RotorSet::paper_default()) {
-            return default_rotors_toml();
-        }
-        let mut t = toml::Table::new();
-        if let Ok(v) = toml::Value::try_from(self) {
-            t.insert("rotors".into(), v);
-        }
-        format!(
-            "# Rotors: F_i = k_t w_i², Q_i = k_q w_i².\n{}",
-            toml::to_string(&t).unwrap_or_default()
-        )
-    }
 }
 
 #[cfg(test)]
@@ -232,8 +232,8 @@ mod tests {
 
     #[test]
     fn default_table_gives_the_paper_rotors() {
-        let v: toml::Table = toml::from_str(&default_rotors_toml()).unwrap();
-        let spec = RotorsSpec::from_value(v.get("rotors").cloned()).unwrap();
+        let v = toml::Value::try_from(RotorsSpec::from_rotor_set(&RotorSet::paper_default()));
+        let spec = RotorsSpec::from_value(Some(v.unwrap())).unwrap();
         assert_eq!(spec.to_rotor_set().unwrap(), RotorSet::paper_default());
     }
 

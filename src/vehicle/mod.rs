@@ -18,6 +18,6 @@ mod rotor;
 mod rotor_set;
 
 pub use allocation::{Allocation, ProducedWrench};
-pub use file::{RotorEntry, RotorsSpec, default_rotors_toml};
+pub use file::{ROTORS_DOCS, RotorEntry, RotorsSpec};
 pub use rotor::{Aero, Rotor, Spin};
 pub use rotor_set::{DEFAULT_W_MAX, MAX_ROTORS, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};

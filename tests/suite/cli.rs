@@ -108,33 +108,26 @@ fn coupling_writes_both_runs_and_the_comparison() {
     assert!(c < 0.5 * u, "{c} vs {u}");
 }
 
+/// `muav config default --scenario NAME` prints a file that loads back to exactly the built-in,
+/// for every built-in, and `muav config default` to the paper's model and rotors.
 #[test]
 fn scenario_file_round_trips_through_config_default() {
     let d = tmp("cfg");
-    for name in [
-        "trajectory-tracking",
-        "force-tracking",
-        "coupling",
-        "lyapunov-sine",
-    ] {
+    for name in muav::scenario::builtin_names() {
         let o = muav(&["config", "default", "--scenario", name]);
-        assert!(o.status.success());
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
         let f = d.join(format!("{name}.toml"));
         std::fs::write(&f, &o.stdout).unwrap();
         let text = String::from_utf8(o.stdout).unwrap();
         let (sc, _) = muav::scenario::load_scenario(&text, &f).unwrap();
-        let b = muav::scenario::builtin(name).unwrap();
-        assert_eq!(sc.model, b.model);
-        assert_eq!(sc.rotors, b.rotors);
-        assert_eq!(sc.gains, b.gains);
-        assert_eq!(sc.options, b.options);
-        assert_eq!(sc.references, b.references);
-        assert_eq!(sc.initial, b.initial);
-        assert_eq!(sc.wall, b.wall);
-        assert_eq!(sc.envelope, b.envelope);
-        assert_eq!(
-            (sc.t_end, sc.output_rate, sc.compare_compensation),
-            (b.t_end, b.output_rate, b.compare_compensation)
+        assert_eq!(sc, muav::scenario::builtin(name).unwrap(), "{name}");
+        let values = text
+            .lines()
+            .filter(|l| l.contains(" = ") && !l.starts_with('#'));
+        let commented = values.clone().filter(|l| l.contains(" # ")).count();
+        assert!(
+            commented * 4 >= values.count() * 3,
+            "{name}: most keys carry a comment"
         );
     }
     let m = muav(&["config", "default"]);
