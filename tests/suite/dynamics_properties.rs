@@ -15,12 +15,13 @@
 //! The cases come from a fixed seed (the same models on every run); a failing case is also
 //! kept in `proptest-regressions/` and tried first on the next run.
 
+use crate::common::strategies::{inertia, link, rotation, tree, vec3};
 use crate::dynamics_conservation::{energy, integrate};
 use muav::closed_loop::{ClosedLoopWorkspace, Envelope, JointReferenceMode};
 use muav::control::Signal;
 use muav::dynamics::{StateJacobian, Workspace, aba, forward_dynamics_crba, state_jacobian_fd};
-use muav::model::{Body, Frame, Joint, JointKind, Link, Model};
-use muav::spatial::{Mat3, Transform, Vec3, euler_zyx};
+use muav::model::Model;
+use muav::spatial::{Transform, Vec3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use std::f64::consts::PI;
@@ -34,88 +35,17 @@ fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-fn rotation() -> impl Strategy<Value = Mat3<f64>> {
-    (-PI..PI, -1.5..1.5f64, -PI..PI).prop_map(|(a, b, c)| euler_zyx(a, b, c))
-}
-
-fn vec3(r: f64) -> impl Strategy<Value = Vec3<f64>> {
-    [-r..r, -r..r, -r..r].prop_map(Vec3::from)
-}
-
-fn unit() -> impl Strategy<Value = Vec3<f64>> {
-    vec3(1.0)
-        .prop_filter("not near zero", |v| v.norm() > 0.1)
-        .prop_map(|v| v.normalize())
-}
-
-/// The inertia about the centre of mass of a body with second moments `s` (kg·m², along its
-/// principal axes, rotated by a random `R`): `R diag(s_y + s_z, s_x + s_z, s_x + s_y) Rᵀ`,
-/// whose moments satisfy the triangle inequality because the `s` are positive.
-fn inertia(scale: f64) -> impl Strategy<Value = Mat3<f64>> {
-    ([0.01..1.0f64, 0.01..1.0f64, 0.01..1.0f64], rotation()).prop_map(move |(s, r)| {
-        let d = Vec3::new(s[1] + s[2], s[0] + s[2], s[0] + s[1]) * scale;
-        let i = r * Mat3::from_diagonal(&d) * r.transpose();
-        (i + i.transpose()) * 0.5
-    })
-}
-
 /// A random tree of 1..=8 links on the vehicle, each parent drawn among the earlier bodies,
 /// with a `tip` frame on a random body, and gravity 0 or 9.81 m/s².
 fn random_model() -> impl Strategy<Value = Model> {
-    let link = (
-        any::<prop::sample::Index>(),
-        any::<bool>(),
-        unit(),
-        (rotation(), vec3(0.2)),
-        (0.02..0.5f64, vec3(0.15), inertia(1e-3)),
-    );
-    (
-        (0.5..2.0f64, inertia(1e-2)),
-        prop::collection::vec(link, 1..=8),
-        (any::<prop::sample::Index>(), vec3(0.2)),
+    let placement = (rotation(), vec3(0.2)).prop_map(|(r, p)| Transform::from_pose(r, p));
+    let body = (0.02..0.5f64, vec3(0.15), inertia(1e-3));
+    tree(
+        (0.5..2.0f64, Just(Vec3::zeros()), inertia(1e-2)),
+        prop::collection::vec(link(placement, body), 1..=8),
+        (any::<prop::sample::Index>(), vec3(0.2)).prop_map(|f| vec![f]),
         prop_oneof![Just(0.0), Just(9.81)],
     )
-        .prop_map(|((m0, i0), links, (tip_body, tip), gravity)| {
-            let links: Vec<Link> = links
-                .into_iter()
-                .enumerate()
-                .map(|(k, (parent, prismatic, axis, (rot, origin), body))| Link {
-                    parent: parent.index(k + 1),
-                    joint: Joint {
-                        name: format!("j{k}"),
-                        kind: if prismatic {
-                            JointKind::Prismatic
-                        } else {
-                            JointKind::Revolute
-                        },
-                        axis,
-                        placement: Transform::from_pose(rot, origin),
-                    },
-                    body: Body {
-                        name: format!("b{k}"),
-                        mass: body.0,
-                        com: body.1,
-                        inertia: body.2,
-                    },
-                })
-                .collect();
-            let n = links.len();
-            Model {
-                base: Body {
-                    name: "vehicle".into(),
-                    mass: m0,
-                    com: Vec3::zeros(),
-                    inertia: i0,
-                },
-                frames: vec![Frame {
-                    name: "tip".into(),
-                    body: tip_body.index(n + 1),
-                    position: tip,
-                }],
-                links,
-                gravity,
-            }
-        })
 }
 
 /// A model with a state of moderate angles and rates (pitch within ±1.4 rad, away from the

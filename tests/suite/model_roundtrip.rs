@@ -1,10 +1,11 @@
 //! Property tests: model specs and models round-trip through TOML text exactly.
 
+use crate::common::strategies::{psd, tree, vec3};
 use muav::model::{
-    ArmSpec, BaseSpec, Body, Frame, FrameSpec, InertiaSpec, Joint, JointKind, JointKindSpec, Link,
-    LinkSpec, Model, ModelSpec, RootMass, load_model_toml,
+    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, Model, ModelSpec, RootMass,
+    load_model_toml,
 };
-use muav::spatial::{Mat3, Transform, Vec3, euler_zyx};
+use muav::spatial::{Mat3, Transform, euler_zyx};
 use proptest::prelude::*;
 
 /// Any float TOML can hold and compare: finite of every magnitude (subnormal to huge), ±inf.
@@ -120,93 +121,20 @@ fn spec() -> impl Strategy<Value = ModelSpec> {
         })
 }
 
-fn unit() -> impl Strategy<Value = Vec3<f64>> {
-    [-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64]
-        .prop_filter("non-zero", |v| Vec3::from(*v).norm() > 0.1)
-        .prop_map(|v| Vec3::from(v).normalize())
-}
-
-/// A positive semi-definite symmetric matrix `A Aᵀ` (exactly symmetric) plus `d 1`.
-fn psd(d: f64) -> impl Strategy<Value = Mat3<f64>> {
-    prop::array::uniform9(-0.1..0.1f64).prop_map(move |a| {
-        let a = Mat3::from_row_slice(&a);
-        let m = a * a.transpose() + Mat3::identity() * d;
-        (m + m.transpose()) * 0.5
-    })
-}
-
-fn vec3(r: f64) -> impl Strategy<Value = Vec3<f64>> {
-    [-r..r, -r..r, -r..r].prop_map(Vec3::from)
-}
-
+/// A valid tree of 0..5 links (placements with or without rotation, bodies of any mass and a
+/// positive semi-definite inertia) and 0..3 frames.
 fn valid_model() -> impl Strategy<Value = Model> {
-    let link = (
-        any::<prop::sample::Index>(),
-        any::<bool>(),
-        unit(),
-        (vec3(0.5), prop::option::of(vec3(3.2))),
-        (0.0..2.0f64, vec3(0.3), psd(0.0)),
-    );
-    (
-        0.1..5.0f64,
-        vec3(0.01),
-        psd(1e-3),
-        prop::collection::vec(link, 0..5),
+    let placement = (vec3(0.5), prop::option::of(vec3(3.2))).prop_map(|(origin, angles)| {
+        let r = angles.map_or(Mat3::identity(), |a| euler_zyx(a[0], a[1], a[2]));
+        Transform::from_pose(r, origin)
+    });
+    let body = (0.0..2.0f64, vec3(0.3), psd(0.0));
+    tree(
+        (0.1..5.0f64, vec3(0.01), psd(1e-3)),
+        prop::collection::vec(crate::common::strategies::link(placement, body), 0..5),
         prop::collection::vec((any::<prop::sample::Index>(), vec3(0.5)), 0..3),
         0.0..20.0f64,
     )
-        .prop_map(|(m0, c0, i0, links, frames, gravity)| {
-            let links: Vec<Link> = links
-                .into_iter()
-                .enumerate()
-                .map(
-                    |(k, (parent, prismatic, axis, (origin, angles), (mass, com, inertia)))| Link {
-                        parent: parent.index(k + 1),
-                        joint: Joint {
-                            name: format!("j{k}"),
-                            kind: if prismatic {
-                                JointKind::Prismatic
-                            } else {
-                                JointKind::Revolute
-                            },
-                            axis,
-                            placement: match angles {
-                                Some(a) => {
-                                    Transform::from_pose(euler_zyx(a[0], a[1], a[2]), origin)
-                                }
-                                None => Transform::from_pose(Mat3::identity(), origin),
-                            },
-                        },
-                        body: Body {
-                            name: format!("b{k}"),
-                            mass,
-                            com,
-                            inertia,
-                        },
-                    },
-                )
-                .collect();
-            let n = links.len() + 1;
-            Model {
-                base: Body {
-                    name: "vehicle".into(),
-                    mass: m0,
-                    com: c0,
-                    inertia: i0,
-                },
-                frames: frames
-                    .into_iter()
-                    .enumerate()
-                    .map(|(k, (b, p))| Frame {
-                        name: format!("f{k}"),
-                        body: b.index(n),
-                        position: p,
-                    })
-                    .collect(),
-                links,
-                gravity,
-            }
-        })
 }
 
 proptest! {

@@ -2,6 +2,8 @@
 //! random rigid-body trees.
 #![allow(dead_code)]
 
+pub mod strategies;
+
 use muav::model::{Body, Frame, Joint, JointKind, Link, Model};
 use muav::spatial::{Mat3, Transform, Vec3, euler_zyx};
 
