@@ -6,6 +6,7 @@ use super::point_force::{add_body_point_force, add_gravity_torque};
 use super::stages::{ContactState, Correction, Kinematics, ReferencePoint};
 use super::{ClosedLoop, ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode};
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
+use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 use crate::spatial::products::mat_tr_vec;
@@ -38,7 +39,7 @@ impl ClosedLoop {
                     let [a, ad, add] = s.eval(refs.t);
                     ws.q_d[k] = T::c(a);
                     ws.q_d_dot[k] = T::c(ad);
-                    ws.nudot_ref[6 + k] = T::c(add);
+                    ws.nudot_ref[Model::joint_index(k)] = T::c(add);
                 }
                 Ok(ArmReference { reachable: true })
             }
@@ -85,10 +86,11 @@ impl ClosedLoop {
     ) {
         let lay = &self.layout;
         let (n, nv) = (lay.n_joints, self.model.nv());
-        let (q, q_dot) = (&x[6..6 + n], &x[nv + 6..nv + 6 + n]);
+        let joints = Model::joint_index(0)..Model::joint_index(n);
+        let (q, q_dot) = (&x[joints.clone()], &x[nv + joints.start..nv + joints.end]);
         let integral = &x[lay.int_joint..lay.int_joint + n];
         let e_rate = &mut dx[lay.int_joint..lay.int_joint + n];
-        let torques = &mut ws.tau[6..6 + n];
+        let torques = &mut ws.tau[joints];
         for k in 0..n {
             let e = ws.q_d[k] - q[k];
             e_rate[k] = e;
@@ -176,7 +178,7 @@ mod tests {
         assert!(f_t.norm() > 0.05, "friction {}", f_t.norm());
         let push = Vec3::new(n[0], n[1], n[2]) * (0.7 * 1.0) + f_t;
         for k in 0..3 {
-            let col = 6 + k;
+            let col = Model::joint_index(k);
             let jt: f64 = (0..3).map(|i| jac[(3 + i) * nv + col] * push[i]).sum();
             let want = g[col] - jt;
             assert!(

@@ -50,7 +50,7 @@ impl<T: Scalar> ClikWorkspace<T> {
 
 /// The task rows of the tip's linear Jacobian J_q: row `i` of S, column `k` of the joints.
 fn task_jacobian<T: Scalar>(jac: &[T], nv: usize, axes: &[usize; 3], i: usize, k: usize) -> T {
-    jac[(3 + axes[i]) * nv + 6 + k]
+    jac[(3 + axes[i]) * nv + Model::joint_index(k)]
 }
 
 impl ClosedLoop {
@@ -125,7 +125,7 @@ impl ClosedLoop {
         for k in 0..n {
             ws.q_d[k] = x[o + k];
             dx[o + k] = ws.q_d_dot[k];
-            ws.nudot_ref[6 + k] = T::zero();
+            ws.nudot_ref[Model::joint_index(k)] = T::zero();
         }
         Ok(ArmReference {
             reachable: err2.sqrt() < REACH_TOLERANCE,
@@ -269,7 +269,7 @@ impl ClosedLoop {
             }
             let y = solve_small(&a, &v, ns);
             for k in 0..n {
-                q[6 + k] += (0..ns)
+                q[Model::joint_index(k)] += (0..ns)
                     .map(|i| task_jacobian(&jac, nv, &axes, i, k) * y[i])
                     .sum::<f64>();
             }
@@ -295,9 +295,11 @@ pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> JointGains 
     frame_jacobian(model, &ws, tip_frame, &mut jac);
     let gains = (0..model.n_joints())
         .map(|k| {
-            let col2: f64 = (3..6).map(|r| jac[r * nv + 6 + k].powi(2)).sum();
+            let col2: f64 = (3..6)
+                .map(|r| jac[r * nv + Model::joint_index(k)].powi(2))
+                .sum();
             let kp = 53.5 * col2;
-            let m_jj = ws.mass_entry(6 + k, 6 + k);
+            let m_jj = ws.mass_entry(Model::joint_index(k), Model::joint_index(k));
             Pid::new(kp, 2.34 * kp, 2.0 * 0.899 * (kp * m_jj).sqrt())
         })
         .collect();

@@ -341,7 +341,7 @@ impl ClosedLoop {
         x[..plant.len()].copy_from_slice(plant);
         if let Some(o) = self.layout.joint_references {
             let n = self.layout.n_joints;
-            x[o..o + n].copy_from_slice(&plant[6..6 + n]);
+            x[o..o + n].copy_from_slice(&plant[Model::joint_index(0)..Model::joint_index(n)]);
         }
         if self.layout.n_rotor_states > 0
             && let Ok(w) = self

@@ -7,7 +7,7 @@ use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 use crate::spatial::products::{cross, mat_tr_vec_f64};
 
-/// Adds the arm's part of `J_linᵀ F` to `tau` (entries `6 + …`), for a force `F = R f_b`
+/// Adds the arm's part of `J_linᵀ F` to `tau` (joint entries at [`Model::joint_index`]), for a force `F = R f_b`
 /// with vehicle-axes components `f_b` acting at frame `frame`, whose vehicle-axes position is
 /// `r_b` ([`crate::dynamics::frame_in_base`]); `J_lin` are the linear rows of
 /// [`crate::dynamics::frame_jacobian`]. For joint j on the frame's chain, with `i_X_0 =
@@ -44,7 +44,7 @@ pub fn add_body_point_force<T: Scalar>(
             JointKind::Revolute => cross(&(r_b - x.trans), f_b),
             JointKind::Prismatic => *f_b,
         };
-        tau[5 + j] += a[0] * along[0] + a[1] * along[1] + a[2] * along[2];
+        tau[Model::body_joint_index(j)] += a[0] * along[0] + a[1] * along[1] + a[2] * along[2];
         j = model.parent(j);
     }
 }

@@ -8,6 +8,7 @@ use super::{ClosedLoop, Signals};
 use crate::control::position::PositionCommand;
 use crate::dynamics::{Workspace, state_derivative_with_rates};
 use crate::error::Result;
+use crate::model::Model;
 use crate::scalar::Scalar;
 
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
@@ -171,7 +172,11 @@ impl ClosedLoop {
         for (r, q_d) in s.joint_ref.iter_mut().zip(&ws.q_d) {
             *r = q_d.val();
         }
-        for (t, tau) in s.joint_torque.iter_mut().zip(&ws.tau[6..]) {
+        for (t, tau) in s
+            .joint_torque
+            .iter_mut()
+            .zip(&ws.tau[Model::joint_index(0)..])
+        {
             *t = tau.val();
         }
         let corr = ev.corr.c.val();

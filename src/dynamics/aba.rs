@@ -24,6 +24,7 @@ pub fn aba<T: Scalar>(
     nu: &[T],
     tau: &[T],
 ) -> Result<()> {
+    ws.debug_check(model, &[q.len(), nu.len(), tau.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
     for i in 0..ws.nb {
@@ -32,14 +33,14 @@ pub fn aba<T: Scalar>(
         ws.ia[i] = ii.matrix();
         ws.pa[i] = vi.cross_force(&ii.mul_motion(&vi));
         if i > 0 {
-            ws.c[i] = vi.cross_motion(&(ws.s[i] * nu[5 + i]));
+            ws.c[i] = vi.cross_motion(&(ws.s[i] * nu[Model::body_joint_index(i)]));
         }
     }
     for i in (1..ws.nb).rev() {
         let s = ws.s[i];
         let u_f = force6(&ws.ia[i], &s);
         let d = s.dot(&u_f);
-        let u = tau[5 + i] - s.dot(&ws.pa[i]);
+        let u = tau[Model::body_joint_index(i)] - s.dot(&ws.pa[i]);
         let dinv = d.recip();
         ws.uf[i] = u_f;
         ws.d[i] = dinv;
@@ -79,7 +80,7 @@ pub fn aba<T: Scalar>(
         let ai = ws.xup_motion(i, &ap) + ws.c[i];
         let qdd = (ws.u[i] - ai.dot(&ws.uf[i])) * ws.d[i];
         ws.a[i] = ai + ws.s[i] * qdd;
-        ws.nudot[5 + i] = qdd;
+        ws.nudot[Model::body_joint_index(i)] = qdd;
     }
     Ok(())
 }

@@ -21,6 +21,7 @@ pub fn coupling_wrench<T: Scalar>(
     nu: &[T],
     nudot: &[T],
 ) -> Force<T> {
+    ws.debug_check(model, &[q.len(), nu.len(), nudot.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
     coupling_wrench_after_kinematics(model, ws, nu, nudot)
@@ -34,6 +35,7 @@ pub fn coupling_wrench_after_kinematics<T: Scalar>(
     nu: &[T],
     nudot: &[T],
 ) -> Force<T> {
+    ws.debug_check(model, &[nu.len(), nudot.len()]);
     let mut scratch = std::mem::take(&mut ws.scratch);
     rnea_passes(model, ws, nu, nudot, &mut scratch);
     ws.scratch = scratch;

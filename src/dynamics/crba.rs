@@ -11,6 +11,7 @@ use crate::spatial::SpatialInertia;
 /// (Table 6.2) with the floating base's 6×6 block equal to the composite inertia of the whole
 /// system. Computes the joint transforms first.
 pub fn crba<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T]) {
+    ws.debug_check(model, &[q.len()]);
     joint_transforms(model, ws, q);
     crba_passes(ws);
 }
@@ -65,7 +66,7 @@ pub(crate) fn crba_bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, 
 
 /// One step of CRBA's backward sweep, for body `i` whose composite inertia `I^c_i` is
 /// complete (every descendant added): adds it to its parent's, and writes column and row
-/// `5 + i` of M from `F = I^c_i S_i` carried to each ancestor (`S_jᵀ F`, or the base's
+/// `Model::body_joint_index(i)` of M from `F = I^c_i S_i` carried to each ancestor (`S_jᵀ F`, or the base's
 /// wrench `F` itself).
 #[inline(always)]
 fn composite_step<T: Scalar>(ws: &mut Workspace<T>, i: usize) {
@@ -73,7 +74,7 @@ fn composite_step<T: Scalar>(ws: &mut Workspace<T>, i: usize) {
     let up = ws.inertia_to_parent(i, &ws.ic[i]);
     let p = ws.parent[i];
     ws.ic[p] += up;
-    let di = 5 + i;
+    let di = Model::body_joint_index(i);
     let mut f = ws.inertia_times_joint(i, &ws.ic[i]);
     ws.mass[di * nv + di] = ws.joint_force(i, &f);
     let mut j = i;
@@ -83,7 +84,7 @@ fn composite_step<T: Scalar>(ws: &mut Workspace<T>, i: usize) {
         if j == 0 {
             break;
         }
-        let dj = 5 + j;
+        let dj = Model::body_joint_index(j);
         let m = ws.joint_force(j, &f);
         ws.mass[dj * nv + di] = m;
         ws.mass[di * nv + dj] = m;

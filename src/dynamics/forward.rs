@@ -14,6 +14,7 @@ use crate::spatial::products::mat_vec;
 /// The bias `h(q, ν)` (Coriolis, centrifugal and gravity terms, Pinocchio's "non-linear
 /// effects") into [`Workspace::bias`]: inverse dynamics at zero acceleration.
 pub fn nonlinear_effects<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T], nu: &[T]) {
+    ws.debug_check(model, &[q.len(), nu.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
     bias_pass(model, ws, nu);
@@ -38,6 +39,7 @@ pub fn forward_dynamics_crba<T: Scalar>(
     nu: &[T],
     tau: &[T],
 ) -> Result<()> {
+    ws.debug_check(model, &[q.len(), nu.len(), tau.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
     crba_solve(model, ws, nu, tau)
@@ -79,6 +81,7 @@ pub fn forward_dynamics<T: Scalar>(
     nu: &[T],
     tau: &[T],
 ) -> Result<()> {
+    ws.debug_check(model, &[q.len(), nu.len(), tau.len()]);
     if is_first_order::<T>() || model.n_joints() <= ABA_THRESHOLD {
         joint_transforms(model, ws, q);
         velocities(model, ws, nu);
@@ -121,6 +124,7 @@ pub fn state_derivative<T: Scalar>(
     tau: &[T],
     dx: &mut [T],
 ) -> Result<()> {
+    ws.debug_check(model, &[x.len() / 2, tau.len(), dx.len() / 2]);
     let nv = ws.nv;
     joint_transforms(model, ws, &x[..nv]);
     velocities(model, ws, &x[nv..2 * nv]);
@@ -137,6 +141,7 @@ pub fn state_derivative_after_kinematics<T: Scalar>(
     tau: &[T],
     dx: &mut [T],
 ) -> Result<()> {
+    ws.debug_check(model, &[x.len() / 2, tau.len(), dx.len() / 2]);
     let nv = ws.nv;
     let (q, nu) = x.split_at(nv);
     forward_after_kinematics(model, ws, q, nu, tau)?;
@@ -163,6 +168,7 @@ pub fn state_derivative_with_rates<T: Scalar>(
     p_dot: &Vec3<T>,
     dx: &mut [T],
 ) -> Result<()> {
+    ws.debug_check(model, &[x.len() / 2, tau.len(), dx.len() / 2]);
     let (q, nu) = x.split_at(ws.nv);
     forward_after_kinematics(model, ws, q, nu, tau)?;
     write_state_derivative(ws, nu, eta_dot, p_dot, dx);

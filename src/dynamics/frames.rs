@@ -39,6 +39,7 @@ pub fn vehicle_rotation<T: Scalar>(ws: &Workspace<T>) -> crate::spatial::Mat3<T>
 /// frame at the constant `p` on body i (kept `f64` in the products). Needs the joint
 /// transforms in `ws`.
 pub fn frame_in_base<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
+    ws.debug_check(model, &[]);
     let fr = &model.frames[frame];
     if fr.body == 0 {
         fr.position.map(T::c)
@@ -55,11 +56,13 @@ pub fn frame_position<T: Scalar>(
     pos: &Vec3<T>,
     frame: usize,
 ) -> Vec3<T> {
+    ws.debug_check(model, &[]);
     pos + ws.rot * frame_in_base(model, ws, frame)
 }
 
 /// The frame point's world linear velocity.
 pub fn frame_velocity<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize) -> Vec3<T> {
+    ws.debug_check(model, &[]);
     let fr = &model.frames[frame];
     let p = fr.position.map(T::c);
     let v = ws.v[fr.body];
@@ -77,6 +80,7 @@ pub fn frame_velocity<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize)
 /// coordinates, columns the generalized velocity ν. A world force F at the frame maps to the
 /// generalized force `J_linᵀ F` (paper eq. 19 for the joint part).
 pub fn frame_jacobian<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize, out: &mut [T]) {
+    ws.debug_check(model, &[out.len() / 6]);
     let nv = ws.nv;
     out.iter_mut().for_each(|x| *x = T::zero());
     let r_b = frame_in_base(model, ws, frame);
@@ -101,7 +105,11 @@ pub fn frame_jacobian<T: Scalar>(model: &Model, ws: &Workspace<T>, frame: usize,
             JointKind::Revolute => (axis, axis.cross(&p_j)),
             JointKind::Prismatic => (Vec3::zeros(), axis),
         };
-        set(5 + j, rot * x.rot.tr_mul(&ang), rot * x.rot.tr_mul(&lin));
+        set(
+            Model::body_joint_index(j),
+            rot * x.rot.tr_mul(&ang),
+            rot * x.rot.tr_mul(&lin),
+        );
         j = ws.parent[j];
     }
 }

@@ -12,14 +12,15 @@ use crate::spatial::{
 
 /// Position pass: the vehicle rotation R(φ, θ, ψ), every `i_X_parent` and `i_X_0` from the
 /// configuration `q = [φ, θ, ψ, x, y, z, a…]`.
-pub fn joint_transforms<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, q: &[T]) {
+pub fn joint_transforms<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T]) {
+    ws.debug_check(model, &[q.len()]);
     let (sf, cf) = sin_cos(q[0]);
     let (st, ct) = sin_cos(q[1]);
     let (sp, cp) = sin_cos(q[2]);
     ws.euler_sin_cos = [[sf, cf], [st, ct]];
     ws.rot = euler_zyx_from_sin_cos([sf, cf], [st, ct], [sp, cp]);
     for i in 1..ws.nb {
-        let qi = q[5 + i];
+        let qi = q[Model::body_joint_index(i)];
         if let Some((k, sign)) = ws.pure_axis[i] {
             let (s, c) = sin_cos(qi);
             let r = CoordinateRotation::new(k, sign, [s, c]);
@@ -66,11 +67,12 @@ pub fn joint_transforms<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, q: &[T
 
 /// Velocity pass (after [`joint_transforms`]): body twists `v_i = X_i v_λ(i) + S_i q̇_i` from the
 /// generalized velocity `ν`.
-pub fn velocities<T: Scalar>(_model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
+pub fn velocities<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
+    ws.debug_check(model, &[nu.len()]);
     ws.v[0] = Motion::from_slice(&nu[..6]);
     for i in 1..ws.nb {
         let mut vi = ws.xup_motion(i, &ws.v[ws.parent[i]]);
-        ws.add_joint_motion(i, &mut vi, nu[5 + i]);
+        ws.add_joint_motion(i, &mut vi, nu[Model::body_joint_index(i)]);
         ws.v[i] = vi;
     }
 }

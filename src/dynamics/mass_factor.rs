@@ -9,6 +9,7 @@
 
 use super::cholesky::cholesky_solve_by;
 use super::cholesky_factor;
+use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::products::{MulBy, cross_by, dot_by, mat_vec_by};
 use crate::spatial::{Force, Mat3, Motion, SpatialInertia, Vec3};
@@ -117,7 +118,8 @@ impl<T: Scalar> MassFactor<T> {
         }
         for a in 0..nj {
             for b in 0..=a {
-                let s = mass[(6 + a) * nv + 6 + b] - self.y[b].dot(&self.b[a]);
+                let s = mass[Model::joint_index(a) * nv + Model::joint_index(b)]
+                    - self.y[b].dot(&self.b[a]);
                 self.schur[a * nj + b] = s;
                 self.schur[b * nj + a] = s;
             }

@@ -28,6 +28,7 @@ pub fn rnea<T: Scalar>(
     nudot: &[T],
     tau: &mut [T],
 ) {
+    ws.debug_check(model, &[q.len(), nu.len(), nudot.len(), tau.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
     rnea_passes(model, ws, nu, nudot, tau);
@@ -86,9 +87,9 @@ pub(crate) fn rnea_forward<T: Scalar>(
         let vi = ws.v[i];
         let mut ai = ws.xup_motion(i, &ws.a[ws.parent[i]]);
         if let Some(nd) = nudot {
-            ws.add_joint_motion(i, &mut ai, nd[5 + i]);
+            ws.add_joint_motion(i, &mut ai, nd[Model::body_joint_index(i)]);
         }
-        ai += ws.cross_joint_motion(i, &vi, nu[5 + i]);
+        ai += ws.cross_joint_motion(i, &vi, nu[Model::body_joint_index(i)]);
         ws.a[i] = ai;
         let ii = &ws.inertia_re[i];
         ws.f[i] = ii.mul_motion_of(&ai) + vi.cross_force(&ii.mul_motion_of(&vi));
@@ -96,10 +97,10 @@ pub(crate) fn rnea_forward<T: Scalar>(
 }
 
 /// One step of RNEA's backward pass: joint `i`'s generalized force `S_iᵀ f_i` into
-/// `tau[5 + i]`, and `f_i` added to its parent's wrench.
+/// `tau[Model::body_joint_index(i)]`, and `f_i` added to its parent's wrench.
 #[inline(always)]
 pub(crate) fn rnea_backward_step<T: Scalar>(ws: &mut Workspace<T>, i: usize, tau: &mut [T]) {
-    tau[5 + i] = ws.joint_force(i, &ws.f[i]);
+    tau[Model::body_joint_index(i)] = ws.joint_force(i, &ws.f[i]);
     let fp = ws.xup_tr_force(i, &ws.f[i]);
     let p = ws.parent[i];
     ws.f[p] += fp;

@@ -35,18 +35,30 @@ impl AxisKind {
 /// scalar type. Creating it is the only allocation; the algorithms themselves allocate nothing.
 /// Results that callers read are public: [`Workspace::mass`], [`Workspace::bias`],
 /// [`Workspace::nudot`].
+///
+/// Per-body vectors are indexed by body (0 = the vehicle, `i ≥ 1` = the body of link
+/// `i − 1`); "body `i` coordinates" is the frame of body `i` (for the vehicle, frame B at its
+/// centre of mass), a joint's frame is its child body's. Generalized vectors (`mass`, `bias`,
+/// `nudot`) follow `ν = [p, q, r, u, v, w, ȧ…]`, joint entries at
+/// [`Model::body_joint_index`]. The constant entries are the model's, converted once to `T`
+/// for speed; in debug builds every algorithm checks that the workspace was built for the
+/// model it is given ([`Workspace::belongs_to`]) and that the slices have its dimensions.
 #[derive(Clone, Debug)]
 pub struct Workspace<T: Scalar> {
+    /// Number of bodies, the vehicle included.
     pub(crate) nb: usize,
+    /// Dimension of `q` and of `ν`: 6 + the number of joints.
     pub(crate) nv: usize,
-    /// Body inertias (constant, converted once to `T`).
+    /// Spatial inertia of each body about the body origin, in body coordinates (constant).
     pub(crate) inertia: Vec<SpatialInertia<T>>,
     /// The same body inertias in `f64`, for `T × f64` products.
     pub(crate) inertia_re: Vec<SpatialInertia<f64>>,
-    /// Joint placements `X_tree` (constant).
+    /// Joint placement `X_tree` of body `i`: parent coordinates to joint-frame coordinates at
+    /// `q_i = 0` (constant; entry 0 the identity).
     pub(crate) tree: Vec<Transform<T>>,
-    /// Joint motion subspaces S (constant), index = body.
+    /// Motion subspace `S_i` of body `i`'s joint, in body `i` coordinates (constant).
     pub(crate) s: Vec<Motion<T>>,
+    /// Joint axis of body `i`'s joint, unit, in its joint frame (constant).
     pub(crate) axis: Vec<Vec3<f64>>,
     /// Whether each joint axis is a signed coordinate axis.
     pub(crate) axis_kind: Vec<AxisKind>,
@@ -55,27 +67,42 @@ pub struct Workspace<T: Scalar> {
     /// Revolute joints about a signed coordinate axis `(k, sign)` with an identity placement:
     /// their `i_X_parent` is a pure [`CoordinateRotation`].
     pub(crate) pure_axis: Vec<Option<(usize, f64)>>,
-    /// That rotation from the last kinematics pass (for the joints in `pure_axis`).
+    /// That rotation (parent to body `i` coordinates) from the last kinematics pass, for the
+    /// joints in `pure_axis`.
     pub(crate) coord_rot: Vec<Option<CoordinateRotation<T>>>,
+    /// Kind of body `i`'s joint (constant).
     pub(crate) kind: Vec<JointKind>,
+    /// Parent body of body `i` (constant; entry 0 unused).
     pub(crate) parent: Vec<usize>,
-    /// `i_X_parent(i)` for each body (entry 0 unused).
+    /// `i_X_λ(i)`: parent coordinates to body `i` coordinates (entry 0 unused).
     pub(crate) xup: Vec<Transform<T>>,
-    /// `i_X_0`: base coordinates to body coordinates.
+    /// `i_X_0`: vehicle (body 0) coordinates to body `i` coordinates.
     pub(crate) x0: Vec<Transform<T>>,
     /// Body-to-world rotation of the vehicle, R(φ, θ, ψ).
     pub(crate) rot: Mat3<T>,
     /// `[sin, cos]` of the roll φ and the pitch θ from the last kinematics pass.
     pub(crate) euler_sin_cos: [[T; 2]; 2],
+    /// Twist `v_i` of body `i`, in body `i` coordinates.
     pub(crate) v: Vec<Motion<T>>,
+    /// Spatial acceleration `a_i` of body `i` (gravity folded into the base's), in body `i`
+    /// coordinates.
     pub(crate) a: Vec<Motion<T>>,
+    /// Net wrench `f_i` on body `i` (RNEA), in body `i` coordinates, accumulated toward the
+    /// root by the backward pass.
     pub(crate) f: Vec<Force<T>>,
+    /// Composite inertia `I^c_i` of the subtree at body `i` (CRBA), in body `i` coordinates.
     pub(crate) ic: Vec<SpatialInertia<T>>,
+    /// Articulated-body inertia `I^A_i` (ABA), in body `i` coordinates.
     pub(crate) ia: Vec<Matrix6<T>>,
+    /// Articulated bias wrench `p^A_i` (ABA), in body `i` coordinates.
     pub(crate) pa: Vec<Force<T>>,
+    /// Velocity-product acceleration `c_i = v_i × S_i q̇_i` (ABA), in body `i` coordinates.
     pub(crate) c: Vec<Motion<T>>,
+    /// `U_i = I^A_i S_i` (ABA), in body `i` coordinates.
     pub(crate) uf: Vec<Force<T>>,
+    /// `D_i = S_iᵀ U_i` (ABA), per body.
     pub(crate) d: Vec<T>,
+    /// `u_i = τ_i − S_iᵀ p^A_i` (ABA), per body.
     pub(crate) u: Vec<T>,
     /// Mass matrix M(q), row-major nv × nv (after [`crate::dynamics::crba`]).
     pub mass: Vec<T>,
@@ -85,11 +112,45 @@ pub struct Workspace<T: Scalar> {
     pub nudot: Vec<T>,
     /// Block factorisation of the mass matrix (after forward dynamics by CRBA).
     pub(crate) mass_factor: MassFactor<T>,
+    /// A generalized vector of scratch space (length nv).
     pub(crate) scratch: Vec<T>,
     /// The joint part of a right-hand side solved by the `f64` factor in [`Self::real`].
     pub(crate) joint_rhs: Vec<T>,
     /// For a first-order dual `T`: the `f64` workspace its real parts are computed in.
     pub(crate) real: Option<Box<RealParts>>,
+}
+
+impl<T: Scalar> Workspace<T> {
+    /// Whether this workspace was built for `model`: the same tree, joints, placements and
+    /// inertias (what it copied when created).
+    pub fn belongs_to(&self, model: &Model) -> bool {
+        self.nb == model.n_bodies()
+            && self.nv == model.nv()
+            && self.inertia_re[0] == model.base.spatial_inertia()
+            && model.links.iter().enumerate().all(|(k, l)| {
+                let i = k + 1;
+                self.parent[i] == l.parent
+                    && self.kind[i] == l.joint.kind
+                    && self.axis[i] == l.joint.axis
+                    && self.tree[i].values() == l.joint.placement
+                    && self.inertia_re[i] == l.body.spatial_inertia()
+            })
+    }
+
+    /// Debug builds: panics unless this workspace belongs to `model` and every length in
+    /// `generalized` (of `q`, `ν`, `τ`, … slices) is its `nv`. Release builds: nothing.
+    #[inline(always)]
+    pub(crate) fn debug_check(&self, model: &Model, generalized: &[usize]) {
+        debug_assert!(
+            self.belongs_to(model),
+            "dynamics workspace used with a model it was not built for"
+        );
+        debug_assert!(
+            generalized.iter().all(|&n| n >= self.nv),
+            "generalized vector shorter than nv = {} (got {generalized:?})",
+            self.nv
+        );
+    }
 }
 
 impl<T: Scalar> Workspace<T> {
@@ -351,5 +412,45 @@ impl<T: Scalar> Workspace<T> {
                 part[0] * a[0] + part[1] * a[1] + part[2] * a[2]
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's model with the arm link 10 g heavier: the same shape, other inertias.
+    fn heavier_arm() -> Model {
+        let mut m = Model::paper();
+        m.links[0].body.mass += 0.01;
+        m
+    }
+
+    #[test]
+    fn a_workspace_belongs_only_to_its_model() {
+        let ws = Workspace::<f64>::new(&Model::paper());
+        assert!(ws.belongs_to(&Model::paper()));
+        assert!(!ws.belongs_to(&heavier_arm()));
+        let mut no_arm = Model::paper();
+        no_arm.links.clear();
+        no_arm.frames.clear();
+        assert!(!ws.belongs_to(&no_arm));
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "not built for")]
+    fn debug_builds_refuse_a_workspace_of_another_model() {
+        let mut ws = Workspace::<f64>::new(&Model::paper());
+        let q = vec![0.0; 7];
+        crate::dynamics::crba(&heavier_arm(), &mut ws, &q);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "shorter than nv")]
+    fn debug_builds_refuse_short_generalized_vectors() {
+        let mut ws = Workspace::<f64>::new(&Model::paper());
+        crate::dynamics::crba(&Model::paper(), &mut ws, &[0.0; 6]);
     }
 }

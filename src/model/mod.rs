@@ -38,6 +38,23 @@ pub struct Model {
 }
 
 impl Model {
+    /// Degrees of freedom of the floating base: `q[..6] = [φ, θ, ψ, x, y, z]`,
+    /// `ν[..6] = [p, q, r, u, v, w]`.
+    pub const BASE_DOF: usize = 6;
+
+    /// The index table of the joints (Pinocchio's `idx_q` / `idx_v`, equal here): the index
+    /// in the configuration `q` and in the generalized velocity `ν` of link `k`'s joint.
+    #[inline(always)]
+    pub const fn joint_index(k: usize) -> usize {
+        Self::BASE_DOF + k
+    }
+
+    /// The index in `q` and `ν` of the joint that carries body `i ≥ 1` (link `i − 1`'s).
+    #[inline(always)]
+    pub const fn body_joint_index(i: usize) -> usize {
+        Self::joint_index(i - 1)
+    }
+
     /// Number of joints n (one degree of freedom each).
     pub fn n_joints(&self) -> usize {
         self.links.len()
@@ -50,7 +67,7 @@ impl Model {
 
     /// Dimension of the generalized velocity `ν = [p, q, r, u, v, w, b…]`: 6 + n.
     pub fn nv(&self) -> usize {
-        6 + self.links.len()
+        Self::joint_index(self.links.len())
     }
 
     /// Dimension of the state `X = [φ, θ, ψ, x, y, z, a…, p, q, r, u, v, w, b…]` (paper eq. 8).

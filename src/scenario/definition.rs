@@ -178,10 +178,10 @@ impl Scenario {
     /// The initial plant state of paper eq. (8) (at rest).
     pub fn initial_plant_state(&self) -> Vec<f64> {
         let n = self.model.n_joints();
-        let mut x = vec![0.0; 2 * (6 + n)];
+        let mut x = vec![0.0; self.model.n_state()];
         x[..3].copy_from_slice(&self.initial.attitude);
         x[3..6].copy_from_slice(&self.initial.position);
-        x[6..6 + n].copy_from_slice(&self.initial.joints);
+        x[Model::joint_index(0)..Model::joint_index(n)].copy_from_slice(&self.initial.joints);
         x
     }
 }
