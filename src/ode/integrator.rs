@@ -82,6 +82,39 @@ fn configure(o: &Options, rtol: &mut [f64], atol: &mut [f64]) -> Result<(), Stri
     }
 }
 
+/// The state of one `integrate` call's step loop.
+struct Run {
+    /// Current time (the state `y` is at it).
+    t: f64,
+    /// Step size of the next attempt (signed).
+    h: f64,
+    t_end: f64,
+    /// Sign of `t_end − t0`.
+    direction: f64,
+    /// Largest step size.
+    h_max: f64,
+    /// Whether the attempt in progress ends at `t_end`.
+    last: bool,
+    /// Whether the event values at `t` are from a (re)start, not the end of a step.
+    fresh: bool,
+    /// Step attempts so far.
+    attempts: usize,
+    /// Fired events as `(index, time)`.
+    fired: Vec<(usize, f64)>,
+    /// Work counters at the call's start.
+    start: Stats,
+}
+
+/// An attempt that passed the error test.
+struct AcceptedStep {
+    /// End of the step.
+    t_new: f64,
+    /// The controller's proposal for the next step size.
+    h_proposed: f64,
+    /// The step size before it was shortened to end at `t_end`.
+    h_unclipped: f64,
+}
+
 impl<M: Method> Integrator<M> {
     /// An integrator for systems of dimension `dim`. Invalid options (or `dim == 0`) are
     /// reported by the first [`Integrator::integrate`] as [`OdeError::InvalidInput`].
@@ -173,6 +206,55 @@ impl<M: Method> Integrator<M> {
         events: &mut [Event],
         observer: &mut impl Observer,
     ) -> Result<Outcome, OdeError> {
+        self.check_call(t0, y, t_end)?;
+        let mut run = Run {
+            t: t0,
+            h: 0.0,
+            t_end,
+            direction: (t_end - t0).signum(),
+            h_max: self.options.h_max.unwrap_or((t_end - t0).abs()),
+            last: false,
+            fresh: true,
+            attempts: 0,
+            fired: Vec::new(),
+            start: self.stats,
+        };
+        if t_end == t0 {
+            return Ok(self.finish(run, StopReason::Finished));
+        }
+        run.h = self.first_step(rhs, t0, y, &run, events)?;
+        let mut ctl = Controller::new(&self.options, M::controller_exponent(self.options.beta));
+        loop {
+            self.h_next = run.h;
+            let Some(step) = self.attempt(rhs, y, &mut run, &mut ctl)? else {
+                continue;
+            };
+            let full = !events.is_empty() || observer.dense_needed(run.t, step.t_new);
+            self.stages.complete(
+                rhs,
+                &mut self.stats,
+                run.t,
+                y,
+                run.h,
+                step.t_new,
+                &mut self.dense,
+                full,
+            )?;
+            let hit = self.locate_events(events, run.t, step.t_new, run.fresh)?;
+            run.fresh = false;
+            let stop = match hit {
+                None => self.advance(y, &mut run, &step, &mut ctl, observer),
+                Some(t_event) => self
+                    .stop_at_event(rhs, y, &mut run, &step, t_event, &mut ctl, events, observer)?,
+            };
+            if let Some(reason) = stop {
+                return Ok(self.finish(run, reason));
+            }
+        }
+    }
+
+    /// Checks the arguments of an `integrate` call.
+    fn check_call(&self, t0: f64, y: &[f64], t_end: f64) -> Result<(), OdeError> {
         if let Some(m) = &self.setup_error {
             return Err(OdeError::invalid(m.clone()));
         }
@@ -194,21 +276,19 @@ impl<M: Method> Integrator<M> {
                 y: y.to_vec(),
             });
         }
-        let start = self.stats;
-        let mut fired = Vec::new();
-        let finish = |s: &Self, t, reason, fired| Outcome {
-            t,
-            reason,
-            fired,
-            stats: s.stats.since(&start),
-        };
-        if t_end == t0 {
-            return Ok(finish(self, t0, StopReason::Finished, fired));
-        }
-        let direction = (t_end - t0).signum();
-        let h_max = self.options.h_max.unwrap_or((t_end - t0).abs());
-        let max_steps = self.options.max_steps;
+        Ok(())
+    }
 
+    /// `f(t0, y0)`, the first step size (given or Hairer's guess) and the events' initial
+    /// values.
+    fn first_step(
+        &mut self,
+        rhs: &mut impl Rhs,
+        t0: f64,
+        y: &[f64],
+        run: &Run,
+        events: &mut [Event],
+    ) -> Result<f64, OdeError> {
         eval_rhs(
             rhs,
             &mut self.stats,
@@ -218,119 +298,165 @@ impl<M: Method> Integrator<M> {
             t0,
             y,
         )?;
-        let mut h = match self.options.h0 {
-            Some(h0) => h0.min(h_max) * direction,
-            None => self.initial_step(rhs, t0, y, h_max, direction)?,
+        let h = match self.options.h0 {
+            Some(h0) => h0.min(run.h_max) * run.direction,
+            None => self.initial_step(rhs, t0, y, run.h_max, run.direction)?,
         };
         self.start_events(events, t0, y)?;
+        Ok(h)
+    }
 
-        let mut ctl = Controller::new(&self.options, M::controller_exponent(self.options.beta));
-        let mut t = t0;
-        let mut fresh = true;
-        let mut last = false;
-        let mut attempts = 0usize;
-        loop {
-            self.h_next = h;
-            if attempts >= max_steps {
-                return Err(OdeError::TooManySteps { t, y: y.to_vec() });
-            }
-            if h.is_nan() || 0.1 * h.abs() <= t.abs() * UROUND {
-                return Err(OdeError::StepSizeTooSmall {
-                    t,
-                    h,
-                    y: y.to_vec(),
-                });
-            }
-            let h_unclipped = h;
-            if (t + 1.01 * h - t_end) * direction > 0.0 {
-                h = t_end - t;
-                last = true;
-            }
-            attempts += 1;
-            let t_new = if last { t_end } else { t + h };
-            self.stages.attempt(rhs, &mut self.stats, t, y, h, t_new)?;
-            let err = self.stages.error_norm(h, y, &self.rtol, &self.atol);
-            // Stages and y1 are finite here; an infinite norm (overflow, or a zero error
-            // scale) simply rejects the step.
-            if err.is_nan() {
-                return Err(OdeError::NonFinite { t, y: y.to_vec() });
-            }
-            if err > 1.0 {
-                self.stats.rejected += 1;
-                h = ctl.reject(err, h);
-                last = false;
-                continue;
-            }
-            self.stats.accepted += 1;
-            let h_proposed = ctl.accept(err, h);
-            let full = !events.is_empty() || observer.dense_needed(t, t_new);
-            self.stages
-                .complete(rhs, &mut self.stats, t, y, h, t_new, &mut self.dense, full)?;
-            let hit = self.locate_events(events, t, t_new, fresh)?;
-            fresh = false;
-            let Some(t_event) = hit else {
-                let control = observer.step(&StepView {
-                    t_old: t,
-                    t_new,
-                    y_new: self.stages.y1(),
-                    dense: &self.dense,
-                    events: &[],
-                });
-                y.copy_from_slice(self.stages.y1());
-                self.stages.advance();
-                std::mem::swap(&mut self.g_old, &mut self.g_new);
-                t = t_new;
-                if last {
-                    self.h_next = direction * h_proposed.abs().max(h_unclipped.abs()).min(h_max);
-                    return Ok(finish(self, t, StopReason::Finished, fired));
-                }
-                h = ctl.limit(h_proposed, h, h_max);
-                if control == Control::Stop {
-                    self.h_next = h;
-                    return Ok(finish(self, t, StopReason::Stopped, fired));
-                }
-                continue;
-            };
-            // The step is cut at the event.
-            let control = observer.step(&StepView {
-                t_old: t,
-                t_new: t_event,
-                y_new: &self.y_event,
-                dense: &self.dense,
-                events: &self.firing,
+    /// One step attempt from `run.t` with `run.h` (shortened to end exactly at `t_end`):
+    /// `None` when the error test rejects it (with a smaller `run.h`), else the accepted
+    /// step.
+    fn attempt(
+        &mut self,
+        rhs: &mut impl Rhs,
+        y: &[f64],
+        run: &mut Run,
+        ctl: &mut Controller,
+    ) -> Result<Option<AcceptedStep>, OdeError> {
+        let (t, h) = (run.t, run.h);
+        if run.attempts >= self.options.max_steps {
+            return Err(OdeError::TooManySteps { t, y: y.to_vec() });
+        }
+        if h.is_nan() || 0.1 * h.abs() <= t.abs() * UROUND {
+            return Err(OdeError::StepSizeTooSmall {
+                t,
+                h,
+                y: y.to_vec(),
             });
-            y.copy_from_slice(&self.y_event);
-            t = t_event;
-            fired.extend(self.firing.iter().map(|&j| (j, t_event)));
-            let stop = self
-                .firing
-                .iter()
-                .copied()
-                .find(|&j| events[j].action == EventAction::Stop);
-            self.start_events(events, t, y)?;
-            h = ctl.limit(h_proposed, h, h_max);
-            self.h_next = h;
-            if let Some(index) = stop {
-                return Ok(finish(self, t, StopReason::Event { index }, fired));
-            }
-            if control == Control::Stop {
-                return Ok(finish(self, t, StopReason::Stopped, fired));
-            }
-            if t == t_end {
-                return Ok(finish(self, t, StopReason::Finished, fired));
-            }
-            // Restart: the right-hand side may switch at the event, so no FSAL across it.
-            eval_rhs(
-                rhs,
-                &mut self.stats,
-                t,
-                y,
-                self.stages.first_and_scratch().0,
-                t,
-                y,
-            )?;
-            fresh = true;
-            last = false;
+        }
+        let h_unclipped = h;
+        if (t + 1.01 * h - run.t_end) * run.direction > 0.0 {
+            run.h = run.t_end - t;
+            run.last = true;
+        }
+        run.attempts += 1;
+        let t_new = if run.last { run.t_end } else { t + run.h };
+        self.stages
+            .attempt(rhs, &mut self.stats, t, y, run.h, t_new)?;
+        let err = self.stages.error_norm(run.h, y, &self.rtol, &self.atol);
+        // Stages and y1 are finite here; an infinite norm (overflow, or a zero error
+        // scale) simply rejects the step.
+        if err.is_nan() {
+            return Err(OdeError::NonFinite { t, y: y.to_vec() });
+        }
+        if err > 1.0 {
+            self.stats.rejected += 1;
+            run.h = ctl.reject(err, run.h);
+            run.last = false;
+            return Ok(None);
+        }
+        self.stats.accepted += 1;
+        Ok(Some(AcceptedStep {
+            t_new,
+            h_proposed: ctl.accept(err, run.h),
+            h_unclipped,
+        }))
+    }
+
+    /// Moves to the end of an accepted step without an event: the observer sees it, and the
+    /// run ends there at `t_end` or when the observer stops it.
+    fn advance(
+        &mut self,
+        y: &mut [f64],
+        run: &mut Run,
+        step: &AcceptedStep,
+        ctl: &mut Controller,
+        observer: &mut impl Observer,
+    ) -> Option<StopReason> {
+        let control = observer.step(&StepView {
+            t_old: run.t,
+            t_new: step.t_new,
+            y_new: self.stages.y1(),
+            dense: &self.dense,
+            events: &[],
+        });
+        y.copy_from_slice(self.stages.y1());
+        self.stages.advance();
+        std::mem::swap(&mut self.g_old, &mut self.g_new);
+        run.t = step.t_new;
+        if run.last {
+            let h = step
+                .h_proposed
+                .abs()
+                .max(step.h_unclipped.abs())
+                .min(run.h_max);
+            self.h_next = run.direction * h;
+            return Some(StopReason::Finished);
+        }
+        run.h = ctl.limit(step.h_proposed, run.h, run.h_max);
+        if control == Control::Stop {
+            self.h_next = run.h;
+            return Some(StopReason::Stopped);
+        }
+        None
+    }
+
+    /// Cuts an accepted step at the event located at `t_event`: the observer sees the cut
+    /// step, the firing events are recorded, and the run ends (a `Stop` event, the observer,
+    /// `t_end`) or restarts there without FSAL (the right-hand side may switch at the event).
+    #[allow(clippy::too_many_arguments)]
+    fn stop_at_event(
+        &mut self,
+        rhs: &mut impl Rhs,
+        y: &mut [f64],
+        run: &mut Run,
+        step: &AcceptedStep,
+        t_event: f64,
+        ctl: &mut Controller,
+        events: &mut [Event],
+        observer: &mut impl Observer,
+    ) -> Result<Option<StopReason>, OdeError> {
+        let control = observer.step(&StepView {
+            t_old: run.t,
+            t_new: t_event,
+            y_new: &self.y_event,
+            dense: &self.dense,
+            events: &self.firing,
+        });
+        y.copy_from_slice(&self.y_event);
+        run.t = t_event;
+        run.fired.extend(self.firing.iter().map(|&j| (j, t_event)));
+        let stop = self
+            .firing
+            .iter()
+            .copied()
+            .find(|&j| events[j].action == EventAction::Stop);
+        self.start_events(events, run.t, y)?;
+        run.h = ctl.limit(step.h_proposed, run.h, run.h_max);
+        self.h_next = run.h;
+        if let Some(index) = stop {
+            return Ok(Some(StopReason::Event { index }));
+        }
+        if control == Control::Stop {
+            return Ok(Some(StopReason::Stopped));
+        }
+        if run.t == run.t_end {
+            return Ok(Some(StopReason::Finished));
+        }
+        eval_rhs(
+            rhs,
+            &mut self.stats,
+            run.t,
+            y,
+            self.stages.first_and_scratch().0,
+            run.t,
+            y,
+        )?;
+        run.fresh = true;
+        run.last = false;
+        Ok(None)
+    }
+
+    /// The outcome of a run that ended at `run.t` for `reason`.
+    fn finish(&self, run: Run, reason: StopReason) -> Outcome {
+        Outcome {
+            t: run.t,
+            reason,
+            fired: run.fired,
+            stats: self.stats.since(&run.start),
         }
     }
 
