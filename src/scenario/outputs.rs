@@ -377,75 +377,116 @@ pub fn figure_specs(
     ts: &TimeSeries,
     uncompensated: Option<&TimeSeries>,
 ) -> Vec<FigureSpec> {
-    let name = &sc.name;
     let t = ts.column("t");
-    let fig = |file: &str, title: &str, panels: Vec<PanelSpec>, h: u32| FigureSpec {
-        file: file.to_string(),
-        title: format!("{name}: {title}"),
-        panels,
-        size: (1200, h),
-        t: t.clone(),
-    };
-    let mut figs = Vec::new();
-    if let Some(off) = uncompensated {
-        let mut p = panel(
-            "pitch with and without coupling compensation",
-            "θ [rad]",
-            vec![curve(ts, "theta", "with compensation", false)],
-        );
-        if let Some(mut c) = curve(off, "theta", "without compensation", false) {
-            c.column = "theta_uncompensated".into();
-            // The comparison run is sampled at the same rate over the same interval.
-            c.values.resize(t.len(), f64::NAN);
-            p.curves.insert(0, c);
-        }
-        figs.push(fig(
-            "pitch_compensation",
-            "pitch (paper Fig. 7)",
-            vec![p],
-            600,
-        ));
-    }
-    let pos = ["x", "y", "z"]
-        .iter()
-        .map(|&c| {
-            let reference = format!("{c}_ref");
-            panel(
-                &format!("position {c}"),
-                &format!("{c} [m]"),
-                vec![
-                    curve(ts, c, c, false),
-                    curve(ts, &reference, &format!("{c} reference"), true),
-                ],
-            )
+    let figures = [
+        uncompensated.map(|off| compensation_figure(ts, off, t.len())),
+        Some(position_figure(ts)),
+        Some(attitude_figure(ts)),
+        Some(thrust_figure(ts)),
+        sc.wall.is_some().then(|| tip_figure(ts)),
+        Some(joint_figure(sc, ts)),
+        sc.wall
+            .is_some()
+            .then(|| contact_force_figure(sc, ts, t.len())),
+        Some(joint_torque_figure(sc, ts)),
+    ];
+    figures
+        .into_iter()
+        .flatten()
+        .map(|f| FigureSpec {
+            file: f.file.to_string(),
+            title: format!("{}: {}", sc.name, f.title),
+            panels: f.panels,
+            size: (1200, f.height),
+            t: t.clone(),
         })
+        .collect()
+}
+
+/// One figure before it is named after the scenario and given the time axis.
+struct Figure {
+    file: &'static str,
+    title: &'static str,
+    panels: Vec<PanelSpec>,
+    height: u32,
+}
+
+/// Pitch without and with coupling compensation (paper Fig. 7); `off` is the run without,
+/// sampled at the same rate over the same interval (`n` samples).
+fn compensation_figure(ts: &TimeSeries, off: &TimeSeries, n: usize) -> Figure {
+    let mut p = panel(
+        "pitch with and without coupling compensation",
+        "θ [rad]",
+        vec![curve(ts, "theta", "with compensation", false)],
+    );
+    if let Some(mut c) = curve(off, "theta", "without compensation", false) {
+        c.column = "theta_uncompensated".into();
+        c.values.resize(n, f64::NAN);
+        p.curves.insert(0, c);
+    }
+    Figure {
+        file: "pitch_compensation",
+        title: "pitch (paper Fig. 7)",
+        panels: vec![p],
+        height: 600,
+    }
+}
+
+/// A panel of the column `c` (shown as `symbol`) against its reference `c_ref`.
+fn with_reference(ts: &TimeSeries, title: &str, unit: &str, c: &str, symbol: &str) -> PanelSpec {
+    panel(
+        title,
+        unit,
+        vec![
+            curve(ts, c, symbol, false),
+            curve(
+                ts,
+                &format!("{c}_ref"),
+                &format!("{symbol} reference"),
+                true,
+            ),
+        ],
+    )
+}
+
+/// The vehicle position (paper Figs. 10/17).
+fn position_figure(ts: &TimeSeries) -> Figure {
+    let panels = ["x", "y", "z"]
+        .iter()
+        .map(|&c| with_reference(ts, &format!("position {c}"), &format!("{c} [m]"), c, c))
         .collect();
-    figs.push(fig(
-        "position",
-        "vehicle position (paper Figs. 10/17)",
-        pos,
-        1000,
-    ));
-    let att = [
+    Figure {
+        file: "position",
+        title: "vehicle position (paper Figs. 10/17)",
+        panels,
+        height: 1000,
+    }
+}
+
+/// The vehicle attitude (paper Figs. 11/18).
+fn attitude_figure(ts: &TimeSeries) -> Figure {
+    let angles = [
         ("phi", "φ", "roll"),
         ("theta", "θ", "pitch"),
         ("psi", "ψ", "yaw"),
-    ]
-    .iter()
-    .map(|&(c, g, what)| {
-        let reference = format!("{c}_ref");
-        panel(
-            &format!("{what} {g}"),
-            &format!("{g} [rad]"),
-            vec![
-                curve(ts, c, g, false),
-                curve(ts, &reference, &format!("{g} reference"), true),
-            ],
-        )
-    })
-    .collect();
-    figs.push(fig("attitude", "attitude (paper Figs. 11/18)", att, 1000));
-    let thrust = vec![
+    ];
+    let panels = angles
+        .iter()
+        .map(|&(c, g, what)| {
+            with_reference(ts, &format!("{what} {g}"), &format!("{g} [rad]"), c, g)
+        })
+        .collect();
+    Figure {
+        file: "attitude",
+        title: "attitude (paper Figs. 11/18)",
+        panels,
+        height: 1000,
+    }
+}
+
+/// Total thrust and the mixer outputs (paper Figs. 12/19).
+fn thrust_figure(ts: &TimeSeries) -> Figure {
+    let panels = vec![
         panel(
             "total thrust U1",
             "U1 [N]",
@@ -461,43 +502,49 @@ pub fn figure_specs(
             ],
         ),
     ];
-    figs.push(fig(
-        "thrust",
-        "thrust and U1–U4 (paper Figs. 12/19)",
-        thrust,
-        800,
-    ));
-    if sc.wall.is_some() {
-        // Along world x for the paper's arm; along every axis where the run has them.
-        let axes: &[&str] = if ts.columns.iter().any(|c| c == "tip_y") {
-            &["x", "y", "z"]
-        } else {
-            &["x"]
-        };
-        let tip: Vec<PanelSpec> = axes
-            .iter()
-            .map(|a| {
-                panel(
-                    &format!("tip along world {a} from the position reference"),
-                    &format!("{a} [m]"),
-                    vec![
-                        curve(ts, &format!("tip_{a}_ref"), "reference x_r", true),
-                        curve(ts, &format!("tip_{a}_des"), "desired x_d = x_r + c", false),
-                        curve(ts, &format!("tip_{a}"), "actual", false),
-                    ],
-                )
-            })
-            .collect();
-        let h = 200 + 400 * tip.len() as u32;
-        figs.push(fig(
-            "tip",
-            "end-effector position (paper Figs. 13/20)",
-            tip,
-            h,
-        ));
+    Figure {
+        file: "thrust",
+        title: "thrust and U1–U4 (paper Figs. 12/19)",
+        panels,
+        height: 800,
     }
+}
+
+/// The end effector (paper Figs. 13/20): along world x for the paper's arm, along every
+/// axis where the run has them.
+fn tip_figure(ts: &TimeSeries) -> Figure {
+    let axes: &[&str] = if ts.columns.iter().any(|c| c == "tip_y") {
+        &["x", "y", "z"]
+    } else {
+        &["x"]
+    };
+    let panels: Vec<PanelSpec> = axes
+        .iter()
+        .map(|a| {
+            panel(
+                &format!("tip along world {a} from the position reference"),
+                &format!("{a} [m]"),
+                vec![
+                    curve(ts, &format!("tip_{a}_ref"), "reference x_r", true),
+                    curve(ts, &format!("tip_{a}_des"), "desired x_d = x_r + c", false),
+                    curve(ts, &format!("tip_{a}"), "actual", false),
+                ],
+            )
+        })
+        .collect();
+    let height = 200 + 400 * panels.len() as u32;
+    Figure {
+        file: "tip",
+        title: "end-effector position (paper Figs. 13/20)",
+        panels,
+        height,
+    }
+}
+
+/// The joint angles against their references (paper Figs. 14/21).
+fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Figure {
     let m = &sc.model;
-    let joint: Vec<PanelSpec> = (0..m.n_joints())
+    let panels = (0..m.n_joints())
         .map(|k| {
             let name = &m.links[k].joint.name;
             panel(
@@ -510,40 +557,48 @@ pub fn figure_specs(
             )
         })
         .collect();
-    let h = 200 + 400 * m.n_joints().max(1) as u32;
-    figs.push(fig("joint", "joint angle (paper Figs. 14/21)", joint, h));
-    if sc.wall.is_some() {
-        let mut curves = vec![curve(ts, "contact_force", "f", false)];
-        if let ImpedanceMode::Force { f_d } = sc.options.impedance {
-            curves.push(Some(CurveSpec {
-                label: "desired F_d".into(),
-                column: "F_d".into(),
-                dashed: true,
-                values: vec![f_d; t.len()],
-            }));
-        }
-        let force = vec![panel("contact force", "f [N]", curves)];
-        figs.push(fig(
-            "contact_force",
-            "contact force (paper Figs. 15/22)",
-            force,
-            600,
-        ));
+    Figure {
+        file: "joint",
+        title: "joint angle (paper Figs. 14/21)",
+        panels,
+        height: 200 + 400 * m.n_joints().max(1) as u32,
     }
+}
+
+/// The contact force, with F_d under force tracking (paper Figs. 15/22); `n` samples.
+fn contact_force_figure(sc: &Scenario, ts: &TimeSeries, n: usize) -> Figure {
+    let mut curves = vec![curve(ts, "contact_force", "f", false)];
+    if let ImpedanceMode::Force { f_d } = sc.options.impedance {
+        curves.push(Some(CurveSpec {
+            label: "desired F_d".into(),
+            column: "F_d".into(),
+            dashed: true,
+            values: vec![f_d; n],
+        }));
+    }
+    Figure {
+        file: "contact_force",
+        title: "contact force (paper Figs. 15/22)",
+        panels: vec![panel("contact force", "f [N]", curves)],
+        height: 600,
+    }
+}
+
+/// The joint torques (paper Figs. 16/23).
+fn joint_torque_figure(sc: &Scenario, ts: &TimeSeries) -> Figure {
+    let m = &sc.model;
     let torques: Vec<Option<CurveSpec>> = (0..m.n_joints())
         .map(|k| {
             let label = format!("T {}", m.links[k].joint.name);
             curve(ts, &m.joint_label(k, "joint_torque", "tau"), &label, false)
         })
         .collect();
-    let torque = vec![panel("joint torque", "T [N·m]", torques)];
-    figs.push(fig(
-        "joint_torque",
-        "joint torque (paper Figs. 16/23)",
-        torque,
-        600,
-    ));
-    figs
+    Figure {
+        file: "joint_torque",
+        title: "joint torque (paper Figs. 16/23)",
+        panels: vec![panel("joint torque", "T [N·m]", torques)],
+        height: 600,
+    }
 }
 
 /// Draws the figures of `specs` into `dir` in `format`; returns the files written.
