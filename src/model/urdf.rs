@@ -175,56 +175,9 @@ fn read(text: &str, options: &UrdfOptions) -> Result<UrdfArm> {
         )));
     }
     let mut warnings = Vec::new();
-    let mut links = Vec::new();
-    let mut index = HashMap::new();
-    for node in robot.children().filter(|n| n.has_tag_name("link")) {
-        let name = xml::required(&format!("link (line {})", xml::line_of(node)), node, "name")?;
-        let ctx = xml::element_name(node);
-        if index.insert(name, links.len()).is_some() {
-            return Err(Error::Input(format!("{ctx}: duplicate link name")));
-        }
-        links.push(UrdfLink {
-            name,
-            inertial: inertial(&ctx, node, &mut warnings)?,
-        });
-    }
-    let mut joints = Vec::new();
-    let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
-    for node in robot.children().filter(|n| n.has_tag_name("joint")) {
-        let joint = joint(node, &index, &mut warnings)?;
-        let ctx = xml::element_name(node);
-        if joints.iter().any(|j: &UrdfJoint| j.name == joint.name) {
-            return Err(Error::Input(format!("{ctx}: duplicate joint name")));
-        }
-        if let Some(other) = parent_joint[joint.child] {
-            return Err(Error::Input(format!(
-                "{ctx}: child: link '{}' is already the child of joint '{}'",
-                links[joint.child].name, joints[other].name
-            )));
-        }
-        parent_joint[joint.child] = Some(joints.len());
-        joints.push(joint);
-    }
-    let roots: Vec<usize> = (0..links.len())
-        .filter(|&l| parent_joint[l].is_none())
-        .collect();
-    let root = match roots.as_slice() {
-        [r] => *r,
-        [] if links.is_empty() => return Err(Error::Input("robot: has no <link>".into())),
-        [] => {
-            return Err(Error::Input(
-                "robot: no root link (every link is a joint's child: the joints form a cycle)"
-                    .into(),
-            ));
-        }
-        many => {
-            let names: Vec<&str> = many.iter().map(|&l| links[l].name).collect();
-            return Err(Error::Input(format!(
-                "robot: several root links ({}): an arm must be one tree",
-                names.join(", ")
-            )));
-        }
-    };
+    let (links, index) = read_links(robot, &mut warnings)?;
+    let (joints, parent_joint) = read_joints(robot, &links, &index, &mut warnings)?;
+    let root = root_link(&links, &parent_joint)?;
     let mut tree = Tree {
         links: &links,
         joints: &joints,
@@ -240,26 +193,6 @@ fn read(text: &str, options: &UrdfOptions) -> Result<UrdfArm> {
             "link '{}': not connected to the root link '{}' (the joints form a cycle)",
             links[l].name, links[root].name
         )));
-    }
-    let mut arm_links = Vec::with_capacity(tree.bodies.len());
-    for (k, (j, kind, parent, placement)) in tree.bodies.iter().enumerate() {
-        let joint = &joints[*j];
-        let c = combine(&tree.parts[k + 1]);
-        arm_links.push(Link {
-            parent: *parent,
-            joint: Joint {
-                name: joint.name.to_string(),
-                kind: *kind,
-                axis: joint.axis,
-                placement: *placement,
-            },
-            body: Body {
-                name: links[joint.child].name.to_string(),
-                mass: c.mass,
-                com: c.com,
-                inertia: c.inertia,
-            },
-        });
     }
     let root_part = combine(&tree.parts[0]);
     let root_body = (root_part.mass != 0.0 || root_part.inertia != Mat3::zeros()).then(|| Body {
@@ -277,15 +210,110 @@ fn read(text: &str, options: &UrdfOptions) -> Result<UrdfArm> {
             ),
         });
     }
-    let frames = frames(&links, &joints, &tree, options)?;
     Ok(UrdfArm {
         root: links[root].name.to_string(),
-        links: arm_links,
-        frames,
+        links: arm_links(&links, &joints, &tree),
+        frames: frames(&links, &joints, &tree, options)?,
         root_body,
         root_mass: options.root_mass,
         warnings,
     })
+}
+
+/// The `<link>` elements, and their indices by name.
+fn read_links<'a>(
+    robot: roxmltree::Node<'a, '_>,
+    warnings: &mut Vec<Warning>,
+) -> Result<(Vec<UrdfLink<'a>>, HashMap<&'a str, usize>)> {
+    let mut links = Vec::new();
+    let mut index = HashMap::new();
+    for node in robot.children().filter(|n| n.has_tag_name("link")) {
+        let name = xml::required(&format!("link (line {})", xml::line_of(node)), node, "name")?;
+        let ctx = xml::element_name(node);
+        if index.insert(name, links.len()).is_some() {
+            return Err(Error::Input(format!("{ctx}: duplicate link name")));
+        }
+        links.push(UrdfLink {
+            name,
+            inertial: inertial(&ctx, node, warnings)?,
+        });
+    }
+    Ok((links, index))
+}
+
+/// The `<joint>` elements, and for each link the joint whose child it is.
+fn read_joints<'a>(
+    robot: roxmltree::Node<'a, '_>,
+    links: &[UrdfLink<'a>],
+    index: &HashMap<&'a str, usize>,
+    warnings: &mut Vec<Warning>,
+) -> Result<(Vec<UrdfJoint<'a>>, Vec<Option<usize>>)> {
+    let mut joints = Vec::new();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+    for node in robot.children().filter(|n| n.has_tag_name("joint")) {
+        let joint = joint(node, index, warnings)?;
+        let ctx = xml::element_name(node);
+        if joints.iter().any(|j: &UrdfJoint| j.name == joint.name) {
+            return Err(Error::Input(format!("{ctx}: duplicate joint name")));
+        }
+        if let Some(other) = parent_joint[joint.child] {
+            return Err(Error::Input(format!(
+                "{ctx}: child: link '{}' is already the child of joint '{}'",
+                links[joint.child].name, joints[other].name
+            )));
+        }
+        parent_joint[joint.child] = Some(joints.len());
+        joints.push(joint);
+    }
+    Ok((joints, parent_joint))
+}
+
+/// The one link that is no joint's child (the vehicle).
+fn root_link(links: &[UrdfLink], parent_joint: &[Option<usize>]) -> Result<usize> {
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    match roots.as_slice() {
+        [r] => Ok(*r),
+        [] if links.is_empty() => Err(Error::Input("robot: has no <link>".into())),
+        [] => Err(Error::Input(
+            "robot: no root link (every link is a joint's child: the joints form a cycle)".into(),
+        )),
+        many => {
+            let names: Vec<&str> = many.iter().map(|&l| links[l].name).collect();
+            Err(Error::Input(format!(
+                "robot: several root links ({}): an arm must be one tree",
+                names.join(", ")
+            )))
+        }
+    }
+}
+
+/// The model links of the walked tree: one per moving joint, carrying the combined body.
+fn arm_links(links: &[UrdfLink], joints: &[UrdfJoint], tree: &Tree) -> Vec<Link> {
+    tree.bodies
+        .iter()
+        .enumerate()
+        .map(|(k, (j, kind, parent, placement))| {
+            let joint = &joints[*j];
+            let c = combine(&tree.parts[k + 1]);
+            Link {
+                parent: *parent,
+                joint: Joint {
+                    name: joint.name.to_string(),
+                    kind: *kind,
+                    axis: joint.axis,
+                    placement: *placement,
+                },
+                body: Body {
+                    name: links[joint.child].name.to_string(),
+                    mass: c.mass,
+                    com: c.com,
+                    inertia: c.inertia,
+                },
+            }
+        })
+        .collect()
 }
 
 /// The depth-first walk that assigns links to bodies.
