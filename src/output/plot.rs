@@ -506,21 +506,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             dash: dash_of(l.style, i, fonts.stroke),
         })
         .collect();
-    // The caption spans the whole panel, above the axes and an outside legend alike.
-    let body = if panel.title.is_empty() {
-        area.clone()
-    } else {
-        let size = FontSizes::fitting(&panel.title, fonts.caption, w);
-        let (caption, body) = area.split_vertically((1.5 * fonts.caption) as u32);
-        let (cw, ch) = caption.dim_in_pixel();
-        let style = FontSizes::font(size).pos(Pos::new(HPos::Center, VPos::Center));
-        caption.draw(&Text::new(
-            panel.title.as_str(),
-            (cw as i32 / 2, ch as i32 / 2 + pxi(2)),
-            style,
-        ))?;
-        body
-    };
+    let body = draw_caption(area, &panel.title, &fonts)?;
     let y_area = fonts.y_label_area(&y_format, y_range);
     let legend = legend_size(&entries, &fonts);
     let all: Vec<Vec<(f64, f64)>> = runs.iter().flatten().cloned().collect();
@@ -588,6 +574,28 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             )
         }
     }
+}
+
+/// Draws the panel's caption across the whole panel (above the axes and an outside legend
+/// alike) and returns the area below it; no caption, the whole area.
+fn draw_caption<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    fonts: &FontSizes,
+) -> std::result::Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    if title.is_empty() {
+        return Ok(area.clone());
+    }
+    let size = FontSizes::fitting(title, fonts.caption, area.dim_in_pixel().0);
+    let (caption, body) = area.split_vertically((1.5 * fonts.caption) as u32);
+    let (cw, ch) = caption.dim_in_pixel();
+    let style = FontSizes::font(size).pos(Pos::new(HPos::Center, VPos::Center));
+    caption.draw(&Text::new(
+        title,
+        (cw as i32 / 2, ch as i32 / 2 + pxi(2)),
+        style,
+    ))?;
+    Ok(body)
 }
 
 /// Axes over `x_range` × `y_range` on `area`, nothing drawn yet.
