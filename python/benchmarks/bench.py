@@ -72,7 +72,7 @@ def simulate_vs_cli(cli):
     py = best_of(5, lambda: muav.simulate(sc))
     inner = min(muav.simulate(sc).summary["wall_time_s"] for _ in range(5))
     with tempfile.TemporaryDirectory() as d:
-        args = [cli, "simulate", "--scenario", "force-tracking", "--no-plots", "--out", d]
+        args = [cli, "simulate", "--scenario", "force-tracking", "--no-plots", "--no-report", "--out", d]
         c = best_of(5, lambda: subprocess.run(args, check=True, capture_output=True))
         cli_inner = []
         for _ in range(5):
@@ -106,7 +106,7 @@ def main():
     fig["cli_force_tracking_s"] = cli
     fig["simulate_wall_time_s"] = inner
     fig["cli_wall_time_s"] = cli_inner
-    print(f"force-tracking 20 s: muav.simulate {py * 1e3:.1f} ms, CLI (--no-plots, whole process) "
+    print(f"force-tracking 20 s: muav.simulate {py * 1e3:.1f} ms, CLI (--no-plots --no-report, whole process) "
           f"{cli * 1e3:.1f} ms ({py / cli:.2f}x); the runs alone (summary wall_time_s, the CLI's "
           f"streaming 1 kHz CSV) {inner * 1e3:.1f} ms and {cli_inner * 1e3:.1f} ms ({inner / cli_inner:.2f}x)")
     print(json.dumps(fig))

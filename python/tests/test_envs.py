@@ -152,3 +152,20 @@ def test_a_user_scenario_sets_the_task():
         WallContactEnv(scenario=muav.Scenario.builtin("lyapunov-hold"))
     with pytest.raises(TypeError, match="unknown setting"):
         WallContactEnv(stifness=(1, 2))
+
+
+def test_a_two_joint_arm_from_its_scenario_holds_the_desired_force():
+    """The arm2-force scenario's two-joint arm (CLIK tip control) in the environment, no code:
+    its joints are in the observation and the scripted policy holds F_d within 5 %."""
+    env = WallContactEnv(scenario=muav.Scenario.builtin("arm2-force"))
+    names = env.settings["observation_names"]
+    assert "q_shoulder" in names and "qdot_elbow" in names
+    check_env(env)
+    obs, info = env.reset(seed=0)
+    forces = []
+    for _ in range(990):
+        obs, r, term, trunc, info = env.step(scripted_action(env, info))
+        assert not term
+        forces.append(info["contact_force"])
+    last = np.array(forces[-100:])
+    assert np.all(np.abs(last - info["force_desired"]) < 0.05 * info["force_desired"])

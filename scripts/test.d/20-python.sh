@@ -26,8 +26,12 @@ if ! "$venv/bin/pip" install -q --disable-pip-version-check maturin numpy gymnas
     exit 0
 fi
 
+# the bindings' lints (the root's clippy covers the library and the CLI only); pyo3's build
+# script finds the virtual environment's interpreter on PATH
+PATH=$venv/bin:$PATH cargo clippy -p muav-python --all-targets -- -D warnings
 # the command-line program the results are compared with (already built by cargo test --release)
 cargo build --release --bin muav
+# one build of the extension, installed into the virtual environment
 (
     cd python
     VIRTUAL_ENV=$venv PATH=$venv/bin:$PATH maturin develop --profile python-ci
