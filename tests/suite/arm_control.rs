@@ -6,8 +6,9 @@
 
 use muav::analysis::linearize;
 use muav::closed_loop::{ClikSettings, ImpedanceMode, JointReferenceMode};
+use muav::control::signal::Signal;
 use muav::control::{GainRule, JointGains};
-use muav::environment::Wall;
+use muav::environment::{DEFAULT_FRICTION_VELOCITY, Wall};
 use muav::lyapunov::AdSystem;
 use muav::scenario::{RunResult, Scenario, TimeSeries, builtin, simulate, timeseries_columns};
 use rayon::prelude::*;
@@ -179,6 +180,67 @@ fn two_joint_arm_from_a_singular_start_pushes_at_f_d_and_leans() {
     }
     let re = max_real_eigenvalue_at_end(&sc, &r);
     assert!(re < -0.05, "max Re λ = {re}");
+}
+
+/// `sc` with a slide of 0.1 m along the wall direction `tangent` from t = 6 s (a quintic
+/// ramp over 2 s, 0.05 m/s on average) added to its tip reference.
+fn with_slide(mut sc: Scenario, tangent: [f64; 3]) -> Scenario {
+    for (r, d) in sc.references.tip.iter_mut().zip(tangent) {
+        let slide = Signal::QuinticRamp {
+            from: 0.0,
+            to: 0.1 * d,
+            start: 6.0,
+            duration: 2.0,
+        };
+        *r = Signal::Sum {
+            terms: vec![r.clone(), slide],
+        };
+    }
+    sc
+}
+
+/// RMS and largest contact-force error from `f_d` during the slide (6 s to 8 s).
+fn slide_force_error(ts: &TimeSeries, f_d: f64) -> (f64, f64) {
+    let (t, f) = (ts.column("t"), ts.column("contact_force"));
+    let e: Vec<f64> = t
+        .iter()
+        .zip(&f)
+        .filter(|(t, _)| (6.0..=8.0).contains(*t))
+        .map(|(_, f)| f - f_d)
+        .collect();
+    let rms = (e.iter().map(|e| e * e).sum::<f64>() / e.len() as f64).sqrt();
+    (rms, e.iter().fold(0.0f64, |m, e| m.max(e.abs())))
+}
+
+/// The two-joint arm holds F_d = 1 N while its tip slides 0.1 m up the paper's wall, with and
+/// without friction and on a stiff wall: the force error stays within twice the figures of
+/// an independent implementation of the same laws (RMS / max 0.9 / 7 mN frictionless,
+/// 1.0 / 5 mN at μ = 0.3, 4.7 / 51 mN at μ = 0.3 and k_e = 2000 N/m).
+#[test]
+fn two_joint_arm_slides_up_a_wall_holding_the_force() {
+    let cases = [
+        (0.0, 100.0, 0.9e-3, 7e-3),
+        (0.3, 100.0, 1.0e-3, 5e-3),
+        (0.3, 2000.0, 4.7e-3, 51e-3),
+    ];
+    cases.par_iter().for_each(|&(mu, k_e, rms_ref, max_ref)| {
+        let mut sc = builtin("arm2-force").unwrap();
+        sc.options.impedance = ImpedanceMode::Force { f_d: 1.0 };
+        let wall = Wall::new([1.14, 0.0, 0.0], [-1.0, 0.0, 0.0], k_e).unwrap();
+        sc.wall = Some(wall.with_friction(mu, DEFAULT_FRICTION_VELOCITY).unwrap());
+        let (r, ts) = run(&with_slide(sc, [0.0, 0.0, 1.0]));
+        let (rms, max) = slide_force_error(&ts, 1.0);
+        assert!(
+            rms < 2.0 * rms_ref && max < 2.0 * max_ref,
+            "μ = {mu}, k_e = {k_e}: force error RMS {rms} N, max {max} N"
+        );
+        assert!((r.summary.contact_force_final - 1.0).abs() < 1e-3);
+        // friction opposes the upward slide at μ f halfway through it
+        let k7 = ts.column("t").iter().position(|&x| x >= 7.0).unwrap();
+        let fr = ts.column("friction_force")[k7];
+        let f7 = ts.column("contact_force")[k7];
+        assert!((fr - mu * f7).abs() < 0.01, "friction {fr} vs {}", mu * f7);
+    });
 }
 
 #[test]
