@@ -569,8 +569,8 @@ pub fn merge_shards(rows: &[Row], nx: usize, ny: usize) -> Result<Vec<Row>> {
             "shard",
             format!(
                 "cell ({}, {}) is missing: merge every shard",
-                first_missing % nx.max(1),
-                first_missing / nx.max(1)
+                first_missing % nx,
+                first_missing / nx
             ),
         ));
     }
