@@ -1,6 +1,6 @@
 //! The coupling wrench between arm and vehicle (paper eqs. 11–16).
 
-use super::rnea::{gravity_in_base, rnea_passes};
+use super::rnea::{gravity_in_base, rnea_backward_step, rnea_forward};
 use super::{Workspace, joint_transforms, velocities};
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -36,9 +36,11 @@ pub fn coupling_wrench_after_kinematics<T: Scalar>(
     nudot: &[T],
 ) -> Force<T> {
     ws.debug_check(model, &[nu.len(), nudot.len()]);
-    let mut scratch = std::mem::take(&mut ws.scratch);
-    rnea_passes(model, ws, nu, nudot, &mut scratch);
-    ws.scratch = scratch;
+    // the passes of RNEA up to the base's wrench f₀ (the joint forces are not needed)
+    rnea_forward(model, ws, nu, Some(nudot));
+    for i in (1..ws.nb).rev() {
+        rnea_backward_step(ws, i);
+    }
     let a0 = Motion::from_slice(&nudot[..6]) - gravity_in_base(model, ws);
     let v0 = ws.v[0];
     let i0 = &ws.inertia_re[0];

@@ -51,16 +51,15 @@ pub(crate) fn crba_passes<T: Scalar>(ws: &mut Workspace<T>) {
 /// in the same order as the two passes apart), for kinematics already computed.
 pub(crate) fn crba_bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     rnea_forward(model, ws, nu, None);
-    let mut bias = std::mem::take(&mut ws.bias);
     for (c, i) in ws.ic.iter_mut().zip(&ws.inertia) {
         *c = *i;
     }
     for i in (1..ws.nb).rev() {
-        rnea_backward_step(ws, i, &mut bias);
+        ws.bias[Model::body_joint_index(i)] = rnea_backward_step(ws, i);
         composite_step(ws, i);
     }
-    ws.f[0].write_to(&mut bias);
-    ws.bias = bias;
+    let f0 = ws.f[0];
+    f0.write_to(&mut ws.bias);
     write_base_block(&ws.ic[0], ws.nv, &mut ws.mass);
 }
 

@@ -61,7 +61,7 @@ pub(crate) fn crba_solve<T: Scalar>(
     for ((a, &t), &h) in ws.nudot.iter_mut().zip(tau).zip(&ws.bias) {
         *a = t - h;
     }
-    ws.mass_factor.solve(&mut ws.nudot);
+    ws.mass_factor.solve_by(&mut ws.nudot, &mut ws.joint_rhs);
     Ok(())
 }
 

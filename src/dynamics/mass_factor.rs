@@ -27,8 +27,6 @@ pub(crate) struct MassFactor<T: Scalar> {
     y: Vec<Motion<T>>,
     /// Cholesky factor of S (row-major n × n).
     schur: Vec<T>,
-    /// The joint part of a right-hand side.
-    rhs: Vec<T>,
 }
 
 /// The inverse of a symmetric 3×3 matrix by cofactors, `None` unless it is positive definite
@@ -69,7 +67,6 @@ impl<T: Scalar> MassFactor<T> {
             b: vec![Force::zero(); nj],
             y: vec![Motion::zero(); nj],
             schur: vec![z; nj * nj],
-            rhs: vec![z; nj],
         }
     }
 
@@ -127,17 +124,11 @@ impl<T: Scalar> MassFactor<T> {
         cholesky_factor(&mut self.schur, nj)
     }
 
-    /// Solves `M x = b` in place (`b` becomes x, length nv) with the last [`Self::factor`].
-    pub(crate) fn solve(&mut self, b: &mut [T]) {
-        let mut rhs = std::mem::take(&mut self.rhs);
-        self.solve_by(b, &mut rhs);
-        self.rhs = rhs;
-    }
-
-    /// [`Self::solve`] for a right-hand side of any scalar `U` that multiplies by `T`, with
-    /// `rhs` a buffer of one entry per joint. With `T = f64` and a first-order dual `b`, the
-    /// real part and every derivative component are solved by the one `f64` factor (`U × f64`
-    /// products: the solve is linear in `b`).
+    /// Solves `M x = b` in place (`b` becomes x, length nv) with the last [`Self::factor`], for
+    /// a right-hand side of any scalar `U` that multiplies by `T`, with `rhs` a buffer of one
+    /// entry per joint. With `T = f64` and a first-order dual `b`, the real part and every
+    /// derivative component are solved by the one `f64` factor (`U × f64` products: the solve
+    /// is linear in `b`).
     pub(crate) fn solve_by<U: MulBy<T>>(&self, b: &mut [U], rhs: &mut [U]) {
         let (base, joints) = b.split_at_mut(6);
         let yb = self.base_solve(&Force::from_slice(base));

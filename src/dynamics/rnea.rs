@@ -44,7 +44,7 @@ pub(crate) fn rnea_passes<T: Scalar>(
 ) {
     rnea_forward(model, ws, nu, Some(nudot));
     for i in (1..ws.nb).rev() {
-        rnea_backward_step(ws, i, tau);
+        tau[Model::body_joint_index(i)] = rnea_backward_step(ws, i);
     }
     ws.f[0].write_to(tau);
 }
@@ -53,7 +53,7 @@ pub(crate) fn rnea_passes<T: Scalar>(
 pub(crate) fn bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], h: &mut [T]) {
     rnea_forward(model, ws, nu, None);
     for i in (1..ws.nb).rev() {
-        rnea_backward_step(ws, i, h);
+        h[Model::body_joint_index(i)] = rnea_backward_step(ws, i);
     }
     ws.f[0].write_to(h);
 }
@@ -96,12 +96,13 @@ pub(crate) fn rnea_forward<T: Scalar>(
     }
 }
 
-/// One step of RNEA's backward pass: joint `i`'s generalized force `S_iᵀ f_i` into
-/// `tau[Model::body_joint_index(i)]`, and `f_i` added to its parent's wrench.
+/// One step of RNEA's backward pass: adds `f_i` to its parent's wrench and returns joint
+/// `i`'s generalized force `S_iᵀ f_i` (the entry `Model::body_joint_index(i)` of τ).
 #[inline(always)]
-pub(crate) fn rnea_backward_step<T: Scalar>(ws: &mut Workspace<T>, i: usize, tau: &mut [T]) {
-    tau[Model::body_joint_index(i)] = ws.joint_force(i, &ws.f[i]);
+pub(crate) fn rnea_backward_step<T: Scalar>(ws: &mut Workspace<T>, i: usize) -> T {
+    let tau_i = ws.joint_force(i, &ws.f[i]);
     let fp = ws.xup_tr_force(i, &ws.f[i]);
     let p = ws.parent[i];
     ws.f[p] += fp;
+    tau_i
 }

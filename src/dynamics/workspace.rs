@@ -114,7 +114,8 @@ pub struct Workspace<T: Scalar> {
     pub(crate) mass_factor: MassFactor<T>,
     /// A generalized vector of scratch space (length nv).
     pub(crate) scratch: Vec<T>,
-    /// The joint part of a right-hand side solved by the `f64` factor in [`Self::real`].
+    /// The joint part of a right-hand side in the mass-matrix solve (by this workspace's factor,
+    /// or for a first-order dual `T` by the `f64` factor in [`Self::real`]).
     pub(crate) joint_rhs: Vec<T>,
     /// For a first-order dual `T`: the `f64` workspace its real parts are computed in.
     pub(crate) real: Option<Box<RealParts>>,
