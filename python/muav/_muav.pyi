@@ -224,7 +224,7 @@ def lyapunov(
     plant: bool = False,
     through_lost_control: bool = False,
 ) -> Spectrum:
-    """The Lyapunov spectrum (``muav lyapunov``)."""
+    """The Lyapunov spectrum (``muav lyapunov``); Ctrl-C stops it (``KeyboardInterrupt``)."""
 
 def linearize(target: _Target) -> Linearization:
     """The exact Jacobian at the initial state and its eigenvalues (``muav linearize``)."""

@@ -410,7 +410,8 @@ fn scheme(s: Option<&str>) -> PyResult<Option<TangentScheme>> {
 /// The Lyapunov spectrum of ``target`` (``muav lyapunov``): a ``Scenario`` (closed loop;
 /// ``plant=True`` for the open-loop plant), ``"lorenz"``, ``"rossler"`` or an equation
 /// file's path. The keywords override the target's defaults as the CLI's flags do. Releases
-/// the GIL; Ctrl-C returns at once (the computation finishes in the background). A run in
+/// the GIL; Ctrl-C stops the computation (it checks between QR points) and raises
+/// ``KeyboardInterrupt``. A run in
 /// which the vehicle loses control returns its finite-time spectrum with ``lost_control``
 /// set (the CLI exits with code 1 there).
 #[pyfunction]
@@ -452,7 +453,7 @@ pub fn lyapunov(
     .py()?;
     let name = t.name();
     let o = options.clone();
-    let spectrum = interruptible(py, move |_| t.spectrum(&o, &mut |_| {}))?;
+    let spectrum = interruptible(py, move |cancel| t.spectrum(&o, &mut |_| cancel.check()))?;
     Ok(Spectrum {
         name,
         spectrum,

@@ -108,8 +108,8 @@ where
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if let Err(e) = py.check_signals() {
-                    // a job that checks the flag stops within a step or a cell; one that does
-                    // not (a single Lyapunov run) is left to finish on its own
+                    // every job checks the flag (an integration step, a sweep's cell, a
+                    // Lyapunov run's progress report) and stops soon after it is raised
                     cancel.cancel();
                     py.detach(move || {
                         if rx.recv_timeout(Duration::from_secs(2)).is_ok() {

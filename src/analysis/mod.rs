@@ -12,7 +12,7 @@
 //! use muav::analysis::Target;
 //! let target = Target::ClosedLoop(Box::new(muav::scenario::builtin("lyapunov-hold")?));
 //! let options = muav::lyapunov::LyapunovOptions { t_end: 2.0, ..target.default_options() };
-//! let s = target.spectrum(&options, &mut |_| {})?;
+//! let s = target.spectrum(&options, &mut |_| Ok(()))?;
 //! assert!(s.exponents[0] < 0.0); // the hover is stable
 //! # Ok::<(), muav::error::Error>(())
 //! ```

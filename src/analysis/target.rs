@@ -108,17 +108,18 @@ impl Target {
         }
     }
 
-    /// Computes the spectrum; `progress(fraction)` is called along the way.
+    /// Computes the spectrum; `progress(fraction)` is called along the way, and its error (a
+    /// cancellation) stops the run.
     pub fn spectrum(
         &self,
         options: &LyapunovOptions,
-        progress: &mut dyn FnMut(f64),
+        progress: &mut dyn FnMut(f64) -> Result<()>,
     ) -> Result<Spectrum> {
         fn go<S: DynamicalSystem>(
             mut s: S,
             x0: &[f64],
             o: &LyapunovOptions,
-            p: &mut dyn FnMut(f64),
+            p: &mut dyn FnMut(f64) -> Result<()>,
         ) -> Result<Spectrum> {
             lyapunov_spectrum_with_progress(&mut s, x0, o, p)
         }

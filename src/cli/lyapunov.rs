@@ -178,7 +178,10 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
     limit.check(&history, &history_causes(&a, &o))?;
     let name = target.name();
     let pb = fraction_bar(&format!("lyapunov {name}"));
-    let s = target.spectrum(&o, &mut |f| pb.set_fraction(f));
+    let s = target.spectrum(&o, &mut |f| {
+        pb.set_fraction(f);
+        Ok(())
+    });
     pb.finish_and_clear();
     let s = s?;
     let dir = a.out.clone().unwrap_or_else(|| {

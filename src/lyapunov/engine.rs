@@ -82,16 +82,17 @@ pub fn lyapunov_spectrum<S: DynamicalSystem + ?Sized>(
     x0: &[f64],
     options: &LyapunovOptions,
 ) -> Result<Spectrum> {
-    lyapunov_spectrum_with_progress(system, x0, options, &mut |_| {})
+    lyapunov_spectrum_with_progress(system, x0, options, &mut |_| Ok(()))
 }
 
 /// [`lyapunov_spectrum`], reporting the fraction of the run done (0 to 1, at most about a
-/// thousand calls) to `progress`, e.g. to drive a progress bar.
+/// thousand calls) to `progress`, e.g. to drive a progress bar. An error from `progress`
+/// (e.g. [`Error::Interrupted`] once the user cancels) stops the run with that error.
 pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
     system: &mut S,
     x0: &[f64],
     options: &LyapunovOptions,
-    progress: &mut dyn FnMut(f64),
+    progress: &mut dyn FnMut(f64) -> Result<()>,
 ) -> Result<Spectrum> {
     let n = system.dim();
     let k = options.check(n)?;
@@ -118,9 +119,9 @@ pub fn lyapunov_spectrum_with_progress<S: DynamicalSystem + ?Sized>(
         None
     };
     let mut tracker = Tracker::new(n, k, schedule, options.history_max, clv, envelope, progress);
-    tracker.report(0.0);
+    tracker.report(0.0)?;
     let run = run_scheme(system, &mut z, n, k, &mut tracker, options)?;
-    tracker.report(1.0);
+    tracker.report(1.0)?;
     assemble_spectrum(tracker, run, names, options)
 }
 

@@ -243,7 +243,7 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
             let last = if at_stop { self.stop - 1 } else { self.stop };
             while self.at < last && schedule.time(self.at + 1) <= t_end {
                 self.at += 1;
-                self.tracker.report_point(self.at);
+                self.tracker.report_point(self.at)?;
             }
             if at_stop {
                 self.factor(self.stop)?;

@@ -265,7 +265,9 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
                 self.check_finite(a)?;
                 col_major_times_columns(self.n, self.k, &self.e, &self.y, &mut self.y_tmp);
                 std::mem::swap(&mut self.y, &mut self.y_tmp);
-                (self.at + 1..end).for_each(|i| self.tracker.report_point(i));
+                for i in self.at + 1..end {
+                    self.tracker.report_point(i)?;
+                }
                 self.end_interval(end, trace, norm, false)?;
                 return Ok(true);
             }
@@ -385,8 +387,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             self.stretch = 0.0;
             self.record(i, trace)
         } else {
-            self.tracker.report_point(i);
-            Ok(())
+            self.tracker.report_point(i)
         }
     }
 

@@ -99,7 +99,7 @@ pub(super) struct Tracker<'p> {
     envelope: Option<EnvelopeTest>,
     /// Where the state left the envelope (the schedule then ends there).
     pub lost_control: Option<LostControl>,
-    progress: &'p mut dyn FnMut(f64),
+    progress: &'p mut dyn FnMut(f64) -> Result<(), Error>,
     progress_every: usize,
     /// The next QR point at which progress is reported.
     next_progress: usize,
@@ -120,7 +120,7 @@ impl<'p> Tracker<'p> {
         history_max: usize,
         clv: Option<ClvRecorder>,
         envelope: Option<EnvelopeTest>,
-        progress: &'p mut dyn FnMut(f64),
+        progress: &'p mut dyn FnMut(f64) -> Result<(), Error>,
     ) -> Self {
         let dim = super::variational::augmented_dim(n, k);
         let avg = schedule.total - schedule.transient;
@@ -181,22 +181,24 @@ impl<'p> Tracker<'p> {
         true
     }
 
-    /// Reports the fraction of the run done to the progress callback.
-    pub fn report(&mut self, fraction: f64) {
-        (self.progress)(fraction);
+    /// Reports the fraction of the run done to the progress callback; its error stops the run.
+    pub fn report(&mut self, fraction: f64) -> Result<(), Error> {
+        (self.progress)(fraction)
     }
 
     /// Reports progress at QR point `i` (about every `progress_every`-th point), the points
-    /// coming in order; moves the history cursor past `i`.
-    pub(super) fn report_point(&mut self, i: usize) {
-        if i >= self.next_progress {
-            self.next_progress = (i / self.progress_every + 1) * self.progress_every;
-            (self.progress)(i as f64 / self.schedule.total as f64);
-        }
+    /// coming in order; moves the history cursor past `i`. The callback's error (a
+    /// cancellation) stops the run.
+    pub(super) fn report_point(&mut self, i: usize) -> Result<(), Error> {
         if i >= self.next_history {
             let tr = self.schedule.transient;
             self.next_history = tr + ((i - tr) / self.stride + 1) * self.stride;
         }
+        if i >= self.next_progress {
+            self.next_progress = (i / self.progress_every + 1) * self.progress_every;
+            (self.progress)(i as f64 / self.schedule.total as f64)?;
+        }
+        Ok(())
     }
 
     /// Whether QR point `i` (not yet reported) is a history point: every `stride`-th
@@ -298,9 +300,8 @@ impl<'p> Tracker<'p> {
         (0..k).for_each(|j| self.r_prev[j * k + j] = 1.0);
         self.prev_is_identity = true;
         self.q_prev = 0.0;
-        self.report_point(i);
         self.next = i + 1;
-        Ok(())
+        self.report_point(i)
     }
 
     /// Whether QR point `i` has to be factored: the end of the transient or of the run, a
@@ -394,8 +395,11 @@ impl Observer for Tracker<'_> {
                     return Control::Stop;
                 }
             }
-            self.report_point(i);
             self.next += 1;
+            if let Err(e) = self.report_point(i) {
+                self.error = Some(e);
+                return Control::Stop;
+            }
         }
         if ends {
             return Control::Stop;

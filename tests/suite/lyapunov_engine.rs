@@ -246,13 +246,54 @@ fn progress_is_monotone_from_zero_to_one() {
         &mut AdSystem::new(lorenz),
         &lorenz.initial_state(),
         &opts(20.0, 5.0, 0.01, 1e-8),
-        &mut |f| seen.push(f),
+        &mut |f| {
+            seen.push(f);
+            Ok(())
+        },
     )
     .unwrap();
     assert_eq!(seen.first(), Some(&0.0));
     assert_eq!(seen.last(), Some(&1.0));
     assert!(seen.windows(2).all(|w| w[0] <= w[1]));
     assert!(seen.len() <= 1003);
+}
+
+/// A progress callback that errs (as a cancelled run's does) stops every tangent scheme at
+/// that report, with that error: no report comes after it.
+#[test]
+fn an_error_from_progress_stops_the_run() {
+    use muav::error::Error;
+    let lorenz = Lorenz::default();
+    for scheme in [
+        TangentScheme::Augmented,
+        TangentScheme::Magnus,
+        TangentScheme::JacobianFree,
+    ] {
+        let mut seen = Vec::new();
+        let result = lyapunov_spectrum_with_progress(
+            &mut AdSystem::new(lorenz),
+            &lorenz.initial_state(),
+            &LyapunovOptions {
+                tangent_scheme: scheme,
+                ..opts(200.0, 5.0, 0.01, 1e-8)
+            },
+            &mut |f| {
+                seen.push(f);
+                if f >= 0.25 {
+                    Err(Error::Interrupted)
+                } else {
+                    Ok(())
+                }
+            },
+        );
+        assert!(
+            matches!(result, Err(Error::Interrupted)),
+            "{scheme:?}: {result:?}"
+        );
+        let last = *seen.last().unwrap();
+        assert!((0.25..0.3).contains(&last), "{scheme:?}: stopped at {last}");
+        assert_eq!(seen.iter().filter(|&&f| f >= 0.25).count(), 1, "{scheme:?}");
+    }
 }
 
 #[test]
