@@ -200,50 +200,44 @@ def read_csv_optional(path):
     return rows[0], [[float(v) if v else math.nan for v in r] for r in rows[1:]]
 
 
-def test_ctrl_c_interrupts_a_long_simulation():
+def interrupt_after_start(code):
+    """Runs `code` in a fresh interpreter after `import muav`, sends SIGINT half a second
+    after the import, and returns (return code, stdout, stderr, seconds from the signal to
+    the exit)."""
     import signal
     import subprocess
     import sys
     import time
 
-    code = (
-        "import muav, sys; print('start', flush=True)\n"
-        "muav.simulate(muav.Scenario.builtin('force-tracking'), t_end=1e5, rate=1)\n"
-    )
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(0.5)
-    sent = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=60)
-    assert time.perf_counter() - sent < 5  # the 1e5-s run would take minutes
-    assert p.returncode != 0 and "KeyboardInterrupt" in err
-
-
-def test_ctrl_c_stops_a_long_lyapunov_run():
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    # after the interrupt the process must be idle: the computation stopped, not left running
-    code = (
-        "import muav, time\n"
-        "print('start', flush=True)\n"
-        "try:\n"
-        "    muav.lyapunov('lorenz', t_end=1e7)\n"
-        "except KeyboardInterrupt:\n"
-        "    c0 = time.process_time(); time.sleep(1.0)\n"
-        "    print('cpu', time.process_time() - c0, flush=True)\n"
-    )
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+    script = "import muav\nprint('start', flush=True)\n" + code
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "start"
     time.sleep(0.5)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
-    assert time.perf_counter() - sent < 5, err
+    return p.returncode, out, err, time.perf_counter() - sent
+
+
+def test_ctrl_c_interrupts_a_long_simulation():
+    code = "muav.simulate(muav.Scenario.builtin('force-tracking'), t_end=1e5, rate=1)\n"
+    rc, _, err, elapsed = interrupt_after_start(code)
+    assert elapsed < 5  # the 1e5-s run would take minutes
+    assert rc != 0 and "KeyboardInterrupt" in err
+
+
+def test_ctrl_c_stops_a_long_lyapunov_run():
+    # after the interrupt the process must be idle: the computation stopped, not left running
+    code = (
+        "import time\n"
+        "try:\n"
+        "    muav.lyapunov('lorenz', t_end=1e7)\n"
+        "except KeyboardInterrupt:\n"
+        "    c0 = time.process_time(); time.sleep(1.0)\n"
+        "    print('cpu', time.process_time() - c0, flush=True)\n"
+    )
+    _, out, err, elapsed = interrupt_after_start(code)
+    assert elapsed < 5, err
     cpu = float(out.split()[-1])
     assert cpu < 0.3, f"{cpu} s of CPU in the second after Ctrl-C: {out} {err}"
