@@ -112,7 +112,7 @@ fn derivative_pass<T: Scalar>(
     for (a, &a0) in nudot.iter_mut().zip(&re.nudot) {
         *a = T::from(a0);
     }
-    rnea_passes(model, ws, nu, &nudot, &mut r);
+    rnea_passes(model, ws, nu, Some(&nudot), &mut r);
     for (ri, &t) in r.iter_mut().zip(tau) {
         let d = t - *ri;
         *ri = d - d.val();

@@ -3,7 +3,7 @@
 use super::crba::crba_bias_passes;
 use super::euler::rate_matrix_from_sin_cos;
 use super::first_order::{first_order_passes, is_first_order};
-use super::rnea::bias_passes;
+use super::rnea::rnea_passes;
 use super::{Workspace, aba, joint_transforms, velocities};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -22,7 +22,7 @@ pub fn nonlinear_effects<T: Scalar>(model: &Model, ws: &mut Workspace<T>, q: &[T
 
 fn bias_pass<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T]) {
     let mut bias = std::mem::take(&mut ws.bias);
-    bias_passes(model, ws, nu, &mut bias);
+    rnea_passes(model, ws, nu, None, &mut bias);
     ws.bias = bias;
 }
 

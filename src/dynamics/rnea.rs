@@ -31,31 +31,24 @@ pub fn rnea<T: Scalar>(
     ws.debug_check(model, &[q.len(), nu.len(), nudot.len(), tau.len()]);
     joint_transforms(model, ws, q);
     velocities(model, ws, nu);
-    rnea_passes(model, ws, nu, nudot, tau);
+    rnea_passes(model, ws, nu, Some(nudot), tau);
 }
 
-/// The forward and backward passes of [`rnea`], for kinematics already computed.
+/// The forward and backward passes of [`rnea`], for kinematics already computed, into `tau`;
+/// `nudot = None` is zero acceleration: the bias `h(q, ν)`, skipping the acceleration terms.
+#[inline(always)]
 pub(crate) fn rnea_passes<T: Scalar>(
     model: &Model,
     ws: &mut Workspace<T>,
     nu: &[T],
-    nudot: &[T],
+    nudot: Option<&[T]>,
     tau: &mut [T],
 ) {
-    rnea_forward(model, ws, nu, Some(nudot));
+    rnea_forward(model, ws, nu, nudot);
     for i in (1..ws.nb).rev() {
         tau[Model::body_joint_index(i)] = rnea_backward_step(ws, i);
     }
     ws.f[0].write_to(tau);
-}
-
-/// The bias `h(q, ν)`: [`rnea_passes`] at zero acceleration, skipping the acceleration terms.
-pub(crate) fn bias_passes<T: Scalar>(model: &Model, ws: &mut Workspace<T>, nu: &[T], h: &mut [T]) {
-    rnea_forward(model, ws, nu, None);
-    for i in (1..ws.nb).rev() {
-        h[Model::body_joint_index(i)] = rnea_backward_step(ws, i);
-    }
-    ws.f[0].write_to(h);
 }
 
 /// The forward pass of RNEA: body accelerations `a_i = X_i a_λ(i) + S_i ν̇_i + v_i × S_i ν_i`
