@@ -14,6 +14,7 @@
 //! | model | [`model`] | the immutable rigid-body tree on a floating base, rotors, model files |
 //! | dynamics | [`dynamics`] | RNEA, CRBA, ABA, kinematic matrix V(q), frame kinematics, coupling wrench |
 //! | plant parts | [`vehicle`], [`environment`] | rotors and mixer; wall contact |
+//! | plant | [`plant`] | model + actuators + environment: the one plant right-hand side |
 //! | control | [`control`] | position/attitude loops, joint loop with IK, impedance and force control |
 //! | closed loop | [`closed_loop`] | the one right-hand side every analysis shares |
 //! | integration | [`ode`] | Dormand–Prince 5(4) with dense output and events |
@@ -36,6 +37,7 @@ pub mod lyapunov;
 pub mod model;
 pub mod ode;
 pub mod output;
+pub mod plant;
 pub mod scalar;
 pub mod scenario;
 pub mod spatial;

@@ -4,7 +4,7 @@
 //!
 //! This layer sits above [`scenario`](crate::scenario): it turns scenarios into systems for the
 //! generic engine of [`lyapunov`](crate::lyapunov) ([`ClosedLoop`](crate::closed_loop::ClosedLoop)
-//! and [`OpenLoopPlant`] as [`GenericRhs`](crate::lyapunov::GenericRhs)), chooses the vehicle's
+//! and [`OpenLoop`] as [`GenericRhs`](crate::lyapunov::GenericRhs)), chooses the vehicle's
 //! default settings ([`default_vehicle_options`]) and writes the results with
 //! [`output`](crate::output).
 //!
@@ -25,4 +25,4 @@ mod vehicle;
 pub use linearize::{Linearization, linearize};
 pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
 pub use target::{OptionOverrides, Target};
-pub use vehicle::{OpenLoopPlant, PlantWorkspace, default_vehicle_options};
+pub use vehicle::{OpenLoop, OpenLoopWorkspace, default_vehicle_options};

@@ -136,7 +136,7 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
             let w = sc
                 .wall
                 .ok_or_else(|| Error::input(name, "the scenario has no wall"))?;
-            sc.wall = Some(crate::environment::Wall::new(w.point(), w.normal(), value)?);
+            sc.wall = Some(w.with_stiffness(value)?);
         }
         _ => {
             return Err(Error::input(
@@ -160,9 +160,8 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 fn joint_gains(sc: &mut Scenario) -> Result<&mut Vec<crate::control::Pid>> {
     use crate::control::JointGains;
     if !matches!(sc.gains.joint, JointGains::Each(_)) {
-        let resolved = sc.closed_loop(None)?.gains.joint;
-        let n = sc.model.n_joints();
-        sc.gains.joint = JointGains::Each((0..n).map(|k| resolved.of(k)).collect());
+        let resolved = sc.closed_loop(None)?.joint_gains().clone();
+        sc.gains.joint = JointGains::Each(resolved.as_slice().to_vec());
     }
     match &mut sc.gains.joint {
         JointGains::Each(v) => Ok(v),

@@ -1,7 +1,7 @@
 //! What `muav lyapunov` analyses: a scenario's closed loop or open-loop plant, a built-in
 //! reference system, or a user's equation file — with sensible default settings for each.
 
-use super::{Linearization, OpenLoopPlant, default_vehicle_options, linearize};
+use super::{Linearization, OpenLoop, default_vehicle_options, linearize};
 use crate::closed_loop::JointReferenceMode;
 use crate::error::{Error, Result};
 use crate::lyapunov::{
@@ -141,9 +141,10 @@ impl Target {
                         ));
                     }
                 };
-                let plant = OpenLoopPlant {
-                    model: sc.model.clone(),
-                    joint_gains: sc.gains.joint.clone(),
+                let sys = sc.closed_loop(None)?;
+                let plant = OpenLoop {
+                    plant: sys.plant().clone(),
+                    joint_gains: sys.joint_gains().clone(),
                     joint_reference,
                 };
                 let mut x0 = sc.initial_plant_state();

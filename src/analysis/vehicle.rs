@@ -3,12 +3,13 @@
 //! driven by its own loop only), both differentiated exactly through [`AdSystem`](crate::lyapunov::AdSystem).
 
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope};
-use crate::control::Signal;
 use crate::control::joint::joint_torque;
-use crate::dynamics::{Workspace, state_derivative};
+use crate::control::{JointPids, Signal};
 use crate::lyapunov::{EnvelopeTest, GenericRhs, LyapunovOptions, TangentScheme};
 use crate::model::Model;
+use crate::plant::{Plant, PlantWorkspace, RotorInput};
 use crate::scalar::Scalar;
+use crate::spatial::Vec3;
 
 impl GenericRhs for ClosedLoop {
     type Workspace<T: Scalar> = ClosedLoopWorkspace<T>;
@@ -44,46 +45,49 @@ impl GenericRhs for ClosedLoop {
 
 /// The open-loop plant: the vehicle held by a constant hover thrust `(m1 + m2) g` along body
 /// z and no body torque, the joint(s) driven by their own PID loop (paper eq. 22) towards
-/// `a_d(t)`. State: the plant state of paper eq. (8), then the joint-error integrals.
+/// `a_d(t)`, through the plant's right-hand side (with the wall's contact, if the plant has a
+/// wall). State: the plant state of paper eq. (8), then the joint-error integrals.
 #[derive(Clone, Debug)]
-pub struct OpenLoopPlant {
-    /// The multibody model.
-    pub model: Model,
-    /// Joint gains.
-    pub joint_gains: crate::control::JointGains,
+pub struct OpenLoop {
+    /// The plant (its rotors give no thrust of their own here: the hover wrench replaces them).
+    pub plant: Plant,
+    /// Joint gains, resolved per joint.
+    pub joint_gains: JointPids,
     /// Joint references, one per joint.
     pub joint_reference: Vec<Signal>,
 }
 
-/// Workspace of [`OpenLoopPlant`].
+/// Workspace of [`OpenLoop`].
 #[derive(Clone, Debug)]
-pub struct PlantWorkspace<T: Scalar> {
-    dynamics: Workspace<T>,
-    tau: Vec<T>,
+pub struct OpenLoopWorkspace<T: Scalar> {
+    plant: PlantWorkspace<T>,
+    torques: Vec<T>,
 }
 
-impl OpenLoopPlant {
+impl OpenLoop {
     /// The state names: plant, then the joint-error integrals (`int_a`, or `int_<joint>`).
     pub fn names(&self) -> Vec<String> {
-        let n = self.model.n_joints();
-        let mut v = self.model.state_names();
-        v.extend((0..n).map(|k| self.model.joint_label(k, "int_a", "int")));
+        let m = self.plant.model();
+        let n = m.n_joints();
+        let mut v = m.state_names();
+        v.extend((0..n).map(|k| m.joint_label(k, "int_a", "int")));
         v
     }
 }
 
-impl GenericRhs for OpenLoopPlant {
-    type Workspace<T: Scalar> = PlantWorkspace<T>;
+impl GenericRhs for OpenLoop {
+    type Workspace<T: Scalar> = OpenLoopWorkspace<T>;
 
-    fn workspace<T: Scalar>(&self) -> PlantWorkspace<T> {
-        PlantWorkspace {
-            dynamics: Workspace::new(&self.model),
-            tau: vec![T::zero(); self.model.nv()],
+    fn workspace<T: Scalar>(&self) -> OpenLoopWorkspace<T> {
+        OpenLoopWorkspace {
+            plant: PlantWorkspace::new(&self.plant),
+            torques: vec![T::zero(); self.plant.model().n_joints()],
         }
     }
 
     fn dim(&self) -> usize {
-        self.model.n_state() + self.model.n_joints()
+        let m = self.plant.model();
+        m.n_state() + m.n_joints()
     }
 
     fn state_names(&self) -> Vec<String> {
@@ -95,27 +99,34 @@ impl GenericRhs for OpenLoopPlant {
         t: f64,
         x: &[T],
         dx: &mut [T],
-        ws: &mut PlantWorkspace<T>,
+        ws: &mut OpenLoopWorkspace<T>,
     ) -> std::result::Result<(), String> {
-        let m = &self.model;
-        let n = m.n_joints();
-        let nv = m.nv();
-        let np = m.n_state();
-        ws.tau.iter_mut().for_each(|v| *v = T::zero());
-        ws.tau[5] = T::c(m.total_mass() * m.gravity);
+        let m = self.plant.model();
+        let (n, nv, np) = (m.n_joints(), m.nv(), m.n_state());
         for k in 0..n {
             let [a, ad, _] = self.joint_reference[k].eval(t);
-            let e = T::c(a) - x[6 + k];
-            ws.tau[6 + k] = joint_torque(
+            let e = T::c(a) - x[Model::joint_index(k)];
+            ws.torques[k] = joint_torque(
                 &self.joint_gains.of(k),
                 e,
                 x[np + k],
-                T::c(ad) - x[nv + 6 + k],
+                T::c(ad) - x[nv + Model::joint_index(k)],
             );
             dx[np + k] = e;
         }
-        state_derivative(m, &mut ws.dynamics, &x[..np], &ws.tau, &mut dx[..np])
-            .map_err(|e| e.to_string())
+        let hover = RotorInput::Wrench {
+            force: Vec3::new(T::zero(), T::zero(), T::c(m.total_mass() * m.gravity)),
+            torque: Vec3::zeros(),
+        };
+        let (x, dx) = (&x[..np], &mut dx[..np]);
+        let mut step = || -> crate::error::Result<()> {
+            let obs = self.plant.observe(x, &mut ws.plant)?;
+            let torques = &ws.torques;
+            self.plant
+                .derivative(x, &[], &obs, hover, torques, &mut ws.plant, dx, &mut [])?;
+            Ok(())
+        };
+        step().map_err(|e| e.to_string())
     }
 }
 

@@ -2,11 +2,12 @@
 //! inverse kinematics of the paper's arm, closed-loop inverse kinematics of any arm, or direct
 //! signals) and the joint loops (paper eq. 22 per joint, with the joint feed-forwards).
 
-use super::point_force::{add_body_point_force, add_gravity_torque};
-use super::stages::{ContactState, Correction, Kinematics, ReferencePoint};
+use super::stages::{Correction, ReferencePoint};
 use super::{ClosedLoop, ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode};
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
+use crate::dynamics::{add_body_point_force, add_gravity_torque};
 use crate::model::Model;
+use crate::plant::{ContactState, Kinematics};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 use crate::spatial::products::mat_tr_vec;
@@ -85,7 +86,7 @@ impl ClosedLoop {
         dx: &mut [T],
     ) {
         let lay = &self.layout;
-        let (n, nv) = (lay.n_joints, self.model.nv());
+        let (n, nv) = (lay.n_joints, self.plant.model().nv());
         let joints = Model::joint_index(0)..Model::joint_index(n);
         let (q, q_dot) = (&x[joints.clone()], &x[nv + joints.start..nv + joints.end]);
         let integral = &x[lay.int_joint..lay.int_joint + n];
@@ -95,7 +96,7 @@ impl ClosedLoop {
             let e = ws.q_d[k] - q[k];
             e_rate[k] = e;
             let e_dot = ws.q_d_dot[k] - q_dot[k];
-            let g = self.gains.joint.of(k);
+            let g = self.joint_gains.of(k);
             torques[k] = joint_torque(&g, e, integral[k], e_dot);
         }
         if self.options.joint_feedforward {
@@ -115,8 +116,8 @@ impl ClosedLoop {
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) {
-        let m = &self.model;
-        add_gravity_torque(m, &ws.dynamics, &mut ws.tau);
+        let m = &self.plant.model();
+        add_gravity_torque(m, &ws.plant.dynamics, &mut ws.tau);
         let n_w = contact.normal;
         let along = |s: T| Vec3::new(s * n_w[0], s * n_w[1], s * n_w[2]);
         let mut f_joint = Vec3::<T>::zeros();
@@ -132,9 +133,16 @@ impl ClosedLoop {
             f_joint += contact.force - along(contact.f);
         }
         // −J_qᵀ F: the point force −F at the tip, in vehicle axes
-        let f_b = -mat_tr_vec(&ws.dynamics.rot, &f_joint);
-        let tip_body = m.frames[self.tip_frame].body;
-        add_body_point_force(m, &ws.dynamics, tip_body, &kin.r_tip, &f_b, &mut ws.tau);
+        let f_b = -mat_tr_vec(&ws.plant.dynamics.rot, &f_joint);
+        let tip_body = m.frames[self.plant.tip_frame()].body;
+        add_body_point_force(
+            m,
+            &ws.plant.dynamics,
+            tip_body,
+            &kin.r_tip,
+            &f_b,
+            &mut ws.tau,
+        );
     }
 }
 
@@ -162,17 +170,18 @@ mod tests {
         let w_c = sys.layout.contact_presence.unwrap();
         x[w_c] = 0.7;
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
-        let kin = sys.kinematics_stage(&x, &mut ws.dynamics).unwrap();
-        let c = sys.contact_stage(&kin, &ws.dynamics);
+        let n_model = sys.layout.n_plant;
+        let obs = sys.plant.observe(&x[..n_model], &mut ws.plant).unwrap();
+        let (kin, c) = (obs.kin, obs.contact);
         assert!(c.in_contact);
         let mut dx = vec![0.0; sys.dim()];
         ws.tau.iter_mut().for_each(|t| *t = 0.0);
         sys.joint_feedforward(&x, &kin, &c, &mut ws, &mut dx);
-        let nv = sys.model.nv();
+        let nv = sys.model().nv();
         let mut g = vec![0.0; nv];
-        add_gravity_torque(&sys.model, &ws.dynamics, &mut g);
+        add_gravity_torque(sys.model(), &ws.plant.dynamics, &mut g);
         let mut jac = vec![0.0; 6 * nv];
-        frame_jacobian(&sys.model, &ws.dynamics, sys.tip_frame, &mut jac);
+        frame_jacobian(sys.model(), &ws.plant.dynamics, sys.tip_frame(), &mut jac);
         let n = c.normal;
         let f_t = c.force - Vec3::new(c.f * n[0], c.f * n[1], c.f * n[2]);
         assert!(f_t.norm() > 0.05, "friction {}", f_t.norm());

@@ -12,7 +12,7 @@
 use super::arm::ArmReference;
 use super::stages::{Correction, ReferencePoint, v3};
 use super::{ClosedLoop, ClosedLoopWorkspace};
-use crate::control::{JointGains, Pid};
+use crate::control::Pid;
 use crate::dynamics::{Workspace, crba, frame_in_base, frame_jacobian, joint_transforms};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -64,7 +64,7 @@ impl ClosedLoop {
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) -> Result<ArmReference> {
-        let m = &self.model;
+        let m = &self.plant.model();
         let (nv, n) = (m.nv(), m.n_joints());
         let o = self
             .layout
@@ -74,9 +74,9 @@ impl ClosedLoop {
         cw.q[..6].copy_from_slice(&x[..6]);
         cw.q[6..].copy_from_slice(&x[o..o + n]);
         joint_transforms(m, &mut cw.dynamics, &cw.q);
-        frame_jacobian(m, &cw.dynamics, self.tip_frame, &mut cw.jac);
+        frame_jacobian(m, &cw.dynamics, self.plant.tip_frame(), &mut cw.jac);
         let rot = &cw.dynamics.rot;
-        let r_tip = frame_in_base(m, &cw.dynamics, self.tip_frame);
+        let r_tip = frame_in_base(m, &cw.dynamics, self.plant.tip_frame());
         let pos = v3(&x[3..6]);
         let tip = pos + mat_vec(rot, &r_tip);
         // the vehicle's share of the tip velocity, J_base ν_base = R (v + ω × r)
@@ -138,7 +138,7 @@ impl ClosedLoop {
         refs: &ReferencePoint,
         corr: &Correction<T>,
     ) -> (Vec3<T>, Vec3<T>) {
-        let n = self.wall.map(|w| w.normal()).unwrap_or([0.0; 3]);
+        let n = self.plant.wall().map(|w| w.normal()).unwrap_or([0.0; 3]);
         let target = Vec3::from_fn(|k, _| corr.c * (-n[k]) + (refs.p_ref[k] + refs.tip[k][0]));
         let rate = Vec3::from_fn(|k, _| corr.c_dot * (-n[k]) + (refs.v_ref[k] + refs.tip[k][1]));
         (target, rate)
@@ -178,8 +178,8 @@ impl ClosedLoop {
         ns: usize,
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
-        let n = self.model.n_joints();
-        let nv = self.model.nv();
+        let n = self.plant.model().n_joints();
+        let nv = self.plant.model().nv();
         let (axes, _) = self.task_axes();
         let k0 = self.options.clik.k_0;
         let cw = &mut ws.clik;
@@ -212,32 +212,35 @@ impl ClosedLoop {
         );
         if clik {
             let (_, ns) = self.task_axes();
-            if ns > self.model.n_joints() {
+            if ns > self.plant.model().n_joints() {
                 return Err(Error::input(
                     "controller.task_axes",
                     format!(
                         "{ns} task axes need at least {ns} joints (the arm has {})",
-                        self.model.n_joints()
+                        self.plant.model().n_joints()
                     ),
                 ));
             }
             self.posture = self.nominal_posture();
         }
-        if matches!(self.gains.joint, JointGains::TipRule(_)) {
-            let q = if clik {
-                self.posture.clone()
-            } else {
-                vec![0.0; self.model.n_joints()]
-            };
-            self.gains.joint = tip_rule_gains(&self.model, self.tip_frame, &q);
-        }
+        let n = self.plant.model().n_joints();
+        let q = if clik {
+            self.posture.clone()
+        } else {
+            vec![0.0; n]
+        };
+        let (model, tip) = (self.plant.model(), self.plant.tip_frame());
+        self.joint_gains = self
+            .gains
+            .joint
+            .resolve(n, || tip_rule_gains(model, tip, &q));
         Ok(())
     }
 
     /// The inverse kinematics of the final tip reference (damped Newton iterations from the
     /// zero posture, the vehicle level at the final position reference).
     fn nominal_posture(&self) -> Vec<f64> {
-        let m = &self.model;
+        let m = &self.plant.model();
         let (nv, n) = (m.nv(), m.n_joints());
         let far = 1e9;
         let p_ref = self.references.position.each_ref().map(|s| s.eval(far)[0]);
@@ -249,9 +252,9 @@ impl ClosedLoop {
         let (axes, ns) = self.task_axes();
         for _ in 0..500 {
             joint_transforms(m, &mut ws, &q);
-            frame_jacobian(m, &ws, self.tip_frame, &mut jac);
+            frame_jacobian(m, &ws, self.plant.tip_frame(), &mut jac);
             let tip = Vec3::from_fn(|k, _| p_ref[k])
-                + mat_vec(&ws.rot, &frame_in_base(m, &ws, self.tip_frame));
+                + mat_vec(&ws.rot, &frame_in_base(m, &ws, self.plant.tip_frame()));
             let e = target - tip;
             let mut a = [[0.0; 3]; 3];
             let mut v = [0.0; 3];
@@ -285,7 +288,7 @@ impl ClosedLoop {
 /// linear-Jacobian column of joint j), `Ki_j = 2.34 Kp_j`, `Kd_j = 2 · 0.899 · sqrt(Kp_j M_jj)`
 /// (M_jj the joint's mass-matrix entry): the paper's joint gains (2.14, 5.0, 0.154) for its
 /// arm, scaled to the lever each joint moves the tip with.
-pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> JointGains {
+pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> Vec<Pid> {
     let nv = model.nv();
     let mut ws = Workspace::<f64>::new(model);
     let mut full = vec![0.0; nv];
@@ -293,7 +296,7 @@ pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> JointGains 
     crba(model, &mut ws, &full);
     let mut jac = vec![0.0; 6 * nv];
     frame_jacobian(model, &ws, tip_frame, &mut jac);
-    let gains = (0..model.n_joints())
+    (0..model.n_joints())
         .map(|k| {
             let col2: f64 = (3..6)
                 .map(|r| jac[r * nv + Model::joint_index(k)].powi(2))
@@ -302,8 +305,7 @@ pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> JointGains 
             let m_jj = ws.mass_entry(Model::joint_index(k), Model::joint_index(k));
             Pid::new(kp, 2.34 * kp, 2.0 * 0.899 * (kp * m_jj).sqrt())
         })
-        .collect();
-    JointGains::Each(gains)
+        .collect()
 }
 
 /// Solves `a y = v` for the leading `ns × ns` block (ns ≤ 3) of a symmetric positive

@@ -21,7 +21,7 @@ enum Label {
 impl ClosedLoop {
     /// Whether the time series carries the 3-D tip and force columns.
     fn spatial_columns(&self) -> bool {
-        self.model.n_joints() > 1
+        self.plant.model().n_joints() > 1
             || matches!(self.options.joint_reference, JointReferenceMode::Clik)
     }
 
@@ -45,7 +45,10 @@ impl ClosedLoop {
         for (name, v) in ["U1", "U2", "U3", "U4"].iter().zip(s.u()) {
             out(Fixed(name), v);
         }
-        for (k, w) in s.rotor_speeds()[..self.rotors.len()].iter().enumerate() {
+        for (k, w) in s.rotor_speeds()[..self.plant.rotors().len()]
+            .iter()
+            .enumerate()
+        {
             out(Rotor(k), *w);
         }
         for (k, v) in s.joint_ref.iter().enumerate() {
@@ -72,7 +75,7 @@ impl ClosedLoop {
 
     /// The column names of the time series.
     pub fn output_columns(&self) -> Vec<String> {
-        let plant = self.model.state_names();
+        let plant = self.plant.model().state_names();
         let mut names = Vec::new();
         let dummy = vec![0.0; self.layout.n_plant];
         let s = Signals::new(self.layout.n_joints);
@@ -81,7 +84,7 @@ impl ClosedLoop {
                 Label::Fixed(n) => n.to_string(),
                 Label::Plant(k) => plant[k].clone(),
                 Label::Rotor(k) => format!("w{}", k + 1),
-                Label::Joint(k, paper, prefix) => self.model.joint_label(k, paper, prefix),
+                Label::Joint(k, paper, prefix) => self.plant.model().joint_label(k, paper, prefix),
             })
         });
         names

@@ -2,10 +2,11 @@
 
 use super::layout::OptionalStates;
 use super::{EnvelopeLimits, StateLayout};
-use crate::control::{Gains, Signal};
+use crate::control::{Gains, JointGains, JointPids, Pid, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
 use crate::model::{JointKind, Model};
+use crate::plant::Plant;
 use crate::vehicle::RotorSet;
 use serde::{Deserialize, Serialize};
 
@@ -147,14 +148,13 @@ pub struct References {
 /// [`super::ClosedLoopWorkspace`].
 #[derive(Clone, Debug)]
 pub struct ClosedLoop {
-    /// The multibody model.
-    pub model: Model,
-    /// The rotors.
-    pub rotors: RotorSet,
-    /// The wall, if any.
-    pub wall: Option<Wall>,
-    /// Controller gains.
+    /// The plant: model, rotors, wall.
+    pub(crate) plant: Plant,
+    /// Controller gains (the joint gains as specified; [`ClosedLoop::joint_gains`] holds
+    /// them resolved).
     pub gains: Gains,
+    /// The joint gains resolved per joint (the tip rule applied).
+    pub(crate) joint_gains: JointPids,
     /// Controller switches.
     pub options: ControllerOptions,
     /// Reference signals.
@@ -163,7 +163,6 @@ pub struct ClosedLoop {
     /// stops there, and a Lyapunov run counts the vehicle as having lost control.
     pub envelope_limits: EnvelopeLimits,
     pub(crate) layout: StateLayout,
-    pub(crate) tip_frame: usize,
     pub(crate) arm_length: f64,
     /// The nominal posture q_nom (CLIK: the inverse kinematics of the final tip reference;
     /// empty otherwise).
@@ -268,15 +267,10 @@ impl ClosedLoop {
         gains.validate()?;
         gains.joint.validate_len(model.n_joints())?;
         references.validate()?;
-        if model.frames.is_empty() {
-            return Err(Error::input(
-                "model.frames",
-                "needs a frame named \"tip\" (the end effector)",
-            ));
-        }
-        let tip_frame = model.frame_index("tip").unwrap_or(0);
+        let plant = Plant::new(model, rotors, wall)?;
+        let (model, tip_frame) = (plant.model(), plant.tip_frame());
         let arm_length = match &options.joint_reference {
-            JointReferenceMode::InverseKinematics => analytic_arm_length(&model, tip_frame)?,
+            JointReferenceMode::InverseKinematics => analytic_arm_length(model, tip_frame)?,
             JointReferenceMode::Clik => 0.0,
             JointReferenceMode::Direct(sig) => {
                 check_direct_references(sig, model.n_joints())?;
@@ -291,19 +285,18 @@ impl ClosedLoop {
             joint_references: clik,
             contact_presence: options.joint_feedforward && force_mode,
         };
-        let layout = StateLayout::new(model.n_joints(), extra, rotors.n_states());
+        let n_joints = model.n_joints();
+        let layout = StateLayout::new(n_joints, extra, plant.rotors().n_states());
         let mut sys = Self {
-            model,
-            rotors,
-            wall,
+            plant,
             gains,
             options,
             references,
             envelope_limits: EnvelopeLimits::default(),
             layout,
-            tip_frame,
             arm_length,
             posture: Vec::new(),
+            joint_gains: JointGains::All(Pid::new(0.0, 0.0, 0.0)).resolve(n_joints, Vec::new),
         };
         sys.prepare_arm_control()?;
         Ok(sys)
@@ -326,12 +319,33 @@ impl ClosedLoop {
 
     /// Names of the closed-loop state entries.
     pub fn state_names(&self) -> Vec<String> {
-        self.layout.names(&self.model)
+        self.layout.names(&self.plant.model())
+    }
+
+    /// The joint gains resolved per joint, as the joint loops use them.
+    pub fn joint_gains(&self) -> &JointPids {
+        &self.joint_gains
+    }
+
+    /// The plant: model, rotors, wall.
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// The same closed loop against another wall (or none): the wall enters no cached
+    /// invariant of the loop.
+    pub fn set_wall(&mut self, wall: Option<Wall>) {
+        self.plant.set_wall(wall);
+    }
+
+    /// The multibody model.
+    pub fn model(&self) -> &Model {
+        self.plant.model()
     }
 
     /// Index of the tip frame.
     pub fn tip_frame(&self) -> usize {
-        self.tip_frame
+        self.plant.tip_frame()
     }
 
     /// The initial closed-loop state for a plant state `plant` (controller states zero, CLIK
@@ -345,8 +359,9 @@ impl ClosedLoop {
         }
         if self.layout.n_rotor_states > 0
             && let Ok(w) = self
-                .rotors
-                .hover_speeds(self.model.total_mass(), self.model.gravity)
+                .plant
+                .rotors()
+                .hover_speeds(self.plant.model().total_mass(), self.plant.model().gravity)
         {
             let o = self.layout.rotor_speeds;
             x[o..o + self.layout.n_rotor_states].copy_from_slice(&w[..self.layout.n_rotor_states]);
@@ -373,7 +388,7 @@ impl ClosedLoop {
     /// (paper §5: 0.862 N in trajectory tracking, 1 N in force tracking only because there
     /// `d = F_d / k_e`). `None` without a wall.
     pub fn force_law_prediction(&self, t: f64) -> Option<ForceLawPrediction> {
-        let w = self.wall.as_ref()?;
+        let w = self.plant.wall()?;
         let desired = match self.options.impedance {
             ImpedanceMode::Force { f_d } => Some(f_d),
             ImpedanceMode::Trajectory => None,

@@ -16,7 +16,6 @@ pub(crate) mod columns;
 mod config;
 mod envelope;
 mod layout;
-mod point_force;
 mod rhs;
 mod signals;
 pub(crate) mod stages;
@@ -30,6 +29,5 @@ pub use envelope::{
     DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,
 };
 pub use layout::{OptionalStates, StateLayout};
-pub use point_force::add_tip_force;
 pub use rhs::ClosedLoopWorkspace;
 pub use signals::Signals;

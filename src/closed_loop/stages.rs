@@ -4,57 +4,17 @@
 //! Each stage reads what earlier stages produced and returns its own part of the evaluation
 //! ([`super::rhs`] chains them).
 
+use super::rhs::RotorCommand;
 use super::{ClosedLoop, ImpedanceMode, Signals};
 use crate::control::attitude::attitude_torque;
 use crate::control::impedance::correction_acceleration;
 use crate::control::position::{PositionCommand, commanded_acceleration, thrust_and_attitude};
-use crate::dynamics::{
-    Workspace, coupling_wrench_after_kinematics, frame_in_base, frame_velocity, joint_transforms,
-    velocities,
-};
-use crate::error::Result;
+use crate::dynamics::{Workspace, coupling_wrench_after_kinematics};
+pub(crate) use crate::plant::v3;
+use crate::plant::{ContactState, Kinematics};
 use crate::scalar::Scalar;
-use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
+use crate::spatial::Vec3;
 use crate::spatial::trig::sin_cos_f64;
-use crate::spatial::{Mat3, Vec3};
-
-/// The vehicle's and the tip's motion at the evaluated state.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Kinematics<T: Scalar> {
-    /// Euler angles η = (φ, θ, ψ).
-    pub eta: Vec3<T>,
-    /// Euler rates η̇.
-    pub eta_dot: Vec3<T>,
-    /// Vehicle position (world).
-    pub pos: Vec3<T>,
-    /// Vehicle velocity (world), R v.
-    pub v_world: Vec3<T>,
-    /// Body angular rate ω = (p, q, r).
-    pub omega: Vec3<T>,
-    /// Tip position in vehicle axes from the body origin.
-    pub r_tip: Vec3<T>,
-    /// Tip position (world).
-    pub tip: Vec3<T>,
-}
-
-/// The wall's action on the tip.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ContactState<T: Scalar> {
-    /// Contact force (world): normal push plus friction.
-    pub force: Vec3<T>,
-    /// Measured normal force f ≥ 0.
-    pub f: T,
-    /// The contact force in vehicle axes (zero out of contact).
-    pub force_body: Vec3<T>,
-    /// Its moment about the body origin, `r_tip × F` (vehicle axes; zero out of contact).
-    pub moment: Vec3<T>,
-    /// The wall's outward normal n (zero without a wall).
-    pub normal: [f64; 3],
-    /// Penetration depth (0 without a wall).
-    pub depth: f64,
-    /// Whether the wall pushes (f > 0).
-    pub in_contact: bool,
-}
 
 /// The references at time t.
 #[derive(Clone, Copy, Debug)]
@@ -80,22 +40,6 @@ pub(crate) struct Correction<T: Scalar> {
     pub c_dot: T,
 }
 
-/// The body wrench the rotors produce.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ProducedWrench<T: Scalar> {
-    /// Force (vehicle axes).
-    pub force: Vec3<T>,
-    /// Torque (vehicle axes).
-    pub torque: Vec3<T>,
-}
-
-pub(crate) fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
-    let [a, b, c] = s[..3] else {
-        unreachable!("a slice of length 3")
-    };
-    Vec3::new(a, b, c)
-}
-
 /// `[sin ψ, cos ψ]`, exact and free for the usual ψ = 0.
 fn yaw_sin_cos(psi: f64) -> [f64; 2] {
     if psi == 0.0 {
@@ -105,16 +49,6 @@ fn yaw_sin_cos(psi: f64) -> [f64; 2] {
     [s, c]
 }
 
-/// `W ω` for the Euler-rate matrix `W(φ, θ)`, whose first column is `(1, 0, 0)`
-/// ([`crate::dynamics::euler_rate_matrix`]): six products instead of nine.
-fn euler_rates_of<T: Scalar>(w: &Mat3<T>, omega: &Vec3<T>) -> Vec3<T> {
-    Vec3::new(
-        omega[0] + w[(0, 1)] * omega[1] + w[(0, 2)] * omega[2],
-        w[(1, 1)] * omega[1] + w[(1, 2)] * omega[2],
-        w[(2, 1)] * omega[1] + w[(2, 2)] * omega[2],
-    )
-}
-
 /// `c − v` for a constant `c`, without lifting `c` to `T` (`T − f64` touches only the real
 /// part; negation is exact, so the value is the same as `T::c(c) − v`).
 pub(crate) fn minus_offset<T: Scalar>(v: &Vec3<T>, c: &Vec3<f64>) -> Vec3<T> {
@@ -122,70 +56,6 @@ pub(crate) fn minus_offset<T: Scalar>(v: &Vec3<T>, c: &Vec3<f64>) -> Vec3<T> {
 }
 
 impl ClosedLoop {
-    /// Kinematics stage: joint transforms and body velocities of `(q, ν)` into `d`, then the
-    /// vehicle's world velocity, Euler rates and the tip position.
-    pub(crate) fn kinematics_stage<T: Scalar>(
-        &self,
-        x: &[T],
-        d: &mut Workspace<T>,
-    ) -> Result<Kinematics<T>> {
-        let m = &self.model;
-        let nv = m.nv();
-        let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
-        joint_transforms(m, d, q);
-        velocities(m, d, nu);
-        let omega = v3(&nu[..3]);
-        // by reference: a copy of a dual rotation is a large memcpy
-        let rot = &d.rot;
-        let v_world = mat_vec(rot, &v3(&nu[3..6]));
-        let eta_dot = euler_rates_of(&d.euler_rates()?, &omega);
-        let r_tip = frame_in_base(m, d, self.tip_frame);
-        let pos = v3(&q[3..6]);
-        let tip = pos + mat_vec(rot, &r_tip);
-        Ok(Kinematics {
-            eta: v3(&q[..3]),
-            eta_dot,
-            pos,
-            v_world,
-            omega,
-            r_tip,
-            tip,
-        })
-    }
-
-    /// Contact stage: the wall's force on the tip (paper eq. 18, with damping and friction
-    /// when the wall has them); the tip velocity only if the force needs it.
-    pub(crate) fn contact_stage<T: Scalar>(
-        &self,
-        kin: &Kinematics<T>,
-        d: &Workspace<T>,
-    ) -> ContactState<T> {
-        let (force, f, normal, depth) = match &self.wall {
-            Some(w) => {
-                let c = w.contact_by(&kin.tip, || frame_velocity(&self.model, d, self.tip_frame));
-                (c.force, c.normal_force, w.normal(), c.depth.val())
-            }
-            None => (Vec3::zeros(), T::zero(), [0.0; 3], 0.0),
-        };
-        // out of contact the force is zero and every contact term downstream vanishes
-        let in_contact = f.val() > 0.0;
-        let (force_body, moment) = if in_contact {
-            let f_body = mat_tr_vec(&d.rot, &force);
-            (f_body, cross(&kin.r_tip, &f_body))
-        } else {
-            (Vec3::zeros(), Vec3::zeros())
-        };
-        ContactState {
-            force,
-            f,
-            force_body,
-            moment,
-            normal,
-            depth,
-            in_contact,
-        }
-    }
-
     /// References stage: position, yaw and tip references at time `t`.
     pub(crate) fn references_stage(&self, t: f64) -> ReferencePoint {
         let r = &self.references;
@@ -260,7 +130,7 @@ impl ClosedLoop {
         dx: &mut [T],
     ) -> PositionCommand<T> {
         let lay = &self.layout;
-        let mass = self.model.total_mass();
+        let mass = self.plant.model().total_mass();
         let e_pos = minus_offset(&kin.pos, &refs.p_ref);
         let ie_pos = v3(&x[lay.int_position..]);
         let accel_ff = if self.options.contact_feedforward && contact.in_contact {
@@ -275,7 +145,7 @@ impl ClosedLoop {
         let accel = commanded_acceleration(gains, &e_pos, &ie_pos, &ve, &accel_ff);
         dx[lay.int_position..lay.int_position + 3].copy_from_slice(e_pos.as_slice());
         let yaw = yaw_sin_cos(refs.yaw);
-        thrust_and_attitude(accel, mass, self.model.gravity, tilt, yaw)
+        thrust_and_attitude(accel, mass, self.plant.model().gravity, tilt, yaw)
     }
 
     /// Attitude-loop stage: the body torque toward the reference attitude; writes the
@@ -295,7 +165,7 @@ impl ClosedLoop {
         dx[lay.int_attitude..lay.int_attitude + 3].copy_from_slice(e_att.as_slice());
         attitude_torque(
             &self.gains.attitude,
-            &self.model.base.inertia,
+            &self.plant.model().base.inertia,
             &e_att,
             &ie_att,
             &kin.eta_dot,
@@ -317,7 +187,7 @@ impl ClosedLoop {
         mut tau_b: Vec3<T>,
         s: &mut Signals,
     ) -> (T, Vec3<T>) {
-        let m = &self.model;
+        let m = &self.plant.model();
         let u1 = if self.options.coupling_compensation {
             let nu = &x[m.nv()..2 * m.nv()];
             let cw = coupling_wrench_after_kinematics(m, d, nu, nudot_ref);
@@ -337,35 +207,33 @@ impl ClosedLoop {
         (u1, tau_b)
     }
 
-    /// Allocation stage: rotor forces from (U1, τ_b) with saturation, or the rotor speeds'
-    /// lag toward them (writing their derivatives); the produced body wrench.
+    /// Allocation stage: rotor forces from (U1, τ_b) with saturation. Without motor lag, the
+    /// body wrench they produce; with it, the clamped thrusts that the rotor speeds follow
+    /// (recording the thrusts of the speed states).
     pub(crate) fn allocation_stage<T: Scalar>(
         &self,
         x: &[T],
         u1: T,
         tau_b: &Vec3<T>,
-        dx: &mut [T],
         s: &mut Signals,
-    ) -> ProducedWrench<T> {
+    ) -> RotorCommand<T> {
         let lay = &self.layout;
-        let nr = self.rotors.len();
-        let (force, torque) = if lay.n_rotor_states > 0 {
-            let alloc = self.rotors.allocate(u1, tau_b);
+        let rotors = self.plant.rotors();
+        let nr = rotors.len();
+        if lay.n_rotor_states > 0 {
+            let alloc = rotors.allocate(u1, tau_b);
             let w = &x[lay.rotor_speeds..lay.rotor_speeds + nr];
-            let dw = &mut dx[lay.rotor_speeds..lay.rotor_speeds + nr];
-            self.rotors.lag_derivative(w, alloc.speeds(), dw);
             for (f, wi) in s.rotor_forces.iter_mut().zip(w) {
-                *f = self.rotors.k_t() * wi.val() * wi.val();
+                *f = rotors.k_t() * wi.val() * wi.val();
             }
             s.saturated = alloc.any_saturated();
-            self.rotors.wrench_of_speeds(w)
+            RotorCommand::Thrusts(alloc.force)
         } else {
-            let p = self.rotors.produced_wrench(u1, tau_b);
+            let p = rotors.produced_wrench(u1, tau_b);
             s.rotor_forces = p.force;
             s.saturated = p.saturated;
-            (p.body_force, p.body_torque)
-        };
-        ProducedWrench { force, torque }
+            RotorCommand::Wrench(p.body_force, p.body_torque)
+        }
     }
 }
 
@@ -423,27 +291,5 @@ mod tests {
         // |K_fi z_f| at a tenth of K_d: held
         x[z] = 0.1 * 625.0 / 30.0;
         assert_eq!(rate(&x, 1.5, true), 0.0);
-    }
-
-    /// The contact stage's force is the wall's, mapped into vehicle axes with its moment.
-    #[test]
-    fn contact_stage_matches_the_wall() {
-        let sc = builtin("arm3-slide").unwrap();
-        let sys = sc.closed_loop(None).unwrap();
-        let mut plant = sc.initial_plant_state();
-        plant[6..9].copy_from_slice(&sys.posture);
-        plant[1] = 0.05;
-        plant[9 + 4] = 0.02;
-        let x = sys.initial_state(&plant);
-        let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
-        let kin = sys.kinematics_stage(&x, &mut ws.dynamics).unwrap();
-        let c = sys.contact_stage(&kin, &ws.dynamics);
-        assert!(c.in_contact);
-        let v = frame_velocity(&sys.model, &ws.dynamics, sys.tip_frame);
-        let want = sys.wall.unwrap().contact(&kin.tip, &v);
-        assert!((c.force - want.force).norm() < 1e-15);
-        let rot = ws.dynamics.rotation();
-        assert!((rot * c.force_body - c.force).norm() < 1e-15);
-        assert!((c.moment - kin.r_tip.cross(&c.force_body)).norm() < 1e-15);
     }
 }

@@ -56,15 +56,33 @@ pub enum GainRule {
     TipRule,
 }
 
-impl JointGains {
-    /// The gains of joint `k` (the last triple for joints beyond a short list, which
-    /// [`JointGains::validate_len`] rejects before a run).
+/// Resolved joint gains: one PID triple per joint, as the joint loops use them. Made only by
+/// [`JointGains::resolve`], so a rule such as the tip rule is always applied before a
+/// right-hand side sees the gains.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointPids(Vec<Pid>);
+
+impl JointPids {
+    /// The gains of joint `k`.
     pub fn of(&self, k: usize) -> Pid {
-        match self {
-            JointGains::All(p) => *p,
-            JointGains::Each(v) => v[k.min(v.len().saturating_sub(1))],
-            JointGains::TipRule(_) => Pid::new(0.0, 0.0, 0.0),
-        }
+        self.0[k]
+    }
+    /// All triples, joint by joint.
+    pub fn as_slice(&self) -> &[Pid] {
+        &self.0
+    }
+}
+
+impl JointGains {
+    /// One triple per joint for `n_joints` joints: a single triple repeated, the list as
+    /// given (its length checked by [`JointGains::validate_len`]), or the rule's gains from
+    /// `tip_rule`.
+    pub fn resolve(&self, n_joints: usize, tip_rule: impl FnOnce() -> Vec<Pid>) -> JointPids {
+        JointPids(match self {
+            JointGains::All(p) => vec![*p; n_joints],
+            JointGains::Each(v) => v.clone(),
+            JointGains::TipRule(_) => tip_rule(),
+        })
     }
 
     /// Sets one gain of every joint with `f`.

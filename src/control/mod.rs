@@ -18,7 +18,7 @@ pub mod joint;
 pub mod position;
 pub mod signal;
 
-pub use gains::{GainRule, Gains, ImpedanceGains, JointGains, Pid};
+pub use gains::{GainRule, Gains, ImpedanceGains, JointGains, JointPids, Pid};
 pub use signal::Signal;
 
 use crate::scalar::Scalar;

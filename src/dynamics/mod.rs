@@ -17,6 +17,7 @@
 //! | [`state_derivative`] | Ẋ = f(X, τ) of paper eqs. (7)–(9) |
 //! | [`frame_position`], [`frame_velocity`], [`frame_jacobian`] | tip kinematics |
 //! | [`coupling_wrench`] | the arm's wrench on the vehicle (paper eqs. 11–16) |
+//! | [`add_arm_point_force`], [`add_gravity_torque`] | a point force as a generalized force, `J_linᵀ F` (eq. 19); the arm's gravity torque |
 
 mod aba;
 mod cholesky;
@@ -29,6 +30,7 @@ mod frames;
 mod jacobian;
 mod kinematics;
 mod mass_factor;
+mod point_force;
 mod report;
 mod rnea;
 mod workspace;
@@ -48,6 +50,9 @@ pub use frames::{
 };
 pub use jacobian::{StateJacobian, state_jacobian_fd};
 pub use kinematics::{joint_transforms, velocities};
+pub use point_force::{
+    add_arm_point_force, add_body_point_force, add_gravity_torque, add_tip_force,
+};
 pub use report::{DynamicsInput, DynamicsReport, dynamics_report};
 pub use rnea::rnea;
 pub use workspace::Workspace;

@@ -69,6 +69,25 @@ impl Wall {
         Wall::new([x_wall, 0.0, 0.0], [-1.0, 0.0, 0.0], PAPER_WALL_STIFFNESS)
     }
 
+    /// The same wall (damping and friction kept) with stiffness `k_e ≥ 0` (N/m).
+    pub fn with_stiffness(mut self, stiffness: f64) -> Result<Self> {
+        non_negative("stiffness", stiffness)?;
+        self.stiffness = stiffness;
+        Ok(self)
+    }
+
+    /// The same wall (stiffness, damping and friction kept) moved to pass through `point`.
+    pub fn with_point(mut self, point: [f64; 3]) -> Result<Self> {
+        if point.iter().any(|x| !x.is_finite()) {
+            return Err(Error::input(
+                "point",
+                format!("must be finite, got {point:?}"),
+            ));
+        }
+        self.point = point;
+        Ok(self)
+    }
+
     /// The same wall with normal damping `d ≥ 0` (N·s/m).
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
         non_negative("damping", damping)?;

@@ -5,13 +5,12 @@ use super::metrics::Metrics;
 use super::summary::Summary;
 use crate::cancel::Cancel;
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, JointReferenceMode};
-use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::error::{Error, Result};
 use crate::ode::{
     Control, Direction, Dopri5, Event, EventAction, Options, Outcome, Sampler, Stats, StepView,
     Tolerance,
 };
-use crate::spatial::Vec3;
+use crate::plant::PlantWorkspace;
 use std::time::Instant;
 
 /// Receives the sampled rows of a run (see [`timeseries_columns`]).
@@ -133,7 +132,7 @@ pub fn simulate_with(
     let mut depth = contact_depth(&sys);
     let depth0 = depth(&x);
     let mut events = Vec::new();
-    if sys.wall.is_some() {
+    if sys.plant().wall().is_some() {
         events.push(Event::new(
             move |_t, y| depth(y),
             Direction::Either,
@@ -177,21 +176,8 @@ fn solver_options(sc: &Scenario) -> Options {
 /// The penetration depth of the tip into the wall at a closed-loop state (negative: free;
 /// always −1 without a wall): its zero crossings are contact onset and exit.
 fn contact_depth(sys: &ClosedLoop) -> impl FnMut(&[f64]) -> f64 + '_ {
-    let mut kin = Workspace::<f64>::new(&sys.model);
-    let nv = sys.model.nv();
-    let tip = sys.tip_frame();
-    let model = &sys.model;
-    let wall = sys.wall;
-    move |y: &[f64]| -> f64 {
-        match &wall {
-            Some(w) => {
-                joint_transforms(model, &mut kin, &y[..nv]);
-                let p = frame_position(model, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
-                w.depth(&[p[0], p[1], p[2]])
-            }
-            None => -1.0,
-        }
-    }
+    let mut ws = PlantWorkspace::new(sys.plant());
+    move |y: &[f64]| sys.plant().contact_depth(y, &mut ws)
 }
 
 /// Watches the accepted steps: the cancel flag, summary metrics on every step, the flight
@@ -240,7 +226,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             return Control::Stop;
         }
         let sys = self.sys;
-        let has_joint = sys.model.n_joints() > 0;
+        let has_joint = sys.model().n_joints() > 0;
         let refs = &sys.references.position;
         let eval = |t, i| s.eval_component(i, t);
         self.metrics.step(s.t_old, s.t_new, eval, has_joint, refs);
@@ -308,9 +294,10 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         .map(|k| (p_ref[k] - x[3 + k]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let mass = sys.model.total_mass();
+    let mass = sys.model().total_mass();
     let expected_f = sys.force_law_prediction(sc.t_end).map(|p| p.force);
-    let expected_pitch = expected_f.map(|_| (sg.contact_force / (mass * sys.model.gravity)).atan());
+    let expected_pitch =
+        expected_f.map(|_| (sg.contact_force / (mass * sys.model().gravity)).atan());
     Ok(Summary {
         scenario: sc.name.clone(),
         t_end: outcome.t,

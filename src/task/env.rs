@@ -69,6 +69,10 @@ impl WallContactTask {
             sc.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
             sc.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
         }
+        if config.action_mode == ActionMode::Actuators {
+            // the agent commands the thrusts themselves
+            sc.rotors = sc.rotors.with_motor_lag(None)?;
+        }
         sc.validate()?;
         let sys = sc.closed_loop(None)?;
         let plant = sc.initial_plant_state();
@@ -93,18 +97,18 @@ impl WallContactTask {
     pub fn action_dim(&self) -> usize {
         match self.config.action_mode {
             ActionMode::Setpoint => 2,
-            ActionMode::Actuators => self.sys.rotors.len() + self.sys.model.n_joints(),
+            ActionMode::Actuators => self.sys.plant().rotors().len() + self.sys.model().n_joints(),
         }
     }
 
     /// Number of observation entries: the plant state, the contact force and F_d.
     pub fn observation_dim(&self) -> usize {
-        self.sys.model.n_state() + 2
+        self.sys.model().n_state() + 2
     }
 
     /// Names of the observation entries (`x` stands for `x − x_s`, and so on).
     pub fn observation_names(&self) -> Vec<String> {
-        let mut v = self.sys.model.state_names();
+        let mut v = self.sys.model().state_names();
         v.push("contact_force".into());
         v.push("force_desired".into());
         v
@@ -114,11 +118,11 @@ impl WallContactTask {
     pub fn action_names(&self) -> Vec<String> {
         match self.config.action_mode {
             ActionMode::Setpoint => vec!["tip_reference".into(), "force_reference".into()],
-            ActionMode::Actuators => (1..=self.sys.rotors.len())
+            ActionMode::Actuators => (1..=self.sys.plant().rotors().len())
                 .map(|k| format!("thrust{k}"))
                 .chain(
                     self.sys
-                        .model
+                        .model()
                         .links
                         .iter()
                         .map(|l| format!("torque_{}", l.joint.name)),
@@ -148,11 +152,7 @@ impl WallContactTask {
         let n = self.wall.normal();
         let s = station_at(&self.sys.references.position, 0.0);
         let point = [0, 1, 2].map(|i| s[i] - distance * n[i]);
-        let mut w = Wall::new(point, n, k)?.with_damping(self.wall.damping())?;
-        if self.wall.friction() > 0.0 {
-            w = w.with_friction(self.wall.friction(), self.wall.friction_velocity())?;
-        }
-        Ok(w)
+        self.wall.with_point(point)?.with_stiffness(k)
     }
 }
 
@@ -224,8 +224,8 @@ impl TaskEnv {
         let mut env = Self {
             ws: ClosedLoopWorkspace::new(&sys),
             plant: PlantBuffers::new(&sys),
-            thrusts: vec![0.0; sys.rotors.len()],
-            torques: vec![0.0; sys.model.n_joints()],
+            thrusts: vec![0.0; sys.plant().rotors().len()],
+            torques: vec![0.0; sys.model().n_joints()],
             x: task.initial.clone(),
             steps: 0,
             h: None,
@@ -253,7 +253,8 @@ impl TaskEnv {
         }
         let u = [self.rng.next(), self.rng.next(), self.rng.next()];
         let p = self.task.parameters(u, overrides)?;
-        self.sys.wall = Some(self.task.episode_wall(p.wall_distance, p.stiffness)?);
+        self.sys
+            .set_wall(Some(self.task.episode_wall(p.wall_distance, p.stiffness)?));
         self.params = p;
         if self.task.config.action_mode == ActionMode::Setpoint {
             self.sys.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
@@ -290,7 +291,7 @@ impl TaskEnv {
 
     /// Writes the observation (see the module documentation) into `out`.
     pub fn observe(&self, out: &mut [f64]) {
-        let np = self.sys.model.n_state();
+        let np = self.sys.model().n_state();
         out[..np].copy_from_slice(&self.x[..np]);
         let s = station_at(&self.sys.references.position, self.time());
         for k in 0..3 {
@@ -302,7 +303,7 @@ impl TaskEnv {
 
     /// The contact force at the current state, from the kinematics.
     fn measure(&mut self) -> f64 {
-        contact_force(&self.sys, &mut self.plant.dynamics, &self.x)
+        contact_force(&self.sys, &mut self.plant, &self.x)
     }
 
     /// The integrator's work since the environment was made (steps, evaluations).
@@ -354,7 +355,7 @@ impl TaskEnv {
             }
             ActionMode::Actuators => {
                 let nr = self.thrusts.len();
-                let f_max = self.sys.rotors.f_max();
+                let f_max = self.sys.plant().rotors().f_max();
                 for k in 0..nr {
                     self.thrusts[k] = f_max * 0.5 * (a(k) + 1.0);
                 }
@@ -399,7 +400,7 @@ impl TaskEnv {
 
     /// The side view (x–z plane) of the vehicle, arm, wall and contact force.
     pub fn side_view(&self) -> SideView {
-        let m = &self.sys.model;
+        let m = &self.sys.model();
         let mut d = crate::dynamics::Workspace::<f64>::new(m);
         joint_transforms(m, &mut d, &self.x[..m.nv()]);
         let pos = Vec3::new(self.x[3], self.x[4], self.x[5]);
@@ -424,14 +425,16 @@ impl TaskEnv {
         links.push([world(&origin(m.frames[tip_frame].body)), tip]);
         let rotors = self
             .sys
-            .rotors
+            .plant()
+            .rotors()
             .rotors()
             .iter()
             .map(|r| world(&Vec3::new(r.position[0], r.position[1], r.position[2])))
             .collect();
         let (wall_point, wall_normal) = self
             .sys
-            .wall
+            .plant()
+            .wall()
             .map(|w| {
                 let (p, n) = (w.point(), w.normal());
                 ([p[0], p[2]], [n[0], n[2]])

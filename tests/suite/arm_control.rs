@@ -329,7 +329,7 @@ fn per_joint_gains_and_task_axes_are_checked() {
     let sys = sc.closed_loop(None).unwrap();
     let want = [(2.41, 5.62, 0.104), (0.770, 1.80, 0.0219)];
     for (k, (kp, ki, kd)) in want.into_iter().enumerate() {
-        let g = sys.gains.joint.of(k);
+        let g = sys.joint_gains().of(k);
         let close = |a: f64, b: f64| (a - b).abs() < 6e-3 * b;
         assert!(
             close(g.kp, kp) && close(g.ki, ki) && close(g.kd, kd),
@@ -363,14 +363,14 @@ fn clik_error_decays_at_its_gain_along_the_flow() {
     x[c + 1] = 0.01;
     let t = 0.4;
     let tip = sys.tip_frame();
-    let m = &sys.model;
+    let m = sys.model();
     let mut kin = Workspace::<f64>::new(m);
     let mut error = |t: f64, y: &[f64]| -> [f64; 2] {
         let mut q = y[..m.nv()].to_vec();
         q[6..].copy_from_slice(&y[qd..qd + 2]);
         joint_transforms(m, &mut kin, &q);
         let p = frame_position(m, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
-        let n = sys.wall.unwrap().normal();
+        let n = sys.plant().wall().unwrap().normal();
         let target = |k: usize| {
             sys.references.position[k].eval(t)[0] + sys.references.tip[k].eval(t)[0] - y[c] * n[k]
         };
@@ -416,10 +416,10 @@ fn example_scenario_files_are_the_built_ins() {
 fn sweep_parameters_per_joint() {
     use muav::analysis::sweep::apply_parameter;
     let mut sc = builtin("arm2-force").unwrap();
-    let before = sc.closed_loop(None).unwrap().gains.joint;
+    let before = sc.closed_loop(None).unwrap().joint_gains().clone();
     apply_parameter(&mut sc, "joint_kp.elbow", 3.0).unwrap();
     apply_parameter(&mut sc, "arm_mass.elbow", 0.05).unwrap();
-    let after = sc.closed_loop(None).unwrap().gains.joint;
+    let after = sc.closed_loop(None).unwrap().joint_gains().clone();
     assert_eq!(after.of(0), before.of(0));
     assert_eq!(after.of(1).kp, 3.0);
     assert_eq!(after.of(1).kd, before.of(1).kd);

@@ -32,6 +32,7 @@ mod ode_robustness;
 mod output_json;
 mod output_plots;
 mod output_timeseries;
+mod plant;
 mod scenario_physics;
 mod sweep_merge;
 mod sweep_resume;

@@ -150,8 +150,8 @@ fn the_plant_hovers_on_the_hover_thrusts() {
     let sys = task.closed_loop();
     let mut env = TaskEnv::new(task.clone(), 1).unwrap();
     // each rotor carries a quarter of the weight; the arm hangs, the joint is unloaded
-    let hover = sys.model.total_mass() * sys.model.gravity / 4.0;
-    let a = 2.0 * hover / sys.rotors.f_max() - 1.0;
+    let hover = sys.model().total_mass() * sys.model().gravity / 4.0;
+    let a = 2.0 * hover / sys.plant().rotors().f_max() - 1.0;
     let start = env.state().to_vec();
     for _ in 0..100 {
         assert!(!env.step(&[a, a, a, a, 0.0]).unwrap().terminated);

@@ -129,7 +129,7 @@ pub fn closed_loop_figures() -> Result<Vec<(String, f64)>> {
         let sc = builtin(name)?;
         let sys = sc.closed_loop(None)?;
         let mut plant = sc.initial_plant_state();
-        let n = sys.model.n_joints();
+        let n = sys.model().n_joints();
         plant[6..6 + n].copy_from_slice(sys.posture());
         plant[1] = 0.05;
         plant[6 + n + 7] = 0.01;

@@ -1,7 +1,7 @@
 //! A force at a body-fixed point as a generalized force, `τ += J_linᵀ F` (paper eq. 19),
 //! without forming the Jacobian.
 
-use crate::dynamics::Workspace;
+use super::Workspace;
 use crate::model::{JointKind, Model};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;

@@ -1,0 +1,313 @@
+//! The plant right-hand side in two steps: [`Plant::observe`] (kinematics and the wall's
+//! contact force at the state) and [`Plant::derivative`] (the generalized force of the
+//! actuators and the contact, paper eq. 19, and the multibody state derivative, eq. 5);
+//! [`Plant::rhs`] chains them for an actuator vector.
+
+use super::Plant;
+use crate::dynamics::{
+    Workspace, add_arm_point_force, frame_in_base, frame_position, frame_velocity,
+    joint_transforms, state_derivative_with_rates, velocities,
+};
+use crate::error::Result;
+use crate::scalar::Scalar;
+use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
+use crate::spatial::{Mat3, Vec3};
+use crate::vehicle::MAX_ROTORS;
+
+/// The vehicle's and the tip's motion at the evaluated state.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics<T: Scalar> {
+    /// Euler angles η = (φ, θ, ψ).
+    pub eta: Vec3<T>,
+    /// Euler rates η̇.
+    pub eta_dot: Vec3<T>,
+    /// Vehicle position (world).
+    pub pos: Vec3<T>,
+    /// Vehicle velocity (world), R v.
+    pub v_world: Vec3<T>,
+    /// Body angular rate ω = (p, q, r).
+    pub omega: Vec3<T>,
+    /// Tip position in vehicle axes from the body origin.
+    pub r_tip: Vec3<T>,
+    /// Tip position (world).
+    pub tip: Vec3<T>,
+}
+
+/// The wall's action on the tip.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactState<T: Scalar> {
+    /// Contact force (world): normal push plus friction.
+    pub force: Vec3<T>,
+    /// Measured normal force f ≥ 0 (the force sensor's reading).
+    pub f: T,
+    /// The contact force in vehicle axes (zero out of contact).
+    pub force_body: Vec3<T>,
+    /// Its moment about the body origin, `r_tip × F` (vehicle axes; zero out of contact).
+    pub moment: Vec3<T>,
+    /// The wall's outward normal n (zero without a wall).
+    pub normal: [f64; 3],
+    /// Penetration depth (0 without a wall).
+    pub depth: f64,
+    /// Whether the wall pushes (f > 0).
+    pub in_contact: bool,
+}
+
+/// What the plant's sensors see at a state: its kinematics and the contact. Computed once per
+/// evaluation; controllers read it and [`Plant::derivative`] applies its contact force.
+#[derive(Clone, Copy, Debug)]
+pub struct Observation<T: Scalar> {
+    /// Vehicle and tip motion.
+    pub kin: Kinematics<T>,
+    /// The wall's force on the tip.
+    pub contact: ContactState<T>,
+}
+
+/// How the rotors' effect reaches the plant.
+#[derive(Clone, Copy, Debug)]
+pub enum RotorInput<'a, T: Scalar> {
+    /// Thrust commands F_i (N), one per rotor, held within `[0, k_T w_max²]`. With the motor
+    /// lag on, the rotor speeds lag toward `sqrt(F_i / k_T)` and the thrusts follow the speeds.
+    Thrusts(&'a [T]),
+    /// The body wrench (force, torque about the centre of mass, vehicle axes) of thrusts
+    /// within their bounds, for a caller whose allocation already has it (`B F` exactly as
+    /// allocated); only without motor lag.
+    Wrench {
+        /// Body force (N).
+        force: Vec3<T>,
+        /// Body torque (N·m).
+        torque: Vec3<T>,
+    },
+}
+
+/// Per-evaluation buffers of the plant for one scalar type.
+#[derive(Clone, Debug)]
+pub struct PlantWorkspace<T: Scalar> {
+    /// The multibody workspace (joint transforms, velocities, accelerations of the last
+    /// evaluation; controllers read it between [`Plant::observe`] and [`Plant::derivative`]).
+    pub dynamics: Workspace<T>,
+    /// Generalized force τ (vehicle wrench, then joint torques).
+    tau: Vec<T>,
+}
+
+impl<T: Scalar> PlantWorkspace<T> {
+    /// Buffers for `plant`.
+    pub fn new(plant: &Plant) -> Self {
+        Self {
+            dynamics: Workspace::new(&plant.model),
+            tau: vec![T::zero(); plant.model.nv()],
+        }
+    }
+}
+
+/// `[a, b, c]` of the first three entries of `s`.
+pub(crate) fn v3<T: Scalar>(s: &[T]) -> Vec3<T> {
+    let [a, b, c] = s[..3] else {
+        unreachable!("a slice of length 3")
+    };
+    Vec3::new(a, b, c)
+}
+
+/// `W ω` for the Euler-rate matrix `W(φ, θ)`, whose first column is `(1, 0, 0)`
+/// ([`crate::dynamics::euler_rate_matrix`]): six products instead of nine.
+fn euler_rates_of<T: Scalar>(w: &Mat3<T>, omega: &Vec3<T>) -> Vec3<T> {
+    Vec3::new(
+        omega[0] + w[(0, 1)] * omega[1] + w[(0, 2)] * omega[2],
+        w[(1, 1)] * omega[1] + w[(1, 2)] * omega[2],
+        w[(2, 1)] * omega[1] + w[(2, 2)] * omega[2],
+    )
+}
+
+impl Plant {
+    /// The kinematics of the model state `x = [q, ν]` (joint transforms and body velocities
+    /// into `ws`, the vehicle's world velocity, Euler rates and the tip position) and the
+    /// wall's contact force on the tip (paper eq. 18, with damping and friction when the wall
+    /// has them; the tip velocity only if the force needs it).
+    pub fn observe<T: Scalar>(
+        &self,
+        x: &[T],
+        ws: &mut PlantWorkspace<T>,
+    ) -> Result<Observation<T>> {
+        let kin = self.kinematics(x, &mut ws.dynamics)?;
+        let contact = self.contact(&kin, &ws.dynamics);
+        Ok(Observation { kin, contact })
+    }
+
+    /// The tip's penetration depth into the wall at the model state `x` (m; negative: free;
+    /// −1 without a wall), from the joint transforms alone: the event function whose zero
+    /// crossings are contact onset and exit.
+    pub fn contact_depth(&self, x: &[f64], ws: &mut PlantWorkspace<f64>) -> f64 {
+        let Some(w) = &self.wall else { return -1.0 };
+        let m = &self.model;
+        joint_transforms(m, &mut ws.dynamics, &x[..m.nv()]);
+        let pos = Vec3::new(x[3], x[4], x[5]);
+        let p = frame_position(m, &ws.dynamics, &pos, self.tip_frame);
+        w.depth(&[p[0], p[1], p[2]])
+    }
+
+    fn kinematics<T: Scalar>(&self, x: &[T], d: &mut Workspace<T>) -> Result<Kinematics<T>> {
+        let m = &self.model;
+        let nv = m.nv();
+        let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
+        joint_transforms(m, d, q);
+        velocities(m, d, nu);
+        let omega = v3(&nu[..3]);
+        // by reference: a copy of a dual rotation is a large memcpy
+        let rot = &d.rot;
+        let v_world = mat_vec(rot, &v3(&nu[3..6]));
+        let eta_dot = euler_rates_of(&d.euler_rates()?, &omega);
+        let r_tip = frame_in_base(m, d, self.tip_frame);
+        let pos = v3(&q[3..6]);
+        let tip = pos + mat_vec(rot, &r_tip);
+        Ok(Kinematics {
+            eta: v3(&q[..3]),
+            eta_dot,
+            pos,
+            v_world,
+            omega,
+            r_tip,
+            tip,
+        })
+    }
+
+    fn contact<T: Scalar>(&self, kin: &Kinematics<T>, d: &Workspace<T>) -> ContactState<T> {
+        let (force, f, normal, depth) = match &self.wall {
+            Some(w) => {
+                let c = w.contact_by(&kin.tip, || frame_velocity(&self.model, d, self.tip_frame));
+                (c.force, c.normal_force, w.normal(), c.depth.val())
+            }
+            None => (Vec3::zeros(), T::zero(), [0.0; 3], 0.0),
+        };
+        // out of contact the force is zero and every contact term downstream vanishes
+        let in_contact = f.val() > 0.0;
+        let (force_body, moment) = if in_contact {
+            let f_body = mat_tr_vec(&d.rot, &force);
+            (f_body, cross(&kin.r_tip, &f_body))
+        } else {
+            (Vec3::zeros(), Vec3::zeros())
+        };
+        ContactState {
+            force,
+            f,
+            force_body,
+            moment,
+            normal,
+            depth,
+            in_contact,
+        }
+    }
+
+    /// The model state derivative `dx` at the state `x` that `obs` observed (with `ws` still
+    /// holding its kinematics), for the rotor input `rotors` and joint torques
+    /// `joint_torques`: the generalized force (rotor wrench, joint torques, the contact force
+    /// through the tip Jacobian, paper eq. 19) and the multibody dynamics (eq. 5). With the
+    /// motor lag on, `w` are the rotor-speed states and `dw` receives their rates. Returns
+    /// the body wrench (force, torque) the rotors produce.
+    #[allow(clippy::too_many_arguments)]
+    pub fn derivative<T: Scalar>(
+        &self,
+        x: &[T],
+        w: &[T],
+        obs: &Observation<T>,
+        rotors: RotorInput<'_, T>,
+        joint_torques: &[T],
+        ws: &mut PlantWorkspace<T>,
+        dx: &mut [T],
+        dw: &mut [T],
+    ) -> Result<(Vec3<T>, Vec3<T>)> {
+        let (force, torque) = self.rotor_wrench(rotors, w, dw);
+        let (m, tau) = (&self.model, &mut ws.tau);
+        for k in 0..3 {
+            tau[k] = torque[k];
+            tau[3 + k] = force[k];
+        }
+        tau[6..].copy_from_slice(joint_torques);
+        let c = &obs.contact;
+        if c.in_contact {
+            for k in 0..3 {
+                tau[k] += c.moment[k];
+                tau[3 + k] += c.force_body[k];
+            }
+            add_arm_point_force(
+                m,
+                &ws.dynamics,
+                self.tip_frame,
+                &obs.kin.r_tip,
+                &c.force_body,
+                tau,
+            );
+        }
+        // the kinematics of (q, ν) and the rates η̇, R v from the observation are still at hand
+        let n = m.n_state();
+        state_derivative_with_rates(
+            m,
+            &mut ws.dynamics,
+            &x[..n],
+            tau,
+            &obs.kin.eta_dot,
+            &obs.kin.v_world,
+            &mut dx[..n],
+        )?;
+        Ok((force, torque))
+    }
+
+    /// The rotors' body wrench; with the motor lag, the speed states' rates into `dw`.
+    fn rotor_wrench<T: Scalar>(
+        &self,
+        input: RotorInput<'_, T>,
+        w: &[T],
+        dw: &mut [T],
+    ) -> (Vec3<T>, Vec3<T>) {
+        let r = &self.rotors;
+        match input {
+            RotorInput::Wrench { force, torque } => (force, torque),
+            RotorInput::Thrusts(thrusts) => {
+                let n = r.len();
+                let f_max = r.f_max();
+                let mut f = [T::zero(); MAX_ROTORS];
+                for (fi, &ti) in f.iter_mut().zip(thrusts).take(n) {
+                    // within the bounds the command passes unchanged; a clamped thrust is constant
+                    *fi = if ti.val() <= 0.0 {
+                        T::zero()
+                    } else if ti.val() >= f_max {
+                        T::c(f_max)
+                    } else {
+                        ti
+                    };
+                }
+                if r.n_states() == 0 {
+                    return r.wrench_of_forces(&f[..n]);
+                }
+                let mut w_cmd = [T::zero(); MAX_ROTORS];
+                for (wc, &fi) in w_cmd.iter_mut().zip(&f).take(n) {
+                    if fi.val() > 0.0 {
+                        *wc = (fi / r.k_t()).sqrt();
+                    }
+                }
+                r.lag_derivative(w, &w_cmd[..n], dw);
+                r.wrench_of_speeds(w)
+            }
+        }
+    }
+
+    /// The plant state derivative `ẋ = f(t, x, u)` for the plant state `x` (model state, then
+    /// the rotor speeds with the motor lag on) and the actuator vector `u` (rotor thrusts, then
+    /// joint torques). The plant is time-invariant; `t` is there for the callers' uniformity.
+    /// Returns what the sensors saw at `x`.
+    pub fn rhs<T: Scalar>(
+        &self,
+        _t: f64,
+        x: &[T],
+        u: &[T],
+        dx: &mut [T],
+        ws: &mut PlantWorkspace<T>,
+    ) -> Result<Observation<T>> {
+        let n = self.model.n_state();
+        let m = self.rotors.len();
+        let obs = self.observe(&x[..n], ws)?;
+        let (x, w) = x.split_at(n);
+        let (dx, dw) = dx.split_at_mut(n);
+        let thrusts = RotorInput::Thrusts(&u[..m]);
+        self.derivative(x, w, &obs, thrusts, &u[m..], ws, dx, dw)?;
+        Ok(obs)
+    }
+}
