@@ -22,7 +22,10 @@ impl ClosedLoop {
     /// Whether the time series carries the 3-D tip and force columns.
     fn spatial_columns(&self) -> bool {
         self.plant.model().n_joints() > 1
-            || matches!(self.options.joint_reference, JointReferenceMode::Clik)
+            || matches!(
+                self.controller.options().joint_reference,
+                JointReferenceMode::Clik
+            )
     }
 
     /// Visits every column: its label and its value at `(t, y)` with the signals `s` of the
@@ -30,7 +33,7 @@ impl ClosedLoop {
     fn visit_columns(&self, t: f64, y: &[f64], s: &Signals, mut out: impl FnMut(Label, f64)) {
         use Label::{Fixed, Joint, Plant, Rotor};
         out(Fixed("t"), t);
-        for (k, v) in y[..self.layout.n_plant].iter().enumerate() {
+        for (k, v) in y[..self.layout().n_plant].iter().enumerate() {
             out(Plant(k), *v);
         }
         for (name, v) in ["x_ref", "y_ref", "z_ref"].iter().zip(s.position_ref) {
@@ -77,8 +80,8 @@ impl ClosedLoop {
     pub fn output_columns(&self) -> Vec<String> {
         let plant = self.plant.model().state_names();
         let mut names = Vec::new();
-        let dummy = vec![0.0; self.layout.n_plant];
-        let s = Signals::new(self.layout.n_joints);
+        let dummy = vec![0.0; self.layout().n_plant];
+        let s = Signals::new(self.layout().n_joints);
         self.visit_columns(0.0, &dummy, &s, |label, _| {
             names.push(match label {
                 Label::Fixed(n) => n.to_string(),

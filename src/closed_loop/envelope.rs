@@ -74,7 +74,7 @@ impl Envelope {
     pub fn of(sys: &ClosedLoop) -> Self {
         Envelope {
             limits: sys.envelope_limits,
-            position: sys.references.position.clone(),
+            position: sys.controller().references().position.clone(),
         }
     }
 

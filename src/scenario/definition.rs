@@ -161,16 +161,14 @@ impl Scenario {
         if let Some(c) = compensation {
             options.coupling_compensation = c;
         }
-        let mut sys = ClosedLoop::new(
-            self.model.clone(),
-            self.rotors.clone(),
-            self.wall,
-            self.gains.clone(),
-            options,
-            self.references.clone(),
-        )?;
         self.envelope.validate()?;
-        sys.envelope_limits = self.envelope;
+        let sys = ClosedLoop::builder(self.model.clone(), self.rotors.clone())
+            .wall(self.wall)
+            .gains(self.gains.clone())
+            .options(options)
+            .references(self.references.clone())
+            .envelope(self.envelope)
+            .build()?;
         self.check_initial_in_envelope(&sys)?;
         Ok(sys)
     }

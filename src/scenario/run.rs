@@ -227,7 +227,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
         }
         let sys = self.sys;
         let has_joint = sys.model().n_joints() > 0;
-        let refs = &sys.references.position;
+        let refs = &sys.controller().references().position;
         let eval = |t, i| s.eval_component(i, t);
         self.metrics.step(s.t_old, s.t_new, eval, has_joint, refs);
         if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
@@ -316,7 +316,8 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         max_abs_pitch: metrics.max_abs_pitch,
         saturated: end.saturated,
         contact_force_expected: expected_f,
-        tip_target_reachable: (sys.options.joint_reference == JointReferenceMode::Clik)
+        tip_target_reachable: (sys.controller().options().joint_reference
+            == JointReferenceMode::Clik)
             .then_some(sg.reachable),
         pitch_expected: expected_pitch,
         pitch_rms_uncompensated: None,

@@ -150,7 +150,7 @@ impl WallContactTask {
     /// station, with stiffness `k` (damping and friction kept).
     fn episode_wall(&self, distance: f64, k: f64) -> Result<Wall> {
         let n = self.wall.normal();
-        let s = station_at(&self.sys.references.position, 0.0);
+        let s = station_at(&self.sys.controller().references().position, 0.0);
         let point = [0, 1, 2].map(|i| s[i] - distance * n[i]);
         self.wall.with_point(point)?.with_stiffness(k)
     }
@@ -257,8 +257,9 @@ impl TaskEnv {
             .set_wall(Some(self.task.episode_wall(p.wall_distance, p.stiffness)?));
         self.params = p;
         if self.task.config.action_mode == ActionMode::Setpoint {
-            self.sys.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
-            self.sys.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
+            let c = self.sys.controller_mut();
+            c.set_tip_reference(std::array::from_fn(|_| Signal::constant(0.0)))?;
+            c.set_force_reference(0.0)?;
         }
         self.thrusts.fill(0.0);
         self.torques.fill(0.0);
@@ -293,7 +294,7 @@ impl TaskEnv {
     pub fn observe(&self, out: &mut [f64]) {
         let np = self.sys.model().n_state();
         out[..np].copy_from_slice(&self.x[..np]);
-        let s = station_at(&self.sys.references.position, self.time());
+        let s = station_at(&self.sys.controller().references().position, self.time());
         for k in 0..3 {
             out[3 + k] -= s[k];
         }
@@ -316,7 +317,7 @@ impl TaskEnv {
     /// integration terminates the episode instead (see [`StepOutcome::failure`]).
     pub fn step(&mut self, action: &[f64]) -> Result<StepOutcome> {
         check_action(action, self.task.action_dim())?;
-        let cost = self.apply(action);
+        let cost = self.apply(action)?;
         let task = self.task.clone();
         let c = &task.config;
         let t0 = self.time();
@@ -328,7 +329,7 @@ impl TaskEnv {
         let t = self.time();
         self.force = self.measure();
         let w = &c.reward;
-        let s = station_at(&self.sys.references.position, t);
+        let s = station_at(&self.sys.controller().references().position, t);
         let station_error: f64 = (0..3).map(|k| (self.x[3 + k] - s[k]).powi(2)).sum();
         let reward = -(w.force * (self.force - self.params.force_desired).powi(2)
             + w.station * station_error
@@ -343,15 +344,15 @@ impl TaskEnv {
     }
 
     /// Sets the commands of `action` (clipped to [−1, 1]); returns `|a|²` of the clipped action.
-    fn apply(&mut self, action: &[f64]) -> f64 {
+    fn apply(&mut self, action: &[f64]) -> Result<f64> {
         let a = |k: usize| action[k].clamp(-1.0, 1.0);
         let c = &self.task.config;
         match c.action_mode {
             ActionMode::Setpoint => {
-                self.sys.references.tip[0] = Signal::constant(c.tip_range * 0.5 * (a(0) + 1.0));
-                self.sys.options.impedance = ImpedanceMode::Force {
-                    f_d: c.force_range * 0.5 * (a(1) + 1.0),
-                };
+                let tip = [c.tip_range * 0.5 * (a(0) + 1.0), 0.0, 0.0];
+                let cascade = self.sys.controller_mut();
+                cascade.set_tip_reference(tip.map(Signal::constant))?;
+                cascade.set_force_reference(c.force_range * 0.5 * (a(1) + 1.0))?;
             }
             ActionMode::Actuators => {
                 let nr = self.thrusts.len();
@@ -364,7 +365,7 @@ impl TaskEnv {
                 }
             }
         }
-        (0..action.len()).map(|k| a(k) * a(k)).sum()
+        Ok((0..action.len()).map(|k| a(k) * a(k)).sum())
     }
 
     /// Integrates the current mode's right-hand side from `t0` to `t1`.
@@ -440,7 +441,7 @@ impl TaskEnv {
                 ([p[0], p[2]], [n[0], n[2]])
             })
             .unwrap_or(([f64::INFINITY, 0.0], [-1.0, 0.0]));
-        let s = station_at(&self.sys.references.position, self.time());
+        let s = station_at(&self.sys.controller().references().position, self.time());
         SideView {
             centre: [s[0], s[2]],
             body: world(&Vec3::zeros()),

@@ -372,7 +372,9 @@ fn clik_error_decays_at_its_gain_along_the_flow() {
         let p = frame_position(m, &kin, &Vec3::new(y[3], y[4], y[5]), tip);
         let n = sys.plant().wall().unwrap().normal();
         let target = |k: usize| {
-            sys.references.position[k].eval(t)[0] + sys.references.tip[k].eval(t)[0] - y[c] * n[k]
+            sys.controller().references().position[k].eval(t)[0]
+                + sys.controller().references().tip[k].eval(t)[0]
+                - y[c] * n[k]
         };
         [target(0) - p[0], target(2) - p[2]]
     };

@@ -3,10 +3,12 @@
 //! signals) and the joint loops (paper eq. 22 per joint, with the joint feed-forwards).
 
 use super::stages::{Correction, ReferencePoint};
-use super::{ClosedLoop, ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode};
+use super::{Cascade, ImpedanceMode, JointReferenceMode};
+use crate::closed_loop::ClosedLoopWorkspace;
 use crate::control::joint::{PlanarMotion, inverse_kinematics, joint_torque};
 use crate::dynamics::{add_body_point_force, add_gravity_torque};
 use crate::model::Model;
+use crate::plant::Plant;
 use crate::plant::{ContactState, Kinematics};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
@@ -19,12 +21,13 @@ pub(crate) struct ArmReference {
     pub reachable: bool,
 }
 
-impl ClosedLoop {
+impl Cascade {
     /// Joint-reference stage: fills `ws.q_d`, `ws.q_d_dot` and (for the coupling
     /// compensation) the reference joint accelerations `ws.nudot_ref[6..]`; CLIK also writes
     /// the derivatives of its joint-reference states.
     pub(crate) fn joint_reference_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         refs: &ReferencePoint,
@@ -34,7 +37,7 @@ impl ClosedLoop {
     ) -> crate::error::Result<ArmReference> {
         match &self.options.joint_reference {
             JointReferenceMode::InverseKinematics => Ok(self.analytic_ik(kin, refs, corr, ws)),
-            JointReferenceMode::Clik => self.clik_stage(x, refs, corr, ws, dx),
+            JointReferenceMode::Clik => self.clik_stage(plant, x, refs, corr, ws, dx),
             JointReferenceMode::Direct(sig) => {
                 for (k, s) in sig.iter().enumerate() {
                     let [a, ad, add] = s.eval(refs.t);
@@ -79,6 +82,7 @@ impl ClosedLoop {
     /// on; writes the joint torques into `ws.tau[6..]` and the error integrals' derivatives.
     pub(crate) fn joint_loop_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         contact: &ContactState<T>,
@@ -86,7 +90,7 @@ impl ClosedLoop {
         dx: &mut [T],
     ) {
         let lay = &self.layout;
-        let (n, nv) = (lay.n_joints, self.plant.model().nv());
+        let (n, nv) = (lay.n_joints, plant.model().nv());
         let joints = Model::joint_index(0)..Model::joint_index(n);
         let (q, q_dot) = (&x[joints.clone()], &x[nv + joints.start..nv + joints.end]);
         let integral = &x[lay.int_joint..lay.int_joint + n];
@@ -100,7 +104,7 @@ impl ClosedLoop {
             torques[k] = joint_torque(&g, e, integral[k], e_dot);
         }
         if self.options.joint_feedforward {
-            self.joint_feedforward(x, kin, contact, ws, dx);
+            self.joint_feedforward(plant, x, kin, contact, ws, dx);
         }
     }
 
@@ -110,13 +114,14 @@ impl ClosedLoop {
     /// `w_c' = ([f > 0] − w_c) / 0.1 s`.
     fn joint_feedforward<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         contact: &ContactState<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) {
-        let m = &self.plant.model();
+        let m = plant.model();
         add_gravity_torque(m, &ws.plant.dynamics, &mut ws.tau);
         let n_w = contact.normal;
         let along = |s: T| Vec3::new(s * n_w[0], s * n_w[1], s * n_w[2]);
@@ -134,7 +139,7 @@ impl ClosedLoop {
         }
         // −J_qᵀ F: the point force −F at the tip, in vehicle axes
         let f_b = -mat_tr_vec(&ws.plant.dynamics.rot, &f_joint);
-        let tip_body = m.frames[self.plant.tip_frame()].body;
+        let tip_body = m.frames[plant.tip_frame()].body;
         add_body_point_force(
             m,
             &ws.plant.dynamics,
@@ -162,21 +167,22 @@ mod tests {
         let sc = builtin("arm3-slide").unwrap();
         let sys = sc.closed_loop(None).unwrap();
         let mut plant = sc.initial_plant_state();
-        plant[6..9].copy_from_slice(&sys.posture);
+        plant[6..9].copy_from_slice(sys.posture());
         plant[1] = 0.04;
         plant[9 + 3] = 0.02; // sliding: a tangential tip velocity
         plant[9 + 4] = -0.05;
         let mut x = sys.initial_state(&plant);
-        let w_c = sys.layout.contact_presence.unwrap();
+        let w_c = sys.layout().contact_presence.unwrap();
         x[w_c] = 0.7;
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
-        let n_model = sys.layout.n_plant;
+        let n_model = sys.layout().n_plant;
         let obs = sys.plant.observe(&x[..n_model], &mut ws.plant).unwrap();
         let (kin, c) = (obs.kin, obs.contact);
         assert!(c.in_contact);
         let mut dx = vec![0.0; sys.dim()];
         ws.tau.iter_mut().for_each(|t| *t = 0.0);
-        sys.joint_feedforward(&x, &kin, &c, &mut ws, &mut dx);
+        sys.controller
+            .joint_feedforward(&sys.plant, &x, &kin, &c, &mut ws, &mut dx);
         let nv = sys.model().nv();
         let mut g = vec![0.0; nv];
         add_gravity_torque(sys.model(), &ws.plant.dynamics, &mut g);

@@ -9,13 +9,15 @@
 //! joint references, and the adaptive damping `λ² = λ_max² (1 − (σ_min/ε)²)` while the
 //! smallest singular value σ_min of J_S is below ε (zero above).
 
+use super::Cascade;
 use super::arm::ArmReference;
 use super::stages::{Correction, ReferencePoint, v3};
-use super::{ClosedLoop, ClosedLoopWorkspace};
+use crate::closed_loop::ClosedLoopWorkspace;
 use crate::control::Pid;
 use crate::dynamics::{Workspace, crba, frame_in_base, frame_jacobian, joint_transforms};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::plant::Plant;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 use crate::spatial::products::{cross, mat_vec};
@@ -53,18 +55,19 @@ fn task_jacobian<T: Scalar>(jac: &[T], nv: usize, axes: &[usize; 3], i: usize, k
     jac[(3 + axes[i]) * nv + Model::joint_index(k)]
 }
 
-impl ClosedLoop {
+impl Cascade {
     /// CLIK stage: the joint references are the states q_d; their rates from the
     /// damped-least-squares law, written into `dx` and `ws.q_d_dot`.
     pub(crate) fn clik_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         refs: &ReferencePoint,
         corr: &Correction<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) -> Result<ArmReference> {
-        let m = &self.plant.model();
+        let m = plant.model();
         let (nv, n) = (m.nv(), m.n_joints());
         let o = self
             .layout
@@ -74,16 +77,16 @@ impl ClosedLoop {
         cw.q[..6].copy_from_slice(&x[..6]);
         cw.q[6..].copy_from_slice(&x[o..o + n]);
         joint_transforms(m, &mut cw.dynamics, &cw.q);
-        frame_jacobian(m, &cw.dynamics, self.plant.tip_frame(), &mut cw.jac);
+        frame_jacobian(m, &cw.dynamics, plant.tip_frame(), &mut cw.jac);
         let rot = &cw.dynamics.rot;
-        let r_tip = frame_in_base(m, &cw.dynamics, self.plant.tip_frame());
+        let r_tip = frame_in_base(m, &cw.dynamics, plant.tip_frame());
         let pos = v3(&x[3..6]);
         let tip = pos + mat_vec(rot, &r_tip);
         // the vehicle's share of the tip velocity, J_base ν_base = R (v + ω × r)
         let omega = v3(&x[nv..nv + 3]);
         let v_body = v3(&x[nv + 3..nv + 6]);
         let v_base = mat_vec(rot, &(v_body + cross(&omega, &r_tip)));
-        let (target, target_rate) = self.tip_target(refs, corr);
+        let (target, target_rate) = self.tip_target(plant, refs, corr);
         let e = -(tip - target);
         let k_ik = self.options.clik.k_ik;
         let (axes, ns) = self.task_axes();
@@ -120,7 +123,7 @@ impl ClosedLoop {
             ws.q_d_dot[k] = r;
         }
         if n > ns {
-            self.null_space_pull(x, o, &a, ns, ws);
+            self.null_space_pull(plant, x, o, &a, ns, ws);
         }
         for k in 0..n {
             ws.q_d[k] = x[o + k];
@@ -135,10 +138,11 @@ impl ClosedLoop {
     /// The desired tip (world) and its rate: `X_T = p_ref + x_r + c (−n)` (no wall: no c term).
     fn tip_target<T: Scalar>(
         &self,
+        plant: &Plant,
         refs: &ReferencePoint,
         corr: &Correction<T>,
     ) -> (Vec3<T>, Vec3<T>) {
-        let n = self.plant.wall().map(|w| w.normal()).unwrap_or([0.0; 3]);
+        let n = plant.wall().map(|w| w.normal()).unwrap_or([0.0; 3]);
         let target = Vec3::from_fn(|k, _| corr.c * (-n[k]) + (refs.p_ref[k] + refs.tip[k][0]));
         let rate = Vec3::from_fn(|k, _| corr.c_dot * (-n[k]) + (refs.v_ref[k] + refs.tip[k][1]));
         (target, rate)
@@ -172,14 +176,15 @@ impl ClosedLoop {
     /// Adds `(I − J⁺ J_S) k_0 (q_0 − q_d)` to `ws.q_d_dot`, with `a = J_S J_Sᵀ + λ² I`.
     fn null_space_pull<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         o: usize,
         a: &[[T; 3]; 3],
         ns: usize,
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
-        let n = self.plant.model().n_joints();
-        let nv = self.plant.model().nv();
+        let n = plant.model().n_joints();
+        let nv = plant.model().nv();
         let (axes, _) = self.task_axes();
         let k0 = self.options.clik.k_0;
         let cw = &mut ws.clik;
@@ -205,31 +210,31 @@ impl ClosedLoop {
     /// Prepares the arm control before a run: with CLIK, the nominal posture (the inverse
     /// kinematics of the final tip reference with the vehicle level at its final position
     /// reference) and the tip-rule joint gains when asked for.
-    pub(crate) fn prepare_arm_control(&mut self) -> Result<()> {
+    pub(crate) fn prepare_arm_control(&mut self, plant: &Plant) -> Result<()> {
         let clik = matches!(
             self.options.joint_reference,
             super::JointReferenceMode::Clik
         );
         if clik {
             let (_, ns) = self.task_axes();
-            if ns > self.plant.model().n_joints() {
+            if ns > plant.model().n_joints() {
                 return Err(Error::input(
                     "controller.task_axes",
                     format!(
                         "{ns} task axes need at least {ns} joints (the arm has {})",
-                        self.plant.model().n_joints()
+                        plant.model().n_joints()
                     ),
                 ));
             }
-            self.posture = self.nominal_posture();
+            self.posture = self.nominal_posture(plant);
         }
-        let n = self.plant.model().n_joints();
+        let n = plant.model().n_joints();
         let q = if clik {
             self.posture.clone()
         } else {
             vec![0.0; n]
         };
-        let (model, tip) = (self.plant.model(), self.plant.tip_frame());
+        let (model, tip) = (plant.model(), plant.tip_frame());
         self.joint_gains = self
             .gains
             .joint
@@ -239,8 +244,8 @@ impl ClosedLoop {
 
     /// The inverse kinematics of the final tip reference (damped Newton iterations from the
     /// zero posture, the vehicle level at the final position reference).
-    fn nominal_posture(&self) -> Vec<f64> {
-        let m = &self.plant.model();
+    fn nominal_posture(&self, plant: &Plant) -> Vec<f64> {
+        let m = plant.model();
         let (nv, n) = (m.nv(), m.n_joints());
         let far = 1e9;
         let p_ref = self.references.position.each_ref().map(|s| s.eval(far)[0]);
@@ -252,9 +257,9 @@ impl ClosedLoop {
         let (axes, ns) = self.task_axes();
         for _ in 0..500 {
             joint_transforms(m, &mut ws, &q);
-            frame_jacobian(m, &ws, self.plant.tip_frame(), &mut jac);
+            frame_jacobian(m, &ws, plant.tip_frame(), &mut jac);
             let tip = Vec3::from_fn(|k, _| p_ref[k])
-                + mat_vec(&ws.rot, &frame_in_base(m, &ws, self.plant.tip_frame()));
+                + mat_vec(&ws.rot, &frame_in_base(m, &ws, plant.tip_frame()));
             let e = target - tip;
             let mut a = [[0.0; 3]; 3];
             let mut v = [0.0; 3];
@@ -398,7 +403,7 @@ mod tests {
     fn tip_rule_gives_the_paper_gains() {
         let m = Model::paper();
         let tip = m.frame_index("tip").unwrap();
-        let g = tip_rule_gains(&m, tip, &[std::f64::consts::FRAC_PI_6]).of(0);
+        let g = tip_rule_gains(&m, tip, &[std::f64::consts::FRAC_PI_6])[0];
         assert!((g.kp - 2.14).abs() < 1e-12, "{g:?}");
         assert!((g.ki - 5.0076).abs() < 1e-12, "{g:?}");
         assert!((g.kd - 0.154).abs() < 5e-4, "{g:?}");

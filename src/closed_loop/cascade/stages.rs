@@ -4,12 +4,15 @@
 //! Each stage reads what earlier stages produced and returns its own part of the evaluation
 //! ([`super::rhs`] chains them).
 
-use super::rhs::RotorCommand;
-use super::{ClosedLoop, ImpedanceMode, Signals};
+use super::Cascade;
+use super::ImpedanceMode;
+use crate::closed_loop::Signals;
+use crate::closed_loop::controller::RotorCommand;
 use crate::control::attitude::attitude_torque;
 use crate::control::impedance::correction_acceleration;
 use crate::control::position::{PositionCommand, commanded_acceleration, thrust_and_attitude};
 use crate::dynamics::{Workspace, coupling_wrench_after_kinematics};
+use crate::plant::Plant;
 pub(crate) use crate::plant::v3;
 use crate::plant::{ContactState, Kinematics};
 use crate::scalar::Scalar;
@@ -55,7 +58,7 @@ pub(crate) fn minus_offset<T: Scalar>(v: &Vec3<T>, c: &Vec3<f64>) -> Vec3<T> {
     Vec3::new(-(v[0] - c[0]), -(v[1] - c[1]), -(v[2] - c[2]))
 }
 
-impl ClosedLoop {
+impl Cascade {
     /// References stage: position, yaw and tip references at time `t`.
     pub(crate) fn references_stage(&self, t: f64) -> ReferencePoint {
         let r = &self.references;
@@ -122,6 +125,7 @@ impl ClosedLoop {
     /// integrals' derivatives.
     pub(crate) fn position_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         contact: &ContactState<T>,
@@ -130,7 +134,7 @@ impl ClosedLoop {
         dx: &mut [T],
     ) -> PositionCommand<T> {
         let lay = &self.layout;
-        let mass = self.plant.model().total_mass();
+        let mass = plant.model().total_mass();
         let e_pos = minus_offset(&kin.pos, &refs.p_ref);
         let ie_pos = v3(&x[lay.int_position..]);
         let accel_ff = if self.options.contact_feedforward && contact.in_contact {
@@ -145,13 +149,14 @@ impl ClosedLoop {
         let accel = commanded_acceleration(gains, &e_pos, &ie_pos, &ve, &accel_ff);
         dx[lay.int_position..lay.int_position + 3].copy_from_slice(e_pos.as_slice());
         let yaw = yaw_sin_cos(refs.yaw);
-        thrust_and_attitude(accel, mass, self.plant.model().gravity, tilt, yaw)
+        thrust_and_attitude(accel, mass, plant.model().gravity, tilt, yaw)
     }
 
     /// Attitude-loop stage: the body torque toward the reference attitude; writes the
     /// attitude-error integrals' derivatives.
     pub(crate) fn attitude_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         cmd: &PositionCommand<T>,
@@ -165,7 +170,7 @@ impl ClosedLoop {
         dx[lay.int_attitude..lay.int_attitude + 3].copy_from_slice(e_att.as_slice());
         attitude_torque(
             &self.gains.attitude,
-            &self.plant.model().base.inertia,
+            &plant.model().base.inertia,
             &e_att,
             &ie_att,
             &kin.eta_dot,
@@ -179,6 +184,7 @@ impl ClosedLoop {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn vehicle_feedforward_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         d: &mut Workspace<T>,
         nudot_ref: &[T],
@@ -187,7 +193,7 @@ impl ClosedLoop {
         mut tau_b: Vec3<T>,
         s: &mut Signals,
     ) -> (T, Vec3<T>) {
-        let m = &self.plant.model();
+        let m = plant.model();
         let u1 = if self.options.coupling_compensation {
             let nu = &x[m.nv()..2 * m.nv()];
             let cw = coupling_wrench_after_kinematics(m, d, nu, nudot_ref);
@@ -212,13 +218,14 @@ impl ClosedLoop {
     /// (recording the thrusts of the speed states).
     pub(crate) fn allocation_stage<T: Scalar>(
         &self,
+        plant: &Plant,
         x: &[T],
         u1: T,
         tau_b: &Vec3<T>,
         s: &mut Signals,
     ) -> RotorCommand<T> {
         let lay = &self.layout;
-        let rotors = self.plant.rotors();
+        let rotors = plant.rotors();
         let nr = rotors.len();
         if lay.n_rotor_states > 0 {
             let alloc = rotors.allocate(u1, tau_b);
@@ -240,7 +247,6 @@ impl ClosedLoop {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::closed_loop::ClosedLoopWorkspace;
     use crate::scenario::builtin;
 
     fn contact_with(f: f64) -> ContactState<f64> {
@@ -266,7 +272,8 @@ mod tests {
         x[o + 1] = -0.02;
         x[z] = 0.01;
         let mut dx = vec![0.0; sys.dim()];
-        sys.impedance_stage(&x, &contact_with(1.5), &mut dx);
+        sys.controller
+            .impedance_stage(&x, &contact_with(1.5), &mut dx);
         let e = 2.0 - 1.5 + 30.0 * 0.01;
         let want = e - 50.0 * -0.02 - 625.0 * 0.003;
         assert!((dx[o + 1] - want).abs() < 1e-14, "{} vs {want}", dx[o + 1]);
@@ -282,7 +289,8 @@ mod tests {
         let mut dx = vec![0.0; sys.dim()];
         let mut rate = |x: &[f64], f: f64, reachable: bool| {
             dx[z] = f64::NAN;
-            sys.force_integral_stage(x, &contact_with(f), reachable, &mut dx);
+            sys.controller
+                .force_integral_stage(x, &contact_with(f), reachable, &mut dx);
             dx[z]
         };
         assert_eq!(rate(&x, 1.5, true), 0.5);
