@@ -12,6 +12,7 @@ use muav::lyapunov::{
     AdSystem, Lorenz, LyapunovOptions, Spectrum, default_reference_options, lyapunov_spectrum,
 };
 use muav::model::Model;
+use muav::plant::PlantWorkspace;
 use muav::scenario::{builtin, simulate};
 use std::hint::black_box;
 use std::time::Instant;
@@ -107,7 +108,8 @@ pub fn dynamics_figures() -> Vec<(String, f64)> {
 }
 
 /// The closed-loop figures: `closed_loop_rhs_ns` (one evaluation of the 23-state right-hand
-/// side of `trajectory-tracking` in contact), `closed_loop_rhs_arm2_ns` and
+/// side of `trajectory-tracking` in contact), `plant_rhs_ns` (the plant's right-hand side at
+/// the same state under hover thrusts), `closed_loop_rhs_arm2_ns` and
 /// `closed_loop_rhs_arm3_ns` (the same for `arm2-force` and `arm3-slide`: CLIK, force
 /// integral and joint feed-forwards, in contact at the nominal posture), and
 /// `scenario_trajectory_tracking_ms` (the whole 20-s run at rtol 1e-6, no file output).
@@ -121,7 +123,10 @@ pub fn closed_loop_figures() -> Result<Vec<(String, f64)>> {
     x[7] = 0.01;
     x[13] = 0.02;
     let rhs = rhs_ns(&sys, &x);
-    let mut out = vec![("closed_loop_rhs_ns".to_string(), rhs)];
+    let mut out = vec![
+        ("closed_loop_rhs_ns".to_string(), rhs),
+        ("plant_rhs_ns".to_string(), plant_rhs_ns(&sys, &x)?),
+    ];
     for (name, key) in [
         ("arm2-force", "closed_loop_rhs_arm2_ns"),
         ("arm3-slide", "closed_loop_rhs_arm3_ns"),
@@ -151,6 +156,22 @@ fn rhs_ns(sys: &ClosedLoop, x: &[f64]) -> f64 {
             .unwrap();
         black_box(&dx);
     })
+}
+
+/// Median time of one plant right-hand side (ns) at the plant part of `x`, under the
+/// hover thrusts and zero joint torques.
+fn plant_rhs_ns(sys: &ClosedLoop, x: &[f64]) -> Result<f64> {
+    let plant = sys.plant();
+    let u = plant.hover_controls()?;
+    let x = &x[..plant.n_state()];
+    let mut ws = PlantWorkspace::<f64>::new(plant);
+    let mut dx = vec![0.0; x.len()];
+    Ok(median_ns(51, 20_000, || {
+        plant
+            .rhs(black_box(1.0), black_box(x), black_box(&u), &mut dx, &mut ws)
+            .unwrap();
+        black_box(&dx);
+    }))
 }
 
 /// Median wall time in milliseconds of `runs` calls of `f`.
