@@ -1,16 +1,30 @@
 //! Error type shared by the library: every failure names what is wrong and where.
 
 /// An error of the library. Input errors (`Input`) map to exit code 2 in the CLI,
-/// runtime failures (`Diverged`) to exit code 1.
+/// runtime failures (`Diverged`) to exit code 1. Each prints as one line.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// Bad input: a file, field, flag or value. The message names the field and the problem.
-    #[error("{}", printable(.0))]
-    Input(String),
-    /// A computation that could not go on (divergence, singularity); the message gives
-    /// the time and state where it stopped.
-    #[error("{}", printable(.0))]
-    Diverged(String),
+    /// Bad input: a file, field, flag or value. Prints as `origin: field: message` (the
+    /// parts that are there).
+    #[error("{}", printable(&input_text(.origin.as_deref(), .field, .message)))]
+    Input {
+        /// The file or document the field belongs to, when there is one.
+        origin: Option<String>,
+        /// The field, key, flag or element that is wrong (empty when the message says it).
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A computation that could not go on (divergence, singularity).
+    #[error("{}", printable(.reason))]
+    Diverged {
+        /// When it stopped (s), if known.
+        t: Option<f64>,
+        /// The state there, entry by entry (name, value), if known.
+        state: Vec<(String, f64)>,
+        /// What happened, as one line that also gives the time and state.
+        reason: String,
+    },
     /// The computation was cancelled through a [`crate::cancel::Cancel`] flag.
     #[error("interrupted")]
     Interrupted,
@@ -22,6 +36,19 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+}
+
+/// `origin: field: message`, leaving out the parts that are empty.
+fn input_text(origin: Option<&str>, field: &str, message: &str) -> String {
+    let mut s = String::new();
+    for part in [origin.unwrap_or(""), field] {
+        if !part.is_empty() {
+            s.push_str(part);
+            s.push_str(": ");
+        }
+    }
+    s.push_str(message);
+    s
 }
 
 /// Messages are one line and never show a bare `NaN`: a value that is not a number is said
@@ -40,9 +67,58 @@ fn printable(msg: &str) -> String {
 }
 
 impl Error {
-    /// Shorthand for an input error naming `field`.
+    /// An input error naming `field`.
     pub fn input(field: &str, problem: impl std::fmt::Display) -> Self {
-        Error::Input(format!("{field}: {problem}"))
+        Error::Input {
+            origin: None,
+            field: field.to_string(),
+            message: problem.to_string(),
+        }
+    }
+
+    /// An input error from a line `field: message` (the field is what stands before the
+    /// first `": "`; a line without one is the message alone).
+    pub fn input_line(line: impl Into<String>) -> Self {
+        let line = line.into();
+        let (field, message) = match line.split_once(": ") {
+            Some((f, m)) => (f.to_string(), m.to_string()),
+            None => (String::new(), line),
+        };
+        Error::Input {
+            origin: None,
+            field,
+            message,
+        }
+    }
+
+    /// The same input error, said of the file or document `origin`.
+    pub fn in_origin(self, origin: &str) -> Self {
+        match self {
+            Error::Input { field, message, .. } => Error::Input {
+                origin: Some(origin.to_string()),
+                field,
+                message,
+            },
+            other => other,
+        }
+    }
+
+    /// A divergence described by `reason`, with no time or state attached.
+    pub fn diverged(reason: impl Into<String>) -> Self {
+        Error::Diverged {
+            t: None,
+            state: Vec::new(),
+            reason: reason.into(),
+        }
+    }
+
+    /// A divergence at time `t` in state `state` (name, value), described by `reason`.
+    pub fn diverged_at(reason: impl Into<String>, t: f64, state: Vec<(String, f64)>) -> Self {
+        Error::Diverged {
+            t: Some(t),
+            state,
+            reason: reason.into(),
+        }
     }
 }
 
@@ -88,7 +164,7 @@ mod tests {
         };
         assert_eq!(e.to_string(), "a\\nb.csv: gone\\r\\n");
         assert_eq!(
-            Error::Diverged("state NaN".into()).to_string(),
+            Error::diverged("state NaN").to_string(),
             "state not-a-number"
         );
     }

@@ -14,50 +14,42 @@ pyo3::create_exception!(
     DivergedError,
     PyRuntimeError,
     "A computation that diverged or could not go on (exit code 1 of the CLI); `time` (s, or \
-     None) and `state` (a dict of state name to value, as far as the message gives them) say \
-     where it stopped."
+     None) and `state` (a dict of state name to value, empty when unknown) say where it \
+     stopped."
 );
 
-/// The time and state named in a divergence message (`… at t = 1.23 s …; state: phi=… …`).
-fn divergence_details(msg: &str) -> (Option<f64>, Vec<(String, f64)>) {
-    let time = msg.find("t = ").and_then(|k| {
-        msg[k + 4..]
-            .split(|c: char| c.is_whitespace() || c == ',' || c == ')' || c == ';')
-            .next()
-            .and_then(|v| v.parse::<f64>().ok())
-    });
-    let state = msg
-        .rfind("state: ")
-        .map(|k| {
-            msg[k + 7..]
-                .split_whitespace()
-                .filter_map(|kv| {
-                    let (n, v) = kv.split_once('=')?;
-                    Some((n.to_string(), v.parse::<f64>().ok()?))
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    (time, state)
-}
-
 /// The Python exception of a library error: `ValueError` for bad input (the CLI's one-line
-/// message), `OSError` for a file, `DivergedError` with `time` and `state`,
+/// message, with `origin`, `field` and `message` attributes), `OSError` for a file, `DivergedError` with `time` and `state`,
 /// `KeyboardInterrupt` for a cancelled run.
 pub fn to_py(e: Error) -> PyErr {
     match e {
-        Error::Input(_) => PyValueError::new_err(e.to_string()),
+        Error::Input {
+            ref origin,
+            ref field,
+            ref message,
+        } => {
+            let err = PyValueError::new_err(e.to_string());
+            Python::attach(|py| {
+                let value = err.value(py);
+                let _ = value.setattr("origin", origin.clone());
+                let _ = value.setattr("field", field.clone());
+                let _ = value.setattr("message", message.clone());
+            });
+            err
+        }
         Error::Io { .. } => PyOSError::new_err(e.to_string()),
         Error::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
-        Error::Diverged(_) => {
-            let msg = e.to_string();
-            let err = DivergedError::new_err(msg.clone());
+        Error::Diverged {
+            t: time,
+            ref state,
+            ..
+        } => {
+            let err = DivergedError::new_err(e.to_string());
             Python::attach(|py| {
-                let (time, state) = divergence_details(&msg);
                 let value = err.value(py);
                 let d = PyDict::new(py);
                 for (n, v) in state {
-                    let _ = d.set_item(n, v);
+                    let _ = d.set_item(n, *v);
                 }
                 let _ = value.setattr("time", time);
                 let _ = value.setattr("state", d);
@@ -120,19 +112,5 @@ where
                 }
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn details_of_a_divergence_message() {
-        let (t, s) = divergence_details(
-            "simulation diverged at t = 1.250000 s (tilt beyond 1.45 rad); state: phi=1.0e-1 theta=-2.5e0",
-        );
-        assert_eq!(t, Some(1.25));
-        assert_eq!(s, vec![("phi".into(), 0.1), ("theta".into(), -2.5)]);
     }
 }

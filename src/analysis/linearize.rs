@@ -24,7 +24,7 @@ pub fn linearize<S: DynamicalSystem + ?Sized>(
 ) -> Result<Linearization> {
     let n = sys.dim();
     let mut j = vec![0.0; n * n];
-    sys.jacobian(t, x, &mut j).map_err(Error::Diverged)?;
+    sys.jacobian(t, x, &mut j).map_err(Error::diverged)?;
     let m = nalgebra::DMatrix::from_row_slice(n, n, &j);
     let mut eig: Vec<[f64; 2]> = m
         .complex_eigenvalues()

@@ -445,7 +445,7 @@ impl Sweep {
         let (exponents, lost_control, failure) =
             match lyapunov_spectrum(&mut ad, &x0, &self.options) {
                 Ok(s) => (s.exponents, s.lost_control.map(|l| l.t), None),
-                Err(Error::Input(m)) => return Err(Error::Input(m)),
+                Err(e @ Error::Input { .. }) => return Err(e),
                 Err(e) => (Vec::new(), None, Some(e.to_string())),
             };
         Ok(Cell {

@@ -25,7 +25,7 @@ pub fn run(a: DynamicsArgs) -> Result<()> {
     let text = super::read_file(&a.input)?;
     let input = DynamicsInput::from_json(&text, &a.input.display().to_string(), &model)?;
     let report = dynamics_report(&model, &input, a.jacobian)?;
-    let s = serde_json::to_string_pretty(&report).map_err(|e| Error::Input(e.to_string()))?;
+    let s = serde_json::to_string_pretty(&report).map_err(|e| Error::input_line(e.to_string()))?;
     println!("{s}");
     Ok(())
 }

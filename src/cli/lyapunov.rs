@@ -224,7 +224,7 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
     match &s.lost_control {
         // A run that left the envelope is a diverged simulation (exit code 1), its
         // finite-time spectrum written.
-        Some(l) => Err(Error::Diverged(format!(
+        Some(l) => Err(Error::diverged(format!(
             "{name}: the vehicle lost control at t = {:.6} s ({}); the exponents above average up to then (--through-lost-control integrates on)",
             l.t, l.reason
         ))),
@@ -306,12 +306,12 @@ pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
         Some((t, x)) => target.linearize_at(*t, x)?,
         None => target.linearize()?,
     };
-    let mut v = serde_json::to_value(&lin).map_err(|e| Error::Input(e.to_string()))?;
+    let mut v = serde_json::to_value(&lin).map_err(|e| Error::input_line(e.to_string()))?;
     if let (Some((t, x)), serde_json::Value::Object(o)) = (at, &mut v) {
         o.insert("t".into(), t.into());
         o.insert("state".into(), x.into());
     }
-    let s = serde_json::to_string(&v).map_err(|e| Error::Input(e.to_string()))?;
+    let s = serde_json::to_string(&v).map_err(|e| Error::input_line(e.to_string()))?;
     println!("{s}");
     Ok(())
 }

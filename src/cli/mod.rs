@@ -67,7 +67,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 /// Exit code for an error: 1 for a computation that diverged, 2 for bad input.
 pub fn exit_code(e: &Error) -> u8 {
     match e {
-        Error::Diverged(_) => 1,
+        Error::Diverged { .. } => 1,
         _ => 2,
     }
 }

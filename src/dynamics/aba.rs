@@ -67,8 +67,8 @@ pub fn aba<T: Scalar>(
         }
     }
     if !cholesky_factor(&mut l, 6) {
-        return Err(Error::Diverged(
-            "articulated inertia of the vehicle is not positive definite".into(),
+        return Err(Error::diverged(
+            "articulated inertia of the vehicle is not positive definite",
         ));
     }
     cholesky_solve(&l, 6, &mut rhs);

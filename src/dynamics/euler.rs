@@ -27,7 +27,7 @@ pub(crate) fn rate_matrix_from_sin_cos<T: Scalar>(
     let [sf, cf] = phi;
     let [st, ct] = pitch;
     if ct.val().abs() < GIMBAL_LOCK_COS {
-        return Err(Error::Diverged(format!(
+        return Err(Error::diverged(format!(
             "Euler angles singular: pitch theta = {} rad is at ±90°",
             theta
         )));

@@ -20,7 +20,7 @@ impl DynamicsInput {
     /// prefixed by `source`.
     pub fn from_json(text: &str, source: &str, model: &Model) -> Result<Self> {
         let input: DynamicsInput = serde_json::from_str(text).map_err(|e| {
-            Error::Input(format!(
+            Error::input_line(format!(
                 "{source}: line {}, column {}: {}",
                 e.line(),
                 e.column(),
@@ -35,7 +35,7 @@ impl DynamicsInput {
     pub fn checked(self, prefix: &str, model: &Model) -> Result<Self> {
         let check = |name: &str, v: &[f64], n: usize| -> Result<()> {
             if v.len() != n {
-                return Err(Error::Input(format!(
+                return Err(Error::input_line(format!(
                     "{prefix}{name}: expected {n} numbers, got {}",
                     v.len()
                 )));
@@ -45,7 +45,7 @@ impl DynamicsInput {
         check("state", &self.state, model.n_state())?;
         check("tau", &self.tau, model.nv())?;
         if self.state[1].abs() >= std::f64::consts::FRAC_PI_2 - 1e-6 {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{prefix}state[1]: pitch theta = {} is at or beyond ±90°, where the Euler rates are singular",
                 self.state[1]
             )));
@@ -112,8 +112,8 @@ pub fn dynamics_report(
     };
     let all = dx.iter().chain(&nudot).chain(&bias);
     if !all.clone().all(|v| v.is_finite()) {
-        return Err(Error::Diverged(
-            "the dynamics are not finite at this state".into(),
+        return Err(Error::diverged(
+            "the dynamics are not finite at this state",
         ));
     }
     Ok(DynamicsReport {

@@ -220,7 +220,7 @@ fn assemble_spectrum(
     if let Some(l) = &lost_control
         && schedule.total <= transient
     {
-        return Err(Error::Diverged(format!(
+        return Err(Error::diverged(format!(
             "Lyapunov: the state left the envelope at t = {} ({}), within the transient of {} s: no exponents",
             l.t, l.reason, options.transient
         )));
@@ -545,6 +545,7 @@ fn attribution_of(exponent: f64, weights: &[f64], names: &[String]) -> Attributi
 pub(super) fn integration_error(e: OdeError, n: usize) -> Error {
     e.into_error(
         "Lyapunov integration",
+        &[],
         |y| format!("{:?}", &y[..n.min(y.len())]),
         &[],
     )

@@ -269,7 +269,7 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
     /// `false` (and `h_target` reduced) if rejected.
     fn try_step(&mut self, t: f64, h: f64) -> Result<bool> {
         if h <= 1e-14 * t.abs().max(1.0) {
-            return Err(Error::Diverged(format!(
+            return Err(Error::diverged(format!(
                 "Lyapunov (Jacobian-free): tangent step size underflow at t = {t}; state {:?}",
                 self.x_at
             )));
@@ -300,7 +300,7 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
         }
         let err = (sum / self.y.len() as f64).sqrt();
         if !err.is_finite() {
-            return Err(Error::Diverged(format!(
+            return Err(Error::diverged(format!(
                 "Lyapunov (Jacobian-free): non-finite tangent vectors at t = {t}; state {:?}",
                 self.x_at
             )));
@@ -345,7 +345,7 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
         let n = self.n;
         let mut system = self.system.borrow_mut();
         let failed = |m: String| {
-            Error::Diverged(format!("Lyapunov: tangent product failed at t = {t}: {m}"))
+            Error::diverged_at(format!("Lyapunov: tangent product failed at t = {t}: {m}"), t, Vec::new())
         };
         if self.directions > 0 {
             let width = self.directions * n;
@@ -391,10 +391,10 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
         self.at = i;
         self.stop = self.next_needed(i);
         match self.tracker.process_renormalised(i, &[], &mut self.y, 0.0) {
-            Err(Error::Diverged(m)) => {
+            Err(e @ Error::Diverged { .. }) => {
                 self.window
                     .state_at(self.tracker.schedule.time(i), &mut self.x_at);
-                Err(Error::Diverged(format!("{m}; state {:?}", self.x_at)))
+                Err(Error::diverged(format!("{e}; state {:?}", self.x_at)))
             }
             other => other,
         }

@@ -349,11 +349,11 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         self.system
             .borrow_mut()
             .jacobian(t, &self.x_at, out)
-            .map_err(|m| Error::Diverged(format!("Lyapunov: Jacobian failed at t = {t}: {m}")))?;
+            .map_err(|m| Error::diverged_at(format!("Lyapunov: Jacobian failed at t = {t}: {m}"), t, Vec::new()))?;
         if all_finite(out) {
             Ok(())
         } else {
-            Err(Error::Diverged(format!(
+            Err(Error::diverged(format!(
                 "Lyapunov: non-finite Jacobian at t = {t}; state {:?}",
                 self.x_at
             )))
@@ -365,7 +365,7 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         if all_finite(&self.e) {
             Ok(())
         } else {
-            Err(Error::Diverged(format!(
+            Err(Error::diverged(format!(
                 "Lyapunov: the tangent propagator from t = {t} is not finite; state {:?}",
                 self.x_at
             )))
@@ -399,10 +399,10 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
             .tracker
             .process_renormalised(i, &[], &mut self.y, trace)
         {
-            Err(Error::Diverged(m)) => {
+            Err(e @ Error::Diverged { .. }) => {
                 self.window
                     .state_at(self.tracker.schedule.time(i), &mut self.x_at);
-                Err(Error::Diverged(format!("{m}; state {:?}", self.x_at)))
+                Err(Error::diverged(format!("{e}; state {:?}", self.x_at)))
             }
             other => other,
         }

@@ -38,7 +38,7 @@ pub(super) fn integrate_state<M: Method>(
     }
     outcome.map_err(|e| super::engine::integration_error(e, n))?;
     if tangent.reached() < tangent.last() {
-        return Err(Error::Diverged(format!(
+        return Err(Error::diverged(format!(
             "Lyapunov ({scheme}): the tangent vectors stopped at QR point {} of {}",
             tangent.reached(),
             tangent.last()

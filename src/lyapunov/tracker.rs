@@ -232,7 +232,7 @@ impl<'p> Tracker<'p> {
             } else {
                 format!("; state {x:?}")
             };
-            Error::Diverged(format!("Lyapunov: at t = {t}: {m}{state}"))
+            Error::diverged_at(format!("Lyapunov: at t = {t}: {m}{state}"), t, Vec::new())
         })?;
         let averaging = i > self.schedule.transient;
         self.spread = 0.0;
@@ -350,7 +350,7 @@ impl<'p> Tracker<'p> {
         let (n, k) = (self.n, self.k);
         let (x, yq) = z.split_at_mut(n);
         gram_schmidt(n, k, &mut yq[..n * k], &mut self.r_cum)
-            .map_err(|m| Error::Diverged(format!("Lyapunov: at t = {t}: {m}; state {x:?}")))?;
+            .map_err(|m| Error::diverged_at(format!("Lyapunov: at t = {t}: {m}; state {x:?}"), t, Vec::new()))?;
         right_divide_upper(k, &self.r_prev, &self.r_cum, &mut self.r_tmp);
         self.r_prev.copy_from_slice(&self.r_tmp);
         self.prev_is_identity = false;

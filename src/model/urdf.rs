@@ -154,7 +154,7 @@ struct UrdfLink<'a> {
 /// and attribute, e.g. `arm.urdf: joint 'shoulder': axis xyz: expected 3 finite numbers`.
 pub fn load_urdf_arm(text: &str, source: &str, options: &UrdfOptions) -> Result<UrdfArm> {
     let fail = |e: Error| match e {
-        Error::Input(m) => Error::Input(prefixed(source, &m)),
+        e @ Error::Input { .. } => Error::input_line(prefixed(source, &e.to_string())),
         other => other,
     };
     read(text, options).map_err(fail).map(|mut arm| {
@@ -166,10 +166,10 @@ pub fn load_urdf_arm(text: &str, source: &str, options: &UrdfOptions) -> Result<
 }
 
 fn read(text: &str, options: &UrdfOptions) -> Result<UrdfArm> {
-    let doc = Document::parse(text).map_err(|e| Error::Input(format!("XML error: {e}")))?;
+    let doc = Document::parse(text).map_err(|e| Error::input_line(format!("XML error: {e}")))?;
     let robot = doc.root_element();
     if robot.tag_name().name() != "robot" {
-        return Err(Error::Input(format!(
+        return Err(Error::input_line(format!(
             "root element is <{}>, expected <robot>",
             robot.tag_name().name()
         )));
@@ -189,7 +189,7 @@ fn read(text: &str, options: &UrdfOptions) -> Result<UrdfArm> {
     };
     tree.visit(root, 0, Transform::identity());
     if let Some(l) = tree.visited.iter().position(|v| !v) {
-        return Err(Error::Input(format!(
+        return Err(Error::input_line(format!(
             "link '{}': not connected to the root link '{}' (the joints form a cycle)",
             links[l].name, links[root].name
         )));
@@ -231,7 +231,7 @@ fn read_links<'a>(
         let name = xml::required(&format!("link (line {})", xml::line_of(node)), node, "name")?;
         let ctx = xml::element_name(node);
         if index.insert(name, links.len()).is_some() {
-            return Err(Error::Input(format!("{ctx}: duplicate link name")));
+            return Err(Error::input_line(format!("{ctx}: duplicate link name")));
         }
         links.push(UrdfLink {
             name,
@@ -254,10 +254,10 @@ fn read_joints<'a>(
         let joint = joint(node, index, warnings)?;
         let ctx = xml::element_name(node);
         if joints.iter().any(|j: &UrdfJoint| j.name == joint.name) {
-            return Err(Error::Input(format!("{ctx}: duplicate joint name")));
+            return Err(Error::input_line(format!("{ctx}: duplicate joint name")));
         }
         if let Some(other) = parent_joint[joint.child] {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{ctx}: child: link '{}' is already the child of joint '{}'",
                 links[joint.child].name, joints[other].name
             )));
@@ -275,13 +275,13 @@ fn root_link(links: &[UrdfLink], parent_joint: &[Option<usize>]) -> Result<usize
         .collect();
     match roots.as_slice() {
         [r] => Ok(*r),
-        [] if links.is_empty() => Err(Error::Input("robot: has no <link>".into())),
-        [] => Err(Error::Input(
-            "robot: no root link (every link is a joint's child: the joints form a cycle)".into(),
+        [] if links.is_empty() => Err(Error::input_line("robot: has no <link>")),
+        [] => Err(Error::input_line(
+            "robot: no root link (every link is a joint's child: the joints form a cycle)",
         )),
         many => {
             let names: Vec<&str> = many.iter().map(|&l| links[l].name).collect();
-            Err(Error::Input(format!(
+            Err(Error::input_line(format!(
                 "robot: several root links ({}): an arm must be one tree",
                 names.join(", ")
             )))
@@ -367,7 +367,7 @@ fn inertial(ctx: &str, link: Node<'_, '_>, warnings: &mut Vec<Warning>) -> Resul
     };
     let frame = xml::origin(&format!("{ctx}: inertial"), node)?;
     let mass_node = xml::child(node, "mass")
-        .ok_or_else(|| Error::Input(format!("{ctx}: inertial: missing <mass>")))?;
+        .ok_or_else(|| Error::input_line(format!("{ctx}: inertial: missing <mass>")))?;
     let mass_ctx = format!("{ctx}: inertial");
     let mass = xml::number(
         &mass_ctx,
@@ -375,12 +375,12 @@ fn inertial(ctx: &str, link: Node<'_, '_>, warnings: &mut Vec<Warning>) -> Resul
         xml::required(&mass_ctx, mass_node, "value")?,
     )?;
     if mass < 0.0 {
-        return Err(Error::Input(format!(
+        return Err(Error::input_line(format!(
             "{ctx}: inertial: mass value: must be non-negative (got {mass})"
         )));
     }
     let i_node = xml::child(node, "inertia")
-        .ok_or_else(|| Error::Input(format!("{ctx}: inertial: missing <inertia>")))?;
+        .ok_or_else(|| Error::input_line(format!("{ctx}: inertial: missing <inertia>")))?;
     let get = |attr: &str| -> Result<f64> {
         let text = xml::required(&mass_ctx, i_node, attr)?;
         xml::number(&mass_ctx, &format!("inertia {attr}"), text)
@@ -416,23 +416,23 @@ fn joint<'a>(
         "revolute" | "continuous" => UrdfJointKind::Moving(JointKind::Revolute),
         "prismatic" => UrdfJointKind::Moving(JointKind::Prismatic),
         other => {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{ctx}: type: '{other}' is not supported (use revolute, continuous, prismatic or fixed)"
             )));
         }
     };
     let link_of = |tag: &str| -> Result<usize> {
         let n =
-            xml::child(node, tag).ok_or_else(|| Error::Input(format!("{ctx}: missing <{tag}>")))?;
+            xml::child(node, tag).ok_or_else(|| Error::input_line(format!("{ctx}: missing <{tag}>")))?;
         let l = xml::required(&ctx, n, "link")?;
         index
             .get(l)
             .copied()
-            .ok_or_else(|| Error::Input(format!("{ctx}: {tag} link: no link named '{l}'")))
+            .ok_or_else(|| Error::input_line(format!("{ctx}: {tag} link: no link named '{l}'")))
     };
     let (parent, child) = (link_of("parent")?, link_of("child")?);
     if parent == child {
-        return Err(Error::Input(format!(
+        return Err(Error::input_line(format!(
             "{ctx}: child: a link cannot be its own parent"
         )));
     }
@@ -482,7 +482,7 @@ fn frames(
                     .iter()
                     .position(|l| l.name == n)
                     .map(frame_of)
-                    .ok_or_else(|| Error::Input(format!("frames: no link named '{n}'")))
+                    .ok_or_else(|| Error::input_line(format!("frames: no link named '{n}'")))
             })
             .collect::<Result<_>>()?,
         None => {
@@ -499,7 +499,7 @@ fn frames(
     };
     for (k, f) in frames.iter().enumerate() {
         if frames[..k].iter().any(|g| g.name == f.name) {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "frames: link '{}' listed twice",
                 f.name
             )));

@@ -110,8 +110,8 @@ impl From<OdeError> for crate::error::Error {
     /// to [`Error::Diverged`](crate::error::Error::Diverged) with the time and state.
     fn from(e: OdeError) -> Self {
         match e {
-            OdeError::InvalidInput { .. } => crate::error::Error::Input(e.to_string()),
-            _ => crate::error::Error::Diverged(e.to_string()),
+            OdeError::InvalidInput { .. } => crate::error::Error::input_line(e.to_string()),
+            _ => crate::error::Error::diverged(e.to_string()),
         }
     }
 }
@@ -120,10 +120,12 @@ impl OdeError {
     /// The failure as the library's user-facing error, the one translation every driver
     /// uses: bad input is [`Error::Input`](crate::error::Error::Input), every other failure
     /// [`Error::Diverged`](crate::error::Error::Diverged) naming `what` failed, the time, why
-    /// and the state as `describe` writes it (`fallback` when the error carries no state).
+    /// and the state as `describe` writes it (`fallback` when the error carries no state),
+    /// with the state also as (name, value) pairs for the entries `names` names.
     pub fn into_error(
         self,
         what: &str,
+        names: &[String],
         describe: impl Fn(&[f64]) -> String,
         fallback: &[f64],
     ) -> crate::error::Error {
@@ -133,7 +135,7 @@ impl OdeError {
             .map_or_else(|| "?".to_string(), |t| format!("{t:.6}"));
         let why = match &self {
             OdeError::InvalidInput { message } => {
-                return Error::Input(format!("{what}: {message}"));
+                return Error::input_line(format!("{what}: {message}"));
             }
             OdeError::Rhs { message, .. } => format!("right-hand side failed: {message}"),
             OdeError::NonFinite { .. } => "non-finite state or derivative in the step".into(),
@@ -145,8 +147,17 @@ impl OdeError {
                 format!("event function {index} returned a non-finite value")
             }
         };
-        let state = describe(self.state().unwrap_or(fallback));
-        Error::Diverged(format!("{what} failed at t = {t} s: {why}; state: {state}"))
+        let y = self.state().unwrap_or(fallback);
+        let reason = format!("{what} failed at t = {t} s: {why}; state: {}", describe(y));
+        let state = names.iter().cloned().zip(y.iter().copied()).collect();
+        match self.time() {
+            Some(at) => Error::diverged_at(reason, at, state),
+            None => Error::Diverged {
+                t: None,
+                state,
+                reason,
+            },
+        }
     }
 
     /// The last state the error carries, if any.
@@ -196,6 +207,6 @@ mod tests {
             "{s}"
         );
         let e: crate::error::Error = OdeError::invalid("rtol: bad").into();
-        assert!(matches!(e, crate::error::Error::Input(_)));
+        assert!(matches!(e, crate::error::Error::Input { .. }));
     }
 }

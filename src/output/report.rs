@@ -52,7 +52,7 @@ pub struct Page<T: Serialize> {
 /// JSON text that is safe inside a `<script>` element: no `</` can close it early.
 fn script_safe_json(value: &impl Serialize) -> Result<String> {
     let json = serde_json::to_string(value)
-        .map_err(|e| crate::error::Error::Input(format!("report data: {e}")))?;
+        .map_err(|e| crate::error::Error::input_line(format!("report data: {e}")))?;
     Ok(json.replace("</", "<\\/"))
 }
 

@@ -133,7 +133,7 @@ impl TimeSeriesWriter {
         }
         if let Some(k) = (0..len).position(|k| field(k).is_some_and(|v| !v.is_finite())) {
             let first = field(0).map_or_else(String::new, |v| v.to_string());
-            let refusal = Error::Diverged(format!(
+            let refusal = Error::diverged(format!(
                 "{}: column '{}' is {} at {} = {} (row {}); the row was not written",
                 self.path.display(),
                 self.columns[k],

@@ -214,7 +214,7 @@ pub struct ScenarioSpec {
 
 fn prefixed(e: Error, prefix: &str) -> Error {
     match e {
-        Error::Input(m) => Error::Input(format!("{prefix}{m}")),
+        e @ Error::Input { .. } => Error::input_line(format!("{prefix}{e}")),
         e => e,
     }
 }
@@ -250,7 +250,7 @@ fn model_of(
     source: &str,
 ) -> Result<(Model, RotorSet, Vec<Warning>)> {
     match (&spec.model_file, &spec.model) {
-        (Some(_), Some(_)) => Err(Error::Input(format!(
+        (Some(_), Some(_)) => Err(Error::input_line(format!(
             "{source}: model_file: give either model_file or a [model] table, not both"
         ))),
         (Some(f), None) => {
@@ -263,7 +263,7 @@ fn model_of(
         }
         (None, Some(v)) => {
             let m: ModelSpec = v.clone().try_into().map_err(|e: toml::de::Error| {
-                Error::Input(format!("{source}: model: {}", e.message().trim()))
+                Error::input_line(format!("{source}: model: {}", e.message().trim()))
             })?;
             let (model, w) = m.build(path.parent(), &format!("{source}: model"))?;
             let r = RotorsSpec::from_value(m.rotors.clone())
@@ -413,7 +413,7 @@ pub fn get_field(sc: &Scenario, key: &str) -> Option<toml::Value> {
 /// the way are created when missing.
 pub fn set_field(sc: &Scenario, key: &str, value: toml::Value, path: &Path) -> Result<Scenario> {
     let mut doc: toml::Value = toml::from_str(&scenario_file(sc))
-        .map_err(|e| Error::Input(format!("{key}: {}", e.message().trim())))?;
+        .map_err(|e| Error::input_line(format!("{key}: {}", e.message().trim())))?;
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
         return Err(Error::input(

@@ -145,7 +145,7 @@ pub fn simulate_with(
     drop(events);
     watch.stopped()?;
     let outcome =
-        outcome.map_err(|e| e.into_error("simulation", |y| describe_state(&names, y), &x))?;
+        outcome.map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?;
     let end = EndOfRun {
         outcome: &outcome,
         x: &x,
@@ -231,11 +231,14 @@ impl<'a, 'b> RunObserver<'a, 'b> {
         let eval = |t, i| s.eval_component(i, t);
         self.metrics.step(s.t_old, s.t_new, eval, has_joint, refs);
         if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
-            self.stop = Some(Error::Diverged(format!(
+            let names = sys.state_names();
+            let reason = format!(
                 "simulation diverged at t = {:.6} s ({why}); state: {}",
                 s.t_new,
-                describe_state(&sys.state_names(), s.y_new)
-            )));
+                describe_state(&names, s.y_new)
+            );
+            let state = names.into_iter().zip(s.y_new.iter().copied()).collect();
+            self.stop = Some(Error::diverged_at(reason, s.t_new, state));
             return Control::Stop;
         }
         if let Err(e) = self.sample(s) {

@@ -55,7 +55,7 @@ impl RotorsSpec {
     /// Builds the rotor set; errors name the field (prefixed `rotors.`).
     pub fn to_rotor_set(&self) -> Result<RotorSet> {
         let pre = |e: Error| match e {
-            Error::Input(m) => Error::Input(format!("rotors.{m}")),
+            e @ Error::Input { .. } => Error::input_line(format!("rotors.{e}")),
             e => e,
         };
         let aero = [self.rho, self.radius, self.c_t, self.c_q];
@@ -142,7 +142,7 @@ impl RotorsSpec {
             None => Ok(Self::default()),
             Some(v) => v
                 .try_into()
-                .map_err(|e: toml::de::Error| Error::Input(format!("rotors: {}", e.message()))),
+                .map_err(|e: toml::de::Error| Error::input_line(format!("rotors: {}", e.message()))),
         }
     }
 }

@@ -347,12 +347,15 @@ fn bad_options_are_input_errors() {
     ];
     for (o, field) in cases {
         match lyapunov_spectrum(&mut sys, &x0, &o) {
-            Err(muav::error::Error::Input(m)) => assert!(m.starts_with(field), "{m}"),
+            Err(e @ muav::error::Error::Input { .. }) => {
+                let m = e.to_string();
+                assert!(m.starts_with(field), "{m}")
+            }
             other => panic!("{field}: expected an input error, got {other:?}"),
         }
     }
     let short = lyapunov_spectrum(&mut sys, &[1.0, 2.0], &LyapunovOptions::default());
-    assert!(matches!(short, Err(muav::error::Error::Input(_))));
+    assert!(matches!(short, Err(muav::error::Error::Input { .. })));
 }
 
 #[test]
@@ -362,7 +365,10 @@ fn blow_up_is_reported_with_time_not_nan() {
     let eqs = EquationSystem::parse(text).unwrap();
     let r = lyapunov_spectrum(&mut AdSystem::new(eqs), &[1.0], &opts(3.0, 0.0, 0.01, 1e-8));
     match r {
-        Err(muav::error::Error::Diverged(m)) => assert!(m.contains("t = "), "{m}"),
+        Err(e @ muav::error::Error::Diverged { .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("t = "), "{m}")
+        }
         other => panic!("expected divergence, got {other:?}"),
     }
 }

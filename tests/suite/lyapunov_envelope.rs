@@ -96,7 +96,8 @@ fn leaving_the_envelope_within_the_transient_leaves_no_exponents() {
         ..options(TangentScheme::JacobianFree)
     };
     match lyapunov_spectrum(&mut AdSystem::new(Saddle), &[1.0, 1.0], &o) {
-        Err(Error::Diverged(m)) => {
+        Err(e @ Error::Diverged { .. }) => {
+            let m = e.to_string();
             assert!(m.contains("envelope") && m.contains("transient"), "{m}")
         }
         other => panic!("expected a diverged run, got {other:?}"),
@@ -135,7 +136,7 @@ fn flipping_simulation(mut base: muav::scenario::Scenario) -> Error {
     base.solver.rtol = 2e-5;
     base.solver.atol = 2e-5;
     let e = muav::scenario::simulate(&base, None, None).unwrap_err();
-    assert!(matches!(e, Error::Diverged(_)), "{e}");
+    assert!(matches!(e, Error::Diverged { .. }), "{e}");
     e
 }
 

@@ -204,7 +204,7 @@ fn file_errors_carry_the_path() {
         text.starts_with(&format!("{}:4:11: missing ')'", path.display())),
         "{text}"
     );
-    assert!(matches!(e, muav::error::Error::Input(_)));
+    assert!(matches!(e, muav::error::Error::Input { .. }));
     let missing = EquationSystem::from_file(dir.join("none.ode")).unwrap_err();
     assert!(matches!(missing, muav::error::Error::Io { .. }));
     std::fs::remove_dir_all(&dir).unwrap();

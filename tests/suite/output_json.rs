@@ -55,7 +55,7 @@ fn errors_name_the_file() {
     let path = out_path("bad.json");
     let e = write_json(&path, &bad).unwrap_err();
     assert!(
-        matches!(e, Error::Input(ref m) if m.contains("bad.json")),
+        matches!(&e, Error::Input { .. } if e.to_string().contains("bad.json")),
         "{e}"
     );
     assert!(!path.exists());

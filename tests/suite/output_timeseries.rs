@@ -89,7 +89,7 @@ fn failing_run(path: &Path, rows: usize) -> muav::error::Result<()> {
     for i in 0..rows {
         writer.push(&[i as f64 * 0.01, (i as f64).sqrt()])?;
     }
-    Err(Error::Diverged("state blew up".into()))
+    Err(Error::diverged("state blew up"))
 }
 
 #[test]
@@ -149,7 +149,7 @@ fn non_finite_values_are_refused_naming_column_and_time() {
     writer.push(&[0.25, 0.2, 1.0]).unwrap();
     let e = writer.push(&[0.5, f64::NAN, 1.0]).unwrap_err();
     let message = e.to_string();
-    assert!(matches!(e, Error::Diverged(_)), "{e:?}");
+    assert!(matches!(e, Error::Diverged { .. }), "{e:?}");
     assert!(
         message.contains("'theta'")
             && message.contains("not-a-number")

@@ -119,7 +119,8 @@ fn absurd_gains_diverge_with_time_and_state_and_keep_the_samples() {
     sc.gains.position_xy = Pid::new(100.0, 10.0, 1.0);
     let mut ts = TimeSeries::new(vec![]);
     let e = simulate(&sc, None, Some(&mut ts)).unwrap_err();
-    let Error::Diverged(msg) = e else {
+    let msg = e.to_string();
+    let Error::Diverged { .. } = e else {
         panic!("expected divergence")
     };
     assert!(msg.contains("at t = ") && msg.contains("theta="), "{msg}");

@@ -18,7 +18,7 @@ fn row(i: usize, j: usize) -> Vec<Option<f64>> {
 
 fn input_message(e: Error) -> String {
     match e {
-        Error::Input(m) => m,
+        e @ Error::Input { .. } => e.to_string(),
         other => panic!("expected an input error, got {other:?}"),
     }
 }

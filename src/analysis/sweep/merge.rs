@@ -114,13 +114,13 @@ pub fn merge_files(files: &[PathBuf]) -> Result<MergedMap> {
     for f in files {
         let (d, complete) = shard_metadata(f)?;
         if !complete {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{}: the shard did not finish (run it again with --resume)",
                 f.display()
             )));
         }
         if dims.is_some_and(|d0| d0 != d) {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{}: grid differs from the first shard's",
                 f.display()
             )));
@@ -128,13 +128,13 @@ pub fn merge_files(files: &[PathBuf]) -> Result<MergedMap> {
         dims = Some(d);
         let t = ShardTable::read(f)?;
         if let Some(line) = t.torn {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{}: line {line} is incomplete (the sweep was interrupted): run the shard again with --resume",
                 f.display()
             )));
         }
         if header.as_ref().is_some_and(|h0| *h0 != t.header) {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{}: columns differ from the first shard's",
                 f.display()
             )));

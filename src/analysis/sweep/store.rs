@@ -206,7 +206,7 @@ impl Sweep {
                 let c = self.cell(i, j)?;
                 writer
                     .lock()
-                    .map_err(|_| Error::Input("a sweep thread failed".into()))?
+                    .map_err(|_| Error::input_line("a sweep thread failed"))?
                     .push_optional(&c.csv_row(k))?;
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 Ok(c)
@@ -214,7 +214,7 @@ impl Sweep {
             .collect::<Result<Vec<_>>>()?;
         writer
             .into_inner()
-            .map_err(|_| Error::Input("a sweep thread failed".into()))?
+            .map_err(|_| Error::input_line("a sweep thread failed"))?
             .finish()?;
         cells.extend(reused.iter().cloned());
         cells.sort_by_key(|c| (c.j, c.i));

@@ -45,22 +45,22 @@ impl ShardTable {
             .from_reader(complete);
         let header: Vec<String> = reader
             .headers()
-            .map_err(|e| Error::Input(format!("{origin}: {e}")))?
+            .map_err(|e| Error::input_line(format!("{origin}: {e}")))?
             .iter()
             .map(String::from)
             .collect();
         if header.is_empty() {
-            return Err(Error::Input(format!(
+            return Err(Error::input_line(format!(
                 "{origin}: no complete header line (an empty or cut-off file)"
             )));
         }
         let mut rows = Vec::new();
         for (k, record) in reader.records().enumerate() {
             let record =
-                record.map_err(|e| Error::Input(format!("{origin}: row {}: {e}", k + 1)))?;
+                record.map_err(|e| Error::input_line(format!("{origin}: row {}: {e}", k + 1)))?;
             rows.push(
                 parse_row(&record).ok_or_else(|| {
-                    Error::Input(format!("{origin}: row {}: not a number", k + 1))
+                    Error::input_line(format!("{origin}: row {}: not a number", k + 1))
                 })?,
             );
         }
@@ -73,12 +73,12 @@ impl ShardTable {
 /// table (`{"x": {"count": …}, "y": {"count": …}, …}`); `origin` names the file in errors.
 pub fn grid_size(json: &str, origin: &str) -> Result<(usize, usize)> {
     let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| Error::Input(format!("{origin}: {e}")))?;
+        serde_json::from_str(json).map_err(|e| Error::input_line(format!("{origin}: {e}")))?;
     let count = |axis: &str| {
         v[axis]["count"]
             .as_u64()
             .and_then(|c| usize::try_from(c).ok())
-            .ok_or_else(|| Error::Input(format!("{origin}: {axis}.count missing")))
+            .ok_or_else(|| Error::input_line(format!("{origin}: {axis}.count missing")))
     };
     Ok((count("x")?, count("y")?))
 }
@@ -88,7 +88,7 @@ pub fn grid_size(json: &str, origin: &str) -> Result<(usize, usize)> {
 /// the file in errors.
 pub fn shard_complete(json: &str, origin: &str) -> Result<bool> {
     let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| Error::Input(format!("{origin}: {e}")))?;
+        serde_json::from_str(json).map_err(|e| Error::input_line(format!("{origin}: {e}")))?;
     Ok(v["complete"].as_bool().unwrap_or(true))
 }
 
@@ -97,7 +97,7 @@ pub fn shard_complete(json: &str, origin: &str) -> Result<bool> {
 /// `origin` names the file in errors.
 pub fn shard_fingerprint(json: &str, origin: &str) -> Result<Option<String>> {
     let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| Error::Input(format!("{origin}: {e}")))?;
+        serde_json::from_str(json).map_err(|e| Error::input_line(format!("{origin}: {e}")))?;
     Ok(v["fingerprint"].as_str().map(String::from))
 }
 

@@ -24,7 +24,7 @@ impl SyntaxError {
     }
     /// The library error for this problem in the file `source`: `source:line:column: message`.
     pub fn into_error(self, source: &str) -> Error {
-        Error::Input(format!(
+        Error::input_line(format!(
             "{source}:{}:{}: {}",
             self.line, self.column, self.message
         ))

@@ -221,7 +221,7 @@ fn read_urdf_arm(
     };
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(&path).map_err(|e| {
-        Error::Input(format!(
+        Error::input_line(format!(
             "{}: could not read '{shown}': {e}",
             prefixed(source, "arm.urdf")
         ))
@@ -359,10 +359,16 @@ pub(in crate::model) fn validate_named(
                 message: w.message,
             })
             .collect()),
-        Err(Error::Input(msg)) => Err(Error::Input(match msg.split_once(": ") {
-            Some((field, problem)) => format!("{}: {problem}", rename(field)),
-            None => prefixed(source, &msg),
-        })),
+        Err(Error::Input {
+            origin,
+            field,
+            message,
+        }) if !field.is_empty() => Err(Error::Input {
+            origin,
+            field: rename(&field),
+            message,
+        }),
+        Err(e @ Error::Input { .. }) => Err(Error::input_line(prefixed(source, &e.to_string()))),
         Err(e) => Err(e),
     }
 }

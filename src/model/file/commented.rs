@@ -69,10 +69,10 @@ pub type DocTables<'a> = &'a [(&'a str, &'a [FieldDoc])];
 /// Writes `value` as TOML: the tables `docs` marks as sections get headers, every other
 /// table is written inline; the comments come from `docs`.
 pub fn commented_toml<T: Serialize>(value: &T, docs: DocTables<'_>) -> Result<String> {
-    let text = toml::to_string(value).map_err(|e| Error::Input(format!("toml: {e}")))?;
+    let text = toml::to_string(value).map_err(|e| Error::input_line(format!("toml: {e}")))?;
     let mut doc: DocumentMut = text
         .parse()
-        .map_err(|e| Error::Input(format!("toml: {e}")))?;
+        .map_err(|e| Error::input_line(format!("toml: {e}")))?;
     let docs = docs
         .iter()
         .flat_map(|(pre, list)| list.iter().map(move |d| (format!("{pre}{}", d.path), *d)))

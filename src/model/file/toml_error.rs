@@ -49,7 +49,7 @@ pub fn describe_toml_error(text: &str, source: &str, err: &toml::de::Error) -> E
             }
         }
     }
-    Error::Input(format!("{out}: {message}"))
+    Error::input_line(format!("{out}: {message}"))
 }
 
 /// The name between backticks after `prefix`, if `message` starts with it.

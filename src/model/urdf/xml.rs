@@ -31,9 +31,9 @@ pub(super) fn required<'a>(ctx: &str, node: Node<'a, '_>, attr: &str) -> Result<
     node.attribute(attr).ok_or_else(|| {
         let tag = node.tag_name().name();
         if tag == "joint" || tag == "link" {
-            Error::Input(format!("{ctx}: {attr}: missing attribute"))
+            Error::input_line(format!("{ctx}: {attr}: missing attribute"))
         } else {
-            Error::Input(format!("{ctx}: {tag} {attr}: missing attribute"))
+            Error::input_line(format!("{ctx}: {tag} {attr}: missing attribute"))
         }
     })
 }
@@ -42,7 +42,7 @@ pub(super) fn required<'a>(ctx: &str, node: Node<'a, '_>, attr: &str) -> Result<
 pub(super) fn number(ctx: &str, what: &str, text: &str) -> Result<f64> {
     match text.trim().parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(Error::Input(format!(
+        _ => Err(Error::input_line(format!(
             "{ctx}: {what}: expected a finite number (got \"{text}\")"
         ))),
     }
@@ -51,7 +51,7 @@ pub(super) fn number(ctx: &str, what: &str, text: &str) -> Result<f64> {
 /// Three finite numbers separated by white space.
 pub(super) fn triple(ctx: &str, what: &str, text: &str) -> Result<[f64; 3]> {
     let bad = || {
-        Error::Input(format!(
+        Error::input_line(format!(
             "{ctx}: {what}: expected 3 finite numbers (got \"{text}\")"
         ))
     };
