@@ -40,9 +40,7 @@ pub fn to_py(e: Error) -> PyErr {
         Error::Io { .. } => PyOSError::new_err(e.to_string()),
         Error::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
         Error::Diverged {
-            t: time,
-            ref state,
-            ..
+            t: time, ref state, ..
         } => {
             let err = DivergedError::new_err(e.to_string());
             Python::attach(|py| {

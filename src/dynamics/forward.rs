@@ -54,9 +54,7 @@ pub(crate) fn crba_solve<T: Scalar>(
 ) -> Result<()> {
     crba_bias_passes(model, ws, nu);
     if !ws.mass_factor.factor(&ws.ic[0], &ws.mass) {
-        return Err(Error::diverged(
-            "mass matrix is not positive definite",
-        ));
+        return Err(Error::diverged("mass matrix is not positive definite"));
     }
     for ((a, &t), &h) in ws.nudot.iter_mut().zip(tau).zip(&ws.bias) {
         *a = t - h;

@@ -112,9 +112,7 @@ pub fn dynamics_report(
     };
     let all = dx.iter().chain(&nudot).chain(&bias);
     if !all.clone().all(|v| v.is_finite()) {
-        return Err(Error::diverged(
-            "the dynamics are not finite at this state",
-        ));
+        return Err(Error::diverged("the dynamics are not finite at this state"));
     }
     Ok(DynamicsReport {
         mass_matrix,

@@ -345,7 +345,11 @@ impl<S: DynamicalSystem + ?Sized> Stepper<'_, '_, '_, S> {
         let n = self.n;
         let mut system = self.system.borrow_mut();
         let failed = |m: String| {
-            Error::diverged_at(format!("Lyapunov: tangent product failed at t = {t}: {m}"), t, Vec::new())
+            Error::diverged_at(
+                format!("Lyapunov: tangent product failed at t = {t}: {m}"),
+                t,
+                Vec::new(),
+            )
         };
         if self.directions > 0 {
             let width = self.directions * n;

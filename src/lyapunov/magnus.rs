@@ -349,7 +349,13 @@ impl<S: DynamicalSystem + ?Sized> TangentStepper<'_, '_, '_, S> {
         self.system
             .borrow_mut()
             .jacobian(t, &self.x_at, out)
-            .map_err(|m| Error::diverged_at(format!("Lyapunov: Jacobian failed at t = {t}: {m}"), t, Vec::new()))?;
+            .map_err(|m| {
+                Error::diverged_at(
+                    format!("Lyapunov: Jacobian failed at t = {t}: {m}"),
+                    t,
+                    Vec::new(),
+                )
+            })?;
         if all_finite(out) {
             Ok(())
         } else {

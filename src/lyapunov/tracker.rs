@@ -349,8 +349,13 @@ impl<'p> Tracker<'p> {
     pub fn renormalise(&mut self, z: &mut [f64], t: f64) -> Result<(), Error> {
         let (n, k) = (self.n, self.k);
         let (x, yq) = z.split_at_mut(n);
-        gram_schmidt(n, k, &mut yq[..n * k], &mut self.r_cum)
-            .map_err(|m| Error::diverged_at(format!("Lyapunov: at t = {t}: {m}; state {x:?}"), t, Vec::new()))?;
+        gram_schmidt(n, k, &mut yq[..n * k], &mut self.r_cum).map_err(|m| {
+            Error::diverged_at(
+                format!("Lyapunov: at t = {t}: {m}; state {x:?}"),
+                t,
+                Vec::new(),
+            )
+        })?;
         right_divide_upper(k, &self.r_prev, &self.r_cum, &mut self.r_tmp);
         self.r_prev.copy_from_slice(&self.r_tmp);
         self.prev_is_identity = false;

@@ -422,8 +422,8 @@ fn joint<'a>(
         }
     };
     let link_of = |tag: &str| -> Result<usize> {
-        let n =
-            xml::child(node, tag).ok_or_else(|| Error::input_line(format!("{ctx}: missing <{tag}>")))?;
+        let n = xml::child(node, tag)
+            .ok_or_else(|| Error::input_line(format!("{ctx}: missing <{tag}>")))?;
         let l = xml::required(&ctx, n, "link")?;
         index
             .get(l)

@@ -144,8 +144,8 @@ pub fn simulate_with(
     let outcome = solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer);
     drop(events);
     watch.stopped()?;
-    let outcome =
-        outcome.map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?;
+    let outcome = outcome
+        .map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?;
     let end = EndOfRun {
         outcome: &outcome,
         x: &x,

@@ -140,9 +140,9 @@ impl RotorsSpec {
     pub fn from_value(v: Option<toml::Value>) -> Result<Self> {
         match v {
             None => Ok(Self::default()),
-            Some(v) => v
-                .try_into()
-                .map_err(|e: toml::de::Error| Error::input_line(format!("rotors: {}", e.message()))),
+            Some(v) => v.try_into().map_err(|e: toml::de::Error| {
+                Error::input_line(format!("rotors: {}", e.message()))
+            }),
         }
     }
 }

@@ -58,11 +58,9 @@ impl ShardTable {
         for (k, record) in reader.records().enumerate() {
             let record =
                 record.map_err(|e| Error::input_line(format!("{origin}: row {}: {e}", k + 1)))?;
-            rows.push(
-                parse_row(&record).ok_or_else(|| {
-                    Error::input_line(format!("{origin}: row {}: not a number", k + 1))
-                })?,
-            );
+            rows.push(parse_row(&record).ok_or_else(|| {
+                Error::input_line(format!("{origin}: row {}: not a number", k + 1))
+            })?);
         }
         let torn = (!torn_tail.is_empty()).then(|| line_count(complete) + 1);
         Ok(ShardTable { header, rows, torn })

@@ -168,7 +168,13 @@ fn plant_rhs_ns(sys: &ClosedLoop, x: &[f64]) -> Result<f64> {
     let mut dx = vec![0.0; x.len()];
     Ok(median_ns(51, 20_000, || {
         plant
-            .rhs(black_box(1.0), black_box(x), black_box(&u), &mut dx, &mut ws)
+            .rhs(
+                black_box(1.0),
+                black_box(x),
+                black_box(&u),
+                &mut dx,
+                &mut ws,
+            )
             .unwrap();
         black_box(&dx);
     }))
