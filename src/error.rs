@@ -153,6 +153,30 @@ pub fn check_non_negative(field: &str, x: f64) -> Result<()> {
 mod tests {
     use super::*;
 
+    /// An input error keeps its parts apart and prints them as one line.
+    #[test]
+    fn input_errors_are_typed() {
+        let e = Error::input_line("wall.normal: must be non-zero").in_origin("my.toml");
+        let Error::Input {
+            origin,
+            field,
+            message,
+        } = &e
+        else {
+            panic!("an input error")
+        };
+        assert_eq!(
+            (origin.as_deref(), field.as_str(), message.as_str()),
+            (Some("my.toml"), "wall.normal", "must be non-zero")
+        );
+        assert_eq!(e.to_string(), "my.toml: wall.normal: must be non-zero");
+        assert_eq!(Error::input_line("no field").to_string(), "no field");
+        assert_eq!(
+            Error::input("t_end", "must be positive").to_string(),
+            "t_end: must be positive"
+        );
+    }
+
     #[test]
     fn messages_are_one_line_even_when_they_quote_the_input() {
         // found by fuzzing: serde_json and roxmltree quote the offending text

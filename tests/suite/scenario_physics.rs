@@ -120,10 +120,20 @@ fn absurd_gains_diverge_with_time_and_state_and_keep_the_samples() {
     let mut ts = TimeSeries::new(vec![]);
     let e = simulate(&sc, None, Some(&mut ts)).unwrap_err();
     let msg = e.to_string();
-    let Error::Diverged { .. } = e else {
+    let Error::Diverged { t, state, .. } = e else {
         panic!("expected divergence")
     };
     assert!(msg.contains("at t = ") && msg.contains("theta="), "{msg}");
+    // the time and state are typed fields too: the same values the message prints
+    let t = t.expect("the time of the divergence");
+    assert!(
+        t > 0.0 && msg.contains(&format!("t = {t:.6} s")),
+        "{t} {msg}"
+    );
+    let names: Vec<&str> = state.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names[..3], ["phi", "theta", "psi"]);
+    let theta = state[1].1;
+    assert!(msg.contains(&format!("theta={theta:.6e}")), "{theta} {msg}");
     assert!(!ts.data.is_empty());
     assert!(ts.data.iter().all(|v| v.is_finite()));
 }
