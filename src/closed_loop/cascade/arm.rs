@@ -25,6 +25,7 @@ impl Cascade {
     /// Joint-reference stage: fills `ws.q_d`, `ws.q_d_dot` and (for the coupling
     /// compensation) the reference joint accelerations `ws.nudot_ref[6..]`; CLIK also writes
     /// the derivatives of its joint-reference states.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn joint_reference_stage<T: Scalar>(
         &self,
         plant: &Plant,

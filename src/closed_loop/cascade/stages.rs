@@ -123,6 +123,7 @@ impl Cascade {
     /// Position-loop stage (outer loop with the reference attitude, paper eq. 24 mended),
     /// with the contact-wrench feed-forward `a += f (−n)/m`; writes the position-error
     /// integrals' derivatives.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn position_stage<T: Scalar>(
         &self,
         plant: &Plant,
