@@ -303,7 +303,12 @@ impl WallContactBatchCore {
     /// ``terminated``, ``truncated`` (next-step autoreset).
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
         let n = self.batch.len();
-        let na = self.batch.envs()[0].task().action_dim();
+        let na = self
+            .batch
+            .env(0)
+            .expect("a batch has an environment")
+            .task()
+            .action_dim();
         let shape = actions.shape();
         if shape != [n, na] {
             return Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -331,7 +336,6 @@ impl WallContactBatchCore {
         let v: Vec<f64> = self
             .batch
             .envs()
-            .iter()
             .flat_map(|e| {
                 let p = e.parameters();
                 [
@@ -355,7 +359,7 @@ impl WallContactBatchCore {
         width: u32,
         height: u32,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let e = self.batch.envs().get(index).ok_or_else(|| {
+        let e = self.batch.env(index).ok_or_else(|| {
             pyo3::exceptions::PyIndexError::new_err(format!("no environment {index}"))
         })?;
         let px = muav::output::render_side_view_rgb(&e.side_view(), (width, height)).py()?;
@@ -365,7 +369,13 @@ impl WallContactBatchCore {
 
     /// The settings and the names of the entries.
     fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        describe(py, self.batch.envs()[0].task())
+        describe(
+            py,
+            self.batch
+                .env(0)
+                .expect("a batch has an environment")
+                .task(),
+        )
     }
 
     /// Number of environments.

@@ -1,20 +1,17 @@
-//! One wall-contact environment: reset with drawn parameters, step a control period.
+//! The task's template and one environment: a stepped system, a task judging it, and the
+//! episode's parameters drawn from a seeded stream.
 
 use super::config::{ActionMode, EpisodeParameters, Overrides, TaskConfig};
-use super::plant::{PlantBuffers, contact_force, plant_rhs};
 use super::random::Uniform;
-use crate::closed_loop::{
-    ClosedLoop, ClosedLoopWorkspace, Envelope, EnvelopeLimits, ImpedanceMode, JointReferenceMode,
-};
+use super::reward::{Task, Transition, WallContactReward};
+use super::system::{SteppedSystem, station_at};
+use crate::closed_loop::{ClosedLoop, EnvelopeLimits, ImpedanceMode, JointReferenceMode};
 use crate::control::Signal;
-use crate::dynamics::{frame_in_base, joint_transforms};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
-use crate::ode::{Control, Dopri5, Observer, Options, Stats, StepView, Tolerance};
+use crate::ode::Stats;
 use crate::output::SideView;
 use crate::scenario::Scenario;
-use crate::spatial::Vec3;
-use crate::spatial::products::mat_vec;
 use std::sync::Arc;
 
 /// The task's template: the scenario's closed loop (model, rotors, gains, wall), its
@@ -165,10 +162,6 @@ fn scenario_wall(sc: &Scenario) -> Result<Wall> {
     })
 }
 
-fn station_at(position: &[Signal; 3], t: f64) -> [f64; 3] {
-    [0, 1, 2].map(|k| position[k].eval(t)[0])
-}
-
 /// Distance of `p` in front of the wall, along its outward normal.
 fn wall_distance(w: &Wall, p: &[f64; 3]) -> f64 {
     -w.depth(p)
@@ -179,7 +172,8 @@ fn wall_distance(w: &Wall, p: &[f64; 3]) -> f64 {
 pub struct StepOutcome {
     /// The reward of the step.
     pub reward: f64,
-    /// The vehicle left the flight envelope, or the integration failed.
+    /// The task ended the episode (by default: the vehicle left the flight envelope, or the
+    /// integration failed).
     pub terminated: bool,
     /// The time limit was reached.
     pub truncated: bool,
@@ -187,62 +181,54 @@ pub struct StepOutcome {
     pub failure: Option<String>,
 }
 
-/// One environment: its own copy of the closed loop (with the episode's wall), integrator,
-/// state and random stream.
+/// One environment: a [`SteppedSystem`] judged by a [`Task`], with the episode's parameters
+/// drawn from its own random stream.
 #[derive(Clone, Debug)]
 pub struct TaskEnv {
-    task: Arc<WallContactTask>,
-    sys: ClosedLoop,
-    ws: ClosedLoopWorkspace<f64>,
-    plant: PlantBuffers,
-    solver: Dopri5,
-    x: Vec<f64>,
-    steps: u64,
-    h: Option<f64>,
+    template: Arc<WallContactTask>,
+    task: Arc<dyn Task>,
+    system: SteppedSystem,
     params: EpisodeParameters,
     rng: Uniform,
-    thrusts: Vec<f64>,
-    torques: Vec<f64>,
-    force: f64,
 }
 
 impl TaskEnv {
-    /// An environment of `task` with random stream `seed`, reset to its first episode.
-    pub fn new(task: Arc<WallContactTask>, seed: u64) -> Result<Self> {
-        let sys = task.sys.clone();
-        let n = task.initial.len();
-        let c = &task.config;
-        let solver = Dopri5::new(
-            n,
-            Options {
-                rtol: Tolerance::Scalar(c.rtol),
-                atol: Tolerance::Scalar(c.atol),
-                max_steps: 100_000,
-                ..Options::default()
-            },
-        );
+    /// An environment of `template` judged by its built-in reward, with random stream
+    /// `seed`, reset to its first episode.
+    pub fn new(template: Arc<WallContactTask>, seed: u64) -> Result<Self> {
+        let task = Arc::new(WallContactReward {
+            weights: template.config.reward,
+        });
+        Self::with_task(template, task, seed)
+    }
+
+    /// An environment of `template` judged by `task` (reward and termination) instead of the
+    /// built-in reward.
+    pub fn with_task(
+        template: Arc<WallContactTask>,
+        task: Arc<dyn Task>,
+        seed: u64,
+    ) -> Result<Self> {
+        let system = SteppedSystem::new(template.sys.clone(), &template.config, &template.initial);
         let mut env = Self {
-            ws: ClosedLoopWorkspace::new(&sys),
-            plant: PlantBuffers::new(&sys),
-            thrusts: vec![0.0; sys.rotors.len()],
-            torques: vec![0.0; sys.model.n_joints()],
-            x: task.initial.clone(),
-            steps: 0,
-            h: None,
-            params: task.parameters([0.5; 3], &Overrides::default())?,
+            params: template.parameters([0.5; 3], &Overrides::default())?,
             rng: Uniform::new(seed),
-            force: 0.0,
-            solver,
-            sys,
+            system,
             task,
+            template,
         };
         env.reset(None, &Overrides::default())?;
         Ok(env)
     }
 
-    /// The task.
+    /// The task's template (scenario, settings, dimensions).
     pub fn task(&self) -> &Arc<WallContactTask> {
-        &self.task
+        &self.template
+    }
+
+    /// The stepped system.
+    pub fn system(&self) -> &SteppedSystem {
+        &self.system
     }
 
     /// Starts an episode: with `seed`, the random stream restarts from it; the wall distance,
@@ -252,19 +238,10 @@ impl TaskEnv {
             self.rng = Uniform::new(s);
         }
         let u = [self.rng.next(), self.rng.next(), self.rng.next()];
-        let p = self.task.parameters(u, overrides)?;
-        self.sys.wall = Some(self.task.episode_wall(p.wall_distance, p.stiffness)?);
+        let p = self.template.parameters(u, overrides)?;
+        let wall = self.template.episode_wall(p.wall_distance, p.stiffness)?;
         self.params = p;
-        if self.task.config.action_mode == ActionMode::Setpoint {
-            self.sys.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
-            self.sys.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
-        }
-        self.thrusts.fill(0.0);
-        self.torques.fill(0.0);
-        self.x.copy_from_slice(&self.task.initial);
-        self.steps = 0;
-        self.h = None;
-        self.force = self.measure();
+        self.system.restart(&self.template.initial, wall);
         Ok(())
     }
 
@@ -275,194 +252,71 @@ impl TaskEnv {
 
     /// Time since the episode started (s).
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.task.config.control_period
+        self.system.time()
     }
 
     /// The measured contact force at the current state (N).
     pub fn contact_force(&self) -> f64 {
-        self.force
+        self.system.contact_force()
     }
 
     /// The current state: closed loop (setpoint mode) or plant (actuator mode).
     pub fn state(&self) -> &[f64] {
-        &self.x
+        self.system.state()
     }
 
     /// Writes the observation (see the module documentation) into `out`.
     pub fn observe(&self, out: &mut [f64]) {
-        let np = self.sys.model.n_state();
-        out[..np].copy_from_slice(&self.x[..np]);
-        let s = station_at(&self.sys.references.position, self.time());
+        let np = self.system.closed_loop().model.n_state();
+        let x = self.system.state();
+        out[..np].copy_from_slice(&x[..np]);
+        let s = self.system.station(self.time());
         for k in 0..3 {
             out[3 + k] -= s[k];
         }
-        out[np] = self.force;
+        out[np] = self.system.contact_force();
         out[np + 1] = self.params.force_desired;
-    }
-
-    /// The contact force at the current state, from the kinematics.
-    fn measure(&mut self) -> f64 {
-        contact_force(&self.sys, &mut self.plant.dynamics, &self.x)
     }
 
     /// The integrator's work since the environment was made (steps, evaluations).
     pub fn stats(&self) -> Stats {
-        self.solver.stats()
+        self.system.stats()
     }
 
     /// Holds `action` (entries in [−1, 1], clipped) for one control period. Errors only for
     /// an action of the wrong length or with a value that is not finite; a failing
     /// integration terminates the episode instead (see [`StepOutcome::failure`]).
     pub fn step(&mut self, action: &[f64]) -> Result<StepOutcome> {
-        check_action(action, self.task.action_dim())?;
-        let cost = self.apply(action);
-        let task = self.task.clone();
-        let c = &task.config;
-        let t0 = self.time();
-        let t1 = (self.steps + 1) as f64 * c.control_period;
-        self.solver.set_initial_step(self.h);
-        let failure = self.integrate(t0, t1).err();
-        self.h = Some(self.solver.last_step_size().abs()).filter(|h| *h > 0.0);
-        self.steps += 1;
-        let t = self.time();
-        self.force = self.measure();
-        let w = &c.reward;
-        let s = station_at(&self.sys.references.position, t);
-        let station_error: f64 = (0..3).map(|k| (self.x[3 + k] - s[k]).powi(2)).sum();
-        let reward = -(w.force * (self.force - self.params.force_desired).powi(2)
-            + w.station * station_error
-            + w.action * cost);
-        let out = Envelope::of(&self.sys).violation(t, &self.x).is_some();
+        check_action(action, self.template.action_dim())?;
+        self.system.command(action);
+        let failure = self.system.advance();
+        let sys = &self.system;
+        let t = sys.time();
+        let s = sys.station(t);
+        let x = sys.state();
+        let step = Transition {
+            mode: self.template.config.action_mode,
+            time: t,
+            control_period: sys.control_period(),
+            state: x,
+            station_error: [0, 1, 2].map(|k| x[3 + k] - s[k]),
+            contact_force: sys.contact_force(),
+            parameters: &self.params,
+            action: sys.action(),
+            out_of_envelope: sys.out_of_envelope(),
+            failed: failure.is_some(),
+        };
         Ok(StepOutcome {
-            reward,
-            terminated: out || failure.is_some(),
-            truncated: self.steps >= c.max_steps(),
+            reward: self.task.reward(&step),
+            terminated: self.task.terminated(&step),
+            truncated: sys.steps() >= self.template.config.max_steps(),
             failure,
         })
     }
 
-    /// Sets the commands of `action` (clipped to [−1, 1]); returns `|a|²` of the clipped action.
-    fn apply(&mut self, action: &[f64]) -> f64 {
-        let a = |k: usize| action[k].clamp(-1.0, 1.0);
-        let c = &self.task.config;
-        match c.action_mode {
-            ActionMode::Setpoint => {
-                self.sys.references.tip[0] = Signal::constant(c.tip_range * 0.5 * (a(0) + 1.0));
-                self.sys.options.impedance = ImpedanceMode::Force {
-                    f_d: c.force_range * 0.5 * (a(1) + 1.0),
-                };
-            }
-            ActionMode::Actuators => {
-                let nr = self.thrusts.len();
-                let f_max = self.sys.rotors.f_max();
-                for k in 0..nr {
-                    self.thrusts[k] = f_max * 0.5 * (a(k) + 1.0);
-                }
-                for k in 0..self.torques.len() {
-                    self.torques[k] = c.max_joint_torque * a(nr + k);
-                }
-            }
-        }
-        (0..action.len()).map(|k| a(k) * a(k)).sum()
-    }
-
-    /// Integrates the current mode's right-hand side from `t0` to `t1`.
-    fn integrate(&mut self, t0: f64, t1: f64) -> std::result::Result<(), String> {
-        let Self {
-            sys,
-            ws,
-            plant,
-            solver,
-            x,
-            thrusts,
-            torques,
-            ..
-        } = self;
-        let r = match self.task.config.action_mode {
-            ActionMode::Setpoint => {
-                let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
-                    sys.rhs(t, y, dy, ws).map_err(|e| e.to_string())
-                };
-                solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
-            }
-            ActionMode::Actuators => {
-                let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
-                    plant_rhs(sys, plant, thrusts, torques, y, dy)
-                        .map(|_| ())
-                        .map_err(|e| e.to_string())
-                };
-                solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
-            }
-        };
-        r.map(|_| ()).map_err(|e| e.to_string())
-    }
-
     /// The side view (x–z plane) of the vehicle, arm, wall and contact force.
     pub fn side_view(&self) -> SideView {
-        let m = &self.sys.model;
-        let mut d = crate::dynamics::Workspace::<f64>::new(m);
-        joint_transforms(m, &mut d, &self.x[..m.nv()]);
-        let pos = Vec3::new(self.x[3], self.x[4], self.x[5]);
-        let rot = d.rotation();
-        let world = |r: &Vec3<f64>| {
-            let p = pos + mat_vec(&rot, r);
-            [p[0], p[2]]
-        };
-        let origin = |b: usize| -> Vec3<f64> {
-            if b == 0 {
-                Vec3::zeros()
-            } else {
-                let x = d.body_from_base(b);
-                x.trans
-            }
-        };
-        let mut links: Vec<[[f64; 2]; 2]> = (1..m.n_bodies())
-            .map(|b| [world(&origin(m.parent(b))), world(&origin(b))])
-            .collect();
-        let tip_frame = self.sys.tip_frame();
-        let tip = world(&frame_in_base(m, &d, tip_frame));
-        links.push([world(&origin(m.frames[tip_frame].body)), tip]);
-        let rotors = self
-            .sys
-            .rotors
-            .rotors()
-            .iter()
-            .map(|r| world(&Vec3::new(r.position[0], r.position[1], r.position[2])))
-            .collect();
-        let (wall_point, wall_normal) = self
-            .sys
-            .wall
-            .map(|w| {
-                let (p, n) = (w.point(), w.normal());
-                ([p[0], p[2]], [n[0], n[2]])
-            })
-            .unwrap_or(([f64::INFINITY, 0.0], [-1.0, 0.0]));
-        let s = station_at(&self.sys.references.position, self.time());
-        SideView {
-            centre: [s[0], s[2]],
-            body: world(&Vec3::zeros()),
-            rotors,
-            links,
-            tip,
-            wall_point,
-            wall_normal,
-            contact_force: self.force,
-            force_desired: self.params.force_desired,
-            time: self.time(),
-        }
-    }
-}
-
-/// The observer of a control period: nothing to see, and no dense output needed.
-struct NoDense;
-
-impl Observer for NoDense {
-    fn step(&mut self, _: &StepView) -> Control {
-        Control::Continue
-    }
-
-    fn dense_needed(&mut self, _: f64, _: f64) -> bool {
-        false
+        self.system.side_view(self.params.force_desired)
     }
 }
 

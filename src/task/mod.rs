@@ -6,14 +6,20 @@
 //! the wall's distance, its stiffness and a desired normal force F_d; the agent must bring
 //! the tip into contact and hold F_d while the vehicle stays near its station.
 //!
+//! The pieces are split as Brax splits its environments, so that each can be replaced alone:
 //! * [`WallContactTask`]: the immutable template, built from any [`Scenario`](crate::scenario::Scenario)
 //!   with a wall, so a user's vehicle, arm (URDF included) and gains work unchanged, plus a
 //!   [`TaskConfig`] (action mode, control period, parameter ranges, reward weights, limits).
+//! * [`SteppedSystem`]: the physics, the mapping of an action to commands, and one
+//!   integration per control period; no rewards, no episodes.
+//! * [`Task`]: reward and termination of a [`Transition`]; [`WallContactReward`] is the
+//!   built-in one, and [`TaskEnv::with_task`] takes any other.
 //! * [`TaskEnv`]: one episode at a time: [`TaskEnv::reset`] draws the parameters from its own
 //!   seeded generator, [`TaskEnv::step`] applies an action for one control period and
 //!   returns the reward and the termination flags, writing the observation into a slice.
-//! * [`TaskBatch`]: N environments stepped in parallel (rayon), with the "next step"
-//!   autoreset of Gymnasium ≥ 1.0.
+//! * [`AutoReset`]: the wrapper that restarts ended episodes, in Gymnasium ≥ 1.0's
+//!   "next step" or "same step" convention ([`AutoresetMode`]).
+//! * [`TaskBatch`]: N autoreset environments stepped in parallel (rayon).
 //!
 //! ## Actions (each entry in [−1, 1]; values outside are clipped)
 //! * [`ActionMode::Setpoint`] (2 entries): the built-in flight, joint and impedance
@@ -43,12 +49,16 @@
 //! handles the kink of the contact force. The action changes only at period boundaries,
 //! where every integration starts afresh.
 
-mod batch;
+mod autoreset;
 mod config;
 mod env;
 mod plant;
 mod random;
+mod reward;
+mod system;
 
-pub use batch::{BatchOutput, TaskBatch};
+pub use autoreset::{AutoReset, AutoresetMode, AutoresetStep, BatchOutput, TaskBatch};
 pub use config::{ActionMode, EpisodeParameters, Overrides, Range, RewardWeights, TaskConfig};
 pub use env::{StepOutcome, TaskEnv, WallContactTask};
+pub use reward::{Task, Transition, WallContactReward};
+pub use system::SteppedSystem;

@@ -5,7 +5,8 @@
 
 use muav::scenario::builtin;
 use muav::task::{
-    ActionMode, BatchOutput, Overrides, TaskBatch, TaskConfig, TaskEnv, WallContactTask,
+    ActionMode, AutoresetMode, BatchOutput, Overrides, TaskBatch, TaskConfig, TaskEnv,
+    WallContactTask,
 };
 use std::sync::Arc;
 
@@ -159,4 +160,138 @@ fn the_plant_hovers_on_the_hover_thrusts() {
     for (k, (x, x0)) in env.state().iter().zip(&start).enumerate() {
         assert!((x - x0).abs() < 1e-9, "state {k}: {x} vs {x0}");
     }
+}
+
+fn short_task(seconds: f64) -> Arc<WallContactTask> {
+    let sc = builtin("force-tracking").unwrap();
+    let config = TaskConfig {
+        time_limit: seconds,
+        ..WallContactTask::default_config(&sc, ActionMode::Setpoint).unwrap()
+    };
+    Arc::new(WallContactTask::new(&sc, config).unwrap())
+}
+
+/// Steps `batch` once with zero actions; returns (observations, rewards, terminated, truncated).
+fn step_zero(batch: &mut TaskBatch, no: usize) -> (Vec<f64>, Vec<f64>, Vec<bool>, Vec<bool>) {
+    let n = batch.len();
+    let na = batch.env(0).unwrap().task().action_dim();
+    let (mut o, mut r, mut te, mut tr) = (
+        vec![0.0; n * no],
+        vec![0.0; n],
+        vec![false; n],
+        vec![false; n],
+    );
+    let out = BatchOutput {
+        observations: &mut o,
+        rewards: &mut r,
+        terminated: &mut te,
+        truncated: &mut tr,
+    };
+    batch.step(&vec![0.0; n * na], out).unwrap();
+    (o, r, te, tr)
+}
+
+/// Next step: the step after the truncation resets (reward 0, flags false); same step: the
+/// truncating step reports its reward and flags, the final observation apart and the new
+/// episode's first observation, which is the one a single environment draws next.
+#[test]
+fn a_batch_autoresets_on_the_next_step_or_the_same_step() {
+    let task = short_task(0.05);
+    let (n, no) = (3, task.observation_dim());
+    let mut single: Vec<(TaskEnv, Vec<f64>, Vec<f64>)> = (0..n)
+        .map(|i| {
+            let mut e = TaskEnv::new(task.clone(), 0).unwrap();
+            e.reset(Some(9 + i as u64), &Overrides::default()).unwrap();
+            let mut last = vec![0.0; no];
+            let mut r = 0.0;
+            for _ in 0..5 {
+                let s = e.step(&[0.0, 0.0]).unwrap();
+                assert_eq!(s.truncated, e.time() >= 0.05 - 1e-12);
+                r = s.reward;
+            }
+            e.observe(&mut last);
+            e.reset(None, &Overrides::default()).unwrap();
+            let mut first = vec![0.0; no];
+            e.observe(&mut first);
+            (e, last, vec![r, 0.0].into_iter().chain(first).collect())
+        })
+        .collect();
+    for mode in [AutoresetMode::NextStep, AutoresetMode::SameStep] {
+        let mut batch = TaskBatch::with_mode(task.clone(), n, 0, mode).unwrap();
+        let mut obs = vec![0.0; n * no];
+        batch
+            .reset(Some(9), &Overrides::default(), &mut obs)
+            .unwrap();
+        for _ in 0..4 {
+            let (_, _, te, tr) = step_zero(&mut batch, no);
+            assert!(!te.iter().any(|&v| v) && !tr.iter().any(|&v| v));
+            assert!(!batch.was_reset().iter().any(|&v| v));
+        }
+        let (o, r, te, tr) = step_zero(&mut batch, no);
+        assert!(tr.iter().all(|&v| v) && !te.iter().any(|&v| v), "{mode:?}");
+        for (i, (_, last, rest)) in single.iter_mut().enumerate() {
+            assert_eq!(r[i].to_bits(), rest[0].to_bits());
+            let row = &o[i * no..(i + 1) * no];
+            match mode {
+                AutoresetMode::NextStep => {
+                    assert!(!batch.was_reset()[i]);
+                    assert_eq!(row, &last[..]);
+                }
+                AutoresetMode::SameStep => {
+                    assert!(batch.was_reset()[i]);
+                    assert_eq!(&batch.final_observations()[i * no..(i + 1) * no], &last[..]);
+                    assert_eq!(row, &rest[2..]);
+                }
+            }
+        }
+        let (o, r, te, tr) = step_zero(&mut batch, no);
+        for (i, (_, _, rest)) in single.iter().enumerate() {
+            let row = &o[i * no..(i + 1) * no];
+            match mode {
+                AutoresetMode::NextStep => {
+                    assert!(batch.was_reset()[i] && r[i] == 0.0 && !te[i] && !tr[i]);
+                    assert_eq!(row, &rest[2..]);
+                }
+                AutoresetMode::SameStep => assert!(!batch.was_reset()[i] && r[i] != 0.0),
+            }
+        }
+    }
+}
+
+/// A masked reset restarts only the chosen environments.
+#[test]
+fn a_masked_reset_restarts_only_the_chosen_environments() {
+    let task = short_task(1.0);
+    let (n, no) = (3, task.observation_dim());
+    let mut batch = TaskBatch::new(task.clone(), n, 0).unwrap();
+    let mut obs = vec![0.0; n * no];
+    batch
+        .reset(Some(1), &Overrides::default(), &mut obs)
+        .unwrap();
+    for _ in 0..3 {
+        step_zero(&mut batch, no);
+    }
+    let before: Vec<f64> = batch.envs().map(|e| e.time()).collect();
+    let mut o = vec![0.0; n * no];
+    batch
+        .reset_masked(
+            Some(&[false, true, false]),
+            Some(1),
+            &Overrides::default(),
+            &mut o,
+        )
+        .unwrap();
+    let after: Vec<f64> = batch.envs().map(|e| e.time()).collect();
+    assert_eq!((after[0], after[1], after[2]), (before[0], 0.0, before[2]));
+    assert!(o[..no].iter().all(|&v| v == 0.0) && o[2 * no..].iter().all(|&v| v == 0.0));
+    let mut fresh = TaskEnv::new(task.clone(), 0).unwrap();
+    fresh.reset(Some(2), &Overrides::default()).unwrap();
+    let mut one = vec![0.0; no];
+    fresh.observe(&mut one);
+    assert_eq!(&o[no..2 * no], &one[..]);
+    let e = batch
+        .reset_masked(Some(&[true]), None, &Overrides::default(), &mut o)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("reset_mask"), "{e}");
 }

@@ -1,0 +1,301 @@
+//! The stepped system: the physics of one environment (closed loop in setpoint mode, plant in
+//! actuator mode), the mapping of a normalised action to commands, and one integration per
+//! control period. It knows nothing of rewards, termination rules or episodes' draws.
+
+use super::config::{ActionMode, TaskConfig};
+use super::plant::{PlantBuffers, contact_force, plant_rhs};
+use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, ImpedanceMode};
+use crate::control::Signal;
+use crate::dynamics::{frame_in_base, joint_transforms};
+use crate::environment::Wall;
+use crate::ode::{Control, Dopri5, Observer, Options, Stats, StepView, Tolerance};
+use crate::output::SideView;
+use crate::spatial::Vec3;
+use crate::spatial::products::mat_vec;
+
+/// How a normalised action in [−1, 1] becomes commands (see the module documentation of
+/// [`crate::task`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Actuation {
+    mode: ActionMode,
+    max_joint_torque: f64,
+    tip_range: f64,
+    force_range: f64,
+}
+
+/// One environment's physics: its own closed loop (with the episode's wall), integrator and
+/// state, advanced one control period at a time under a held command.
+#[derive(Clone, Debug)]
+pub struct SteppedSystem {
+    sys: ClosedLoop,
+    envelope: Envelope,
+    ws: ClosedLoopWorkspace<f64>,
+    plant: PlantBuffers,
+    solver: Dopri5,
+    actuation: Actuation,
+    period: f64,
+    x: Vec<f64>,
+    steps: u64,
+    h: Option<f64>,
+    thrusts: Vec<f64>,
+    torques: Vec<f64>,
+    action: Vec<f64>,
+    force: f64,
+}
+
+impl SteppedSystem {
+    /// The system of closed loop `sys` (setpoint mode: the closed loop, actuator mode: its
+    /// plant) with the control period, actuation ranges and tolerances of `config`, at state
+    /// `initial`.
+    pub fn new(sys: ClosedLoop, config: &TaskConfig, initial: &[f64]) -> Self {
+        let solver = Dopri5::new(
+            initial.len(),
+            Options {
+                rtol: Tolerance::Scalar(config.rtol),
+                atol: Tolerance::Scalar(config.atol),
+                max_steps: 100_000,
+                ..Options::default()
+            },
+        );
+        let mut s = Self {
+            envelope: Envelope::of(&sys),
+            ws: ClosedLoopWorkspace::new(&sys),
+            plant: PlantBuffers::new(&sys),
+            thrusts: vec![0.0; sys.rotors.len()],
+            torques: vec![0.0; sys.model.n_joints()],
+            action: Vec::new(),
+            x: initial.to_vec(),
+            steps: 0,
+            h: None,
+            force: 0.0,
+            actuation: Actuation {
+                mode: config.action_mode,
+                max_joint_torque: config.max_joint_torque,
+                tip_range: config.tip_range,
+                force_range: config.force_range,
+            },
+            period: config.control_period,
+            solver,
+            sys,
+        };
+        s.force = s.measure();
+        s
+    }
+
+    /// Restarts at state `initial` with wall `wall`, the commands zeroed and the step-size
+    /// history forgotten.
+    pub fn restart(&mut self, initial: &[f64], wall: Wall) {
+        self.sys.wall = Some(wall);
+        if self.actuation.mode == ActionMode::Setpoint {
+            self.sys.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
+            self.sys.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
+        }
+        self.thrusts.fill(0.0);
+        self.torques.fill(0.0);
+        self.action.clear();
+        self.x.copy_from_slice(initial);
+        self.steps = 0;
+        self.h = None;
+        self.force = self.measure();
+    }
+
+    /// The closed loop (its wall is the current episode's).
+    pub fn closed_loop(&self) -> &ClosedLoop {
+        &self.sys
+    }
+
+    /// The control period (s).
+    pub fn control_period(&self) -> f64 {
+        self.period
+    }
+
+    /// Control periods since the restart.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Time since the restart (s).
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.period
+    }
+
+    /// The measured contact force at the current state (N).
+    pub fn contact_force(&self) -> f64 {
+        self.force
+    }
+
+    /// The current state: closed loop (setpoint mode) or plant (actuator mode).
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The station (the position reference) at time `t`.
+    pub fn station(&self, t: f64) -> [f64; 3] {
+        station_at(&self.sys.references.position, t)
+    }
+
+    /// The integrator's work since the system was made.
+    pub fn stats(&self) -> Stats {
+        self.solver.stats()
+    }
+
+    /// Whether the state leaves the flight envelope (tilt or distance from the station).
+    pub fn out_of_envelope(&self) -> bool {
+        self.envelope.violation(self.time(), &self.x).is_some()
+    }
+
+    /// Sets the commands of `action` (clipped to [−1, 1]), held until the next command.
+    pub fn command(&mut self, action: &[f64]) {
+        self.action.clear();
+        self.action
+            .extend(action.iter().map(|v| v.clamp(-1.0, 1.0)));
+        let a = |k: usize| self.action[k];
+        let c = self.actuation;
+        match c.mode {
+            ActionMode::Setpoint => {
+                self.sys.references.tip[0] = Signal::constant(c.tip_range * 0.5 * (a(0) + 1.0));
+                self.sys.options.impedance = ImpedanceMode::Force {
+                    f_d: c.force_range * 0.5 * (a(1) + 1.0),
+                };
+            }
+            ActionMode::Actuators => {
+                let nr = self.thrusts.len();
+                let f_max = self.sys.rotors.f_max();
+                for k in 0..nr {
+                    self.thrusts[k] = f_max * 0.5 * (a(k) + 1.0);
+                }
+                for k in 0..self.torques.len() {
+                    self.torques[k] = c.max_joint_torque * a(nr + k);
+                }
+            }
+        }
+    }
+
+    /// The action last commanded, as applied (clipped to [−1, 1]).
+    pub fn action(&self) -> &[f64] {
+        &self.action
+    }
+
+    /// Integrates one control period under the held commands and measures the contact force;
+    /// on failure the state is the last good one and the reason is returned.
+    pub fn advance(&mut self) -> Option<String> {
+        let t0 = self.time();
+        let t1 = (self.steps + 1) as f64 * self.period;
+        self.solver.set_initial_step(self.h);
+        let failure = self.integrate(t0, t1).err();
+        self.h = Some(self.solver.last_step_size().abs()).filter(|h| *h > 0.0);
+        self.steps += 1;
+        self.force = self.measure();
+        failure
+    }
+
+    /// The contact force at the current state, from the kinematics.
+    fn measure(&mut self) -> f64 {
+        contact_force(&self.sys, &mut self.plant.dynamics, &self.x)
+    }
+
+    /// Integrates the current mode's right-hand side from `t0` to `t1`.
+    fn integrate(&mut self, t0: f64, t1: f64) -> std::result::Result<(), String> {
+        let Self {
+            sys,
+            ws,
+            plant,
+            solver,
+            x,
+            thrusts,
+            torques,
+            ..
+        } = self;
+        let r = match self.actuation.mode {
+            ActionMode::Setpoint => {
+                let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+                    sys.rhs(t, y, dy, ws).map_err(|e| e.to_string())
+                };
+                solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
+            }
+            ActionMode::Actuators => {
+                let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
+                    plant_rhs(sys, plant, thrusts, torques, y, dy)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                };
+                solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
+            }
+        };
+        r.map(|_| ()).map_err(|e| e.to_string())
+    }
+
+    /// The side view (x–z plane) of the vehicle, arm, wall and contact force, with the
+    /// episode's `force_desired` written beside f.
+    pub fn side_view(&self, force_desired: f64) -> SideView {
+        let m = &self.sys.model;
+        let mut d = crate::dynamics::Workspace::<f64>::new(m);
+        joint_transforms(m, &mut d, &self.x[..m.nv()]);
+        let pos = Vec3::new(self.x[3], self.x[4], self.x[5]);
+        let rot = d.rotation();
+        let world = |r: &Vec3<f64>| {
+            let p = pos + mat_vec(&rot, r);
+            [p[0], p[2]]
+        };
+        let origin = |b: usize| -> Vec3<f64> {
+            if b == 0 {
+                Vec3::zeros()
+            } else {
+                let x = d.body_from_base(b);
+                x.trans
+            }
+        };
+        let mut links: Vec<[[f64; 2]; 2]> = (1..m.n_bodies())
+            .map(|b| [world(&origin(m.parent(b))), world(&origin(b))])
+            .collect();
+        let tip_frame = self.sys.tip_frame();
+        let tip = world(&frame_in_base(m, &d, tip_frame));
+        links.push([world(&origin(m.frames[tip_frame].body)), tip]);
+        let rotors = self
+            .sys
+            .rotors
+            .rotors()
+            .iter()
+            .map(|r| world(&Vec3::new(r.position[0], r.position[1], r.position[2])))
+            .collect();
+        let (wall_point, wall_normal) = self
+            .sys
+            .wall
+            .map(|w| {
+                let (p, n) = (w.point(), w.normal());
+                ([p[0], p[2]], [n[0], n[2]])
+            })
+            .unwrap_or(([f64::INFINITY, 0.0], [-1.0, 0.0]));
+        let s = self.station(self.time());
+        SideView {
+            centre: [s[0], s[2]],
+            body: world(&Vec3::zeros()),
+            rotors,
+            links,
+            tip,
+            wall_point,
+            wall_normal,
+            contact_force: self.force,
+            force_desired,
+            time: self.time(),
+        }
+    }
+}
+
+/// The station (the position reference) at time `t`.
+pub(crate) fn station_at(position: &[Signal; 3], t: f64) -> [f64; 3] {
+    [0, 1, 2].map(|k| position[k].eval(t)[0])
+}
+
+/// The observer of a control period: nothing to see, and no dense output needed.
+struct NoDense;
+
+impl Observer for NoDense {
+    fn step(&mut self, _: &StepView) -> Control {
+        Control::Continue
+    }
+
+    fn dense_needed(&mut self, _: f64, _: f64) -> bool {
+        false
+    }
+}
