@@ -41,3 +41,8 @@ pub mod scenario;
 pub mod spatial;
 pub mod task;
 pub mod vehicle;
+
+/// The example of docs/library.md, run as a doc test so that the page keeps compiling.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/library.md")]
+pub struct LibraryPage;

@@ -477,8 +477,12 @@
         });
       }
     };
+    // The 3-D view and, under it, the measured and predicted values stay in view beside
+    // the plots.
+    const side = el("div", { id: "side-col" });
+    row.appendChild(side);
     const plots = el("div", { class: "card", id: "plots-card" });
-    const anim = animation(row, d.animation, onFrame);
+    const anim = animation(side, d.animation, onFrame);
     row.appendChild(plots);
     for (const p of d.plots) {
       const series = p.series.map((s) => ({ label: s.label, values: d.columns[s.column], dashed: s.dashed }));
@@ -495,9 +499,9 @@
         })
       );
     }
-    main.appendChild(el("h2", { text: "Measured and predicted" }));
-    main.appendChild(
-      el("div", { class: "card" }, [
+    side.appendChild(
+      el("div", { class: "card", id: "summary-card" }, [
+        el("h2", { text: "Measured and predicted" }),
         table(
           "summary-table",
           ["quantity", "measured", "predicted", "unit"],

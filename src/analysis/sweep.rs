@@ -22,7 +22,7 @@ mod merge;
 mod shard;
 mod store;
 pub use map::{MergeWritten, map_heatmap, merge_to_dir, write_map};
-pub use merge::{MapGrid, MergedMap, merge_files};
+pub use merge::{MapGrid, MergedMap, merge_files, run_label};
 pub use shard::Shard;
 pub use store::ShardRun;
 mod table;

@@ -21,7 +21,7 @@ pub struct Source {
     /// Built-in reference system: lorenz or rossler.
     #[arg(long, conflicts_with = "equations")]
     system: Option<String>,
-    /// User-defined ODE system (see `muav::lyapunov::equations` for the format).
+    /// User-defined ODE system: an equation file (docs/file-formats.md, "Equation files").
     #[arg(long)]
     equations: Option<PathBuf>,
     /// Analyse the open-loop plant (hover thrust, joint loop only) instead of the closed loop.
@@ -74,9 +74,9 @@ pub struct LyapunovArgs {
     /// Absolute tolerance.
     #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
-    /// Relative and absolute tolerance of the tangent vectors (default: the target's, 1e-2 for
-    /// the vehicle's Magnus scheme, 5e-3 for Lorenz and Rössler; with a `--scheme` other
-    /// than the target's, the state's tolerances, see `Target::default_options_for`).
+    /// Relative and absolute tolerance of the tangent vectors (default 1e-2 for the vehicle's
+    /// Magnus scheme, 5e-3 for Lorenz and Rössler; with a `--scheme` other than the default,
+    /// the state's tolerances: docs/lyapunov.md, "The engine in one paragraph").
     #[arg(long, allow_negative_numbers = true)]
     tangent_rtol: Option<f64>,
     /// How the tangent vectors are integrated: `augmented` (with the state, J at every

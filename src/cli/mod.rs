@@ -35,7 +35,8 @@ enum Command {
     /// Lyapunov spectrum: exponents, convergence, attribution to states (spectrum.json, figures,
     /// report.html).
     Lyapunov(lyapunov::LyapunovArgs),
-    /// The exact closed-loop Jacobian at the initial state and its eigenvalues (JSON).
+    /// The exact closed-loop Jacobian and its eigenvalues (JSON), at the initial state, the
+    /// settled end of the run (--at-end) or a given state (--state).
     Linearize(lyapunov::LinearizeArgs),
     /// Stability map: maximal Lyapunov exponent over a grid of two parameters (CSV, heatmap,
     /// report.html).

@@ -3,7 +3,9 @@
 use super::progress::bar;
 use super::simulate::check_rtol;
 use clap::{Args, Subcommand};
-use muav::analysis::sweep::{Axis, MapGrid, Shard, Sweep, SweepSettings, merge_to_dir, write_map};
+use muav::analysis::sweep::{
+    Axis, MapGrid, Shard, Sweep, SweepSettings, merge_to_dir, run_label, write_map,
+};
 use muav::error::{Error, Result};
 use muav::output::{OutputLimit, Outputs};
 use std::path::PathBuf;
@@ -19,20 +21,16 @@ pub struct SweepArgs {
     /// Base scenario file.
     #[arg(long)]
     config: Option<PathBuf>,
-    /// Horizontal axis `name:min:max:count` (parameters: `muav sweep --list`).
-    #[arg(
-        long,
-        default_value = "amplitude:0:3:40",
-        allow_negative_numbers = true
-    )]
-    x: String,
-    /// Vertical axis `name:min:max:count`.
-    #[arg(
-        long,
-        default_value = "angular_frequency:0.5:30:40",
-        allow_negative_numbers = true
-    )]
-    y: String,
+    /// Horizontal axis `name:min:max:count` (parameters: `muav sweep --list`). Default
+    /// amplitude:0:3:40 on a scenario whose joint reference is a signal (lyapunov-sine),
+    /// otherwise arm_mass:0.05:0.3:20.
+    #[arg(long, allow_negative_numbers = true)]
+    x: Option<String>,
+    /// Vertical axis `name:min:max:count`. Default angular_frequency:0.5:30:40 on a scenario
+    /// whose joint reference is a signal, otherwise wall_stiffness:50:500:20 on one with a
+    /// wall; any other scenario needs it given.
+    #[arg(long, allow_negative_numbers = true)]
+    y: Option<String>,
     /// Duration of each run (s).
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     t_end: f64,
@@ -109,8 +107,9 @@ fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
         (None, None) => muav::scenario::builtin("lyapunov-sine")?,
         (s, c) => super::simulate::load(s, c)?,
     };
-    let x = Axis::parse(&a.x, "--x")?;
-    let y = Axis::parse(&a.y, "--y")?;
+    let (x, y) = axes(&base, a.x.as_deref(), a.y.as_deref())?;
+    let x = Axis::parse(x, "--x")?;
+    let y = Axis::parse(y, "--y")?;
     let settings = SweepSettings {
         t_end: a.t_end,
         transient: a.transient,
@@ -131,6 +130,33 @@ fn sweep_of(a: &SweepArgs) -> Result<Sweep> {
     Ok(sweep)
 }
 
+/// The axes of a sweep of `base`: those given, or defaults that the scenario can vary.
+fn axes<'a>(
+    base: &muav::scenario::Scenario,
+    x: Option<&'a str>,
+    y: Option<&'a str>,
+) -> Result<(&'a str, &'a str)> {
+    let signal =
+        muav::analysis::sweep::apply_parameter(&mut base.clone(), "amplitude", 0.0).is_ok();
+    let x = x.unwrap_or(if signal {
+        "amplitude:0:3:40"
+    } else {
+        "arm_mass:0.05:0.3:20"
+    });
+    let y = match y {
+        Some(y) => y,
+        None if signal => "angular_frequency:0.5:30:40",
+        None if base.wall.is_some() => "wall_stiffness:50:500:20",
+        None => {
+            return Err(Error::input(
+                "--y",
+                "this scenario has no joint signal and no wall to vary: give --y NAME:MIN:MAX:N (parameters: muav sweep --list)",
+            ));
+        }
+    };
+    Ok((x, y))
+}
+
 /// Runs `muav sweep`.
 pub fn run(a: SweepArgs) -> Result<()> {
     if a.list {
@@ -149,7 +175,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let limit = OutputLimit::parse(&a.max_output, "--max-output")?;
     let sweep = sweep_of(&a)?;
     let estimate = sweep.output_estimate(shard);
-    limit.check(&estimate, &format!("--x {} × --y {}", a.x, a.y))?;
+    let (x, y) = axes(&sweep.base, a.x.as_deref(), a.y.as_deref())?;
+    limit.check(&estimate, &format!("--x {x} × --y {y}"))?;
     let dir = out_dir(&a.out)?;
     let pb = bar(
         sweep.shard_cells(shard.index, shard.count).len() as u64,
@@ -194,7 +221,10 @@ pub fn run(a: SweepArgs) -> Result<()> {
     if shard.count == 1 {
         for p in write_map(
             &dir,
-            MapGrid::from_cells(&sweep.x, &sweep.y, cells),
+            MapGrid {
+                run: run_label(&sweep.base.name, sweep.options.t_end),
+                ..MapGrid::from_cells(&sweep.x, &sweep.y, cells)
+            },
             &a.outputs.outputs(),
         )? {
             println!("  → {}", p.display());

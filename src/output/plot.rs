@@ -221,8 +221,17 @@ impl Figure for PanelFigure<'_> {
             root.margin(px(6), 0, 0, 0)
                 .titled(self.title, FontSizes::font(size))?
         };
-        for (panel, area) in self.panels.iter().zip(body.split_evenly((rows, columns))) {
-            draw_panel(&area, panel)?;
+        let areas = body.split_evenly((rows, columns));
+        // One y-label width and one legend column for all panels, so that stacked panels'
+        // time axes line up.
+        let mut margins = Margins { y_area: 0, side: 0 };
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            let m = panel_margins(area, panel)?;
+            margins.y_area = margins.y_area.max(m.y_area);
+            margins.side = margins.side.max(m.side);
+        }
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            draw_panel(area, panel, margins)?;
         }
         Ok(())
     }
@@ -483,8 +492,18 @@ fn draw_legend<DB: DrawingBackend>(
 }
 
 /// Draws one panel filling `area`.
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> DrawResult<DB> {
-    let (w, h) = area.dim_in_pixel();
+/// A panel's lines as runs of plottable points, its axis ranges and legend entries.
+struct Prepared<'a> {
+    fonts: FontSizes,
+    runs: Vec<Vec<Vec<(f64, f64)>>>,
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    no_data: bool,
+    entries: Vec<Entry<'a>>,
+}
+
+/// The runs, ranges and legend of `panel` drawn on an area of `(w, h)` pixels.
+fn prepare(panel: &Panel, (w, h): (u32, u32)) -> Prepared<'_> {
     let fonts = FontSizes::for_panel((w, h));
     let runs: Vec<Vec<Vec<(f64, f64)>>> = panel.lines.iter().map(segments).collect();
     let x_range = padded_range(extent(runs.iter().flatten().flatten().map(|p| p.0)), 0.0);
@@ -494,7 +513,6 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         Some(_) => runs.into_iter().map(|r| clip_runs(r, y_range)).collect(),
         None => runs,
     };
-    let y_format = TickFormat::for_range(y_range.0, y_range.1);
     let entries: Vec<Entry> = panel
         .lines
         .iter()
@@ -506,23 +524,82 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             dash: dash_of(l.style, i, fonts.stroke),
         })
         .collect();
-    let body = draw_caption(area, &panel.title, &fonts)?;
-    let y_area = fonts.y_label_area(&y_format, y_range);
-    let legend = legend_size(&entries, &fonts);
-    let all: Vec<Vec<(f64, f64)>> = runs.iter().flatten().cloned().collect();
-    let place = if entries.is_empty() {
-        LegendPlace::Inside(0, 0)
-    } else {
-        let probe = axes_on(&body, &fonts, x_range, y_range, y_area)?;
-        let plot = probe.plotting_area().dim_in_pixel();
-        legend_place(&all, plot, legend, x_range, y_range)
+    Prepared {
+        fonts,
+        runs,
+        x_range,
+        y_range,
+        no_data,
+        entries,
+    }
+}
+
+/// The room a panel takes beside its plot: the width of the y tick labels and of a legend
+/// column to the right of the plot (0: none).
+#[derive(Clone, Copy, Debug)]
+struct Margins {
+    y_area: u32,
+    side: u32,
+}
+
+/// Where the legend of a prepared panel goes on `body` with `y_area` pixels of y labels.
+fn place_legend<DB: DrawingBackend>(
+    body: &DrawingArea<DB, Shift>,
+    p: &Prepared,
+    y_area: u32,
+) -> std::result::Result<LegendPlace, DrawingAreaErrorKind<DB::ErrorType>> {
+    if p.entries.is_empty() {
+        return Ok(LegendPlace::Inside(0, 0));
+    }
+    let legend = legend_size(&p.entries, &p.fonts);
+    let all: Vec<Vec<(f64, f64)>> = p.runs.iter().flatten().cloned().collect();
+    let probe = axes_on(body, &p.fonts, p.x_range, p.y_range, y_area)?;
+    let plot = probe.plotting_area().dim_in_pixel();
+    Ok(legend_place(&all, plot, legend, p.x_range, p.y_range))
+}
+
+/// The margins `panel` needs on `area` by itself.
+fn panel_margins<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> std::result::Result<Margins, DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = area.dim_in_pixel();
+    let p = prepare(panel, (w, h));
+    let y_area = p
+        .fonts
+        .y_label_area(&TickFormat::for_range(p.y_range.0, p.y_range.1), p.y_range);
+    // The caption's height does not change the legend's width, only whether it fits.
+    let side = match place_legend(area, &p, y_area)? {
+        LegendPlace::Outside(width) if width < w / 2 => width,
+        _ => 0,
     };
-    let (chart_area, side) = match place {
-        LegendPlace::Outside(width) if width < w / 2 => {
-            let (a, b) = body.split_horizontally(w - width);
-            (a, Some(b))
-        }
-        _ => (body.clone(), None),
+    Ok(Margins { y_area, side })
+}
+
+/// Draws `panel` on `area` with the y-label width and the legend column of `margins`
+/// (shared by the panels of a figure); a legend that fits goes inside the plot.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    margins: Margins,
+) -> DrawResult<DB> {
+    let (w, _) = area.dim_in_pixel();
+    let p = prepare(panel, area.dim_in_pixel());
+    let (fonts, x_range, y_range, no_data) = (p.fonts, p.x_range, p.y_range, p.no_data);
+    let (runs, entries) = (&p.runs, &p.entries);
+    let body = draw_caption(area, &panel.title, &fonts)?;
+    let y_area = margins.y_area;
+    let legend = legend_size(entries, &fonts);
+    let (chart_area, side) = if margins.side > 0 && margins.side < w / 2 {
+        let (a, b) = body.split_horizontally(w - margins.side);
+        (a, Some(b))
+    } else {
+        (body.clone(), None)
+    };
+    let place = place_legend(&chart_area, &p, y_area)?;
+    let side = match (place, side) {
+        (LegendPlace::Outside(width), Some(side)) if width <= margins.side => Some(side),
+        _ => None,
     };
     let mut chart = build_chart(&chart_area, panel, &fonts, x_range, y_range, y_area)?;
     if no_data {
@@ -534,7 +611,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             .plotting_area()
             .draw(&Text::new("no data", centre, style))?;
     }
-    for (i, (line, line_runs)) in panel.lines.iter().zip(&runs).enumerate() {
+    for (i, (line, line_runs)) in panel.lines.iter().zip(runs.iter()).enumerate() {
         let stroke = ShapeStyle {
             color: line_colour(i).to_rgba(),
             filled: false,
@@ -555,11 +632,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
     match (place, side) {
         (LegendPlace::Inside(x, y), None) => {
             let plot_area = chart.plotting_area().strip_coord_spec();
-            draw_legend(&plot_area, (x, y), &entries, &fonts)
+            draw_legend(&plot_area, (x, y), entries, &fonts)
         }
         (_, Some(side)) => {
             let top = pxi(6 + LEGEND_MARGIN as i32);
-            draw_legend(&side, (pxi(LEGEND_MARGIN as i32), top), &entries, &fonts)
+            draw_legend(&side, (pxi(LEGEND_MARGIN as i32), top), entries, &fonts)
         }
         // No corner is free and no column fits: the upper right, over the data.
         (LegendPlace::Outside(_), None) => {
@@ -569,7 +646,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             draw_legend(
                 &plot_area,
                 (x.max(0), pxi(LEGEND_MARGIN as i32)),
-                &entries,
+                entries,
                 &fonts,
             )
         }

@@ -498,7 +498,8 @@ fn thrust_figure(ts: &TimeSeries) -> Figure {
             vec![
                 curve(ts, "U2", "U2 = F2 − F4", false),
                 curve(ts, "U3", "U3 = F3 − F1", false),
-                curve(ts, "U4", "U4 = F1 − F2 + F3 − F4", false),
+                // dashed: U4 often lies on U2 (both zero), which shows between the dashes
+                curve(ts, "U4", "U4 = F1 − F2 + F3 − F4", true),
             ],
         ),
     ];

@@ -21,9 +21,14 @@ pub fn map_heatmap(grid: &MapGrid) -> Heatmap {
     let (xname, yname) = (grid.x_name.as_str(), grid.y_name.as_str());
     Heatmap {
         title: format!(
-            "maximal Lyapunov exponent over {} × {}",
+            "maximal Lyapunov exponent over {} × {}{}",
             xname.replace('_', " "),
-            yname.replace('_', " ")
+            yname.replace('_', " "),
+            if grid.run.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", grid.run)
+            }
         ),
         x_label: parameter_label(xname),
         y_label: parameter_label(yname),

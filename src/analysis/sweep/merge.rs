@@ -17,6 +17,9 @@ pub struct MergedMap {
     pub nx: usize,
     /// Cells along y.
     pub ny: usize,
+    /// The base scenario and duration of each run, as the first shard's metadata names
+    /// them (`"lyapunov-sine, T = 20 s"`; empty when it does not).
+    pub run: String,
 }
 
 /// The grid of a map for its heatmap: axis values, the maximal exponent per cell (NaN where
@@ -36,6 +39,8 @@ pub struct MapGrid {
     pub lambda1: Vec<f64>,
     /// When the vehicle lost control in the cell (s), `None` where it kept control.
     pub lost: Vec<Option<f64>>,
+    /// What each cell ran, for the title (`"lyapunov-sine, T = 20 s"`; may be empty).
+    pub run: String,
 }
 
 impl MapGrid {
@@ -49,6 +54,7 @@ impl MapGrid {
             ys: (0..y.count).map(|j| y.value(j)).collect(),
             lambda1: vec![f64::NAN; n],
             lost: vec![None; n],
+            run: String::new(),
         };
         for c in cells {
             let k = c.j * x.count + c.i;
@@ -87,6 +93,7 @@ impl MapGrid {
                 .iter()
                 .map(|r| lost_column.and_then(|c| value(r, c)))
                 .collect(),
+            run: m.run.clone(),
         })
     }
 }
@@ -100,6 +107,22 @@ fn shard_metadata(csv: &Path) -> Result<((usize, usize), bool)> {
     })?;
     let origin = m.display().to_string();
     Ok((grid_size(&text, &origin)?, shard_complete(&text, &origin)?))
+}
+
+/// The base scenario and run duration a shard's metadata records, as `"NAME, T = 20 s"`
+/// (empty where the metadata lacks them).
+fn shard_run(csv: &Path) -> String {
+    let text = std::fs::read_to_string(csv.with_extension("json")).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    match (v["scenario"].as_str(), v["options"]["t_end"].as_f64()) {
+        (Some(s), Some(t)) => run_label(s, t),
+        _ => String::new(),
+    }
+}
+
+/// `"NAME, T = 20 s"`: the scenario of a map and the duration of its runs.
+pub fn run_label(scenario: &str, t_end: f64) -> String {
+    format!("{scenario}, T = {t_end} s")
 }
 
 /// Merges shard CSV files (each with its metadata `.json` beside it) into one map; every
@@ -156,5 +179,6 @@ pub fn merge_files(files: &[PathBuf]) -> Result<MergedMap> {
         rows,
         nx,
         ny,
+        run: shard_run(&files[0]),
     })
 }
