@@ -331,7 +331,7 @@ $ muav scenarios   # exit code 2
         .iter()
         .map(|f| f.split(':').nth(1).unwrap().parse().unwrap())
         .collect();
-    assert_eq!(lines, [18, 23, 27], "{}", failures.join("\n\n"));
+    assert_eq!(lines, [16, 21, 25], "{}", failures.join("\n\n"));
 }
 
 #[test]
@@ -655,4 +655,75 @@ fn figures_numbers_match_the_runs() {
     for d in [d1, d2] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// Runs `muav ARGS… --no-plots --no-report --out DIR` and reads DIR/spectrum.json.
+fn spectrum(name: &str, args: &[&str]) -> serde_json::Value {
+    let dir = workdir(&format!("numbers-{name}"));
+    let o = Command::new(env!("CARGO_BIN_EXE_muav"))
+        .args(args)
+        .args(["--no-plots", "--no-report", "--out"])
+        .arg(&dir)
+        .env("CI", "true")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.code() == Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("spectrum.json")).unwrap()).unwrap();
+    let _ = std::fs::remove_dir_all(dir);
+    v
+}
+
+/// The spectra of docs/lyapunov.md's table of Figs. 3–6, from the runs.
+#[test]
+fn lyapunov_table_matches_the_runs() {
+    let hold = spectrum("hold", &["lyapunov", "--scenario", "lyapunov-hold"]);
+    let sine = spectrum("sine", &["lyapunov", "--scenario", "lyapunov-sine"]);
+    let row = |label: &str, f: &dyn Fn(&serde_json::Value) -> f64, d: usize| {
+        format!("| {label} | {:.d$} | {:.d$} |", f(&hold), f(&sine))
+    };
+    let first = |s: &serde_json::Value| s["exponents"][0].as_f64().unwrap();
+    let fastest = |s: &serde_json::Value| {
+        let e = s["exponents"].as_array().unwrap();
+        e[e.len() - 1].as_f64().unwrap()
+    };
+    let of = |state: &'static str| {
+        move |s: &serde_json::Value| s["exponent_of_state"][state].as_f64().unwrap()
+    };
+    let sum = |s: &serde_json::Value| s["sum"].as_f64().unwrap();
+    let rows = [
+        row("λ1 (largest)", &first, 3),
+        row(
+            "exponent of θ (pitch, via its Lyapunov vector)",
+            &of("theta"),
+            3,
+        ),
+        row("exponent of the joint angle a", &of("a"), 3),
+        row("exponent of φ (roll)", &of("phi"), 3),
+        row("exponent of ψ (yaw)", &of("psi"), 3),
+        row("λ23 (fastest)", &fastest, 2),
+        row("sum = time-averaged tr J", &sum, 2),
+    ];
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/lyapunov.md"))
+            .unwrap()
+            .replace('−', "-");
+    let missing: Vec<&String> = rows.iter().filter(|r| !text.contains(r.as_str())).collect();
+    assert!(
+        missing.is_empty(),
+        "docs/lyapunov.md should say:\n{missing:#?}"
+    );
+}
+
+/// README.md is a user's first page: at most 150 lines, the rest in docs/.
+#[test]
+fn readme_stays_short() {
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let n = text.lines().count();
+    assert!(n <= 150, "README.md has {n} lines; move detail to docs/");
 }
