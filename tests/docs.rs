@@ -727,3 +727,68 @@ fn readme_stays_short() {
     let n = text.lines().count();
     assert!(n <= 150, "README.md has {n} lines; move detail to docs/");
 }
+
+/// The terms of docs/glossary.md: on every other page, the first use of each (outside code)
+/// links its definition.
+#[test]
+fn first_use_of_a_term_links_the_glossary() {
+    const TERMS: [&str; 11] = [
+        "RNEA",
+        "CRBA",
+        "ABA",
+        "CLIK",
+        "abi3",
+        "Benettin",
+        "Ginelli",
+        "Kaplan–Yorke",
+        "FSAL",
+        "DOP853",
+        "DOPRI5",
+    ];
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut pages = vec![root.join("README.md"), root.join("examples/README.md")];
+    for e in std::fs::read_dir(root.join("docs")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") && !p.ends_with("glossary.md") {
+            pages.push(p);
+        }
+    }
+    let mut unlinked = Vec::new();
+    for p in pages {
+        let text = std::fs::read_to_string(&p).unwrap();
+        let mut fenced = false;
+        let mut seen = std::collections::HashSet::new();
+        for (i, line) in text.lines().enumerate() {
+            if line.trim_start().starts_with("```") {
+                fenced = !fenced;
+                continue;
+            }
+            if fenced {
+                continue;
+            }
+            for t in TERMS {
+                if seen.contains(t) {
+                    continue;
+                }
+                let first = line.match_indices(t).find(|&(k, _)| {
+                    let before = &line[..k];
+                    let after = line[k + t.len()..].chars().next();
+                    before.matches('`').count() % 2 == 0
+                        && !before.ends_with(|c: char| c.is_alphanumeric())
+                        && !after.is_some_and(|c| c.is_alphanumeric() && c != 's')
+                });
+                if let Some((k, _)) = first {
+                    seen.insert(t);
+                    if !line[..k].ends_with('[') {
+                        unlinked.push(format!("{}:{}: {t}", p.display(), i + 1));
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        unlinked.is_empty(),
+        "link the first use to docs/glossary.md:\n{}",
+        unlinked.join("\n")
+    );
+}
