@@ -35,6 +35,7 @@ pub mod error;
 pub mod lyapunov;
 pub mod model;
 pub mod ode;
+pub mod optimal_control;
 pub mod output;
 pub mod scalar;
 pub mod scenario;

@@ -1,0 +1,398 @@
+//! Action models: one knot of a shooting problem, immutable, and its data filled by
+//! [`ActionModel::calc`] (values) and [`ActionModel::calc_diff`] (values and exact
+//! derivatives), after Crocoddyl's `ActionModelAbstract` / `ActionDataAbstract`.
+//!
+//! `calc_diff` seeds the state and control together in chunks of [`DUAL_WIDTH`] directions
+//! of the vector dual `DualSVec64<DUAL_WIDTH>` and pushes them through the whole discrete
+//! step and every residual at once, so `F_x`, `F_u` and the residual Jacobian come out of
+//! `⌈(nx + nu) / DUAL_WIDTH⌉` passes, with the real parts (every transcendental function)
+//! computed once per pass; no finite differences.
+
+use super::cost::CostModel;
+use super::dynamics::ControlledDynamics;
+use super::integrator::{Integrator, StepScratch, step};
+use super::residual::Point;
+use super::{DUAL_WIDTH, Dual};
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, DMatrixView, DVector, DVectorView};
+use std::sync::Arc;
+
+/// One knot: the dynamics, its discretisation and the cost terms with their weights at this
+/// knot. A terminal model has no control and no dynamics step (`x⁺ = x`).
+pub struct ActionModel<D: ControlledDynamics> {
+    dynamics: Arc<D>,
+    costs: Arc<CostModel<D>>,
+    integrator: Integrator,
+    dt: f64,
+    t: f64,
+    terminal: bool,
+    /// (term index, offset in the stacked residual) of the terms weighted at this knot.
+    active: Vec<(usize, usize)>,
+    /// `√(dt · weight · wᵢ)` (running) or `√(terminal_weight · wᵢ)` per stacked component.
+    sqrt_w: Vec<f64>,
+}
+
+impl<D: ControlledDynamics> std::fmt::Debug for ActionModel<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ActionModel")
+            .field("integrator", &self.integrator)
+            .field("dt", &self.dt)
+            .field("t", &self.t)
+            .field("terminal", &self.terminal)
+            .field("costs", &self.costs)
+            .finish_non_exhaustive()
+    }
+}
+
+/// What [`ActionModel::calc`] and [`ActionModel::calc_diff`] fill in: the next state, the
+/// cost and (after `calc_diff`) `F_x`, `F_u`, `ℓ_x`, `ℓ_u`, `ℓ_xx`, `ℓ_xu`, `ℓ_uu`. Holds
+/// its scratch, so evaluations allocate nothing.
+pub struct ActionData<D: ControlledDynamics> {
+    xnext: DVector<f64>,
+    cost: f64,
+    /// `[F_x F_u]`, nx × (nx + nu).
+    f: DMatrix<f64>,
+    /// `[ℓ_x; ℓ_u]`.
+    lz: DVector<f64>,
+    /// `[[ℓ_xx ℓ_xu]; [ℓ_ux ℓ_uu]]`.
+    lzz: DMatrix<f64>,
+    /// The stacked residual (unweighted) and `√W r`.
+    r: Vec<f64>,
+    swr: DVector<f64>,
+    /// `√W ∂r/∂z`, m × (nx + nu).
+    jr: DMatrix<f64>,
+    s64: StepScratch<f64>,
+    ws64: D::Workspace<f64>,
+    sd: StepScratch<Dual>,
+    wsd: D::Workspace<Dual>,
+    zd: Vec<Dual>,
+    xnd: Vec<Dual>,
+    rd: Vec<Dual>,
+}
+
+/// The `k`-th derivative component of a dual number (zero for a constant).
+#[inline(always)]
+fn eps(d: &Dual, k: usize) -> f64 {
+    d.eps.0.as_ref().map_or(0.0, |e| e[k])
+}
+
+impl<D: ControlledDynamics> ActionModel<D> {
+    /// A running knot at time `t` of length `dt`.
+    pub fn running(
+        dynamics: Arc<D>,
+        costs: Arc<CostModel<D>>,
+        integrator: Integrator,
+        t: f64,
+        dt: f64,
+    ) -> Result<Self> {
+        crate::error::check_positive("dt", dt)?;
+        Ok(Self::build(dynamics, costs, integrator, t, dt, false))
+    }
+
+    /// The terminal knot at time `t`.
+    pub fn terminal(dynamics: Arc<D>, costs: Arc<CostModel<D>>, t: f64) -> Self {
+        Self::build(dynamics, costs, Integrator::Euler, t, 0.0, true)
+    }
+
+    fn build(
+        dynamics: Arc<D>,
+        costs: Arc<CostModel<D>>,
+        integrator: Integrator,
+        t: f64,
+        dt: f64,
+        terminal: bool,
+    ) -> Self {
+        let mut active = Vec::new();
+        let mut sqrt_w = Vec::new();
+        for (i, term) in costs.terms.iter().enumerate() {
+            let scale = if terminal {
+                term.terminal_weight
+            } else {
+                dt * term.weight
+            };
+            if scale > 0.0 {
+                active.push((i, sqrt_w.len()));
+                sqrt_w.extend(term.weights.iter().map(|w| (scale * w).sqrt()));
+            }
+        }
+        ActionModel {
+            dynamics,
+            costs,
+            integrator,
+            dt,
+            t,
+            terminal,
+            active,
+            sqrt_w,
+        }
+    }
+
+    /// State length.
+    pub fn nx(&self) -> usize {
+        self.dynamics.nx()
+    }
+    /// Control length (0 for the terminal knot).
+    pub fn nu(&self) -> usize {
+        if self.terminal { 0 } else { self.dynamics.nu() }
+    }
+    /// Whether this is the terminal knot.
+    pub fn is_terminal(&self) -> bool {
+        self.terminal
+    }
+    /// Time at the start of the knot.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// Length of the knot (0 for the terminal knot).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The dynamics.
+    pub fn dynamics(&self) -> &D {
+        &self.dynamics
+    }
+    /// The cost terms.
+    pub fn costs(&self) -> &CostModel<D> {
+        &self.costs
+    }
+
+    /// Fresh data for this model.
+    pub fn create_data(&self) -> ActionData<D> {
+        let (nx, nu) = (self.nx(), self.nu());
+        let nz = nx + nu;
+        let m = self.sqrt_w.len();
+        let z = Dual::from_re(0.0);
+        let mut f = DMatrix::zeros(nx, nz);
+        if self.terminal {
+            f.fill_with_identity();
+        }
+        ActionData {
+            xnext: DVector::zeros(nx),
+            cost: 0.0,
+            f,
+            lz: DVector::zeros(nz),
+            lzz: DMatrix::zeros(nz, nz),
+            r: vec![0.0; m],
+            swr: DVector::zeros(m),
+            jr: DMatrix::zeros(m, nz),
+            s64: StepScratch::new(nx),
+            ws64: self.dynamics.workspace(),
+            sd: StepScratch::new(nx),
+            wsd: self.dynamics.workspace(),
+            zd: vec![z; nz],
+            xnd: vec![z; nx],
+            rd: vec![z; m],
+        }
+    }
+
+    fn check_input(&self, x: &[f64], u: &[f64]) -> Result<()> {
+        if x.len() != self.nx() || u.len() != self.nu() {
+            return Err(Error::input(
+                "action model",
+                format!(
+                    "expected a state of length {} and a control of length {}, got {} and {}",
+                    self.nx(),
+                    self.nu(),
+                    x.len(),
+                    u.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Fills `data.xnext`, the residuals and `data.cost` at `(x, u)` (`u` empty at the
+    /// terminal knot).
+    pub fn calc(&self, data: &mut ActionData<D>, x: &[f64], u: &[f64]) -> Result<()> {
+        self.check_input(x, u)?;
+        let dyn_ = &*self.dynamics;
+        let d = data;
+        if self.terminal {
+            d.xnext.as_mut_slice().copy_from_slice(x);
+        } else {
+            let xn = d.xnext.as_mut_slice();
+            step(
+                dyn_,
+                self.integrator,
+                self.t,
+                self.dt,
+                x,
+                u,
+                xn,
+                &mut d.s64,
+                &mut d.ws64,
+            )?;
+        }
+        let p = Point {
+            t: self.t,
+            x,
+            u: (!self.terminal).then_some(u),
+            xdot: (!self.terminal).then_some(&d.s64.xdot[..]),
+        };
+        let terms = &self.costs.terms;
+        for &(i, off) in &self.active {
+            let res = &terms[i].residual;
+            res.eval_f64(dyn_, &p, &mut d.r[off..off + res.dim()], &mut d.ws64)?;
+        }
+        let mut cost = 0.0;
+        for ((swr, &r), &sw) in d.swr.iter_mut().zip(&d.r).zip(&self.sqrt_w) {
+            *swr = sw * r;
+            cost += *swr * *swr;
+        }
+        d.cost = 0.5 * cost;
+        if !d.cost.is_finite() {
+            return Err(Error::Diverged(format!(
+                "cost not finite at t = {} s",
+                self.t
+            )));
+        }
+        Ok(())
+    }
+
+    /// Fills everything [`Self::calc`] does and the derivatives `F_x`, `F_u`, `ℓ_x`, `ℓ_u`,
+    /// `ℓ_xx`, `ℓ_xu`, `ℓ_uu` (Gauss–Newton) at `(x, u)`, exactly, by dual numbers.
+    pub fn calc_diff(&self, data: &mut ActionData<D>, x: &[f64], u: &[f64]) -> Result<()> {
+        self.check_input(x, u)?;
+        let dyn_ = &*self.dynamics;
+        let (nx, nu) = (self.nx(), self.nu());
+        let nz = nx + nu;
+        let d = data;
+        let terms = &self.costs.terms;
+        for c0 in (0..nz).step_by(DUAL_WIDTH) {
+            let width = DUAL_WIDTH.min(nz - c0);
+            for (j, (zd, &v)) in d.zd.iter_mut().zip(x.iter().chain(u)).enumerate() {
+                *zd = Dual::from_re(v);
+                if j >= c0 && j < c0 + width {
+                    *zd = zd.derivative(j - c0);
+                }
+            }
+            let (xd, ud) = d.zd.split_at(nx);
+            if !self.terminal {
+                step(
+                    dyn_,
+                    self.integrator,
+                    self.t,
+                    self.dt,
+                    xd,
+                    ud,
+                    &mut d.xnd,
+                    &mut d.sd,
+                    &mut d.wsd,
+                )?;
+            }
+            let p = Point {
+                t: self.t,
+                x: xd,
+                u: (!self.terminal).then_some(ud),
+                xdot: (!self.terminal).then_some(&d.sd.xdot[..]),
+            };
+            for &(i, off) in &self.active {
+                let res = &terms[i].residual;
+                res.eval_dual(dyn_, &p, &mut d.rd[off..off + res.dim()], &mut d.wsd)?;
+            }
+            if !self.terminal {
+                for (i, xn) in d.xnd.iter().enumerate() {
+                    for k in 0..width {
+                        d.f[(i, c0 + k)] = eps(xn, k);
+                    }
+                }
+            }
+            for (i, (rd, &sw)) in d.rd.iter().zip(&self.sqrt_w).enumerate() {
+                for k in 0..width {
+                    d.jr[(i, c0 + k)] = sw * eps(rd, k);
+                }
+            }
+        }
+        if self.terminal {
+            d.xnext.as_mut_slice().copy_from_slice(x);
+        } else {
+            for (v, xn) in d.xnext.iter_mut().zip(&d.xnd) {
+                *v = xn.re;
+            }
+        }
+        let mut cost = 0.0;
+        for (((swr, r), rd), &sw) in d.swr.iter_mut().zip(&mut d.r).zip(&d.rd).zip(&self.sqrt_w) {
+            *r = rd.re;
+            *swr = sw * *r;
+            cost += *swr * *swr;
+        }
+        d.cost = 0.5 * cost;
+        if !d.cost.is_finite() {
+            return Err(Error::Diverged(format!(
+                "cost not finite at t = {} s",
+                self.t
+            )));
+        }
+        d.lz.gemv_tr(1.0, &d.jr, &d.swr, 0.0);
+        d.lzz.gemm_tr(1.0, &d.jr, &d.jr, 0.0);
+        Ok(())
+    }
+}
+
+impl<D: ControlledDynamics> ActionData<D> {
+    /// The next state `x⁺ = F(x, u)` (`x` itself at the terminal knot).
+    pub fn xnext(&self) -> &DVector<f64> {
+        &self.xnext
+    }
+    /// The knot's cost.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// `√W r`: the stacked residual scaled by the square roots of its weights at this knot
+    /// (`cost = ½ ‖√W r‖²`).
+    pub fn weighted_residual(&self) -> &[f64] {
+        self.swr.as_slice()
+    }
+    /// The stacked residual of the terms weighted at this knot (unweighted).
+    pub fn residual(&self) -> &[f64] {
+        &self.r
+    }
+    /// `∂x⁺/∂x` (identity at the terminal knot).
+    pub fn fx(&self) -> DMatrixView<'_, f64> {
+        let nx = self.xnext.len();
+        self.f.columns(0, nx)
+    }
+    /// `∂x⁺/∂u`.
+    pub fn fu(&self) -> DMatrixView<'_, f64> {
+        let nx = self.xnext.len();
+        self.f.columns(nx, self.f.ncols() - nx)
+    }
+    /// `[F_x F_u]`.
+    pub(crate) fn fz(&self) -> &DMatrix<f64> {
+        &self.f
+    }
+    /// `ℓ_x`.
+    pub fn lx(&self) -> DVectorView<'_, f64> {
+        self.lz.rows(0, self.xnext.len())
+    }
+    /// `ℓ_u`.
+    pub fn lu(&self) -> DVectorView<'_, f64> {
+        let nx = self.xnext.len();
+        self.lz.rows(nx, self.lz.len() - nx)
+    }
+    /// `[ℓ_x; ℓ_u]`.
+    pub(crate) fn lz(&self) -> &DVector<f64> {
+        &self.lz
+    }
+    /// `ℓ_xx`.
+    pub fn lxx(&self) -> DMatrixView<'_, f64> {
+        let nx = self.xnext.len();
+        self.lzz.view((0, 0), (nx, nx))
+    }
+    /// `ℓ_xu`.
+    pub fn lxu(&self) -> DMatrixView<'_, f64> {
+        let nx = self.xnext.len();
+        let nu = self.lz.len() - nx;
+        self.lzz.view((0, nx), (nx, nu))
+    }
+    /// `ℓ_uu`.
+    pub fn luu(&self) -> DMatrixView<'_, f64> {
+        let nx = self.xnext.len();
+        let nu = self.lz.len() - nx;
+        self.lzz.view((nx, nx), (nu, nu))
+    }
+    /// The full Hessian `[[ℓ_xx ℓ_xu]; [ℓ_ux ℓ_uu]]`.
+    pub(crate) fn lzz(&self) -> &DMatrix<f64> {
+        &self.lzz
+    }
+}

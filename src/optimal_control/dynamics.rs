@@ -1,0 +1,46 @@
+//! The continuous-time controlled system a shooting problem discretises.
+
+use crate::error::Result;
+use crate::scalar::Scalar;
+
+/// Continuous-time controlled dynamics `ẋ = f(t, x, u)`, generic over the scalar so that the
+/// same code gives values (`f64`) and exact derivatives (dual numbers).
+///
+/// The state is laid out as `x = (q, ν, z)`: the configuration `q = x[..nq]`, the velocities
+/// `ν = x[nq..nq + nv]` and any further states `z = x[nq + nv..]` (for example a motor lag).
+/// [`Self::rhs`] returns all of `ẋ`; [`Self::configuration_rate`] gives `q̇ = V(q) ν` for any
+/// `ν`, which the semi-implicit Euler step needs at the updated velocity.
+pub trait ControlledDynamics: Send + Sync {
+    /// Scratch space of one evaluation in scalar `T`, so that evaluations allocate nothing.
+    type Workspace<T: Scalar>: Send;
+    /// Length of the state `x`.
+    fn nx(&self) -> usize;
+    /// Length of the control `u`.
+    fn nu(&self) -> usize;
+    /// Length of the configuration part `x[..nq]`.
+    fn nq(&self) -> usize;
+    /// Length of the velocity part `x[nq..nq + nv]`.
+    fn nv(&self) -> usize;
+    /// A fresh workspace for scalar `T`.
+    fn workspace<T: Scalar>(&self) -> Self::Workspace<T>;
+    /// Writes `ẋ = f(t, x, u)` into `dx` (length [`Self::nx`]).
+    fn rhs<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        u: &[T],
+        dx: &mut [T],
+        ws: &mut Self::Workspace<T>,
+    ) -> Result<()>;
+    /// Writes `q̇ = V(q) ν` for the velocities `nu` at configuration `q` into `qdot` (linear in
+    /// `nu`); used by the semi-implicit Euler step with the updated velocities.
+    fn configuration_rate<T: Scalar>(
+        &self,
+        q: &[T],
+        nu: &[T],
+        qdot: &mut [T],
+        ws: &mut Self::Workspace<T>,
+    );
+    /// Lower and upper control bounds (each of length [`Self::nu`]; infinite where unbounded).
+    fn control_bounds(&self) -> (Vec<f64>, Vec<f64>);
+}

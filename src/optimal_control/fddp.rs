@@ -1,0 +1,618 @@
+//! Box-FDDP: feasibility-driven differential dynamic programming with control bounds
+//! (Mastalli et al., "Crocoddyl", ICRA 2020, Algorithm 1 and §V; the bounds through the
+//! box-QP of Tassa, Mansard and Todorov, ICRA 2014, as Crocoddyl's `SolverBoxFDDP`).
+//!
+//! The trajectory is multiple-shooting: the states `x_k` need not be a rollout, the gaps
+//! `f_0 = x̂_0 − x_0`, `f_{k+1} = F(x_k, u_k) − x_{k+1}` enter the backward pass
+//! (`V_x ← V_x + V_xx f`) and the forward pass closes a fraction `α` of them
+//! (`x̂_k = F(x̂_{k−1}, û_{k−1}) − (1 − α) f_k`), so a full step makes the trajectory
+//! feasible. The backward pass solves the box-QP in `δu` at each knot (Levenberg–Marquardt
+//! regularisation `Q_uu + μ I`), giving `δu = α k + K δx`; the line search backtracks
+//! `α = 1, ½, …, 2⁻⁹` on FDDP's expected improvement `ΔJ(α) = α (d₁ + ½ α d₂)` (the paper's
+//! eq. 17, with the gap terms). Controls are clamped to their bounds in the forward pass, so
+//! they hold exactly. Every buffer is allocated at construction: an iteration allocates
+//! nothing.
+
+use super::box_qp::BoxQp;
+use super::dynamics::ControlledDynamics;
+use super::problem::{ProblemData, ShootingProblem};
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, DVector};
+use std::time::Instant;
+
+/// The gap terms of the expected improvement at one knot: `d₁ −= V_xᵀ f`, `d₂ += fᵀ V_xx f`.
+fn gap_terms(
+    vxx: &DMatrix<f64>,
+    vx: &DVector<f64>,
+    f: &DVector<f64>,
+    scratch: &mut DVector<f64>,
+    dg: &mut f64,
+    dq: &mut f64,
+) {
+    scratch.gemv(1.0, vxx, f, 0.0);
+    *dg -= vx.dot(f);
+    *dq += f.dot(scratch);
+}
+
+/// `μ` raised by the factor (from at least `1e-9`, so that a zero `μ` can grow).
+fn increase(reg: f64, opts: &FddpOptions) -> f64 {
+    (reg * opts.regularization_factor)
+        .max(opts.regularization_min)
+        .max(1e-9)
+        .min(opts.regularization_max)
+}
+
+/// Settings of [`BoxFddp`]; the defaults are Crocoddyl's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FddpOptions {
+    /// Largest number of iterations (backward pass and line search).
+    pub max_iterations: usize,
+    /// Converged when the trajectory is feasible and the expected improvement of a full
+    /// step, `|d₁ + ½ d₂|`, is below this.
+    pub tolerance: f64,
+    /// Initial Levenberg–Marquardt regularisation `μ` of `Q_uu`.
+    pub regularization_init: f64,
+    /// Smallest `μ` (it decreases after full steps).
+    pub regularization_min: f64,
+    /// Largest `μ`: reaching it stops the solver.
+    pub regularization_max: f64,
+    /// Factor by which `μ` grows (after failed or tiny steps) and shrinks (after full ones).
+    pub regularization_factor: f64,
+    /// Armijo fraction: a step is accepted when the actual decrease exceeds this share of
+    /// the expected one.
+    pub accept_step: f64,
+    /// Where the step is expected to raise the cost (closing gaps), a step is accepted while
+    /// the rise stays below this multiple of the expected one.
+    pub accept_negative_step: f64,
+    /// Gaps below this (largest component) make the trajectory feasible.
+    pub gap_tolerance: f64,
+    /// Evaluate the knots' derivatives in parallel (rayon).
+    pub parallel: bool,
+}
+
+impl Default for FddpOptions {
+    fn default() -> Self {
+        FddpOptions {
+            max_iterations: 200,
+            tolerance: 1e-9,
+            regularization_init: 1e-9,
+            regularization_min: 1e-9,
+            regularization_max: 1e9,
+            regularization_factor: 10.0,
+            accept_step: 0.1,
+            accept_negative_step: 2.0,
+            gap_tolerance: 1e-12,
+            parallel: false,
+        }
+    }
+}
+
+/// Why [`BoxFddp::solve`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// Feasible and the expected improvement below the tolerance.
+    Converged,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The regularisation reached its largest value (no descent found).
+    RegularizationLimit,
+}
+
+impl StopReason {
+    /// The name used in reports (`"converged"`, `"max_iterations"`, `"regularization_limit"`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StopReason::Converged => "converged",
+            StopReason::MaxIterations => "max_iterations",
+            StopReason::RegularizationLimit => "regularization_limit",
+        }
+    }
+}
+
+/// One iteration of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iteration {
+    /// Cost after the iteration.
+    pub cost: f64,
+    /// Largest component of the projected gradient `Q_u` over the knots, before the step.
+    pub gradient: f64,
+    /// Expected improvement of a full step, `d₁ + ½ d₂`, before the step.
+    pub expected_improvement: f64,
+    /// Accepted step length, 0 if none was.
+    pub step: f64,
+    /// Regularisation `μ` of this iteration's backward pass.
+    pub regularization: f64,
+    /// Largest gap component before the step.
+    pub gap: f64,
+    /// Wall time of the iteration, s.
+    pub time_s: f64,
+}
+
+/// The outcome of [`BoxFddp::solve`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveReport {
+    /// Why the solver stopped.
+    pub stop_reason: StopReason,
+    /// Iterations taken (backward pass and line search each).
+    pub iterations: usize,
+    /// Total cost of the final trajectory.
+    pub cost: f64,
+    /// Expected improvement of a full step at the final trajectory.
+    pub expected_improvement: f64,
+    /// Largest projected-gradient component at the final trajectory.
+    pub gradient: f64,
+    /// Largest gap component of the final trajectory (0 when feasible).
+    pub gap: f64,
+    /// Wall time of the solve, s.
+    pub solve_time_s: f64,
+}
+
+/// The Box-FDDP solver of a [`ShootingProblem`]: owns the problem, its data, the trajectory
+/// and the backward-pass quantities.
+pub struct BoxFddp<D: ControlledDynamics> {
+    problem: ShootingProblem<D>,
+    data: ProblemData<D>,
+    /// Settings; may be changed between solves.
+    pub options: FddpOptions,
+    xs: Vec<DVector<f64>>,
+    us: Vec<DVector<f64>>,
+    xs_try: Vec<DVector<f64>>,
+    us_try: Vec<DVector<f64>>,
+    fs: Vec<DVector<f64>>,
+    vx: Vec<DVector<f64>>,
+    vxx: Vec<DMatrix<f64>>,
+    qz: Vec<DVector<f64>>,
+    qzz: Vec<DMatrix<f64>>,
+    k: Vec<DVector<f64>>,
+    gains: Vec<DMatrix<f64>>,
+    // scratch
+    ftv: DMatrix<f64>,
+    tmp_ux: DMatrix<f64>,
+    tmp_u: DVector<f64>,
+    quuk: DVector<f64>,
+    dx: DVector<f64>,
+    vdx: DVector<f64>,
+    lb_du: Vec<f64>,
+    ub_du: Vec<f64>,
+    rhs: Vec<f64>,
+    qp: BoxQp,
+    cost: f64,
+    feasible: bool,
+    gap: f64,
+    dg: f64,
+    dq: f64,
+    gradient: f64,
+    history: Vec<Iteration>,
+}
+
+impl<D: ControlledDynamics> std::fmt::Debug for BoxFddp<D> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BoxFddp")
+            .field("problem", &self.problem)
+            .field("options", &self.options)
+            .field("cost", &self.cost)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<D: ControlledDynamics> BoxFddp<D> {
+    /// A solver of `problem` with the initial guess `x_k = x0`, `u_k = 0` clamped to the
+    /// bounds (see [`Self::set_initial_guess`]).
+    pub fn new(problem: ShootingProblem<D>, options: FddpOptions) -> Self {
+        let (n, nx, nu) = (problem.knots(), problem.nx(), problem.nu());
+        let nz = nx + nu;
+        let data = problem.create_data();
+        let vx = |m| vec![DVector::zeros(m); n + 1];
+        let (lb, ub) = problem.control_bounds();
+        let u0 = DVector::from_fn(nu, |i, _| 0.0f64.min(ub[i]).max(lb[i]));
+        let xs = vec![problem.x0().clone(); n + 1];
+        let us = vec![u0; n];
+        BoxFddp {
+            data,
+            options,
+            xs_try: xs.clone(),
+            us_try: us.clone(),
+            xs,
+            us,
+            fs: vx(nx),
+            vx: vx(nx),
+            vxx: vec![DMatrix::zeros(nx, nx); n + 1],
+            qz: vec![DVector::zeros(nz); n],
+            qzz: vec![DMatrix::zeros(nz, nz); n],
+            k: vec![DVector::zeros(nu); n],
+            gains: vec![DMatrix::zeros(nu, nx); n],
+            ftv: DMatrix::zeros(nz, nx),
+            tmp_ux: DMatrix::zeros(nu, nx),
+            tmp_u: DVector::zeros(nu),
+            quuk: DVector::zeros(nu),
+            dx: DVector::zeros(nx),
+            vdx: DVector::zeros(nx),
+            lb_du: vec![0.0; nu],
+            ub_du: vec![0.0; nu],
+            rhs: vec![0.0; nu],
+            qp: BoxQp::new(nu),
+            cost: f64::NAN,
+            feasible: false,
+            gap: f64::NAN,
+            dg: 0.0,
+            dq: 0.0,
+            gradient: f64::NAN,
+            history: Vec::with_capacity(1),
+            problem,
+        }
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &ShootingProblem<D> {
+        &self.problem
+    }
+    /// The problem, mutably (e.g. [`ShootingProblem::set_x0`] between receding-horizon solves).
+    pub fn problem_mut(&mut self) -> &mut ShootingProblem<D> {
+        self.feasible = false;
+        &mut self.problem
+    }
+    /// The states `x_0 … x_N`.
+    pub fn xs(&self) -> &[DVector<f64>] {
+        &self.xs
+    }
+    /// The controls `u_0 … u_{N−1}`.
+    pub fn us(&self) -> &[DVector<f64>] {
+        &self.us
+    }
+    /// The feedback gains `K_k` of the last backward pass: `u = u_k + K_k (x − x_k)`.
+    pub fn gains(&self) -> &[DMatrix<f64>] {
+        &self.gains
+    }
+    /// The feed-forward steps `k_k` of the last backward pass (`δu = α k + K δx`).
+    pub fn feedforward(&self) -> &[DVector<f64>] {
+        &self.k
+    }
+    /// `[Q_x; Q_u]` of the last backward pass per knot (`Q_u`: the control gradient).
+    pub fn q_gradient(&self) -> &[DVector<f64>] {
+        &self.qz
+    }
+    /// The Hessian `[[Q_xx Q_xu]; [Q_ux Q_uu]]` (unregularised) of the last backward pass.
+    pub fn q_hessian(&self) -> &[DMatrix<f64>] {
+        &self.qzz
+    }
+    /// The per-iteration history of the last solve.
+    pub fn history(&self) -> &[Iteration] {
+        &self.history
+    }
+    /// The data of every knot at the last evaluation.
+    pub fn data(&self) -> &ProblemData<D> {
+        &self.data
+    }
+
+    /// Warm start: the states and controls to start from (`N + 1` and `N`); the controls
+    /// are clamped to their bounds. The states need not be a rollout (their gaps are closed
+    /// by the iterations).
+    pub fn set_initial_guess(&mut self, xs: &[DVector<f64>], us: &[DVector<f64>]) -> Result<()> {
+        let (n, nx, nu) = (self.problem.knots(), self.problem.nx(), self.problem.nu());
+        if xs.len() != n + 1
+            || us.len() != n
+            || xs.iter().any(|x| x.len() != nx)
+            || us.iter().any(|u| u.len() != nu)
+        {
+            return Err(Error::input(
+                "initial guess",
+                format!("expected {} states of {nx} and {n} controls of {nu}", n + 1),
+            ));
+        }
+        let (lb, ub) = self.problem.control_bounds();
+        for (dst, src) in self.xs.iter_mut().zip(xs) {
+            dst.copy_from(src);
+        }
+        for (dst, src) in self.us.iter_mut().zip(us) {
+            for i in 0..nu {
+                dst[i] = src[i].min(ub[i]).max(lb[i]);
+            }
+        }
+        self.feasible = false;
+        Ok(())
+    }
+
+    /// Derivatives at the trajectory and its gaps.
+    fn calc_diff(&mut self) -> Result<()> {
+        self.cost =
+            self.problem
+                .calc_diff(&mut self.data, &self.xs, &self.us, self.options.parallel)?;
+        if self.feasible {
+            for f in &mut self.fs {
+                f.fill(0.0);
+            }
+            self.gap = 0.0;
+            return Ok(());
+        }
+        self.fs[0].copy_from(self.problem.x0());
+        self.fs[0] -= &self.xs[0];
+        for (k, d) in self.data.running.iter().enumerate() {
+            self.fs[k + 1].copy_from(d.xnext());
+            self.fs[k + 1] -= &self.xs[k + 1];
+        }
+        self.gap = self.fs.iter().map(|f| f.amax()).fold(0.0, f64::max);
+        if !self.gap.is_finite() {
+            return Err(Error::Diverged("gaps not finite".into()));
+        }
+        if self.gap <= self.options.gap_tolerance {
+            self.feasible = true;
+        }
+        Ok(())
+    }
+
+    /// The backward pass with regularisation `reg`; `false` if a `Q_uu` was not positive
+    /// definite or a value not finite. Accumulates the expected-improvement terms.
+    fn backward_pass(&mut self, reg: f64) -> bool {
+        let n = self.problem.knots();
+        let (nx, nu) = (self.problem.nx(), self.problem.nu());
+        let feasible = self.feasible;
+        let use_box = feasible && self.problem.has_control_bounds();
+        let (u_lb, u_ub) = self.problem.control_bounds();
+        let term = &self.data.terminal;
+        self.vxx[n].copy_from(&term.lxx());
+        self.vx[n].copy_from(&term.lx());
+        let (mut dg, mut dq, mut grad) = (0.0, 0.0, 0.0f64);
+        if !feasible {
+            self.vx[n].gemv(1.0, &self.vxx[n], &self.fs[n], 1.0);
+            gap_terms(
+                &self.vxx[n],
+                &self.vx[n],
+                &self.fs[n],
+                &mut self.vdx,
+                &mut dg,
+                &mut dq,
+            );
+        }
+        for t in (0..n).rev() {
+            let d = &self.data.running[t];
+            let f = d.fz();
+            let (vxx_next, vx_next) = (&self.vxx[t + 1], &self.vx[t + 1]);
+            self.ftv.gemm_tr(1.0, f, vxx_next, 0.0);
+            let qzz = &mut self.qzz[t];
+            qzz.copy_from(d.lzz());
+            qzz.gemm(1.0, &self.ftv, f, 1.0);
+            let qz = &mut self.qz[t];
+            qz.copy_from(d.lz());
+            qz.gemv_tr(1.0, f, vx_next, 1.0);
+            let quu = qzz.view((nx, nx), (nu, nu));
+            let qu = qz.rows(nx, nu);
+            // the control step: box-QP (feasible and bounded) or the unconstrained minimiser
+            let solved = if use_box {
+                let u = &self.us[t];
+                for i in 0..nu {
+                    self.lb_du[i] = u_lb[i] - u[i];
+                    self.ub_du[i] = u_ub[i] - u[i];
+                }
+                self.qp.solve(
+                    quu,
+                    qu.as_slice(),
+                    reg,
+                    &self.lb_du,
+                    &self.ub_du,
+                    self.k[t].as_slice(),
+                )
+            } else {
+                self.qp.solve_unconstrained(quu, qu.as_slice(), reg)
+            };
+            if solved.is_err() {
+                return false;
+            }
+            let k = &mut self.k[t];
+            k.as_mut_slice().copy_from_slice(self.qp.x());
+            // gains on the free rows: K_f = −(Q_uu + μ I)_ff⁻¹ Q_ux,f
+            let gains = &mut self.gains[t];
+            gains.fill(0.0);
+            let free = self.qp.free();
+            for j in 0..nx {
+                for (a, &i) in free.iter().enumerate() {
+                    self.rhs[a] = qzz[(nx + i, j)];
+                }
+                self.qp.solve_free(&mut self.rhs[..free.len()]);
+                for (a, &i) in free.iter().enumerate() {
+                    gains[(i, j)] = -self.rhs[a];
+                }
+            }
+            // projected gradient and expected improvement
+            let u = &self.us[t];
+            for i in 0..nu {
+                let g = qu[i];
+                let out = (u[i] <= u_lb[i] && g > 0.0) || (u[i] >= u_ub[i] && g < 0.0);
+                if !out {
+                    grad = grad.max(g.abs());
+                }
+            }
+            self.quuk.gemv(1.0, &quu, k, 0.0);
+            dg -= qu.dot(k);
+            dq -= k.dot(&self.quuk);
+            // value function (Tassa et al. 2012, eq. 11, with the unregularised Q_uu):
+            // V_x = Q_x + Kᵀ (Q_u + Q_uu k) + Q_uxᵀ k,
+            // V_xx = Q_xx + Kᵀ (Q_uu K + Q_ux) + Q_uxᵀ K
+            let qux = qzz.view((nx, 0), (nu, nx));
+            let vx = &mut self.vx[t];
+            vx.copy_from(&qz.rows(0, nx));
+            self.tmp_u.copy_from(&qu);
+            self.tmp_u += &self.quuk;
+            vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
+            vx.gemv_tr(1.0, &qux, k, 1.0);
+            self.tmp_ux.copy_from(&qux);
+            self.tmp_ux.gemm(1.0, &quu, gains, 1.0);
+            let vxx = &mut self.vxx[t];
+            vxx.copy_from(&qzz.view((0, 0), (nx, nx)));
+            vxx.gemm_tr(1.0, gains, &self.tmp_ux, 1.0);
+            vxx.gemm_tr(1.0, &qux, gains, 1.0);
+            for i in 0..nx {
+                for j in 0..i {
+                    let s = 0.5 * (vxx[(i, j)] + vxx[(j, i)]);
+                    vxx[(i, j)] = s;
+                    vxx[(j, i)] = s;
+                }
+            }
+            if !feasible {
+                vx.gemv(1.0, vxx, &self.fs[t], 1.0);
+                gap_terms(
+                    &self.vxx[t],
+                    &self.vx[t],
+                    &self.fs[t],
+                    &mut self.vdx,
+                    &mut dg,
+                    &mut dq,
+                );
+            }
+            if !(self.vx[t].amax().is_finite() && self.vxx[t].amax().is_finite()) {
+                return false;
+            }
+        }
+        self.dg = dg;
+        self.dq = dq;
+        self.gradient = grad;
+        true
+    }
+
+    /// The forward pass of step `alpha` into `xs_try`, `us_try`; returns the trial cost and
+    /// the gap term `Σ fᵀ V_xx (x − x̂)` of the expected improvement.
+    fn forward_pass(&mut self, alpha: f64) -> Result<(f64, f64)> {
+        let n = self.problem.knots();
+        let nu = self.problem.nu();
+        let close = self.feasible || alpha == 1.0;
+        let (u_lb, u_ub) = self.problem.control_bounds();
+        let mut cost = 0.0;
+        let mut dv = 0.0;
+        for t in 0..=n {
+            let xt = &mut self.xs_try[t];
+            if t == 0 {
+                xt.copy_from(self.problem.x0());
+            } else {
+                xt.copy_from(self.data.running[t - 1].xnext());
+            }
+            if !close {
+                xt.axpy(alpha - 1.0, &self.fs[t], 1.0);
+            }
+            // dx = x̂ − x
+            self.dx.copy_from(xt);
+            self.dx -= &self.xs[t];
+            if !self.feasible {
+                self.vdx.gemv(1.0, &self.vxx[t], &self.dx, 0.0);
+                dv += self.fs[t].dot(&self.vdx);
+            }
+            if t == n {
+                break;
+            }
+            let ut = &mut self.us_try[t];
+            ut.copy_from(&self.us[t]);
+            ut.axpy(alpha, &self.k[t], 1.0);
+            ut.gemv(1.0, &self.gains[t], &self.dx, 1.0);
+            for i in 0..nu {
+                ut[i] = ut[i].min(u_ub[i]).max(u_lb[i]);
+            }
+            let d = &mut self.data.running[t];
+            self.problem.running()[t].calc(d, xt.as_slice(), ut.as_slice())?;
+            cost += d.cost();
+            if !d.xnext().amax().is_finite() {
+                return Err(Error::Diverged("forward pass not finite".into()));
+            }
+        }
+        let term = &mut self.data.terminal;
+        self.problem
+            .terminal()
+            .calc(term, self.xs_try[n].as_slice(), &[])?;
+        cost += term.cost();
+        if !cost.is_finite() {
+            return Err(Error::Diverged("forward pass cost not finite".into()));
+        }
+        Ok((cost, dv))
+    }
+}
+
+impl<D: ControlledDynamics> BoxFddp<D> {
+    /// Solves from the current trajectory (the initial guess, or the last solution: a warm
+    /// start). Errors only when the dynamics or costs fail at an accepted trajectory.
+    pub fn solve(&mut self) -> Result<SolveReport> {
+        let start = Instant::now();
+        let opts = self.options.clone();
+        let alphas = (0..10).map(|i| 0.5f64.powi(i));
+        let mut reg = opts.regularization_init;
+        self.history.clear();
+        self.history.reserve(opts.max_iterations);
+        let mut recalc = true;
+        let mut iterations = 0;
+        let stop_reason = loop {
+            let t0 = Instant::now();
+            if recalc {
+                self.calc_diff()?;
+            }
+            // backward pass, raising μ until every Q_uu + μ I is positive definite
+            let mut reached_limit = false;
+            while !self.backward_pass(reg) {
+                reg = increase(reg, &opts);
+                if reg >= opts.regularization_max {
+                    reached_limit = true;
+                    break;
+                }
+            }
+            if reached_limit {
+                break StopReason::RegularizationLimit;
+            }
+            let expected = self.dg + 0.5 * self.dq;
+            if self.feasible && expected.abs() < opts.tolerance {
+                break StopReason::Converged;
+            }
+            if iterations >= opts.max_iterations {
+                break StopReason::MaxIterations;
+            }
+            iterations += 1;
+            let (gap, gradient, reg_used) = (self.gap, self.gradient, reg);
+            // backtracking line search on the expected improvement
+            let mut accepted = 0.0;
+            for alpha in alphas.clone() {
+                let Ok((cost_try, dv)) = self.forward_pass(alpha) else {
+                    continue;
+                };
+                let d1 = self.dg + dv;
+                let d2 = self.dq - 2.0 * dv;
+                let expected = alpha * (d1 + 0.5 * alpha * d2);
+                let actual = self.cost - cost_try;
+                let small = d1.abs() < 1e-12;
+                let ok = if expected >= 0.0 {
+                    small || actual > opts.accept_step * expected
+                } else {
+                    small || actual > opts.accept_negative_step * expected
+                };
+                if ok {
+                    std::mem::swap(&mut self.xs, &mut self.xs_try);
+                    std::mem::swap(&mut self.us, &mut self.us_try);
+                    self.feasible = self.feasible || alpha == 1.0;
+                    self.cost = cost_try;
+                    accepted = alpha;
+                    break;
+                }
+            }
+            recalc = accepted > 0.0;
+            if accepted > 0.5 {
+                reg = (reg / opts.regularization_factor).max(opts.regularization_min);
+            } else if accepted <= 0.01 {
+                reg = increase(reg, &opts);
+            }
+            self.history.push(Iteration {
+                cost: self.cost,
+                gradient,
+                expected_improvement: expected,
+                step: accepted,
+                regularization: reg_used,
+                gap,
+                time_s: t0.elapsed().as_secs_f64(),
+            });
+            if reg >= opts.regularization_max {
+                break StopReason::RegularizationLimit;
+            }
+        };
+        Ok(SolveReport {
+            stop_reason,
+            iterations,
+            cost: self.cost,
+            expected_improvement: self.dg + 0.5 * self.dq,
+            gradient: self.gradient,
+            gap: if self.feasible { 0.0 } else { self.gap },
+            solve_time_s: start.elapsed().as_secs_f64(),
+        })
+    }
+}

@@ -1,0 +1,228 @@
+//! Residuals `r(t, x, u, ẋ)` of the cost terms, generic over the scalar so that their
+//! Jacobians (and so the Gauss–Newton cost derivatives) come exactly from dual numbers.
+//!
+//! A cost term is `½ Σᵢ wᵢ rᵢ²` of one residual; [`super::cost`] weights and sums them. The
+//! built-in residuals are [`StateResidual`], [`ControlResidual`] and
+//! [`AccelerationResidual`]; any other (tip position, contact force, …) implements
+//! [`Residual`] for its dynamics type.
+
+use super::dynamics::ControlledDynamics;
+use super::{Dual, ResidualWorkspace};
+use crate::error::{Error, Result};
+use crate::scalar::Scalar;
+
+/// The point at which a residual is evaluated.
+pub struct Point<'a, T> {
+    /// Time of the knot.
+    pub t: f64,
+    /// The state.
+    pub x: &'a [T],
+    /// The control, `None` at the terminal knot.
+    pub u: Option<&'a [T]>,
+    /// `ẋ = f(t, x, u)`, `None` at the terminal knot.
+    pub xdot: Option<&'a [T]>,
+}
+
+/// A residual vector of fixed length over a dynamics type `D`.
+pub trait Residual<D: ControlledDynamics>: Send + Sync {
+    /// Length of the residual.
+    fn dim(&self) -> usize;
+    /// Name of the term in reports (`"state"`, `"tip_position"`, …).
+    fn name(&self) -> &str;
+    /// Whether the residual reads `u` or `ẋ`; such a residual has no terminal weight.
+    fn uses_control(&self) -> bool;
+    /// Writes the residual at `p` into `r` (length [`Self::dim`]). `ws` is scratch of the
+    /// dynamics' type whose content on entry is unspecified.
+    fn eval<T: Scalar>(
+        &self,
+        dynamics: &D,
+        p: &Point<'_, T>,
+        r: &mut [T],
+        ws: &mut D::Workspace<T>,
+    ) -> Result<()>;
+}
+
+/// The residual behind a trait object: [`Residual::eval`] monomorphised for the two scalars
+/// the action models use.
+pub(crate) trait ErasedResidual<D: ControlledDynamics>: Send + Sync {
+    fn dim(&self) -> usize;
+    fn name(&self) -> &str;
+    fn uses_control(&self) -> bool;
+    fn eval_f64(
+        &self,
+        d: &D,
+        p: &Point<'_, f64>,
+        r: &mut [f64],
+        ws: &mut ResidualWorkspace<D, f64>,
+    ) -> Result<()>;
+    fn eval_dual(
+        &self,
+        d: &D,
+        p: &Point<'_, Dual>,
+        r: &mut [Dual],
+        ws: &mut ResidualWorkspace<D, Dual>,
+    ) -> Result<()>;
+}
+
+impl<D: ControlledDynamics, R: Residual<D>> ErasedResidual<D> for R {
+    fn dim(&self) -> usize {
+        Residual::dim(self)
+    }
+    fn name(&self) -> &str {
+        Residual::name(self)
+    }
+    fn uses_control(&self) -> bool {
+        Residual::uses_control(self)
+    }
+    fn eval_f64(
+        &self,
+        d: &D,
+        p: &Point<'_, f64>,
+        r: &mut [f64],
+        ws: &mut ResidualWorkspace<D, f64>,
+    ) -> Result<()> {
+        self.eval(d, p, r, ws)
+    }
+    fn eval_dual(
+        &self,
+        d: &D,
+        p: &Point<'_, Dual>,
+        r: &mut [Dual],
+        ws: &mut ResidualWorkspace<D, Dual>,
+    ) -> Result<()> {
+        self.eval(d, p, r, ws)
+    }
+}
+
+fn check_len(field: &str, v: &[f64], n: usize) -> Result<()> {
+    if v.len() != n {
+        return Err(Error::input(
+            field,
+            format!("expected {n} values, got {}", v.len()),
+        ));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(Error::input(field, format!("must be finite, got {x}")));
+    }
+    Ok(())
+}
+
+/// `x − x_ref`: all state components.
+#[derive(Debug, Clone)]
+pub struct StateResidual {
+    reference: Vec<f64>,
+}
+
+impl StateResidual {
+    /// The residual against `reference` (length `nx`).
+    pub fn new<D: ControlledDynamics>(dynamics: &D, reference: Vec<f64>) -> Result<Self> {
+        check_len("state.reference", &reference, dynamics.nx())?;
+        Ok(StateResidual { reference })
+    }
+}
+
+impl<D: ControlledDynamics> Residual<D> for StateResidual {
+    fn dim(&self) -> usize {
+        self.reference.len()
+    }
+    fn name(&self) -> &str {
+        "state"
+    }
+    fn uses_control(&self) -> bool {
+        false
+    }
+    fn eval<T: Scalar>(
+        &self,
+        _: &D,
+        p: &Point<'_, T>,
+        r: &mut [T],
+        _: &mut D::Workspace<T>,
+    ) -> Result<()> {
+        for ((ri, &xi), &ri_ref) in r.iter_mut().zip(p.x).zip(&self.reference) {
+            *ri = xi - T::c(ri_ref);
+        }
+        Ok(())
+    }
+}
+
+/// `u − u_ref`: all control components.
+#[derive(Debug, Clone)]
+pub struct ControlResidual {
+    reference: Vec<f64>,
+}
+
+impl ControlResidual {
+    /// The residual against `reference` (length `nu`).
+    pub fn new<D: ControlledDynamics>(dynamics: &D, reference: Vec<f64>) -> Result<Self> {
+        check_len("control.reference", &reference, dynamics.nu())?;
+        Ok(ControlResidual { reference })
+    }
+}
+
+impl<D: ControlledDynamics> Residual<D> for ControlResidual {
+    fn dim(&self) -> usize {
+        self.reference.len()
+    }
+    fn name(&self) -> &str {
+        "control"
+    }
+    fn uses_control(&self) -> bool {
+        true
+    }
+    fn eval<T: Scalar>(
+        &self,
+        _: &D,
+        p: &Point<'_, T>,
+        r: &mut [T],
+        _: &mut D::Workspace<T>,
+    ) -> Result<()> {
+        let u =
+            p.u.ok_or_else(|| Error::input("control", "no control at this knot"))?;
+        for ((ri, &ui), &u_ref) in r.iter_mut().zip(u).zip(&self.reference) {
+            *ri = ui - T::c(u_ref);
+        }
+        Ok(())
+    }
+}
+
+/// `ν̇`: the generalized acceleration, all `nv` components of `ẋ[nq..nq + nv]`.
+#[derive(Debug, Clone)]
+pub struct AccelerationResidual {
+    nq: usize,
+    nv: usize,
+}
+
+impl AccelerationResidual {
+    /// The acceleration residual of `dynamics`.
+    pub fn new<D: ControlledDynamics>(dynamics: &D) -> Self {
+        AccelerationResidual {
+            nq: dynamics.nq(),
+            nv: dynamics.nv(),
+        }
+    }
+}
+
+impl<D: ControlledDynamics> Residual<D> for AccelerationResidual {
+    fn dim(&self) -> usize {
+        self.nv
+    }
+    fn name(&self) -> &str {
+        "acceleration"
+    }
+    fn uses_control(&self) -> bool {
+        true
+    }
+    fn eval<T: Scalar>(
+        &self,
+        _: &D,
+        p: &Point<'_, T>,
+        r: &mut [T],
+        _: &mut D::Workspace<T>,
+    ) -> Result<()> {
+        let xdot = p
+            .xdot
+            .ok_or_else(|| Error::input("acceleration", "no dynamics at this knot"))?;
+        r.copy_from_slice(&xdot[self.nq..self.nq + self.nv]);
+        Ok(())
+    }
+}
