@@ -12,7 +12,9 @@ use crate::scalar::Scalar;
 /// `ν`, which the semi-implicit Euler step needs at the updated velocity.
 pub trait ControlledDynamics: Send + Sync {
     /// Scratch space of one evaluation in scalar `T`, so that evaluations allocate nothing.
-    type Workspace<T: Scalar>: Send;
+    /// (The knots are evaluated in parallel only where it is `Send` for `f64` and the dual
+    /// type, see [`super::BoxFddp::set_parallel`].)
+    type Workspace<T: Scalar>;
     /// Length of the state `x`.
     fn nx(&self) -> usize;
     /// Length of the control `u`.

@@ -13,6 +13,7 @@
 //! they hold exactly. Every buffer is allocated at construction: an iteration allocates
 //! nothing.
 
+use super::action::ActionData;
 use super::box_qp::BoxQp;
 use super::dynamics::ControlledDynamics;
 use super::problem::{ProblemData, ShootingProblem};
@@ -66,8 +67,6 @@ pub struct FddpOptions {
     pub accept_negative_step: f64,
     /// Gaps below this (largest component) make the trajectory feasible.
     pub gap_tolerance: f64,
-    /// Evaluate the knots' derivatives in parallel (rayon).
-    pub parallel: bool,
 }
 
 impl Default for FddpOptions {
@@ -82,7 +81,6 @@ impl Default for FddpOptions {
             accept_step: 0.1,
             accept_negative_step: 2.0,
             gap_tolerance: 1e-12,
-            parallel: false,
         }
     }
 }
@@ -147,10 +145,15 @@ pub struct SolveReport {
     pub solve_time_s: f64,
 }
 
+/// The derivative pass over all knots (serial or parallel).
+type Derivatives<D> =
+    fn(&ShootingProblem<D>, &mut ProblemData<D>, &[DVector<f64>], &[DVector<f64>]) -> Result<f64>;
+
 /// The Box-FDDP solver of a [`ShootingProblem`]: owns the problem, its data, the trajectory
 /// and the backward-pass quantities.
 pub struct BoxFddp<D: ControlledDynamics> {
     problem: ShootingProblem<D>,
+    derivatives: Derivatives<D>,
     data: ProblemData<D>,
     /// Settings; may be changed between solves.
     pub options: FddpOptions,
@@ -209,6 +212,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         let us = vec![u0; n];
         BoxFddp {
             data,
+            derivatives: ShootingProblem::calc_diff,
             options,
             xs_try: xs.clone(),
             us_try: us.clone(),
@@ -314,9 +318,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
 
     /// Derivatives at the trajectory and its gaps.
     fn calc_diff(&mut self) -> Result<()> {
-        self.cost =
-            self.problem
-                .calc_diff(&mut self.data, &self.xs, &self.us, self.options.parallel)?;
+        self.cost = (self.derivatives)(&self.problem, &mut self.data, &self.xs, &self.us)?;
         if self.feasible {
             for f in &mut self.fs {
                 f.fill(0.0);
@@ -520,6 +522,20 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             return Err(Error::Diverged("forward pass cost not finite".into()));
         }
         Ok((cost, dv))
+    }
+}
+
+impl<D: ControlledDynamics> BoxFddp<D>
+where
+    ActionData<D>: Send,
+{
+    /// Evaluates the knots' derivatives in parallel (rayon) or serially (the default).
+    pub fn set_parallel(&mut self, parallel: bool) {
+        self.derivatives = if parallel {
+            ShootingProblem::calc_diff_parallel
+        } else {
+            ShootingProblem::calc_diff
+        };
     }
 }
 

@@ -201,32 +201,21 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
         Ok(cost + data.terminal.cost())
     }
 
-    /// Values and derivatives at every knot, over the knots in parallel (rayon) if
-    /// `parallel`; returns the total cost.
+    /// Values and derivatives at every knot; returns the total cost.
     pub fn calc_diff(
         &self,
         data: &mut ProblemData<D>,
         xs: &[DVector<f64>],
         us: &[DVector<f64>],
-        parallel: bool,
     ) -> Result<f64> {
         self.check_trajectory(xs, us)?;
-        let one = |(k, (m, d)): (usize, (&ActionModel<D>, &mut ActionData<D>))| {
-            m.calc_diff(d, xs[k].as_slice(), us[k].as_slice())
-        };
-        if parallel {
-            self.running
-                .par_iter()
-                .zip(data.running.par_iter_mut())
-                .enumerate()
-                .try_for_each(one)?;
-        } else {
-            self.running
-                .iter()
-                .zip(data.running.iter_mut())
-                .enumerate()
-                .try_for_each(one)?;
+        for (k, (m, d)) in self.running.iter().zip(&mut data.running).enumerate() {
+            m.calc_diff(d, xs[k].as_slice(), us[k].as_slice())?;
         }
+        self.terminal_diff(data, xs)
+    }
+
+    fn terminal_diff(&self, data: &mut ProblemData<D>, xs: &[DVector<f64>]) -> Result<f64> {
         self.terminal
             .calc_diff(&mut data.terminal, xs[self.knots()].as_slice(), &[])?;
         let running: f64 = data.running.iter().map(|d| d.cost()).sum();
@@ -248,5 +237,26 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
             xs.push(d.xnext().clone());
         }
         Ok(xs)
+    }
+}
+
+impl<D: ControlledDynamics> ShootingProblem<D>
+where
+    ActionData<D>: Send,
+{
+    /// [`Self::calc_diff`] over the running knots in parallel (rayon).
+    pub fn calc_diff_parallel(
+        &self,
+        data: &mut ProblemData<D>,
+        xs: &[DVector<f64>],
+        us: &[DVector<f64>],
+    ) -> Result<f64> {
+        self.check_trajectory(xs, us)?;
+        self.running
+            .par_iter()
+            .zip(data.running.par_iter_mut())
+            .enumerate()
+            .try_for_each(|(k, (m, d))| m.calc_diff(d, xs[k].as_slice(), us[k].as_slice()))?;
+        self.terminal_diff(data, xs)
     }
 }
