@@ -169,7 +169,7 @@ pub struct BoxFddp<D: ControlledDynamics> {
     k: Vec<DVector<f64>>,
     gains: Vec<DMatrix<f64>>,
     // scratch
-    ftv: DMatrix<f64>,
+    vf: DMatrix<f64>,
     tmp_ux: DMatrix<f64>,
     tmp_u: DVector<f64>,
     quuk: DVector<f64>,
@@ -225,7 +225,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             qzz: vec![DMatrix::zeros(nz, nz); n],
             k: vec![DVector::zeros(nu); n],
             gains: vec![DMatrix::zeros(nu, nx); n],
-            ftv: DMatrix::zeros(nz, nx),
+            vf: DMatrix::zeros(nx, nz),
             tmp_ux: DMatrix::zeros(nu, nx),
             tmp_u: DVector::zeros(nu),
             quuk: DVector::zeros(nu),
@@ -369,10 +369,12 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             let d = &self.data.running[t];
             let f = d.fz();
             let (vxx_next, vx_next) = (&self.vxx[t + 1], &self.vx[t + 1]);
-            self.ftv.gemm_tr(1.0, f, vxx_next, 0.0);
+            // Q_zz = ℓ_zz + Fᵀ V'_xx F as two transposed products (V'_xx is symmetric), which
+            // nalgebra evaluates without allocating
+            self.vf.gemm_tr(1.0, vxx_next, f, 0.0);
             let qzz = &mut self.qzz[t];
             qzz.copy_from(d.lzz());
-            qzz.gemm(1.0, &self.ftv, f, 1.0);
+            qzz.gemm_tr(1.0, f, &self.vf, 1.0);
             let qz = &mut self.qz[t];
             qz.copy_from(d.lz());
             qz.gemv_tr(1.0, f, vx_next, 1.0);
@@ -437,7 +439,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
             vx.gemv_tr(1.0, &qux, k, 1.0);
             self.tmp_ux.copy_from(&qux);
-            self.tmp_ux.gemm(1.0, &quu, gains, 1.0);
+            self.tmp_ux.gemm_tr(1.0, &quu, gains, 1.0);
             let vxx = &mut self.vxx[t];
             vxx.copy_from(&qzz.view((0, 0), (nx, nx)));
             vxx.gemm_tr(1.0, gains, &self.tmp_ux, 1.0);
