@@ -36,6 +36,7 @@ pub mod error;
 pub mod lyapunov;
 pub mod model;
 pub mod ode;
+pub mod optimal_control;
 pub mod output;
 pub mod plant;
 pub mod scalar;
@@ -43,3 +44,8 @@ pub mod scenario;
 pub mod spatial;
 pub mod task;
 pub mod vehicle;
+
+/// The example of docs/library.md, run as a doc test so that the page keeps compiling.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/library.md")]
+pub struct LibraryPage;
