@@ -717,6 +717,18 @@ fn lyapunov_table_matches_the_runs() {
         missing.is_empty(),
         "docs/lyapunov.md should say:\n{missing:#?}"
     );
+    check_numbers(
+        "docs/figures.md",
+        &[
+            ("−0.26 … {} /s at 20 s", fastest(&hold), 1),
+            ("largest {} /s", first(&sine), 3),
+            ("({} at hover)", first(&hold), 4),
+            ("most θ: {} →", of("theta")(&hold), 3),
+            ("→ {} /s; most a", of("theta")(&sine), 3),
+            ("most a (joint): {} →", of("a")(&hold), 3),
+            ("→ {} /s | the paper's", of("a")(&sine), 3),
+        ],
+    );
 }
 
 /// README.md is a user's first page: at most 150 lines, the rest in docs/.

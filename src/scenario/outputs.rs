@@ -526,8 +526,18 @@ fn tip_figure(ts: &TimeSeries) -> Figure {
                 &format!("tip along world {a} from the position reference"),
                 &format!("{a} [m]"),
                 vec![
-                    curve(ts, &format!("tip_{a}_ref"), "reference x_r", true),
-                    curve(ts, &format!("tip_{a}_des"), "desired x_d = x_r + c", false),
+                    curve(
+                        ts,
+                        &format!("tip_{a}_ref"),
+                        &format!("reference {a}_r"),
+                        true,
+                    ),
+                    curve(
+                        ts,
+                        &format!("tip_{a}_des"),
+                        &format!("desired {a}_d = {a}_r + c"),
+                        false,
+                    ),
                     curve(ts, &format!("tip_{a}"), "actual", false),
                 ],
             )
