@@ -67,6 +67,34 @@ def vector_env(n, steps, mode):
     return n * steps / wall, n * steps / cpu
 
 
+REALISM = dict(
+    observation_noise={"attitude": 0.005, "position": 0.005, "gyro": 0.02, "velocity": 0.02,
+                       "joint": 0.005, "joint_rate": 0.02, "force": 0.05},
+    observation_bias_walk={"attitude": 0.002, "gyro": 0.01, "force": 0.02},
+    observation_delay=1,
+    action_delay=1,
+    motor_time_constant=0.03,
+    randomize={"vehicle_mass": (0.9, 1.1), "vehicle_inertia": (0.9, 1.1), "arm_mass": (0.8, 1.2),
+               "k_t": (0.95, 1.05), "k_q": (0.9, 1.1), "motor_time_constant": (0.7, 1.3)},
+)
+
+
+def vector_env_realism(n, steps):
+    """Actuator mode with every realism option on, random actions (precomputed, uniform in
+    [-1, 1]), so that episodes end and reset as in early training."""
+    env = WallContactVectorEnv(num_envs=n, action_mode="actuators", copy=False, **REALISM)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
+
+    def run():
+        for a in actions:
+            env.step(a)
+
+    wall, cpu = timed(3, run)
+    return n * steps / wall, n * steps / cpu
+
+
 def simulate_vs_cli(cli):
     sc = muav.Scenario.builtin("force-tracking")
     py = best_of(5, lambda: muav.simulate(sc))
@@ -88,19 +116,27 @@ def main():
     p.add_argument("--cli", default=os.path.join(here, "..", "..", "target", "release", "muav"))
     p.add_argument("--envs", type=int, default=256)
     p.add_argument("--steps", type=int, default=20000)
+    p.add_argument("--only-vector", action="store_true", help="the vector figures alone")
     a = p.parse_args()
     fig = {}
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
-    for key, label, f in [
+    figures = [
         ("single_setpoint", "single env, setpoint, 0.01 s", lambda: single_env(a.steps, "setpoint")),
         ("single_actuators", "single env, actuators", lambda: single_env(a.steps, "actuators")),
         ("vector_setpoint", f"vector env, {a.envs} envs, setpoint", lambda: vector_env(a.envs, 200, "setpoint")),
         ("vector_actuators", f"vector env, {a.envs} envs, actuators", lambda: vector_env(a.envs, 200, "actuators")),
-    ]:
+        ("vector_realism", f"vector env, {a.envs} envs, all realism", lambda: vector_env_realism(a.envs, 200)),
+    ]
+    if a.only_vector:
+        figures = [f for f in figures if f[0].startswith("vector")]
+    for key, label, f in figures:
         wall, cpu = f()
         fig[key + "_steps_per_s"] = wall
         fig[key + "_steps_per_cpu_s"] = cpu
         print(f"{label:<34} {wall:>10,.0f} steps/s wall-clock, {cpu:>10,.0f} per CPU-second")
+    if a.only_vector:
+        print(json.dumps(fig))
+        return
     py, cli, inner, cli_inner = simulate_vs_cli(a.cli)
     fig["simulate_force_tracking_s"] = py
     fig["cli_force_tracking_s"] = cli

@@ -67,6 +67,9 @@ def _register() -> None:
             id="muav/WallContact-v0",
             entry_point="muav.envs:WallContactEnv",
             vector_entry_point="muav.envs:WallContactVectorEnv",
+            # the default time limit (10 s) in control periods (0.01 s); the environment
+            # truncates at its own time_limit as well
+            max_episode_steps=1000,
         )
 
 

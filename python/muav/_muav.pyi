@@ -254,6 +254,7 @@ class WallContactCore:
         action_mode: str = "setpoint",
         seed: int = 0,
         settings: Optional[Dict[str, Any]] = None,
+        dtype: str = "float32",
     ) -> None: ...
     def reset(
         self,
@@ -261,10 +262,13 @@ class WallContactCore:
         wall_distance: Optional[float] = None,
         stiffness: Optional[float] = None,
         force_desired: Optional[float] = None,
-    ) -> _F64: ...
-    def step(self, action: _F64) -> Tuple[_F64, float, bool, bool]: ...
-    def observation(self) -> _F64: ...
+    ) -> npt.NDArray[Any]: ...
+    def step(
+        self, action: npt.NDArray[Any]
+    ) -> Tuple[npt.NDArray[Any], float, bool, bool]: ...
+    def observation(self) -> npt.NDArray[Any]: ...
     def info(self) -> Dict[str, float]: ...
+    def integrator_stats(self) -> Tuple[int, int, int]: ...
     def state(self) -> _F64: ...
     def render(self, width: int = 480, height: int = 360) -> npt.NDArray[np.uint8]: ...
     def describe(self) -> Dict[str, Any]: ...
@@ -276,10 +280,12 @@ class WallContactCore:
 class WallContactBatchCore:
     """Native core of ``muav.envs.WallContactVectorEnv``."""
 
-    observations: _F64
+    observations: npt.NDArray[Any]
+    final_observations: npt.NDArray[Any]
     rewards: _F64
     terminated: npt.NDArray[np.bool_]
     truncated: npt.NDArray[np.bool_]
+    was_reset: npt.NDArray[np.bool_]
     def __init__(
         self,
         num_envs: int,
@@ -287,15 +293,18 @@ class WallContactBatchCore:
         action_mode: str = "setpoint",
         seed: int = 0,
         settings: Optional[Dict[str, Any]] = None,
+        autoreset_mode: str = "next-step",
+        dtype: str = "float32",
     ) -> None: ...
     def reset(
         self,
         seed: Optional[int] = None,
+        mask: Optional[npt.NDArray[np.bool_]] = None,
         wall_distance: Optional[float] = None,
         stiffness: Optional[float] = None,
         force_desired: Optional[float] = None,
     ) -> None: ...
-    def step(self, actions: _F64) -> None: ...
+    def step(self, actions: npt.NDArray[Any]) -> None: ...
     def parameters(self) -> _F64: ...
     def render(
         self, index: int = 0, width: int = 480, height: int = 360

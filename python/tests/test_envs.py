@@ -1,7 +1,9 @@
-"""The Gymnasium environments: the checker passes in both modes, episodes are reproducible
-by seed, the vector environment equals its environments stepped one by one, autoreset
-follows Gymnasium's next-step mode, and the built-in controllers as a scripted setpoint
-policy reach the wall and hold F_d within 5 %."""
+"""The Gymnasium environments: the checker passes in both modes and dtypes, episodes are
+reproducible by seed (realism options on too), the vector environment equals its
+environments stepped one by one, autoreset follows Gymnasium's next-step and same-step
+modes (no bogus transitions), partial resets, the SB3 adapter where SB3 is installed, and
+the built-in controllers as a scripted setpoint policy reach the wall and hold F_d within
+5 %."""
 
 import gymnasium
 import numpy as np
@@ -33,7 +35,14 @@ def scripted_action(env, info):
 @pytest.mark.parametrize("mode", ["setpoint", "actuators"])
 def test_check_env_passes(mode):
     env = gymnasium.make("muav/WallContact-v0", action_mode=mode, render_mode="rgb_array")
+    assert env.spec.max_episode_steps == 1000
     check_env(env.unwrapped, skip_render_check=False)
+    space = env.unwrapped.observation_space
+    assert space.dtype == np.float32 and np.all(np.isfinite(space.low))
+    assert np.all(np.isfinite(space.high))
+    names = env.unwrapped.observation_names
+    assert not set(names) & set(env.unwrapped.action_names) and "a" not in names
+    check_env(WallContactEnv(action_mode=mode, dtype="float64"))
     env.reset(seed=0)
     frame = env.render()
     assert frame.shape == (360, 480, 3) and frame.dtype == np.uint8
@@ -85,7 +94,8 @@ def test_scripted_setpoint_policy_holds_the_desired_force():
         assert max(forces) > 0
         last = np.array(forces[-100:])
         assert np.all(np.abs(last - f_d) < 0.05 * f_d), (seed, f_d, last.min(), last.max())
-        assert obs[-1] == f_d and obs[-2] == info["contact_force"]
+        assert obs.dtype == np.float32
+        assert obs[-1] == np.float32(f_d) and obs[-2] == np.float32(info["contact_force"])
 
 
 @pytest.mark.parametrize("mode", ["setpoint", "actuators"])
@@ -169,3 +179,111 @@ def test_a_two_joint_arm_from_its_scenario_holds_the_desired_force():
         forces.append(info["contact_force"])
     last = np.array(forces[-100:])
     assert np.all(np.abs(last - info["force_desired"]) < 0.05 * info["force_desired"])
+
+
+def test_constructors_take_their_documented_arguments():
+    venv = WallContactVectorEnv(num_envs=2, seed=None)
+    a, _ = WallContactVectorEnv(num_envs=2, seed=7).reset()
+    b, _ = WallContactVectorEnv(num_envs=2, seed=7).reset()
+    assert a.tobytes() == b.tobytes() and a.dtype == np.float32
+    o, _ = WallContactEnv(seed=7).reset()
+    assert o.tobytes() == a[0].tobytes()
+    assert venv.observation_space.shape == (2, 16)
+    with pytest.raises(ValueError, match="dtype"):
+        WallContactEnv(dtype="float16")
+    with pytest.raises(ValueError, match="reward_weights: unknown key"):
+        WallContactEnv(reward_weights={"forse": 1.0})
+    with pytest.raises(ValueError, match="observation_delay"):
+        WallContactEnv(observation_delay=-1)
+    with pytest.raises(ValueError, match="randomize"):
+        WallContactEnv(randomize={"vehicle_mass": (0.9, 1.1)})  # setpoint mode
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        WallContactVectorEnv(num_envs=2, autoreset_mode="later")
+
+
+def test_same_step_autoreset_has_no_bogus_transitions():
+    """Every episode is exactly as long as the time limit: no step is a reset step, the ending
+    step carries the final observation, and the next observation starts the next episode."""
+    n = 3
+    venv = WallContactVectorEnv(num_envs=n, time_limit=0.05, autoreset_mode="same-step")
+    if hasattr(gymnasium.vector, "AutoresetMode"):
+        assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
+    obs, _ = venv.reset(seed=5)
+    singles = [WallContactEnv(time_limit=0.05) for _ in range(n)]
+    for i, e in enumerate(singles):
+        e.reset(seed=5 + i)
+    a = np.zeros(venv.action_space.shape, dtype=np.float32)
+    lengths, steps = [], np.zeros(n, dtype=int)
+    for k in range(17):
+        obs, rew, term, trunc, info = venv.step(a)
+        steps += 1
+        for i, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(a[i])
+            assert rew[i] == r and (term[i], trunc[i]) == (te, tr)
+            if te or tr:
+                assert info["_final_obs"][i]
+                assert info["final_obs"][i].tobytes() == o.tobytes()
+                o, _ = e.reset()
+                lengths.append(steps[i])
+                steps[i] = 0
+            assert obs[i].tobytes() == o.tobytes()
+    assert lengths == [5] * (3 * n)
+
+
+def test_a_reset_mask_resets_only_the_chosen_environments():
+    venv = WallContactVectorEnv(num_envs=3, infos=True)
+    venv.reset(seed=1)
+    a = np.zeros(venv.action_space.shape, dtype=np.float32)
+    for _ in range(3):
+        venv.step(a)
+    obs, info = venv.reset(options={"reset_mask": np.array([False, True, False])})
+    np.testing.assert_allclose(info["t"], [0.03, 0.0, 0.03])
+    with pytest.raises(ValueError, match="reset_mask"):
+        venv.reset(options={"reset_mask": [1, 0, 1]})
+
+
+def test_realism_options_repeat_with_the_seed():
+    kw = dict(
+        action_mode="actuators",
+        observation_noise={"gyro": 0.02, "force": 0.05, "position": 0.01},
+        observation_bias_walk={"attitude": 0.01, "velocity": 0.02},
+        observation_delay=1,
+        action_delay=1,
+        motor_time_constant=0.03,
+        randomize={"vehicle_mass": (0.9, 1.1), "k_t": (0.95, 1.05), "arm_mass": (0.8, 1.2)},
+    )
+
+    def run(seed):
+        venv = WallContactVectorEnv(num_envs=4, **kw)
+        obs, _ = venv.reset(seed=seed)
+        out = [obs.copy()]
+        rng = np.random.default_rng(0)
+        for _ in range(30):
+            a = rng.uniform(-0.6, -0.5, venv.action_space.shape).astype(np.float32)
+            obs, r, *_ = venv.step(a)
+            out += [obs.copy(), r.copy()]
+        return b"".join(x.tobytes() for x in out)
+
+    assert run(3) == run(3) and run(3) != run(4)
+    env = WallContactEnv(**kw)
+    assert env.settings["motor_time_constant"] == 0.03
+    check_env(env)
+
+
+def test_the_sb3_adapter_stores_only_real_transitions():
+    pytest.importorskip("stable_baselines3")
+    from muav.envs.sb3 import WallContactSB3VecEnv
+
+    venv = WallContactSB3VecEnv(num_envs=4, time_limit=0.05)
+    venv.seed(3)
+    obs = venv.reset()
+    assert obs.shape == (4, 16) and obs.dtype == np.float32
+    lengths, steps = [], np.zeros(4, dtype=int)
+    for _ in range(12):
+        obs, rew, dones, infos = venv.step(np.zeros((4, 2), dtype=np.float32))
+        steps += 1
+        for i in np.flatnonzero(dones):
+            assert infos[i]["TimeLimit.truncated"] and "terminal_observation" in infos[i]
+            lengths.append(steps[i])
+            steps[i] = 0
+    assert lengths == [5] * 8

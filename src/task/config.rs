@@ -1,5 +1,6 @@
 //! The task's settings: action mode, control period, parameter ranges, reward weights.
 
+use super::realism::Realism;
 use crate::error::{Error, Result, check_positive};
 
 /// What the agent commands.
@@ -43,6 +44,9 @@ pub struct Range {
 }
 
 impl Range {
+    /// The range `[1, 1]`: a factor that does not vary.
+    pub const ONE: Range = Range { lo: 1.0, hi: 1.0 };
+
     /// Checks `0 < lo ≤ hi` (finite), naming `field`.
     pub fn validate(&self, field: &str) -> Result<()> {
         if !(self.lo.is_finite() && self.hi.is_finite() && self.lo > 0.0 && self.lo <= self.hi) {
@@ -63,23 +67,48 @@ impl Range {
     }
 }
 
-/// Weights of the reward `r = −(w_f (f − F_d)² + w_s |p − p_s|² + w_a |a|²)`.
+/// Weights of the built-in reward. Every term is a cost rate (per second), so that returns
+/// do not depend on the control period: a step of length `dt` earns
+/// `r = −scale · (dt · min(c, max_cost_rate) + [terminated] · termination_penalty)` with
+/// `c = w_f |ε| + w_b (1 − exp(−(ε/β)²)) + w_s |p − p_s|² + w_θ (φ² + θ²) + w_a |a − a₀|²/n`,
+/// `ε = (f − F_d)/F_d` the relative force error and `a₀` the neutral action.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RewardWeights {
-    /// Force error weight w_f (1/N²).
+    /// w_f (1/s): on the relative force error |ε| (default 1).
     pub force: f64,
-    /// Station error weight w_s (1/m²).
+    /// w_b (1/s): paid in full outside the tolerance band |ε| ≲ β, smoothly (default 2).
+    pub band: f64,
+    /// β: the tolerance band's relative width (default 0.02).
+    pub band_width: f64,
+    /// w_s (1/(m² s)): on the station error (default 100).
     pub station: f64,
-    /// Action cost weight w_a.
+    /// w_θ (1/(rad² s)): on roll² + pitch² (default 1).
+    pub attitude: f64,
+    /// w_a (1/s): on the mean square of the action's distance from the neutral action
+    /// (hover thrusts in actuator mode, zeros in setpoint mode; default 0.1).
     pub action: f64,
+    /// C (1/s): the cost rate is clipped here, so every step's reward lies in
+    /// `[−scale · C · dt, 0]` (default 10).
+    pub max_cost_rate: f64,
+    /// Paid once when the task terminates an episode; None: `C × time_limit`, the most a
+    /// whole surviving episode can cost, so ending early never pays.
+    pub termination_penalty: Option<f64>,
+    /// Multiplies every reward (default 1).
+    pub scale: f64,
 }
 
 impl Default for RewardWeights {
     fn default() -> Self {
         Self {
             force: 1.0,
+            band: 2.0,
+            band_width: 0.02,
             station: 100.0,
-            action: 0.01,
+            attitude: 1.0,
+            action: 0.1,
+            max_cost_rate: 10.0,
+            termination_penalty: None,
+            scale: 1.0,
         }
     }
 }
@@ -117,6 +146,8 @@ pub struct TaskConfig {
     pub rtol: f64,
     /// Absolute tolerance of the integrator (default 1e-7).
     pub atol: f64,
+    /// Sensor noise and bias, delays, motor lag and randomisation (all off by default).
+    pub realism: Realism,
 }
 
 impl TaskConfig {
@@ -145,6 +176,7 @@ impl TaskConfig {
             force_range: 2.0 * force.hi,
             rtol: 1e-5,
             atol: 1e-7,
+            realism: Realism::default(),
         }
     }
 
@@ -164,13 +196,23 @@ impl TaskConfig {
         self.wall_distance.validate("wall_distance")?;
         self.stiffness.validate("stiffness")?;
         self.force.validate("force")?;
+        let r = &self.reward;
         for (name, w) in [
-            ("reward.force", self.reward.force),
-            ("reward.station", self.reward.station),
-            ("reward.action", self.reward.action),
+            ("reward_weights.force", r.force),
+            ("reward_weights.band", r.band),
+            ("reward_weights.station", r.station),
+            ("reward_weights.attitude", r.attitude),
+            ("reward_weights.action", r.action),
+            (
+                "reward_weights.termination_penalty",
+                r.termination_penalty.unwrap_or(0.0),
+            ),
+            ("reward_scale", r.scale),
         ] {
             crate::error::check_non_negative(name, w)?;
         }
+        check_positive("reward_weights.band_width", r.band_width)?;
+        check_positive("reward_weights.max_cost_rate", r.max_cost_rate)?;
         check_positive("max_position_error", self.max_position_error)?;
         check_positive("max_joint_torque", self.max_joint_torque)?;
         check_positive("tip_range", self.tip_range)?;
@@ -181,7 +223,38 @@ impl TaskConfig {
                 format!("must be in (0, 1) (got {})", self.rtol),
             ));
         }
-        check_positive("atol", self.atol)
+        check_positive("atol", self.atol)?;
+        self.realism.validate()?;
+        if self.action_mode == ActionMode::Setpoint {
+            if self.realism.motor_time_constant.is_some() {
+                return Err(Error::input(
+                    "motor_time_constant",
+                    "actuator mode only (in setpoint mode the scenario's rotors.motor_time_constant applies)",
+                ));
+            }
+            if !self.realism.randomize.is_off() {
+                return Err(Error::input(
+                    "randomize",
+                    "actuator mode only (in setpoint mode the built-in controllers would share the randomised model)",
+                ));
+            }
+        }
+        if self.realism.motor_time_constant.is_none()
+            && self.realism.randomize.motor_time_constant != Range::ONE
+        {
+            return Err(Error::input(
+                "randomize.motor_time_constant",
+                "needs motor_time_constant",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The penalty of a terminated episode (see [`RewardWeights::termination_penalty`]).
+    pub fn termination_penalty(&self) -> f64 {
+        self.reward
+            .termination_penalty
+            .unwrap_or(self.reward.max_cost_rate * self.time_limit)
     }
 
     /// Number of control periods in an episode.

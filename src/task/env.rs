@@ -3,6 +3,7 @@
 
 use super::config::{ActionMode, EpisodeParameters, Overrides, TaskConfig};
 use super::random::Uniform;
+use super::realism::{ActionQueue, Sensor};
 use super::reward::{Task, Transition, WallContactReward};
 use super::system::{SteppedSystem, station_at};
 use crate::closed_loop::{ClosedLoop, EnvelopeLimits, ImpedanceMode, JointReferenceMode};
@@ -22,6 +23,7 @@ pub struct WallContactTask {
     sys: ClosedLoop,
     initial: Vec<f64>,
     wall: Wall,
+    bounds: (Vec<f64>, Vec<f64>),
 }
 
 impl WallContactTask {
@@ -73,12 +75,15 @@ impl WallContactTask {
             ActionMode::Setpoint => sys.initial_state(&plant),
             ActionMode::Actuators => plant,
         };
-        Ok(Self {
+        let mut t = Self {
             config,
             sys,
             initial,
             wall,
-        })
+            bounds: (Vec::new(), Vec::new()),
+        };
+        t.bounds = t.observation_bounds();
+        Ok(t)
     }
 
     /// The settings.
@@ -94,17 +99,64 @@ impl WallContactTask {
         }
     }
 
+    /// The neutral action: the hover thrusts of the nominal model with zero joint torques in
+    /// actuator mode, zeros in setpoint mode.
+    pub fn neutral_action(&self) -> Vec<f64> {
+        match self.config.action_mode {
+            ActionMode::Setpoint => vec![0.0; 2],
+            ActionMode::Actuators => {
+                let m = &self.sys.model;
+                let nr = self.sys.rotors.len();
+                let hover = m.total_mass() * m.gravity / nr as f64;
+                let a = (2.0 * hover / self.sys.rotors.f_max() - 1.0).clamp(-1.0, 1.0);
+                (0..nr)
+                    .map(|_| a)
+                    .chain((0..m.n_joints()).map(|_| 0.0))
+                    .collect()
+            }
+        }
+    }
+
     /// Number of observation entries: the plant state, the contact force and F_d.
     pub fn observation_dim(&self) -> usize {
         self.sys.model.n_state() + 2
     }
 
-    /// Names of the observation entries (`x` stands for `x − x_s`, and so on).
+    /// Names of the observation entries: `x_err` for `x − x_s` and so on, `q_<joint>` and
+    /// `qdot_<joint>` for the joints (no name is also an action's or a reward symbol's).
     pub fn observation_names(&self) -> Vec<String> {
-        let mut v = self.sys.model.state_names();
+        let joints = || self.sys.model.links.iter().map(|l| l.joint.name.clone());
+        let mut v: Vec<String> = ["phi", "theta", "psi", "x_err", "y_err", "z_err"]
+            .map(String::from)
+            .into();
+        v.extend(joints().map(|j| format!("q_{j}")));
+        v.extend(["p", "q", "r", "u", "v", "w"].map(String::from));
+        v.extend(joints().map(|j| format!("qdot_{j}")));
         v.push("contact_force".into());
         v.push("force_desired".into());
         v
+    }
+
+    /// Finite bounds of the observation entries, which the observation is clipped to:
+    /// ±π for roll and pitch (the envelope's tilt limit is at most 1.5 rad), ±2π for yaw and
+    /// the joints, twice the envelope's `max_position_error` for the position, 50 rad/s and
+    /// 20 m/s for the body rates and velocities, 100 for the joint rates, ten times the
+    /// largest F_d for the force and F_d.
+    pub fn observation_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        use std::f64::consts::PI;
+        let n = self.sys.model.n_joints();
+        let c = &self.config;
+        let f = 10.0 * c.force.hi;
+        let mut hi = vec![PI, PI, 2.0 * PI];
+        hi.extend([2.0 * c.max_position_error; 3]);
+        hi.extend(std::iter::repeat_n(2.0 * PI, n));
+        hi.extend([50.0, 50.0, 50.0, 20.0, 20.0, 20.0]);
+        hi.extend(std::iter::repeat_n(100.0, n));
+        hi.extend([f, f]);
+        let mut lo: Vec<f64> = hi.iter().map(|h| -h).collect();
+        let nf = lo.len() - 1;
+        lo[nf] = 0.0;
+        (lo, hi)
     }
 
     /// Names of the action entries.
@@ -182,7 +234,8 @@ pub struct StepOutcome {
 }
 
 /// One environment: a [`SteppedSystem`] judged by a [`Task`], with the episode's parameters
-/// drawn from its own random stream.
+/// drawn from its own random stream, and the realism options' sensor and action delay line
+/// between the system and the agent.
 #[derive(Clone, Debug)]
 pub struct TaskEnv {
     template: Arc<WallContactTask>,
@@ -190,6 +243,20 @@ pub struct TaskEnv {
     system: SteppedSystem,
     params: EpisodeParameters,
     rng: Uniform,
+    realism_rng: Uniform,
+    sensor: Option<Sensor>,
+    queue: ActionQueue,
+    acting: Vec<f64>,
+    /// What the action delay line holds at a reset: the commands of the reset state in
+    /// setpoint mode (tip and force references zero), the hover thrusts in actuator mode.
+    neutral: Vec<f64>,
+    obs: Vec<f64>,
+}
+
+/// The realism stream of seed `seed`: apart from the parameters' stream, so that switching
+/// an option on leaves the episodes' draws as they were.
+fn realism_stream(seed: u64) -> Uniform {
+    Uniform::new(seed ^ 0x9E37_79B9_7F4A_7C15)
 }
 
 impl TaskEnv {
@@ -198,6 +265,8 @@ impl TaskEnv {
     pub fn new(template: Arc<WallContactTask>, seed: u64) -> Result<Self> {
         let task = Arc::new(WallContactReward {
             weights: template.config.reward,
+            neutral_action: template.neutral_action(),
+            termination_penalty: template.config.termination_penalty(),
         });
         Self::with_task(template, task, seed)
     }
@@ -209,10 +278,21 @@ impl TaskEnv {
         task: Arc<dyn Task>,
         seed: u64,
     ) -> Result<Self> {
-        let system = SteppedSystem::new(template.sys.clone(), &template.config, &template.initial);
+        let system = SteppedSystem::new(template.sys.clone(), &template.config, &template.initial)?;
+        let r = &template.config.realism;
+        let n = template.sys.model.n_joints();
         let mut env = Self {
             params: template.parameters([0.5; 3], &Overrides::default())?,
             rng: Uniform::new(seed),
+            realism_rng: realism_stream(seed),
+            sensor: r.sensor_on().then(|| Sensor::new(r, n)),
+            queue: ActionQueue::new(r.action_delay),
+            acting: Vec::with_capacity(template.action_dim()),
+            neutral: match template.config.action_mode {
+                ActionMode::Setpoint => vec![-1.0; 2],
+                ActionMode::Actuators => template.neutral_action(),
+            },
+            obs: vec![0.0; template.observation_dim()],
             system,
             task,
             template,
@@ -231,17 +311,30 @@ impl TaskEnv {
         &self.system
     }
 
-    /// Starts an episode: with `seed`, the random stream restarts from it; the wall distance,
-    /// stiffness and F_d are drawn (in this order, always all three) and then overridden.
+    /// Starts an episode: with `seed`, the random streams restart from it; the wall distance,
+    /// stiffness and F_d are drawn (in this order, always all three) and then overridden;
+    /// the plant's randomisation, if on, is drawn from the realism stream.
     pub fn reset(&mut self, seed: Option<u64>, overrides: &Overrides) -> Result<()> {
         if let Some(s) = seed {
             self.rng = Uniform::new(s);
+            self.realism_rng = realism_stream(s);
         }
         let u = [self.rng.next(), self.rng.next(), self.rng.next()];
         let p = self.template.parameters(u, overrides)?;
         let wall = self.template.episode_wall(p.wall_distance, p.stiffness)?;
         self.params = p;
+        let randomize = &self.template.config.realism.randomize;
+        if !randomize.is_off() {
+            let f = randomize.draw(&mut self.realism_rng);
+            self.system.randomize(f)?;
+        }
         self.system.restart(&self.template.initial, wall);
+        self.queue.restart(&self.neutral);
+        self.true_observation();
+        if let Some(s) = &mut self.sensor {
+            s.restart(&mut self.realism_rng, &mut self.obs);
+        }
+        self.clip_observation();
         Ok(())
     }
 
@@ -255,7 +348,7 @@ impl TaskEnv {
         self.system.time()
     }
 
-    /// The measured contact force at the current state (N).
+    /// The measured contact force at the current state (N), without sensor noise.
     pub fn contact_force(&self) -> f64 {
         self.system.contact_force()
     }
@@ -267,10 +360,16 @@ impl TaskEnv {
 
     /// Writes the observation (see the module documentation) into `out`.
     pub fn observe(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.obs);
+    }
+
+    /// The true observation of the current state into `self.obs`.
+    fn true_observation(&mut self) {
+        let out = &mut self.obs;
         let np = self.system.closed_loop().model.n_state();
         let x = self.system.state();
         out[..np].copy_from_slice(&x[..np]);
-        let s = self.system.station(self.time());
+        let s = self.system.station(self.system.time());
         for k in 0..3 {
             out[3 + k] -= s[k];
         }
@@ -278,17 +377,27 @@ impl TaskEnv {
         out[np + 1] = self.params.force_desired;
     }
 
+    /// Clips the observation to the template's bounds.
+    fn clip_observation(&mut self) {
+        let (lo, hi) = &self.template.bounds;
+        for ((o, l), h) in self.obs.iter_mut().zip(lo).zip(hi) {
+            *o = o.clamp(*l, *h);
+        }
+    }
+
     /// The integrator's work since the environment was made (steps, evaluations).
     pub fn stats(&self) -> Stats {
         self.system.stats()
     }
 
-    /// Holds `action` (entries in [−1, 1], clipped) for one control period. Errors only for
-    /// an action of the wrong length or with a value that is not finite; a failing
-    /// integration terminates the episode instead (see [`StepOutcome::failure`]).
+    /// Holds `action` (entries in [−1, 1], clipped) for one control period (with an action
+    /// delay, the action of that many periods ago acts). Errors only for an action of the
+    /// wrong length or with a value that is not finite; a failing integration terminates the
+    /// episode instead (see [`StepOutcome::failure`]).
     pub fn step(&mut self, action: &[f64]) -> Result<StepOutcome> {
         check_action(action, self.template.action_dim())?;
-        self.system.command(action);
+        self.queue.pass(action, &mut self.acting);
+        self.system.command(&self.acting);
         let failure = self.system.advance();
         let sys = &self.system;
         let t = sys.time();
@@ -306,12 +415,20 @@ impl TaskEnv {
             out_of_envelope: sys.out_of_envelope(),
             failed: failure.is_some(),
         };
-        Ok(StepOutcome {
-            reward: self.task.reward(&step),
-            terminated: self.task.terminated(&step),
+        let terminated = self.task.terminated(&step);
+        let outcome = StepOutcome {
+            reward: self.task.reward(&step, terminated),
+            terminated,
             truncated: sys.steps() >= self.template.config.max_steps(),
             failure,
-        })
+        };
+        let dt = sys.control_period();
+        self.true_observation();
+        if let Some(s) = &mut self.sensor {
+            s.read(&mut self.realism_rng, dt, &mut self.obs);
+        }
+        self.clip_observation();
+        Ok(outcome)
     }
 
     /// The side view (x–z plane) of the vehicle, arm, wall and contact force.

@@ -28,16 +28,23 @@
 //!   (paper eq. 25) to `force_range · (a[1] + 1)/2`. Both are held for the control period.
 //! * [`ActionMode::Actuators`] (one entry per rotor, then per joint): the plant alone; rotor
 //!   i produces the thrust `F_max (a_i + 1)/2` (`F_max = k_T w_max²`), joint j the torque
-//!   `max_joint_torque · a_j`. A motor lag of the scenario is not modelled in this mode.
+//!   `max_joint_torque · a_j`. With [`Realism::motor_time_constant`] the rotor speeds lag
+//!   behind the commanded ones.
 //!
 //! ## Observation (`2 (6 + n) + 2` entries for n joints)
 //! The plant state of paper eq. (8) with the position taken relative to the station,
 //! `[φ, θ, ψ, x − x_s, y − y_s, z − z_s, q…, p, q, r, u, v, w, q̇…]`, then the measured contact
-//! force f (N) and the episode's F_d (N).
+//! force f (N) and the episode's F_d (N), clipped to
+//! [`WallContactTask::observation_bounds`]. The sensor options of [`Realism`] add noise, a
+//! bias that walks, and a delay.
 //!
 //! ## Reward, termination, truncation
-//! Per step `r = −(w_f (f − F_d)² + w_s |p − p_s|² + w_a |a|²)` with the weights of
-//! [`RewardWeights`] (defaults 1 /N², 100 /m², 0.01). An episode terminates when the vehicle
+//! [`WallContactReward`]: per step of length dt,
+//! `r = −scale · (dt · min(c, C) + [terminated] · P)` with a cost rate `c` (per second) of the
+//! relative force error, a tolerance band around F_d, the station error, the tilt and the
+//! effort ([`RewardWeights`]), clipped at `C` = 10 /s, and the termination penalty
+//! `P = C × time_limit`: every step earns between `−C dt` and 0, and a terminated episode
+//! returns less than any that reaches the time limit. An episode terminates when the vehicle
 //! leaves the flight envelope (tilt beyond the scenario's `envelope.max_tilt`, or farther than
 //! [`TaskConfig::max_position_error`] from its station) or the integration fails, and is
 //! truncated at [`TaskConfig::time_limit`].
@@ -54,11 +61,13 @@ mod config;
 mod env;
 mod plant;
 mod random;
+mod realism;
 mod reward;
 mod system;
 
 pub use autoreset::{AutoReset, AutoresetMode, AutoresetStep, BatchOutput, TaskBatch};
 pub use config::{ActionMode, EpisodeParameters, Overrides, Range, RewardWeights, TaskConfig};
 pub use env::{StepOutcome, TaskEnv, WallContactTask};
+pub use realism::{Randomization, Realism, SensorLevels};
 pub use reward::{Task, Transition, WallContactReward};
 pub use system::SteppedSystem;

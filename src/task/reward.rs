@@ -31,8 +31,8 @@ pub struct Transition<'a> {
 /// Reward and termination of an environment; the truncation at the time limit is the
 /// episode's, not the task's.
 pub trait Task: std::fmt::Debug + Send + Sync {
-    /// The reward of a step.
-    fn reward(&self, step: &Transition<'_>) -> f64;
+    /// The reward of a step; `terminated` is this task's verdict on the same step.
+    fn reward(&self, step: &Transition<'_>, terminated: bool) -> f64;
 
     /// Whether the episode ends at this step (default: leaving the envelope, or a failed
     /// integration).
@@ -41,20 +41,55 @@ pub trait Task: std::fmt::Debug + Send + Sync {
     }
 }
 
-/// The built-in wall-contact reward `r = −(w_f (f − F_d)² + w_s |p − p_s|² + w_a |a|²)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The built-in wall-contact reward: a cost rate (per second) of force error, attitude,
+/// station error and effort, clipped at [`RewardWeights::max_cost_rate`], paid per control
+/// period, plus a termination penalty that makes any ended episode worse than any episode
+/// that reaches the time limit (see the module documentation of [`crate::task`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct WallContactReward {
     /// The weights.
     pub weights: RewardWeights,
+    /// The neutral action effort is measured from (hover thrusts in actuator mode, zeros in
+    /// setpoint mode).
+    pub neutral_action: Vec<f64>,
+    /// The termination penalty (the weights' own, or `max_cost_rate × time_limit`).
+    pub termination_penalty: f64,
+}
+
+impl WallContactReward {
+    /// The cost rate (1/s) of a step, before the clip.
+    pub fn cost_rate(&self, s: &Transition<'_>) -> f64 {
+        let w = &self.weights;
+        let f_d = s.parameters.force_desired;
+        let rel = (s.contact_force - f_d) / f_d;
+        let band = 1.0 - (-(rel / w.band_width).powi(2)).exp();
+        let station: f64 = s.station_error.iter().map(|e| e * e).sum();
+        let tilt = s.state[0] * s.state[0] + s.state[1] * s.state[1];
+        let n = s.action.len().max(1) as f64;
+        let effort: f64 = s
+            .action
+            .iter()
+            .zip(&self.neutral_action)
+            .map(|(a, a0)| (a - a0) * (a - a0))
+            .sum::<f64>()
+            / n;
+        w.force * rel.abs()
+            + w.band * band
+            + w.station * station
+            + w.attitude * tilt
+            + w.action * effort
+    }
 }
 
 impl Task for WallContactReward {
-    fn reward(&self, s: &Transition<'_>) -> f64 {
+    fn reward(&self, s: &Transition<'_>, terminated: bool) -> f64 {
         let w = &self.weights;
-        let station: f64 = s.station_error.iter().map(|e| e * e).sum();
-        let effort: f64 = s.action.iter().map(|a| a * a).sum();
-        -(w.force * (s.contact_force - s.parameters.force_desired).powi(2)
-            + w.station * station
-            + w.action * effort)
+        let cost = s.control_period * self.cost_rate(s).min(w.max_cost_rate);
+        let penalty = if terminated {
+            self.termination_penalty
+        } else {
+            0.0
+        };
+        -w.scale * (cost + penalty)
     }
 }

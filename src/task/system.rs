@@ -8,10 +8,13 @@ use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, ImpedanceMod
 use crate::control::Signal;
 use crate::dynamics::{frame_in_base, joint_transforms};
 use crate::environment::Wall;
+use crate::error::Result;
+use crate::model::Model;
 use crate::ode::{Control, Dopri5, Observer, Options, Stats, StepView, Tolerance};
 use crate::output::SideView;
 use crate::spatial::Vec3;
 use crate::spatial::products::mat_vec;
+use crate::vehicle::RotorSet;
 
 /// How a normalised action in [−1, 1] becomes commands (see the module documentation of
 /// [`crate::task`]).
@@ -41,15 +44,33 @@ pub struct SteppedSystem {
     torques: Vec<f64>,
     action: Vec<f64>,
     force: f64,
+    /// Actuator mode with motor lag: the motor time constant (s) of the episode. The rotor
+    /// speeds follow the commanded ones, `w' = (w_cmd − w)/τ`, solved exactly over each
+    /// period (the command is held), so they need no integrator states.
+    lag: Option<f64>,
+    /// Rotor speeds at the start of the period (rad/s), with the lag.
+    speeds: Vec<f64>,
+    speed_commands: Vec<f64>,
+    lagged_thrusts: Vec<f64>,
+    nominal_lag: Option<f64>,
+    nominal_model: Model,
+    nominal_rotors: RotorSet,
 }
 
 impl SteppedSystem {
     /// The system of closed loop `sys` (setpoint mode: the closed loop, actuator mode: its
-    /// plant) with the control period, actuation ranges and tolerances of `config`, at state
-    /// `initial`.
-    pub fn new(sys: ClosedLoop, config: &TaskConfig, initial: &[f64]) -> Self {
+    /// plant) with the control period, actuation ranges, tolerances and motor lag of
+    /// `config`, at state `initial` (the plant's or the closed loop's; the lag's rotor
+    /// speeds start at hover).
+    pub fn new(sys: ClosedLoop, config: &TaskConfig, initial: &[f64]) -> Result<Self> {
+        let lag = match config.action_mode {
+            ActionMode::Actuators => config.realism.motor_time_constant,
+            ActionMode::Setpoint => None,
+        };
+        let nr = sys.rotors.len();
+        let n = initial.len();
         let solver = Dopri5::new(
-            initial.len(),
+            n,
             Options {
                 rtol: Tolerance::Scalar(config.rtol),
                 atol: Tolerance::Scalar(config.atol),
@@ -64,7 +85,14 @@ impl SteppedSystem {
             thrusts: vec![0.0; sys.rotors.len()],
             torques: vec![0.0; sys.model.n_joints()],
             action: Vec::new(),
-            x: initial.to_vec(),
+            lag,
+            nominal_lag: lag,
+            speeds: vec![0.0; nr],
+            speed_commands: vec![0.0; nr],
+            lagged_thrusts: vec![0.0; nr],
+            nominal_model: sys.model.clone(),
+            nominal_rotors: sys.rotors.clone(),
+            x: vec![0.0; n],
             steps: 0,
             h: None,
             force: 0.0,
@@ -78,8 +106,55 @@ impl SteppedSystem {
             solver,
             sys,
         };
+        s.set_state(initial);
         s.force = s.measure();
-        s
+        Ok(s)
+    }
+
+    /// Sets the state to `initial`, the lag's rotor speeds (if any) to hover.
+    fn set_state(&mut self, initial: &[f64]) {
+        self.x.copy_from_slice(initial);
+        if self.lag.is_some() {
+            let m = &self.sys.model;
+            let r = &self.sys.rotors;
+            let hover = (m.total_mass() * m.gravity / (r.len() as f64 * r.k_t())).sqrt();
+            self.speeds.fill(hover.min(r.w_max()));
+        }
+    }
+
+    /// The rotor speeds of the motor lag (rad/s; empty without it).
+    pub fn rotor_speeds(&self) -> &[f64] {
+        if self.lag.is_some() {
+            &self.speeds
+        } else {
+            &[]
+        }
+    }
+
+    /// Scales the nominal plant by the factors `f` of [`super::Randomization::draw`]
+    /// (vehicle mass and inertia, arm masses, k_T, k_Q, motor time constant), until the next
+    /// call.
+    pub fn randomize(&mut self, f: [f64; 6]) -> Result<()> {
+        let mut m = self.nominal_model.clone();
+        m.base.mass *= f[0];
+        m.base.inertia *= f[1];
+        for l in &mut m.links {
+            l.body.mass *= f[2];
+            l.body.inertia *= f[2];
+        }
+        let r = &self.nominal_rotors;
+        self.sys.rotors = RotorSet::new(
+            r.rotors().to_vec(),
+            r.k_t() * f[3],
+            r.k_q() * f[4],
+            r.w_max(),
+            r.motor_time_constant(),
+        )?;
+        self.lag = self.nominal_lag.map(|t| t * f[5]);
+        self.sys.model = m;
+        // actuator mode only: the closed loop's workspace is not used
+        self.plant = PlantBuffers::new(&self.sys);
+        Ok(())
     }
 
     /// Restarts at state `initial` with wall `wall`, the commands zeroed and the step-size
@@ -93,7 +168,7 @@ impl SteppedSystem {
         self.thrusts.fill(0.0);
         self.torques.fill(0.0);
         self.action.clear();
-        self.x.copy_from_slice(initial);
+        self.set_state(initial);
         self.steps = 0;
         self.h = None;
         self.force = self.measure();
@@ -164,6 +239,12 @@ impl SteppedSystem {
                 for k in 0..nr {
                     self.thrusts[k] = f_max * 0.5 * (a(k) + 1.0);
                 }
+                if self.lag.is_some() {
+                    let k_t = self.sys.rotors.k_t();
+                    for k in 0..nr {
+                        self.speed_commands[k] = (self.thrusts[k] / k_t).sqrt();
+                    }
+                }
                 for k in 0..self.torques.len() {
                     self.torques[k] = c.max_joint_torque * a(nr + k);
                 }
@@ -204,6 +285,10 @@ impl SteppedSystem {
             x,
             thrusts,
             torques,
+            speeds,
+            speed_commands,
+            lagged_thrusts,
+            lag,
             ..
         } = self;
         let r = match self.actuation.mode {
@@ -212,6 +297,30 @@ impl SteppedSystem {
                     sys.rhs(t, y, dy, ws).map_err(|e| e.to_string())
                 };
                 solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
+            }
+            ActionMode::Actuators if lag.is_some() => {
+                let tau = lag.unwrap_or(1.0);
+                let k_t = sys.rotors.k_t();
+                let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+                    let decay = (-(t - t0) / tau).exp();
+                    for ((f, w0), c) in lagged_thrusts
+                        .iter_mut()
+                        .zip(&*speeds)
+                        .zip(&*speed_commands)
+                    {
+                        let w = c + (w0 - c) * decay;
+                        *f = k_t * w * w;
+                    }
+                    plant_rhs(sys, plant, lagged_thrusts, torques, y, dy)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                };
+                let r = solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense);
+                let decay = (-(t1 - t0) / tau).exp();
+                for (w, c) in speeds.iter_mut().zip(&*speed_commands) {
+                    *w = c + (*w - c) * decay;
+                }
+                r
             }
             ActionMode::Actuators => {
                 let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {

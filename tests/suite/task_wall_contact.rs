@@ -5,8 +5,8 @@
 
 use muav::scenario::builtin;
 use muav::task::{
-    ActionMode, AutoresetMode, BatchOutput, Overrides, TaskBatch, TaskConfig, TaskEnv,
-    WallContactTask,
+    ActionMode, AutoresetMode, BatchOutput, Overrides, Randomization, Range, Realism, SensorLevels,
+    TaskBatch, TaskConfig, TaskEnv, WallContactTask,
 };
 use std::sync::Arc;
 
@@ -294,4 +294,249 @@ fn a_masked_reset_restarts_only_the_chosen_environments() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("reset_mask"), "{e}");
+}
+
+/// Runs `policy` (step index → action) for one whole episode of `env`; returns the return
+/// and whether the episode terminated.
+fn episode_return(env: &mut TaskEnv, policy: impl Fn(&TaskEnv) -> Vec<f64>) -> (f64, bool) {
+    let mut total = 0.0;
+    loop {
+        let a = policy(env);
+        let s = env.step(&a).unwrap();
+        total += s.reward;
+        if s.terminated || s.truncated {
+            return (total, s.terminated);
+        }
+    }
+}
+
+/// Actuator mode: a constant hover command survives and earns more than crashing, whether
+/// by full thrust on one rotor or by cutting every rotor; returns stay within [−10, 0] per
+/// second.
+#[test]
+fn in_actuator_mode_a_hover_earns_more_than_any_crash() {
+    let task = task(ActionMode::Actuators);
+    let hover = task.neutral_action();
+    let run = |a: Vec<f64>| {
+        let mut env = TaskEnv::new(task.clone(), 3).unwrap();
+        episode_return(&mut env, |_| a.clone())
+    };
+    let (h, h_term) = run(hover.clone());
+    assert!(!h_term);
+    let t = task.config().time_limit;
+    assert!(h <= 0.0 && h >= -10.0 * t, "hover return {h}");
+    let mut one_rotor = hover.clone();
+    one_rotor[0] = 1.0;
+    let mut cut = hover.clone();
+    cut[..4].fill(-1.0);
+    for (name, a) in [
+        ("one rotor at full thrust", one_rotor),
+        ("all rotors off", cut),
+    ] {
+        let (r, term) = run(a);
+        assert!(term, "{name}: did not crash");
+        assert!(r < h, "{name}: return {r} against hover {h}");
+    }
+}
+
+/// Setpoint mode: the scripted policy (a 0.5-s ramp, then F_d exactly) earns more than an
+/// instant policy that goes straight to the wall with a force reference 9 % too high.
+#[test]
+fn in_setpoint_mode_holding_the_force_outweighs_a_fast_biased_approach() {
+    let task = task(ActionMode::Setpoint);
+    let config = task.config().clone();
+    for seed in 0..2 {
+        let mut env = TaskEnv::new(task.clone(), seed).unwrap();
+        let (scripted_return, term) = episode_return(&mut env, |e| scripted(e, &config).to_vec());
+        assert!(!term);
+        let mut env = TaskEnv::new(task.clone(), seed).unwrap();
+        let (biased_return, term) = episode_return(&mut env, |e| {
+            let p = e.parameters();
+            let f = 1.09 * p.force_desired;
+            vec![
+                2.0 * (p.wall_distance + f / p.stiffness) / config.tip_range - 1.0,
+                2.0 * f / config.force_range - 1.0,
+            ]
+        });
+        assert!(!term);
+        assert!(
+            scripted_return > biased_return,
+            "seed {seed}: scripted {scripted_return}, biased {biased_return}"
+        );
+        assert!(scripted_return >= -10.0 * config.time_limit);
+    }
+}
+
+fn actuator_task(realism: Realism) -> Arc<WallContactTask> {
+    let sc = builtin("force-tracking").unwrap();
+    let config = TaskConfig {
+        realism,
+        ..WallContactTask::default_config(&sc, ActionMode::Actuators).unwrap()
+    };
+    Arc::new(WallContactTask::new(&sc, config).unwrap())
+}
+
+fn every_realism_option() -> Realism {
+    let levels = SensorLevels {
+        attitude: 0.01,
+        position: 0.005,
+        joint: 0.01,
+        gyro: 0.02,
+        velocity: 0.02,
+        joint_rate: 0.02,
+        force: 0.05,
+    };
+    let r = |lo, hi| Range { lo, hi };
+    Realism {
+        observation_noise: levels,
+        observation_bias_walk: levels,
+        observation_delay: 2,
+        action_delay: 1,
+        motor_time_constant: Some(0.03),
+        randomize: Randomization {
+            vehicle_mass: r(0.9, 1.1),
+            vehicle_inertia: r(0.8, 1.2),
+            arm_mass: r(0.8, 1.2),
+            k_t: r(0.95, 1.05),
+            k_q: r(0.9, 1.1),
+            motor_time_constant: r(0.5, 1.5),
+        },
+    }
+}
+
+/// Observations and rewards of two episodes of `env` (reset with `seed`) under a fixed
+/// sequence of actions near hover, as bits.
+fn two_episodes(env: &mut TaskEnv, seed: u64) -> Vec<u64> {
+    let na = env.task().action_dim();
+    let hover = env.task().neutral_action();
+    let mut obs = vec![0.0; env.task().observation_dim()];
+    let mut out = Vec::new();
+    env.reset(Some(seed), &Overrides::default()).unwrap();
+    for episode in 0..2 {
+        if episode > 0 {
+            env.reset(None, &Overrides::default()).unwrap();
+        }
+        env.observe(&mut obs);
+        out.extend(obs.iter().map(|v| v.to_bits()));
+        for k in 0..40 {
+            let a: Vec<f64> = (0..na)
+                .map(|i| hover[i] + 0.05 * ((k * 3 + i) as f64).sin())
+                .collect();
+            let s = env.step(&a).unwrap();
+            env.observe(&mut obs);
+            out.extend(obs.iter().map(|v| v.to_bits()));
+            out.push(s.reward.to_bits());
+        }
+    }
+    out
+}
+
+/// With every realism option on, a repeated seed repeats the episodes bit for bit, another
+/// seed does not, and the noise, bias, delays, lag and randomisation all change something.
+#[test]
+fn realism_options_are_seeded() {
+    let task = actuator_task(every_realism_option());
+    let mut a = TaskEnv::new(task.clone(), 0).unwrap();
+    let mut b = TaskEnv::new(task.clone(), 1).unwrap();
+    let (x, y) = (two_episodes(&mut a, 21), two_episodes(&mut b, 21));
+    assert_eq!(x, y);
+    assert_ne!(x, two_episodes(&mut b, 22));
+    let plain = actuator_task(Realism::default());
+    let mut c = TaskEnv::new(plain, 0).unwrap();
+    assert_ne!(x, two_episodes(&mut c, 21));
+}
+
+/// The motor lag starts at hover speed, so the hover command still hovers exactly.
+#[test]
+fn with_motor_lag_the_hover_command_still_hovers() {
+    let task = actuator_task(Realism {
+        motor_time_constant: Some(0.05),
+        ..Realism::default()
+    });
+    let mut env = TaskEnv::new(task.clone(), 1).unwrap();
+    let hover = task.neutral_action();
+    let start = env.state().to_vec();
+    let hover_speed = env.system().rotor_speeds()[0];
+    assert!(hover_speed > 0.0);
+    for _ in 0..50 {
+        assert!(!env.step(&hover).unwrap().terminated);
+    }
+    for (k, (x, x0)) in env.state().iter().zip(&start).enumerate() {
+        assert!((x - x0).abs() < 1e-6, "state {k}: {x} vs {x0}");
+    }
+    assert!((env.system().rotor_speeds()[0] - hover_speed).abs() < 1e-6 * hover_speed);
+}
+
+/// An action delay of k periods acts the hover thrusts first; an observation delay of d
+/// periods shows what an undelayed environment showed d steps before.
+#[test]
+fn delays_shift_actions_and_observations_by_whole_periods() {
+    let cut = vec![-1.0, -1.0, -1.0, -1.0, 0.0];
+    let delayed = actuator_task(Realism {
+        action_delay: 3,
+        ..Realism::default()
+    });
+    let mut env = TaskEnv::new(delayed.clone(), 4).unwrap();
+    let start = env.state().to_vec();
+    for _ in 0..3 {
+        env.step(&cut).unwrap();
+    }
+    for (x, x0) in env.state().iter().zip(&start) {
+        assert!((x - x0).abs() < 1e-9);
+    }
+    env.step(&cut).unwrap();
+    assert!(
+        env.state()[12].abs() > 0.01,
+        "the cut rotors act after three periods"
+    );
+
+    let seen = actuator_task(Realism {
+        observation_delay: 2,
+        ..Realism::default()
+    });
+    let (mut late, mut now) = (
+        TaskEnv::new(seen.clone(), 4).unwrap(),
+        TaskEnv::new(actuator_task(Realism::default()), 4).unwrap(),
+    );
+    let no = seen.observation_dim();
+    let (mut o_late, mut o_now) = (vec![0.0; no], vec![0.0; no]);
+    let mut history = Vec::new();
+    now.observe(&mut o_now);
+    history.push(o_now.clone());
+    history.push(o_now.clone());
+    history.push(o_now.clone());
+    for k in 0..10 {
+        let a: Vec<f64> = (0..5)
+            .map(|i| -0.5 + 0.1 * ((k + i) as f64).cos())
+            .collect();
+        late.step(&a).unwrap();
+        now.step(&a).unwrap();
+        late.observe(&mut o_late);
+        now.observe(&mut o_now);
+        history.push(o_now.clone());
+        assert_eq!(o_late, history[history.len() - 3], "step {k}");
+    }
+}
+
+/// Randomisation and motor lag belong to actuator mode; bad ranges name their field.
+#[test]
+fn realism_options_are_checked() {
+    let sc = builtin("force-tracking").unwrap();
+    let base = WallContactTask::default_config(&sc, ActionMode::Setpoint).unwrap();
+    let with = |realism: Realism, mode: ActionMode| {
+        let c = TaskConfig {
+            realism,
+            action_mode: mode,
+            ..base.clone()
+        };
+        WallContactTask::new(&sc, c).unwrap_err().to_string()
+    };
+    let mut r = Realism::default();
+    r.randomize.vehicle_mass = Range { lo: 0.9, hi: 1.1 };
+    assert!(with(r.clone(), ActionMode::Setpoint).contains("randomize"));
+    r.randomize.vehicle_mass = Range { lo: 1.1, hi: 0.9 };
+    assert!(with(r, ActionMode::Actuators).contains("randomize.vehicle_mass"));
+    let mut r = Realism::default();
+    r.observation_noise.gyro = -1.0;
+    assert!(with(r, ActionMode::Actuators).contains("observation_noise.gyro"));
 }
