@@ -136,6 +136,29 @@ impl ClosedLoop {
         self.plant.set_wall(wall);
     }
 
+    /// Flies another plant of the same structure (the same joints, rotors and rotor states)
+    /// under the same controller, e.g. the nominal plant with perturbed masses: the controller
+    /// keeps what it derived from the plant it was built for (model mismatch). Fails, naming
+    /// `plant`, when the structure differs.
+    pub fn set_plant(&mut self, plant: Plant) -> Result<()> {
+        let shape = |p: &Plant| {
+            (
+                p.model().n_joints(),
+                p.rotors().len(),
+                p.rotors().n_states(),
+                p.tip_frame(),
+            )
+        };
+        if shape(&plant) != shape(&self.plant) {
+            return Err(crate::error::Error::input(
+                "plant",
+                "a plant replacing another needs the same joints, rotors, motor lag and tip frame",
+            ));
+        }
+        self.plant = plant;
+        Ok(())
+    }
+
     /// The multibody model.
     pub fn model(&self) -> &Model {
         self.plant.model()
