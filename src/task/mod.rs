@@ -59,7 +59,6 @@
 mod autoreset;
 mod config;
 mod env;
-mod plant;
 mod random;
 mod realism;
 mod reward;

@@ -3,7 +3,6 @@
 //! control period. It knows nothing of rewards, termination rules or episodes' draws.
 
 use super::config::{ActionMode, TaskConfig};
-use super::plant::{PlantBuffers, contact_force, plant_rhs};
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope};
 use crate::control::Signal;
 use crate::dynamics::{frame_in_base, joint_transforms};
@@ -12,7 +11,7 @@ use crate::error::Result;
 use crate::model::Model;
 use crate::ode::{Control, Dopri5, Observer, Options, Stats, StepView, Tolerance};
 use crate::output::SideView;
-use crate::plant::Plant;
+use crate::plant::{Plant, PlantWorkspace, RotorInput};
 use crate::spatial::Vec3;
 use crate::spatial::products::mat_vec;
 use crate::vehicle::RotorSet;
@@ -34,7 +33,7 @@ pub struct SteppedSystem {
     sys: ClosedLoop,
     envelope: Envelope,
     ws: ClosedLoopWorkspace<f64>,
-    plant: PlantBuffers,
+    plant: PlantWorkspace<f64>,
     solver: Dopri5,
     actuation: Actuation,
     period: f64,
@@ -82,7 +81,7 @@ impl SteppedSystem {
         let mut s = Self {
             envelope: Envelope::of(&sys),
             ws: ClosedLoopWorkspace::new(&sys),
-            plant: PlantBuffers::new(&sys),
+            plant: PlantWorkspace::new(sys.plant()),
             thrusts: vec![0.0; sys.plant().rotors().len()],
             torques: vec![0.0; sys.model().n_joints()],
             action: Vec::new(),
@@ -155,7 +154,7 @@ impl SteppedSystem {
         let wall = self.sys.plant().wall().copied();
         self.sys.set_plant(Plant::new(m, rotors, wall)?)?;
         // actuator mode only: the closed loop's workspace is not used
-        self.plant = PlantBuffers::new(&self.sys);
+        self.plant = PlantWorkspace::new(self.sys.plant());
         Ok(())
     }
 
@@ -278,7 +277,11 @@ impl SteppedSystem {
 
     /// The contact force at the current state, from the kinematics.
     fn measure(&mut self) -> f64 {
-        contact_force(&self.sys, &mut self.plant, &self.x)
+        let n = self.sys.model().n_state();
+        self.sys
+            .plant()
+            .observe(&self.x[..n], &mut self.plant)
+            .map_or(0.0, |o| o.contact.f)
     }
 
     /// Integrates the current mode's right-hand side from `t0` to `t1`.
@@ -317,9 +320,7 @@ impl SteppedSystem {
                         let w = c + (w0 - c) * decay;
                         *f = k_t * w * w;
                     }
-                    plant_rhs(sys, plant, lagged_thrusts, torques, y, dy)
-                        .map(|_| ())
-                        .map_err(|e| e.to_string())
+                    actuated(sys.plant(), plant, lagged_thrusts, torques, y, dy)
                 };
                 let r = solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense);
                 let decay = (-(t1 - t0) / tau).exp();
@@ -330,9 +331,7 @@ impl SteppedSystem {
             }
             ActionMode::Actuators => {
                 let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
-                    plant_rhs(sys, plant, thrusts, torques, y, dy)
-                        .map(|_| ())
-                        .map_err(|e| e.to_string())
+                    actuated(sys.plant(), plant, thrusts, torques, y, dy)
                 };
                 solver.integrate(&mut rhs, t0, x, t1, &mut [], &mut NoDense)
             }
@@ -402,6 +401,25 @@ impl SteppedSystem {
 /// The station (the position reference) at time `t`.
 pub(crate) fn station_at(position: &[Signal; 3], t: f64) -> [f64; 3] {
     [0, 1, 2].map(|k| position[k].eval(t)[0])
+}
+
+/// The plant's state derivative under thrusts `thrusts` (N, acting at once: the task's plant
+/// has no motor lag of its own) and joint torques `torques`.
+fn actuated(
+    plant: &Plant,
+    ws: &mut PlantWorkspace<f64>,
+    thrusts: &[f64],
+    torques: &[f64],
+    x: &[f64],
+    dx: &mut [f64],
+) -> std::result::Result<(), String> {
+    let mut eval = || -> Result<()> {
+        let obs = plant.observe(x, ws)?;
+        let rotors = RotorInput::Thrusts(thrusts);
+        plant.derivative(x, &[], &obs, rotors, torques, ws, dx, &mut [])?;
+        Ok(())
+    };
+    eval().map_err(|e| e.to_string())
 }
 
 /// The observer of a control period: nothing to see, and no dense output needed.

@@ -125,7 +125,7 @@ pub fn closed_loop_figures() -> Result<Vec<(String, f64)>> {
     let rhs = rhs_ns(&sys, &x);
     let mut out = vec![
         ("closed_loop_rhs_ns".to_string(), rhs),
-        ("plant_rhs_ns".to_string(), plant_rhs_ns(&sys, &x)?),
+        ("plant_rhs_ns".to_string(), time_plant_rhs(&sys, &x)?),
     ];
     for (name, key) in [
         ("arm2-force", "closed_loop_rhs_arm2_ns"),
@@ -160,7 +160,7 @@ fn rhs_ns(sys: &ClosedLoop, x: &[f64]) -> f64 {
 
 /// Median time of one plant right-hand side (ns) at the plant part of `x`, under the
 /// hover thrusts and zero joint torques.
-fn plant_rhs_ns(sys: &ClosedLoop, x: &[f64]) -> Result<f64> {
+fn time_plant_rhs(sys: &ClosedLoop, x: &[f64]) -> Result<f64> {
     let plant = sys.plant();
     let u = plant.hover_controls()?;
     let x = &x[..plant.n_state()];
