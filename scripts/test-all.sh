@@ -7,7 +7,9 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
-cargo test --release
+# the optimised test build without link-time optimisation: fat LTO of every test binary costs
+# more time than the tests take
+cargo test --profile python-ci
 for stage in scripts/test.d/*.sh; do
     [ -e "$stage" ] || continue
     echo "== ${stage#scripts/test.d/}"

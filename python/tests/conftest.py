@@ -14,7 +14,7 @@ def _cli() -> str:
     explicit = os.environ.get("MUAV_BIN")
     if explicit:
         return explicit
-    for profile in ("release", "debug"):
+    for profile in ("release", "python-ci", "debug"):
         p = ROOT / "target" / profile / "muav"
         if p.exists():
             return str(p)

@@ -29,11 +29,11 @@ fi
 # the bindings' lints (the root's clippy covers the library and the CLI only); pyo3's build
 # script finds the virtual environment's interpreter on PATH
 PATH=$venv/bin:$PATH cargo clippy -p muav-python --all-targets -- -D warnings
-# the command-line program the results are compared with (already built by cargo test --release)
-cargo build --release --bin muav
+# the command-line program the results are compared with (already built by the test suite)
+cargo build --profile python-ci --bin muav
 # one build of the extension, installed into the virtual environment
 (
     cd python
     VIRTUAL_ENV=$venv PATH=$venv/bin:$PATH maturin develop --profile python-ci
 )
-MUAV_BIN=$root/target/release/muav "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider
+MUAV_BIN=$root/target/python-ci/muav "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Browser tests of the HTML reports: writes the three kinds of report.html with the release
+# Browser tests of the HTML reports: writes the three kinds of report.html with the optimised test
 # binary and opens each in headless Chromium (Debian's package, through playwright-core),
 # with the network cut off. Installs Chromium (apt) and playwright-core (npm, into
 # target/browser-tests/) when missing; skips with a message when it cannot.
@@ -27,8 +27,8 @@ if [ ! -d "$work/node_modules/playwright-core" ]; then
         skip "npm could not install playwright-core"
 fi
 
-cargo build --release --quiet
-muav=target/release/muav
+cargo build --profile python-ci --quiet
+muav=target/python-ci/muav
 rm -rf "$work/out"
 "$muav" simulate --out "$work/out/simulate" --no-plots >/dev/null
 "$muav" lyapunov --out "$work/out/lyapunov" --no-plots >/dev/null

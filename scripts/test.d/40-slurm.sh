@@ -30,9 +30,9 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! comm
 fi
 [ "$(id -u)" = 0 ] || skip "the daemons of a test cluster run as root here"
 
-# the binary that `cargo test --release` (run before the stages) built and tested
-cargo test --release --no-run --quiet
-muav=$root/target/release/muav
+# the binary that the test suite (run before the stages) built and tested
+cargo build --profile python-ci --bin muav --quiet
+muav=$root/target/python-ci/muav
 work=$(mktemp -d /tmp/muav-slurm.XXXXXX)
 chmod 755 "$work" # munged wants its socket's directories open to all
 host=$(hostname -s)
