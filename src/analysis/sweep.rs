@@ -16,6 +16,9 @@ use crate::scenario::Scenario;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// What a sweep is called in the message refusing a sampled-data loop.
+const SWEEP: &str = "a stability map";
+
 mod check;
 mod map;
 mod merge;
@@ -439,7 +442,7 @@ impl Sweep {
         let mut sc = self.base.clone();
         apply_parameter(&mut sc, &self.x.name, xv)?;
         apply_parameter(&mut sc, &self.y.name, yv)?;
-        let sys = sc.closed_loop(None)?;
+        let sys = sc.continuous_closed_loop(SWEEP)?;
         let x0 = sys.initial_state(&sc.initial_plant_state());
         let mut ad = AdSystem::new(sys);
         let (exponents, lost_control, failure) =
@@ -489,7 +492,8 @@ impl Sweep {
         let mut probe = self.base.clone();
         apply_parameter(&mut probe, &self.x.name, self.x.min)?;
         apply_parameter(&mut probe, &self.y.name, self.y.min)?;
-        self.options.check(probe.closed_loop(None)?.dim())?;
+        self.options
+            .check(probe.continuous_closed_loop(SWEEP)?.dim())?;
         let cells = self.shard_cells(shard, shards);
         let total = cells.len();
         let done = AtomicUsize::new(0);

@@ -11,6 +11,9 @@ use crate::lyapunov::{
 };
 use crate::scenario::Scenario;
 
+/// What the analyses of a closed loop are called in the message refusing a sampled-data loop.
+const ANALYSIS: &str = "the Lyapunov analysis and the linearization";
+
 /// A system to analyse.
 #[derive(Clone, Debug)]
 pub enum Target {
@@ -54,7 +57,7 @@ impl Target {
     /// Dimension of the system's state (the most exponents it has).
     pub fn dim(&self) -> Result<usize> {
         Ok(match self {
-            Target::ClosedLoop(sc) => sc.closed_loop(None)?.dim(),
+            Target::ClosedLoop(sc) => sc.continuous_closed_loop(ANALYSIS)?.dim(),
             Target::Plant(sc) => sc.initial_plant_state().len() + sc.model.n_joints(),
             Target::Lorenz | Target::Rossler => 3,
             Target::Equations(e, _) => GenericRhs::dim(e.as_ref()),
@@ -126,7 +129,7 @@ impl Target {
         match self {
             Target::ClosedLoop(sc) => {
                 sc.validate()?;
-                let sys = sc.closed_loop(None)?;
+                let sys = sc.continuous_closed_loop(ANALYSIS)?;
                 let x0 = sys.initial_state(&sc.initial_plant_state());
                 go(AdSystem::new(sys), &x0, options, progress)
             }
@@ -173,7 +176,7 @@ impl Target {
     pub fn linearize(&self) -> Result<Linearization> {
         match self {
             Target::ClosedLoop(sc) => {
-                let sys = sc.closed_loop(None)?;
+                let sys = sc.continuous_closed_loop(ANALYSIS)?;
                 let x0 = sys.initial_state(&sc.initial_plant_state());
                 linearize(&mut AdSystem::new(sys), 0.0, &x0)
             }
@@ -199,7 +202,11 @@ impl Target {
     /// state, [`dim`](Self::dim)); only a closed-loop target has such states.
     pub fn linearize_at(&self, t: f64, x: &[f64]) -> Result<Linearization> {
         let sc = self.closed_loop_scenario()?;
-        linearize(&mut AdSystem::new(sc.closed_loop(None)?), t, x)
+        linearize(
+            &mut AdSystem::new(sc.continuous_closed_loop(ANALYSIS)?),
+            t,
+            x,
+        )
     }
 
     /// The time and closed-loop state at the end of the scenario's run (the settled state,

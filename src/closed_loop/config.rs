@@ -90,6 +90,13 @@ impl ClosedLoop {
         }
     }
 
+    /// The controller's sampled-data rate (Hz; 0: continuous control): a run computes the
+    /// command at `t_k = k / rate` ([`ClosedLoop::sample_command`]) and holds it in between
+    /// ([`ClosedLoop::rhs_held`]).
+    pub fn control_rate(&self) -> f64 {
+        self.controller.options().rate
+    }
+
     /// The state layout.
     pub fn layout(&self) -> &StateLayout {
         self.controller.layout()

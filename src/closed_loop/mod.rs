@@ -4,7 +4,9 @@
 //!
 //! [`ClosedLoop::rhs`] lets the plant observe the state (kinematics and contact, computed
 //! once), the controller compute its command and its own states' rates, and the plant's
-//! right-hand side apply the command. The paper's controller is the [`Cascade`] (its stages in
+//! right-hand side apply the command. With sampled-data control ([`ClosedLoop::control_rate`])
+//! the command is computed at the sample instants ([`ClosedLoop::sample_command`]) and held
+//! in between ([`ClosedLoop::rhs_held`]). The paper's controller is the [`Cascade`] (its stages in
 //! `cascade/`). [`StateLayout`] gives the state's offsets and names (23 states for the
 //! paper's model); the time-series columns are defined, name and value together, in
 //! `columns.rs`.
@@ -28,5 +30,5 @@ pub use envelope::{
     DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,
 };
 pub use layout::{OptionalStates, StateLayout};
-pub use rhs::ClosedLoopWorkspace;
+pub use rhs::{ClosedLoopWorkspace, HeldCommand};
 pub use signals::Signals;

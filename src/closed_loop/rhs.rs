@@ -1,5 +1,6 @@
 //! The one closed-loop right-hand side, generic over the scalar: the plant observes, the
-//! controller commands, the plant's right-hand side applies.
+//! controller commands (continuously, or at sample instants with the command held between
+//! them), the plant's right-hand side applies.
 
 use super::controller::{Controller, RotorCommand};
 use super::{ClosedLoop, Signals};
@@ -45,11 +46,36 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
     }
 }
 
+/// A controller's output held between two sample instants of a sampled-data loop (zero-order
+/// hold): the rotor command, the joint torques, the controller states' rates and signals.
+#[derive(Clone, Debug)]
+pub struct HeldCommand<T: Scalar> {
+    command: RotorCommand<T>,
+    joint_torques: Vec<T>,
+    /// Rates of the closed-loop state at the sample (the controller's entries are used).
+    rates: Vec<T>,
+    signals: Signals,
+}
+
+impl<T: Scalar> HeldCommand<T> {
+    /// Room for the commands of `sys` (zero until the first [`ClosedLoop::sample_command`]).
+    pub fn new(sys: &ClosedLoop) -> Self {
+        let n = sys.model().n_joints();
+        Self {
+            command: RotorCommand::Thrusts([T::zero(); crate::vehicle::MAX_ROTORS]),
+            joint_torques: vec![T::zero(); n],
+            rates: vec![T::zero(); sys.dim()],
+            signals: Signals::new(n),
+        }
+    }
+}
+
 impl ClosedLoop {
     /// The closed-loop state derivative `ẋ = F(t, x)`: the plant observes the state
     /// (kinematics and contact, once), the controller computes its command and its states'
     /// rates, and the plant's right-hand side applies the command. Fills `ws.signals`.
-    /// Allocation-free.
+    /// Allocation-free. This is the continuous loop; a sampled-data loop holds the command
+    /// ([`ClosedLoop::rhs_held`]).
     pub fn rhs<T: Scalar>(
         &self,
         t: f64,
@@ -57,11 +83,68 @@ impl ClosedLoop {
         dx: &mut [T],
         ws: &mut ClosedLoopWorkspace<T>,
     ) -> Result<()> {
-        let lay = self.controller.layout();
-        let n_model = lay.n_plant;
-        let obs = self.plant.observe(&x[..n_model], &mut ws.plant)?;
+        let obs = self
+            .plant
+            .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
         let command = self.controller.command(&self.plant, t, x, &obs, ws, dx)?;
-        let input = match &command {
+        self.apply(x, &obs, &command, dx, ws)
+    }
+
+    /// The closed-loop state derivative under the command held since the last sample
+    /// instant (zero-order hold): the plant moves, the controller's states change at the
+    /// rates of the sample, and `ws.signals` holds the sample's controller signals.
+    pub fn rhs_held<T: Scalar>(
+        &self,
+        x: &[T],
+        dx: &mut [T],
+        ws: &mut ClosedLoopWorkspace<T>,
+        held: &HeldCommand<T>,
+    ) -> Result<()> {
+        let obs = self
+            .plant
+            .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
+        // the plant's entries are overwritten by its right-hand side below
+        dx.copy_from_slice(&held.rates);
+        ws.tau[Model::joint_index(0)..].copy_from_slice(&held.joint_torques);
+        ws.signals.clone_from(&held.signals);
+        self.apply(x, &obs, &held.command, dx, ws)
+    }
+
+    /// Computes the controller's command at the sample instant `t` from the state `x` into
+    /// `held`, to be held until the next sample.
+    pub fn sample_command<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        ws: &mut ClosedLoopWorkspace<T>,
+        held: &mut HeldCommand<T>,
+    ) -> Result<()> {
+        let obs = self
+            .plant
+            .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
+        held.command = self
+            .controller
+            .command(&self.plant, t, x, &obs, ws, &mut held.rates)?;
+        held.joint_torques
+            .copy_from_slice(&ws.tau[Model::joint_index(0)..]);
+        held.signals.clone_from(&ws.signals);
+        Ok(())
+    }
+
+    /// The plant's right-hand side under the controller's command: the model's and the
+    /// rotor speeds' rates into `dx`, the plant's signals into `ws.signals`.
+    #[inline]
+    fn apply<T: Scalar>(
+        &self,
+        x: &[T],
+        obs: &Observation<T>,
+        command: &RotorCommand<T>,
+        dx: &mut [T],
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) -> Result<()> {
+        let lay = self.layout();
+        let n_model = lay.n_plant;
+        let input = match command {
             RotorCommand::Wrench(force, torque) => RotorInput::Wrench {
                 force: *force,
                 torque: *torque,
@@ -76,22 +159,24 @@ impl ClosedLoop {
         let wrench = self.plant.derivative(
             x_model,
             w,
-            &obs,
+            obs,
             input,
             joint_torques,
             &mut ws.plant,
             dx_model,
             dw,
         )?;
-        self.record_plant_signals(&obs, &wrench, &mut ws.signals);
+        self.record_plant_signals(obs, &wrench, w, &mut ws.signals);
         Ok(())
     }
 
-    /// The plant's signals of the evaluation: the produced wrench, the tip, the contact.
+    /// The plant's signals of the evaluation: the produced wrench (and, with the motor lag,
+    /// the rotor forces of the speed states `w`), the tip, the contact.
     fn record_plant_signals<T: Scalar>(
         &self,
         obs: &Observation<T>,
         wrench: &(Vec3<T>, Vec3<T>),
+        w: &[T],
         s: &mut Signals,
     ) {
         let (force, torque) = wrench;
@@ -101,8 +186,14 @@ impl ClosedLoop {
             torque[1].val(),
             torque[2].val(),
         ];
-        s.thrust_constant = self.plant.rotors().k_t();
-        s.n_rotors = self.plant.rotors().len();
+        let rotors = self.plant.rotors();
+        s.thrust_constant = rotors.k_t();
+        s.n_rotors = rotors.len();
+        if rotors.n_states() > 0 {
+            for (f, wi) in s.rotor_forces.iter_mut().zip(&w[..rotors.len()]) {
+                *f = rotors.k_t() * wi.val() * wi.val();
+            }
+        }
         let (kin, c) = (&obs.kin, &obs.contact);
         for k in 0..3 {
             s.tip_world[k] = kin.tip[k].val();

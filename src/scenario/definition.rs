@@ -173,6 +173,18 @@ impl Scenario {
         Ok(sys)
     }
 
+    /// The closed loop for an analysis of the continuous loop (`what`, for the message): a
+    /// sampled-data controller (`controller.rate` > 0) is refused with a line saying so.
+    pub fn continuous_closed_loop(&self, what: &str) -> Result<ClosedLoop> {
+        if self.options.rate > 0.0 {
+            return Err(Error::input(
+                "controller.rate",
+                format!("{what} needs continuous control: set controller.rate = 0"),
+            ));
+        }
+        self.closed_loop(None)
+    }
+
     /// The initial plant state of paper eq. (8) (at rest).
     pub fn initial_plant_state(&self) -> Vec<f64> {
         let n = self.model.n_joints();

@@ -117,6 +117,8 @@ pub struct ControllerSpec {
     pub joint_feedforward: Option<bool>,
     /// CLIK gains.
     pub clik: Option<ClikSpec>,
+    /// Sampled-data rate (Hz); 0 or absent: continuous control.
+    pub rate: Option<f64>,
 }
 
 /// `[controller.clik]`: the gains of the closed-loop inverse kinematics.
@@ -485,6 +487,7 @@ fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOpt
         force_integral: c.force_integral.unwrap_or(d.force_integral),
         joint_feedforward: c.joint_feedforward.unwrap_or(d.joint_feedforward),
         clik,
+        rate: c.rate.unwrap_or(d.rate),
         ..d
     })
 }

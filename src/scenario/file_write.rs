@@ -87,6 +87,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "gravity torque, desired force and friction mapped to the joints",
     ),
     FieldDoc::new(
+        "controller.rate",
+        "sampled-data rate (Hz): the command is held between samples; 0 is continuous",
+    ),
+    FieldDoc::new(
         "controller.clik",
         "tip-error gain (1/s), damping, its singular-value threshold, null-space gain (1/s)",
     ),
@@ -261,6 +265,7 @@ impl ControllerSpec {
                 epsilon: Some(o.clik.epsilon),
                 k_0: Some(o.clik.k_0),
             }),
+            rate: Some(o.rate),
         }
     }
 }

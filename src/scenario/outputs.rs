@@ -220,7 +220,7 @@ fn write_summary_and_figures(
     let sp = dir.join("summary.json");
     write_json(&sp, summary)?;
     let mut files = vec![sp];
-    let specs = figure_specs(sc, ts, uncompensated);
+    let specs = figure_specs(sc, ts, uncompensated)?;
     if let Some(format) = outputs.figures {
         files.extend(write_figures(&specs, dir, format)?);
     }
@@ -350,23 +350,23 @@ pub struct FigureSpec {
     pub t: Vec<f64>,
 }
 
-/// A curve of column `col` of `ts`, or `None` when the run has no such column.
-fn curve(ts: &TimeSeries, col: &str, label: &str, dashed: bool) -> Option<CurveSpec> {
-    ts.columns.iter().any(|c| c == col).then(|| CurveSpec {
+/// A curve of column `col` of `ts`; an error naming the column when the run has none such.
+fn curve(ts: &TimeSeries, col: &str, label: &str, dashed: bool) -> Result<CurveSpec> {
+    Ok(CurveSpec {
         label: label.to_string(),
         column: col.to_string(),
         dashed,
-        values: ts.column(col),
+        values: ts.column(col)?,
     })
 }
 
-/// A panel with the curves that exist.
-fn panel(caption: &str, y_label: &str, curves: Vec<Option<CurveSpec>>) -> PanelSpec {
-    PanelSpec {
+/// A panel of the curves (the first missing column's error if any is missing).
+fn panel(caption: &str, y_label: &str, curves: Vec<Result<CurveSpec>>) -> Result<PanelSpec> {
+    Ok(PanelSpec {
         caption: caption.to_string(),
         y_label: y_label.to_string(),
-        curves: curves.into_iter().flatten().collect(),
-    }
+        curves: curves.into_iter().collect::<Result<_>>()?,
+    })
 }
 
 /// The paper's figures for a run of `sc` (sampled in `ts`): position, attitude, thrust, the
@@ -376,8 +376,8 @@ pub fn figure_specs(
     sc: &Scenario,
     ts: &TimeSeries,
     uncompensated: Option<&TimeSeries>,
-) -> Vec<FigureSpec> {
-    let t = ts.column("t");
+) -> Result<Vec<FigureSpec>> {
+    let t = ts.column("t")?;
     let figures = [
         uncompensated.map(|off| compensation_figure(ts, off, t.len())),
         Some(position_figure(ts)),
@@ -393,12 +393,15 @@ pub fn figure_specs(
     figures
         .into_iter()
         .flatten()
-        .map(|f| FigureSpec {
-            file: f.file.to_string(),
-            title: format!("{}: {}", sc.name, f.title),
-            panels: f.panels,
-            size: (1200, f.height),
-            t: t.clone(),
+        .map(|f| {
+            let f = f?;
+            Ok(FigureSpec {
+                file: f.file.to_string(),
+                title: format!("{}: {}", sc.name, f.title),
+                panels: f.panels,
+                size: (1200, f.height),
+                t: t.clone(),
+            })
         })
         .collect()
 }
@@ -413,27 +416,32 @@ struct Figure {
 
 /// Pitch without and with coupling compensation (paper Fig. 7); `off` is the run without,
 /// sampled at the same rate over the same interval (`n` samples).
-fn compensation_figure(ts: &TimeSeries, off: &TimeSeries, n: usize) -> Figure {
+fn compensation_figure(ts: &TimeSeries, off: &TimeSeries, n: usize) -> Result<Figure> {
     let mut p = panel(
         "pitch with and without coupling compensation",
         "θ [rad]",
         vec![curve(ts, "theta", "with compensation", false)],
-    );
-    if let Some(mut c) = curve(off, "theta", "without compensation", false) {
-        c.column = "theta_uncompensated".into();
-        c.values.resize(n, f64::NAN);
-        p.curves.insert(0, c);
-    }
-    Figure {
+    )?;
+    let mut c = curve(off, "theta", "without compensation", false)?;
+    c.column = "theta_uncompensated".into();
+    c.values.resize(n, f64::NAN);
+    p.curves.insert(0, c);
+    Ok(Figure {
         file: "pitch_compensation",
         title: "pitch (paper Fig. 7)",
         panels: vec![p],
         height: 600,
-    }
+    })
 }
 
 /// A panel of the column `c` (shown as `symbol`) against its reference `c_ref`.
-fn with_reference(ts: &TimeSeries, title: &str, unit: &str, c: &str, symbol: &str) -> PanelSpec {
+fn with_reference(
+    ts: &TimeSeries,
+    title: &str,
+    unit: &str,
+    c: &str,
+    symbol: &str,
+) -> Result<PanelSpec> {
     panel(
         title,
         unit,
@@ -450,21 +458,21 @@ fn with_reference(ts: &TimeSeries, title: &str, unit: &str, c: &str, symbol: &st
 }
 
 /// The vehicle position (paper Figs. 10/17).
-fn position_figure(ts: &TimeSeries) -> Figure {
+fn position_figure(ts: &TimeSeries) -> Result<Figure> {
     let panels = ["x", "y", "z"]
         .iter()
         .map(|&c| with_reference(ts, &format!("position {c}"), &format!("{c} [m]"), c, c))
-        .collect();
-    Figure {
+        .collect::<Result<_>>()?;
+    Ok(Figure {
         file: "position",
         title: "vehicle position (paper Figs. 10/17)",
         panels,
         height: 1000,
-    }
+    })
 }
 
 /// The vehicle attitude (paper Figs. 11/18).
-fn attitude_figure(ts: &TimeSeries) -> Figure {
+fn attitude_figure(ts: &TimeSeries) -> Result<Figure> {
     let angles = [
         ("phi", "φ", "roll"),
         ("theta", "θ", "pitch"),
@@ -475,23 +483,23 @@ fn attitude_figure(ts: &TimeSeries) -> Figure {
         .map(|&(c, g, what)| {
             with_reference(ts, &format!("{what} {g}"), &format!("{g} [rad]"), c, g)
         })
-        .collect();
-    Figure {
+        .collect::<Result<_>>()?;
+    Ok(Figure {
         file: "attitude",
         title: "attitude (paper Figs. 11/18)",
         panels,
         height: 1000,
-    }
+    })
 }
 
 /// Total thrust and the mixer outputs (paper Figs. 12/19).
-fn thrust_figure(ts: &TimeSeries) -> Figure {
+fn thrust_figure(ts: &TimeSeries) -> Result<Figure> {
     let panels = vec![
         panel(
             "total thrust U1",
             "U1 [N]",
             vec![curve(ts, "U1", "U1", false)],
-        ),
+        )?,
         panel(
             "mixer outputs U2, U3, U4 (eq. 4)",
             "U2, U3, U4 [N]",
@@ -501,19 +509,19 @@ fn thrust_figure(ts: &TimeSeries) -> Figure {
                 // dashed: U4 often lies on U2 (both zero), which shows between the dashes
                 curve(ts, "U4", "U4 = F1 − F2 + F3 − F4", true),
             ],
-        ),
+        )?,
     ];
-    Figure {
+    Ok(Figure {
         file: "thrust",
         title: "thrust and U1–U4 (paper Figs. 12/19)",
         panels,
         height: 800,
-    }
+    })
 }
 
 /// The end effector (paper Figs. 13/20): along world x for the paper's arm, along every
 /// axis where the run has them.
-fn tip_figure(ts: &TimeSeries) -> Figure {
+fn tip_figure(ts: &TimeSeries) -> Result<Figure> {
     let axes: &[&str] = if ts.columns.iter().any(|c| c == "tip_y") {
         &["x", "y", "z"]
     } else {
@@ -542,18 +550,18 @@ fn tip_figure(ts: &TimeSeries) -> Figure {
                 ],
             )
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let height = 200 + 400 * panels.len() as u32;
-    Figure {
+    Ok(Figure {
         file: "tip",
         title: "end-effector position (paper Figs. 13/20)",
         panels,
         height,
-    }
+    })
 }
 
 /// The joint angles against their references (paper Figs. 14/21).
-fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Figure {
+fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Result<Figure> {
     let m = &sc.model;
     let panels = (0..m.n_joints())
         .map(|k| {
@@ -567,49 +575,49 @@ fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Figure {
                 ],
             )
         })
-        .collect();
-    Figure {
+        .collect::<Result<_>>()?;
+    Ok(Figure {
         file: "joint",
         title: "joint angle (paper Figs. 14/21)",
         panels,
         height: 200 + 400 * m.n_joints().max(1) as u32,
-    }
+    })
 }
 
 /// The contact force, with F_d under force tracking (paper Figs. 15/22); `n` samples.
-fn contact_force_figure(sc: &Scenario, ts: &TimeSeries, n: usize) -> Figure {
+fn contact_force_figure(sc: &Scenario, ts: &TimeSeries, n: usize) -> Result<Figure> {
     let mut curves = vec![curve(ts, "contact_force", "f", false)];
     if let ImpedanceMode::Force { f_d } = sc.options.impedance {
-        curves.push(Some(CurveSpec {
+        curves.push(Ok(CurveSpec {
             label: "desired F_d".into(),
             column: "F_d".into(),
             dashed: true,
             values: vec![f_d; n],
         }));
     }
-    Figure {
+    Ok(Figure {
         file: "contact_force",
         title: "contact force (paper Figs. 15/22)",
-        panels: vec![panel("contact force", "f [N]", curves)],
+        panels: vec![panel("contact force", "f [N]", curves)?],
         height: 600,
-    }
+    })
 }
 
 /// The joint torques (paper Figs. 16/23).
-fn joint_torque_figure(sc: &Scenario, ts: &TimeSeries) -> Figure {
+fn joint_torque_figure(sc: &Scenario, ts: &TimeSeries) -> Result<Figure> {
     let m = &sc.model;
-    let torques: Vec<Option<CurveSpec>> = (0..m.n_joints())
+    let torques: Vec<Result<CurveSpec>> = (0..m.n_joints())
         .map(|k| {
             let label = format!("T {}", m.links[k].joint.name);
             curve(ts, &m.joint_label(k, "joint_torque", "tau"), &label, false)
         })
         .collect();
-    Figure {
+    Ok(Figure {
         file: "joint_torque",
         title: "joint torque (paper Figs. 16/23)",
-        panels: vec![panel("joint torque", "T [N·m]", torques)],
+        panels: vec![panel("joint torque", "T [N·m]", torques)?],
         height: 600,
-    }
+    })
 }
 
 /// Draws the figures of `specs` into `dir` in `format`; returns the files written.

@@ -140,14 +140,17 @@ fn quaternion(r: &Mat3<f64>) -> [f64; 4] {
 }
 
 /// The animation's points and attitudes at the samples `idx` of `ts`.
-fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Animation {
+fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Result<Animation> {
     let model = &sc.model;
     let sk = skeleton(sc);
     let nb = model.n_bodies();
     let n_points = nb + sk.fixed.len();
     let q_names: Vec<String> = model.state_names()[..6 + model.n_joints()].to_vec();
-    let q_cols: Vec<Vec<f64>> = q_names.iter().map(|c| ts.column(c)).collect();
-    let force_col = ts.column("contact_force");
+    let q_cols = q_names
+        .iter()
+        .map(|c| ts.column(c))
+        .collect::<Result<Vec<_>>>()?;
+    let force_col = ts.column("contact_force")?;
     let mut ws = Workspace::<f64>::new(model);
     let mut points = Vec::with_capacity(3 * n_points * idx.len());
     let mut base_quat = Vec::with_capacity(4 * idx.len());
@@ -192,8 +195,8 @@ fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Animation {
         let side: f64 = (0..3).map(|i| n[i] * (p0[i] - c[i])).sum();
         if side >= 0.0 { n } else { n.map(|v| -v) }
     });
-    let t = ts.column("t");
-    Animation {
+    let t = ts.column("t")?;
+    Ok(Animation {
         t: idx.iter().map(|&k| t[k]).collect(),
         n_points,
         points,
@@ -212,7 +215,7 @@ fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Animation {
             .fold(1e-9, f64::max),
         force,
         force_direction,
-    }
+    })
 }
 
 /// The summary table: what the run measured beside what the equations predict.
@@ -320,10 +323,10 @@ pub fn write_simulate_report(
         kind: PageKind::Simulate,
         notes,
         data: SimulateData {
-            t: display_values(&pick(&ts.column("t"))),
+            t: display_values(&pick(&ts.column("t")?)),
             columns,
             plots,
-            animation: animation(sc, ts, &idx),
+            animation: animation(sc, ts, &idx)?,
             summary: summary_rows(s),
         },
     };
@@ -350,8 +353,8 @@ mod tests {
         // simulator's tip_x column from its own frame kinematics. They must agree.
         let (sc, _, ts) = run("trajectory-tracking", 2.0);
         let idx = decimation(ts.len(), 200);
-        let a = animation(&sc, &ts, &idx);
-        let (tip_x, x_ref) = (ts.column("tip_x"), ts.column("x_ref"));
+        let a = animation(&sc, &ts, &idx).unwrap();
+        let (tip_x, x_ref) = (ts.column("tip_x").unwrap(), ts.column("x_ref").unwrap());
         for (f, &k) in idx.iter().enumerate() {
             let world_x = f64::from(a.points[3 * (f * a.n_points + a.tip_point)]);
             let expected = tip_x[k] + x_ref[k];
@@ -371,8 +374,8 @@ mod tests {
     fn base_quaternion_turns_body_axes_like_the_euler_angles() {
         let (sc, _, ts) = run("coupling", 1.0);
         let idx = decimation(ts.len(), 50);
-        let a = animation(&sc, &ts, &idx);
-        let theta = ts.column("theta");
+        let a = animation(&sc, &ts, &idx).unwrap();
+        let theta = ts.column("theta").unwrap();
         for (f, &k) in idx.iter().enumerate() {
             let q = &a.base_quat[4 * f..4 * f + 4];
             // Pure pitch about y (roll and yaw stay at zero in this run): q = (0, sin θ/2, 0, cos θ/2).
@@ -385,7 +388,7 @@ mod tests {
     #[test]
     fn a_twenty_second_report_stays_under_five_megabytes() {
         let (sc, s, ts) = run("trajectory-tracking", 20.0);
-        let specs = figure_specs(&sc, &ts, None);
+        let specs = figure_specs(&sc, &ts, None).unwrap();
         let dir = std::env::temp_dir().join(format!("muav-report-size-{}", std::process::id()));
         let path = dir.join("report.html");
         write_simulate_report(&path, &sc, &s, &ts, &specs).unwrap();

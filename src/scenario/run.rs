@@ -4,11 +4,13 @@ use super::Scenario;
 use super::metrics::Metrics;
 use super::summary::Summary;
 use crate::cancel::Cancel;
-use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope, JointReferenceMode};
+use crate::closed_loop::{
+    ClosedLoop, ClosedLoopWorkspace, Envelope, HeldCommand, JointReferenceMode,
+};
 use crate::error::{Error, Result};
 use crate::ode::{
-    Control, Direction, Dopri5, Event, EventAction, Options, Outcome, Sampler, Stats, StepView,
-    Tolerance,
+    Control, Direction, Dopri5, Event, EventAction, OdeError, Options, Outcome, Sampler, Stats,
+    StepView, StopReason, Tolerance,
 };
 use crate::plant::PlantWorkspace;
 use std::time::Instant;
@@ -55,12 +57,18 @@ impl TimeSeries {
         self.len() == 0
     }
 
-    /// The values of column `name` (empty if there is no such column).
-    pub fn column(&self, name: &str) -> Vec<f64> {
+    /// The values of column `name`; an error naming it when the table has no such column.
+    pub fn column(&self, name: &str) -> Result<Vec<f64>> {
         let nc = self.columns.len();
         match self.columns.iter().position(|c| c == name) {
-            Some(k) => self.data.iter().skip(k).step_by(nc).copied().collect(),
-            None => Vec::new(),
+            Some(k) => Ok(self.data.iter().skip(k).step_by(nc).copied().collect()),
+            None => Err(Error::input(
+                name,
+                format!(
+                    "is not a column of the time series (its columns: {})",
+                    self.columns.join(", ")
+                ),
+            )),
         }
     }
 }
@@ -122,13 +130,6 @@ pub fn simulate_with(
     let names = sys.state_names();
     let mut x = sys.initial_state(&sc.initial_plant_state());
     let mut solver = Dopri5::new(sys.dim(), solver_options(sc));
-    let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
-    let mut saturated = false;
-    let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
-        let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
-        saturated |= ws.signals.saturated;
-        r
-    };
     let mut depth = contact_depth(&sys);
     let depth0 = depth(&x);
     let mut events = Vec::new();
@@ -140,8 +141,24 @@ pub fn simulate_with(
         ));
     }
     let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
-    let mut observer = |s: &StepView| watch.observe(s);
-    let outcome = solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer);
+    let mut saturated = false;
+    let outcome = if sys.control_rate() > 0.0 {
+        let mut run = Segments {
+            solver: &mut solver,
+            events: &mut events,
+            watch: &mut watch,
+        };
+        run.integrate_sampled(&sys, &mut x, sc.t_end, &mut saturated)
+    } else {
+        let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
+        let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+            let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
+            saturated |= ws.signals.saturated;
+            r
+        };
+        let mut observer = |s: &StepView| watch.observe(s);
+        solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer)
+    };
     drop(events);
     watch.stopped()?;
     let outcome = outcome
@@ -161,6 +178,65 @@ pub fn simulate_with(
         final_state: x,
         state_names: names,
     })
+}
+
+/// What a segmented integration carries from one sample period to the next.
+struct Segments<'r, 'e, 'a, 'b> {
+    solver: &'r mut Dopri5,
+    events: &'r mut [Event<'e>],
+    watch: &'r mut RunObserver<'a, 'b>,
+}
+
+impl Segments<'_, '_, '_, '_> {
+    /// Integrates the sampled-data loop one sample period at a time: at each sample instant
+    /// `t_k = k / rate` the controller's command is computed from the state there and held
+    /// over `[t_k, t_k+1]`, so no step spans a sample. Sets `saturated` when a held command
+    /// saturated a rotor.
+    fn integrate_sampled(
+        &mut self,
+        sys: &ClosedLoop,
+        x: &mut [f64],
+        t_end: f64,
+        saturated: &mut bool,
+    ) -> std::result::Result<Outcome, OdeError> {
+        let rate = sys.control_rate();
+        let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
+        let mut held = HeldCommand::new(sys);
+        let start = self.solver.stats();
+        let mut fired = Vec::new();
+        for k in 0u64.. {
+            let t_k = k as f64 / rate;
+            sys.sample_command(t_k, x, &mut ws, &mut held)
+                .map_err(|e| OdeError::Rhs {
+                    t: t_k,
+                    message: e.to_string(),
+                })?;
+            *saturated |= ws.signals.saturated;
+            self.watch.hold(&held);
+            let t_next = ((k + 1) as f64 / rate).min(t_end);
+            let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
+                sys.rhs_held(y, dy, &mut ws, &held)
+                    .map_err(|e| e.to_string())
+            };
+            let watch = &mut *self.watch;
+            let mut observer = |s: &StepView| watch.observe(s);
+            let segment =
+                self.solver
+                    .integrate(&mut rhs, t_k, x, t_next, self.events, &mut observer)?;
+            fired.extend(segment.fired);
+            if segment.reason != StopReason::Finished || t_next >= t_end {
+                return Ok(Outcome {
+                    t: segment.t,
+                    reason: segment.reason,
+                    fired,
+                    stats: self.solver.stats().since(&start),
+                });
+            }
+            let h = self.solver.last_step_size();
+            self.solver.set_initial_step(Some(h));
+        }
+        unreachable!("the sample loop ends at t_end")
+    }
 }
 
 /// The integrator settings of the scenario.
@@ -190,6 +266,8 @@ struct RunObserver<'a, 'b> {
     metrics: Metrics,
     sampler: Sampler,
     sample_ws: ClosedLoopWorkspace<f64>,
+    /// The command held since the last sample instant (sampled-data control only).
+    held: Option<HeldCommand<f64>>,
     dbuf: Vec<f64>,
     row: Vec<f64>,
     envelope: Envelope,
@@ -213,6 +291,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             sampler: Sampler::new(0.0, 1.0 / sc.output_rate)
                 .map_err(|e| Error::input("output_rate", e))?,
             sample_ws: ClosedLoopWorkspace::<f64>::new(sys),
+            held: None,
             dbuf: vec![0.0; sys.dim()],
             row: Vec::with_capacity(sys.output_columns().len()),
             envelope: Envelope::of(sys),
@@ -254,13 +333,25 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             return Ok(());
         };
         let (sys, dbuf, ws, row) = (self.sys, &mut self.dbuf, &mut self.sample_ws, &mut self.row);
+        let held = self.held.as_ref();
         self.sampler.try_sample(s, |t, ys| {
-            sys.rhs(t, ys, dbuf, ws)?;
+            match held {
+                Some(h) => sys.rhs_held(ys, dbuf, ws, h)?,
+                None => sys.rhs(t, ys, dbuf, ws)?,
+            }
             sys.output_row(t, ys, &ws.signals, row);
             sink.push(row)
         })?;
         sink.progress(s.t_new / self.sc.t_end);
         Ok(())
+    }
+
+    /// Takes the command held from this sample instant on, for the output rows.
+    fn hold(&mut self, held: &HeldCommand<f64>) {
+        match &mut self.held {
+            Some(h) => h.clone_from(held),
+            None => self.held = Some(held.clone()),
+        }
     }
 
     /// The error that stopped the run early, if any.

@@ -73,7 +73,8 @@ impl WallContactTask {
             sc.rotors = sc.rotors.with_motor_lag(None)?;
         }
         sc.validate()?;
-        let sys = sc.closed_loop(None)?;
+        // the environment holds the agent's action over its own control period
+        let sys = sc.continuous_closed_loop("an environment")?;
         let plant = sc.initial_plant_state();
         let initial = match config.action_mode {
             ActionMode::Setpoint => sys.initial_state(&plant),

@@ -41,7 +41,10 @@ fn clik_reproduces_the_analytic_inverse_kinematics_on_the_paper_arm() {
         clik.output_rate = 200.0;
         let (ra, ta) = run(&analytic);
         let (rc, tc) = run(&clik);
-        let (fa, fc) = (ta.column("contact_force"), tc.column("contact_force"));
+        let (fa, fc) = (
+            ta.column("contact_force").unwrap(),
+            tc.column("contact_force").unwrap(),
+        );
         assert_eq!(fa.len(), fc.len());
         let worst = fa
             .iter()
@@ -164,8 +167,8 @@ fn two_joint_arm_from_a_singular_start_pushes_at_f_d_and_leans() {
     );
     assert_eq!(s.tip_target_reachable, Some(true));
     // settled within 1 % of F_d by 3 s
-    let t = ts.column("t");
-    let f = ts.column("contact_force");
+    let t = ts.column("t").unwrap();
+    let f = ts.column("contact_force").unwrap();
     let late = t.iter().zip(&f).filter(|(t, _)| **t >= 3.0);
     assert!(late.clone().all(|(_, f)| (f - 2.0).abs() < 0.02));
     // the columns carry the model's joint names
@@ -201,7 +204,7 @@ fn with_slide(mut sc: Scenario, tangent: [f64; 3]) -> Scenario {
 
 /// RMS and largest contact-force error from `f_d` during the slide (6 s to 8 s).
 fn slide_force_error(ts: &TimeSeries, f_d: f64) -> (f64, f64) {
-    let (t, f) = (ts.column("t"), ts.column("contact_force"));
+    let (t, f) = (ts.column("t").unwrap(), ts.column("contact_force").unwrap());
     let e: Vec<f64> = t
         .iter()
         .zip(&f)
@@ -236,9 +239,14 @@ fn two_joint_arm_slides_up_a_wall_holding_the_force() {
         );
         assert!((r.summary.contact_force_final - 1.0).abs() < 1e-3);
         // friction opposes the upward slide at μ f halfway through it
-        let k7 = ts.column("t").iter().position(|&x| x >= 7.0).unwrap();
-        let fr = ts.column("friction_force")[k7];
-        let f7 = ts.column("contact_force")[k7];
+        let k7 = ts
+            .column("t")
+            .unwrap()
+            .iter()
+            .position(|&x| x >= 7.0)
+            .unwrap();
+        let fr = ts.column("friction_force").unwrap()[k7];
+        let f7 = ts.column("contact_force").unwrap()[k7];
         assert!((fr - mu * f7).abs() < 0.01, "friction {fr} vs {}", mu * f7);
     });
 }
@@ -247,8 +255,8 @@ fn two_joint_arm_slides_up_a_wall_holding_the_force() {
 fn three_joint_arm_slides_along_a_tilted_wall_holding_the_force() {
     let sc = builtin("arm3-slide").unwrap();
     let (r, ts) = run(&sc);
-    let t = ts.column("t");
-    let f = ts.column("contact_force");
+    let t = ts.column("t").unwrap();
+    let f = ts.column("contact_force").unwrap();
     let slide: Vec<f64> = t
         .iter()
         .zip(&f)
@@ -263,8 +271,8 @@ fn three_joint_arm_slides_along_a_tilted_wall_holding_the_force() {
     // the tip follows its reference along the wall; friction opposes the slide at μ f
     let mut tip_err = 0.0;
     for a in ["x", "y", "z"] {
-        let des = ts.column(&format!("tip_{a}_des"));
-        let act = ts.column(&format!("tip_{a}"));
+        let des = ts.column(&format!("tip_{a}_des")).unwrap();
+        let act = ts.column(&format!("tip_{a}")).unwrap();
         for (k, tk) in t.iter().enumerate() {
             if (6.0..=8.0).contains(tk) {
                 tip_err += (des[k] - act[k]).powi(2);
@@ -274,7 +282,7 @@ fn three_joint_arm_slides_along_a_tilted_wall_holding_the_force() {
     let tip_rms = (tip_err / slide.len() as f64).sqrt();
     assert!(tip_rms < 0.2e-3, "tip tracking RMS {tip_rms} m");
     let k7 = t.iter().position(|&x| x >= 7.0).unwrap();
-    let fr = ts.column("friction_force")[k7];
+    let fr = ts.column("friction_force").unwrap()[k7];
     assert!(
         (fr - 0.3 * f[k7]).abs() < 0.01,
         "friction {fr} vs {}",

@@ -35,6 +35,7 @@ mod output_json;
 mod output_plots;
 mod output_timeseries;
 mod plant;
+mod sampled_data;
 mod scenario_physics;
 mod sweep_merge;
 mod sweep_resume;

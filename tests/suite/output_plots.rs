@@ -727,3 +727,27 @@ fn heatmap_edge_cases_do_not_break() {
             .contains("λ_max [1/s]")
     );
 }
+
+#[test]
+fn the_paper_figures_refuse_a_time_series_without_a_column_they_draw() {
+    use muav::error::Error;
+    use muav::scenario::{TimeSeries, builtin, figure_specs, simulate, timeseries_columns};
+    let mut sc = builtin("trajectory-tracking").unwrap();
+    sc.t_end = 0.1;
+    let mut ts = TimeSeries::new(timeseries_columns(&sc.closed_loop(None).unwrap()));
+    simulate(&sc, None, Some(&mut ts)).unwrap();
+    assert_eq!(figure_specs(&sc, &ts, None).unwrap().len(), 7);
+    // a renamed column is an error naming it, not a figure without its curve
+    let k = ts.columns.iter().position(|c| c == "U3").unwrap();
+    ts.columns[k] = "thrust_3".into();
+    match figure_specs(&sc, &ts, None) {
+        Err(Error::Input { field, message, .. }) => {
+            assert_eq!(field, "U3");
+            assert!(message.contains("thrust_3"), "{message}");
+        }
+        other => panic!(
+            "expected an error naming U3, got {:?}",
+            other.map(|f| f.len())
+        ),
+    }
+}

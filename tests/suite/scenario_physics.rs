@@ -107,7 +107,7 @@ fn saturating_climb_stays_bounded_and_settles() {
     });
     assert!(s.saturated);
     assert!(s.position_error_final < 0.01);
-    let w1 = ts.column("w1");
+    let w1 = ts.column("w1").unwrap();
     assert!(w1.iter().all(|w| (0.0..=1000.0).contains(w)));
     assert!(w1.contains(&1000.0), "some rotor at its limit");
 }
@@ -183,16 +183,16 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
         assert!(cols.iter().any(|x| x == c), "missing column {c}");
     }
     let (_, ts) = run("trajectory-tracking", |sc| sc.t_end = 1.0);
-    let t = ts.column("t");
+    let t = ts.column("t").unwrap();
     assert_eq!(t.len(), 1001);
     for (k, tk) in t.iter().enumerate() {
         assert_eq!(*tk, k as f64 * 1e-3);
     }
     // the CSV's tip columns are consistent: x_d = x_r + c and the tip starts at the vehicle
-    let tip = ts.column("tip_x");
+    let tip = ts.column("tip_x").unwrap();
     assert!(tip[0].abs() < 1e-12);
     // U1 at the start is the hover thrust (m1 + m2) g, produced by the rotors
-    assert!((ts.column("U1")[0] - 0.981 * 9.8).abs() < 1e-9);
+    assert!((ts.column("U1").unwrap()[0] - 0.981 * 9.8).abs() < 1e-9);
 }
 
 #[test]
@@ -216,7 +216,7 @@ fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
         assert!(rel(s.pitch_final, steady_pitch(s.contact_force_final)) < 0.02);
         if lag {
             // rotor speeds are states: they start at hover and stay continuous
-            let w = ts.column("w1");
+            let w = ts.column("w1").unwrap();
             assert!((w[0] - 471.918).abs() < 0.01, "{}", w[0]);
         }
     }

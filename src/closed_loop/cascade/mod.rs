@@ -190,7 +190,7 @@ impl Controller for Cascade {
             tau_b,
             s,
         );
-        let command = self.allocation_stage(plant, x, u1, &tau_b, s);
+        let command = self.allocation_stage(plant, u1, &tau_b, s);
         let ev = Evaluation {
             refs: &refs,
             corr: &corr,

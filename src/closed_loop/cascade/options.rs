@@ -86,6 +86,10 @@ pub struct ControllerOptions {
     pub joint_feedforward: bool,
     /// Settings of the closed-loop inverse kinematics.
     pub clik: ClikSettings,
+    /// Sampled-data rate (Hz): the command is computed at `t_k = k / rate` from the state
+    /// there and held until the next sample; 0 (the default) is continuous control, as the
+    /// paper's Simulink model.
+    pub rate: f64,
 }
 
 /// Default gain K_fi of the force integral with CLIK force tracking (1/s).
@@ -114,6 +118,7 @@ impl ControllerOptions {
             },
             joint_feedforward: clik,
             clik: ClikSettings::for_joints(n_joints),
+            rate: 0.0,
         }
     }
 }
@@ -204,7 +209,8 @@ pub(super) fn check_direct_references(sig: &[Signal], n_joints: usize) -> Result
     Ok(())
 }
 
-/// F_d finite, K_fi finite and non-negative, CLIK settings positive.
+/// F_d finite, K_fi and the sampled-data rate finite and non-negative, CLIK settings
+/// positive.
 pub(super) fn check_force_options(o: &ControllerOptions) -> Result<()> {
     if let ImpedanceMode::Force { f_d } = o.impedance
         && !f_d.is_finite()
@@ -212,6 +218,7 @@ pub(super) fn check_force_options(o: &ControllerOptions) -> Result<()> {
         return Err(Error::input("controller.force_reference", "must be finite"));
     }
     crate::error::check_non_negative("controller.force_integral", o.force_integral)?;
+    crate::error::check_non_negative("controller.rate", o.rate)?;
     let c = &o.clik;
     for (name, v) in [
         ("controller.clik.k_ik", c.k_ik),

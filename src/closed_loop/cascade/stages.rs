@@ -215,25 +215,18 @@ impl Cascade {
     }
 
     /// Allocation stage: rotor forces from (U1, τ_b) with saturation. Without motor lag, the
-    /// body wrench they produce; with it, the clamped thrusts that the rotor speeds follow
-    /// (recording the thrusts of the speed states).
+    /// body wrench they produce; with it, the clamped thrusts that the rotor speeds follow.
     pub(crate) fn allocation_stage<T: Scalar>(
         &self,
         plant: &Plant,
-        x: &[T],
         u1: T,
         tau_b: &Vec3<T>,
         s: &mut Signals,
     ) -> RotorCommand<T> {
-        let lay = &self.layout;
         let rotors = plant.rotors();
-        let nr = rotors.len();
-        if lay.n_rotor_states > 0 {
+        if self.layout.n_rotor_states > 0 {
+            // the produced forces follow the speed states: the plant records them
             let alloc = rotors.allocate(u1, tau_b);
-            let w = &x[lay.rotor_speeds..lay.rotor_speeds + nr];
-            for (f, wi) in s.rotor_forces.iter_mut().zip(w) {
-                *f = rotors.k_t() * wi.val() * wi.val();
-            }
             s.saturated = alloc.any_saturated();
             RotorCommand::Thrusts(alloc.force)
         } else {
