@@ -5,6 +5,7 @@ mod config;
 pub mod cpu;
 mod dynamics;
 mod lyapunov;
+mod optimize;
 mod outputs;
 mod progress;
 mod simulate;
@@ -41,6 +42,9 @@ enum Command {
     /// Stability map: maximal Lyapunov exponent over a grid of two parameters (CSV, heatmap,
     /// report.html).
     Sweep(sweep::SweepArgs),
+    /// Plan a trajectory by optimal control (Box-FDDP over the plant) and fly it in the
+    /// continuous plant: trajectory.csv, solution.json, plan.png.
+    Optimize(optimize::OptimizeArgs),
     /// Time the hot paths (medians over many calls).
     Bench(bench::BenchArgs),
 }
@@ -61,6 +65,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Some(Command::Lyapunov(a)) => lyapunov::run(a),
         Some(Command::Linearize(a)) => lyapunov::run_linearize(a),
         Some(Command::Sweep(a)) => sweep::run(a),
+        Some(Command::Optimize(a)) => optimize::run(a),
         Some(Command::Bench(a)) => bench::run(a),
     }
 }

@@ -16,11 +16,13 @@
 //! | [`kinematic_matrix`], [`euler_rate_matrix`] | V(q) for ZYX Euler angles |
 //! | [`state_derivative`] | Ẋ = f(X, τ) of paper eqs. (7)–(9) |
 //! | [`frame_position`], [`frame_velocity`], [`frame_jacobian`] | tip kinematics |
+//! | [`ControlledDynamics`], [`TaskSpace`] | the interface of a controlled system to optimal control |
 //! | [`coupling_wrench`] | the arm's wrench on the vehicle (paper eqs. 11–16) |
 //! | [`add_arm_point_force`], [`add_gravity_torque`] | a point force as a generalized force, `J_linᵀ F` (eq. 19); the arm's gravity torque |
 
 mod aba;
 mod cholesky;
+mod controlled;
 mod coupling;
 mod crba;
 mod euler;
@@ -37,6 +39,7 @@ mod workspace;
 
 pub use aba::aba;
 pub use cholesky::{cholesky_factor, cholesky_solve, cholesky_solve_by};
+pub use controlled::{ControlledDynamics, TaskPoint, TaskSpace};
 pub use coupling::{coupling_wrench, coupling_wrench_after_kinematics};
 pub use crba::crba;
 pub use euler::{euler_rate_matrix, kinematic_matrix};

@@ -9,10 +9,10 @@
 //! computed once per pass; no finite differences.
 
 use super::cost::CostModel;
-use super::dynamics::ControlledDynamics;
 use super::integrator::{Integrator, StepScratch, step};
 use super::residual::Point;
 use super::{DUAL_WIDTH, Dual};
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DMatrixView, DVector, DVectorView};
 use std::sync::Arc;
@@ -154,6 +154,16 @@ impl<D: ControlledDynamics> ActionModel<D> {
     /// The cost terms.
     pub fn costs(&self) -> &CostModel<D> {
         &self.costs
+    }
+
+    /// Adds each cost term's share of the knot's cost in `data` (after [`Self::calc`] or
+    /// [`Self::calc_diff`]) to `out[term]` (one entry per term of [`Self::costs`]).
+    pub fn add_term_costs(&self, data: &ActionData<D>, out: &mut [f64]) {
+        for &(i, off) in &self.active {
+            let dim = self.costs.terms[i].residual.dim();
+            let swr = &data.swr.as_slice()[off..off + dim];
+            out[i] += 0.5 * swr.iter().map(|v| v * v).sum::<f64>();
+        }
     }
 
     /// Fresh data for this model.

@@ -5,8 +5,8 @@
 //! `ℓ_N = Σ_terms terminal_weight · ½ Σᵢ wᵢ rᵢ²` (terminal); the derivatives are Gauss–Newton,
 //! `ℓ_z = Rᵀ W r`, `ℓ_zz = Rᵀ W R`, with the residual Jacobian `R` exact from dual numbers.
 
-use super::dynamics::ControlledDynamics;
 use super::residual::{ErasedResidual, Residual};
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 
 /// One cost term: a residual, its per-component weights and its running and terminal weights.
@@ -53,7 +53,7 @@ impl<D: ControlledDynamics> CostTerm<D> {
     pub fn name(&self) -> &str {
         self.residual.name()
     }
-    fn check(&self) -> Result<()> {
+    pub(crate) fn check(&self) -> Result<()> {
         let name = self.residual.name();
         let field = |s: &str| format!("{name}.{s}");
         for (s, w) in [

@@ -15,8 +15,8 @@
 
 use super::action::ActionData;
 use super::box_qp::BoxQp;
-use super::dynamics::ControlledDynamics;
 use super::problem::{ProblemData, ShootingProblem};
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;

@@ -2,7 +2,7 @@
 //! Crocoddyl's `IntegratedActionModelEuler`) and classical RK4, written once for any scalar so
 //! that the step's Jacobians come exactly from dual numbers.
 
-use super::dynamics::ControlledDynamics;
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
 

@@ -7,6 +7,7 @@
 //!   scalar, with control bounds;
 //! * [`Integrator`] — its discretisation over a knot (semi-implicit Euler or RK4);
 //! * [`Residual`], [`CostTerm`], [`CostModel`] — costs as weighted sums of squared residuals;
+//!   [`TaskResidual`] on the tip, the vehicle and the contact force of a [`TaskSpace`];
 //! * [`ActionModel`] / [`ActionData`] — one knot, immutable, and what `calc` / `calc_diff`
 //!   fill in (next state, cost and their exact derivatives from dual numbers);
 //! * [`ShootingProblem`] — the initial state and the knots;
@@ -19,20 +20,23 @@
 mod action;
 mod box_qp;
 mod cost;
-mod dynamics;
 mod fddp;
 mod integrator;
 mod problem;
 mod residual;
+mod spec;
+mod task_residual;
 
+pub use crate::dynamics::{ControlledDynamics, TaskPoint, TaskSpace};
 pub use action::{ActionData, ActionModel};
 pub use box_qp::{BoxQp, NotPositiveDefinite};
 pub use cost::{CostModel, CostTerm};
-pub use dynamics::ControlledDynamics;
 pub use fddp::{BoxFddp, FddpOptions, Iteration, SolveReport, StopReason};
 pub use integrator::Integrator;
 pub use problem::{ProblemData, ShootingProblem};
 pub use residual::{AccelerationResidual, ControlResidual, Point, Residual, StateResidual};
+pub use spec::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
+pub use task_residual::{TaskQuantity, TaskResidual};
 
 /// Directions per dual pass of [`ActionModel::calc_diff`].
 pub const DUAL_WIDTH: usize = 8;

@@ -3,8 +3,8 @@
 
 use super::action::{ActionData, ActionModel};
 use super::cost::CostModel;
-use super::dynamics::ControlledDynamics;
 use super::integrator::Integrator;
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use nalgebra::DVector;
 use rayon::prelude::*;

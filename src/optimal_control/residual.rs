@@ -6,8 +6,8 @@
 //! [`AccelerationResidual`]; any other (tip position, contact force, …) implements
 //! [`Residual`] for its dynamics type.
 
-use super::dynamics::ControlledDynamics;
 use super::{Dual, ResidualWorkspace};
+use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
 
@@ -94,7 +94,7 @@ impl<D: ControlledDynamics, R: Residual<D>> ErasedResidual<D> for R {
     }
 }
 
-fn check_len(field: &str, v: &[f64], n: usize) -> Result<()> {
+pub(crate) fn check_len(field: &str, v: &[f64], n: usize) -> Result<()> {
     if v.len() != n {
         return Err(Error::input(
             field,

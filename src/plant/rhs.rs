@@ -5,13 +5,14 @@
 
 use super::Plant;
 use crate::dynamics::{
-    Workspace, add_arm_point_force, frame_in_base, frame_position, frame_velocity,
-    joint_transforms, state_derivative_with_rates, velocities,
+    ControlledDynamics, TaskPoint, TaskSpace, Workspace, add_arm_point_force, euler_rate_matrix,
+    frame_in_base, frame_position, frame_velocity, joint_transforms, state_derivative_with_rates,
+    velocities,
 };
 use crate::error::Result;
 use crate::scalar::Scalar;
 use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
-use crate::spatial::{Mat3, Vec3};
+use crate::spatial::{Mat3, Vec3, euler_zyx};
 use crate::vehicle::MAX_ROTORS;
 
 /// The vehicle's and the tip's motion at the evaluated state.
@@ -309,5 +310,74 @@ impl Plant {
         let thrusts = RotorInput::Thrusts(&u[..m]);
         self.derivative(x, w, &obs, thrusts, &u[m..], ws, dx, dw)?;
         Ok(obs)
+    }
+}
+
+/// The plant as the dynamics of a shooting problem: state `x = (q, ν, w)` (configuration,
+/// velocities, rotor speeds with the motor lag), control the actuator vector with its bounds.
+impl ControlledDynamics for Plant {
+    type Workspace<T: Scalar> = PlantWorkspace<T>;
+    fn nx(&self) -> usize {
+        self.n_state()
+    }
+    fn nu(&self) -> usize {
+        self.n_controls()
+    }
+    fn nq(&self) -> usize {
+        self.model.nv()
+    }
+    fn nv(&self) -> usize {
+        self.model.nv()
+    }
+    fn workspace<T: Scalar>(&self) -> PlantWorkspace<T> {
+        PlantWorkspace::new(self)
+    }
+    fn rhs<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        u: &[T],
+        dx: &mut [T],
+        ws: &mut PlantWorkspace<T>,
+    ) -> Result<()> {
+        Plant::rhs(self, t, x, u, dx, ws).map(|_| ())
+    }
+    /// `q̇ = V(q) ν` of paper eq. (5): Euler rates `W(φ, θ) ω`, world velocity `R v`, joint
+    /// rates. At gimbal lock (where [`Plant::rhs`] has already failed) the rates are NaN.
+    fn configuration_rate<T: Scalar>(
+        &self,
+        q: &[T],
+        nu: &[T],
+        qdot: &mut [T],
+        _: &mut PlantWorkspace<T>,
+    ) {
+        let omega = v3(&nu[..3]);
+        let eta_dot = match euler_rate_matrix(q[0], q[1]) {
+            Ok(w) => euler_rates_of(&w, &omega),
+            Err(_) => Vec3::repeat(T::c(f64::NAN)),
+        };
+        let v_world = mat_vec(&euler_zyx(q[0], q[1], q[2]), &v3(&nu[3..6]));
+        for k in 0..3 {
+            qdot[k] = eta_dot[k];
+            qdot[3 + k] = v_world[k];
+        }
+        qdot[6..].copy_from_slice(&nu[6..]);
+    }
+    fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        Plant::control_bounds(self)
+    }
+}
+
+/// The plant's vehicle position, tip position and velocity (world) and the tip's normal
+/// contact force, from [`Plant::observe`] (paper eq. 18 for the force).
+impl TaskSpace for Plant {
+    fn task_point<T: Scalar>(&self, x: &[T], ws: &mut PlantWorkspace<T>) -> Result<TaskPoint<T>> {
+        let obs = self.observe(&x[..self.model.n_state()], ws)?;
+        Ok(TaskPoint {
+            vehicle_position: obs.kin.pos,
+            tip: obs.kin.tip,
+            tip_velocity: frame_velocity(&self.model, &ws.dynamics, self.tip_frame),
+            normal_force: obs.contact.f,
+        })
     }
 }

@@ -9,11 +9,12 @@ use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::environment::{DEFAULT_FRICTION_VELOCITY, PAPER_WALL_STIFFNESS, Wall};
 use crate::error::{Error, Result};
 use crate::model::{Model, UrdfOptions, load_urdf_arm};
+use crate::optimal_control::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
 use crate::spatial::Vec3;
 use crate::vehicle::RotorSet;
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 7] = [
+pub const BUILTIN: [(&str, &str); 8] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -41,6 +42,10 @@ pub const BUILTIN: [(&str, &str); 7] = [
     (
         "arm3-slide",
         "yaw-pitch-pitch arm (examples/models/arm3.urdf) against a tilted wall with friction mu = 0.3: holds F_d = 1 N, then slides 0.1 m along the wall from t = 6 s (2 s), 10 s",
+    ),
+    (
+        "optimize-reach",
+        "muav optimize: the paper's vehicle and arm at hover plan a 0.3 m tip move along x in 0.99 s (33 knots x 30 ms, semi-implicit Euler) with bounded thrusts",
     ),
 ];
 
@@ -84,6 +89,7 @@ fn hover(name: &str, joint: Signal) -> Scenario {
         output_rate: super::DEFAULT_OUTPUT_RATE,
         compare_compensation: false,
         envelope: EnvelopeLimits::default(),
+        optimal_control: None,
     }
 }
 
@@ -122,6 +128,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "lyapunov-hold" => Ok(hover(name, Signal::constant(0.0))),
         "arm2-force" => arm2_force(),
         "arm3-slide" => arm3_slide(),
+        "optimize-reach" => Ok(optimize_reach()),
         "lyapunov-sine" => Ok(hover(
             name,
             Signal::Sine {
@@ -242,4 +249,60 @@ fn arm3_slide() -> Result<Scenario> {
         };
     }
     Ok(s)
+}
+
+/// `optimize-reach`: the paper's vehicle and arm hovering at (1, 1, 1) plan a tip move of
+/// 0.3 m along world x, with the costs of Crocoddyl's aerial-manipulator example (state,
+/// control and acceleration regularisation, a terminal tip target) and the thrusts within
+/// their bounds.
+fn optimize_reach() -> Scenario {
+    let mut s = hover("optimize-reach", Signal::constant(0.0));
+    s.t_end = 5.0;
+    let off = tip_offset(&s.model, &s.initial.joints);
+    let target: [f64; 3] =
+        std::array::from_fn(|k| s.initial.position[k] + off[k] + [0.3, 0.0, 0.0][k]);
+    // state order: angles, position, joint, then body rates, velocities, joint rate
+    let weights = [10.0, 10.0, 10.0, 0.1, 0.1, 0.1, 10.0]
+        .into_iter()
+        .chain(std::iter::repeat_n(10.0, 7))
+        .collect();
+    let term = |kind: &str| CostSpec {
+        kind: kind.into(),
+        weight: None,
+        weights: None,
+        terminal_weight: None,
+        target: None,
+        reference: None,
+    };
+    s.optimal_control = Some(OptimalControlSpec {
+        knots: 33,
+        dt: 0.03,
+        integrator: Some("euler".into()),
+        max_iterations: Some(200),
+        tolerance: Some(1e-9),
+        costs: vec![
+            CostSpec {
+                weight: Some(1e-3),
+                weights: Some(weights),
+                ..term("state")
+            },
+            CostSpec {
+                weight: Some(1e-3),
+                reference: Some(ReferenceSpec::Named("hover".into())),
+                ..term("control")
+            },
+            // smooth accelerations: without them the plan kicks the arm in the last knot,
+            // which the continuous plant does not follow
+            CostSpec {
+                weight: Some(1e-2),
+                ..term("acceleration")
+            },
+            CostSpec {
+                terminal_weight: Some(1e4),
+                target: Some(ValuesSpec::List(target.to_vec())),
+                ..term("tip_position")
+            },
+        ],
+    });
+    s
 }

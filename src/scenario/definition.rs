@@ -76,6 +76,8 @@ pub struct Scenario {
     /// Where the flight envelope ends: the simulator stops there (exit code 1), and a
     /// Lyapunov run counts the vehicle as having lost control.
     pub envelope: EnvelopeLimits,
+    /// The optimal control problem that `muav optimize` solves (`[optimal_control]`).
+    pub optimal_control: Option<crate::optimal_control::OptimalControlSpec>,
 }
 
 impl Scenario {

@@ -22,6 +22,7 @@ use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::Wall;
 use crate::error::{Error, Result};
 use crate::model::{Model, ModelSpec, Warning, parse_toml};
+use crate::optimal_control::OptimalControlSpec;
 use crate::vehicle::{RotorSet, RotorsSpec};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -206,6 +207,8 @@ pub struct ScenarioSpec {
     pub wall: Option<WallSpec>,
     /// The flight envelope (default: [`EnvelopeLimits::default`]).
     pub envelope: Option<EnvelopeSpec>,
+    /// The optimal control problem of `muav optimize`, if any.
+    pub optimal_control: Option<OptimalControlSpec>,
     /// A model file, relative to the scenario file.
     pub model_file: Option<String>,
     /// The model inline.
@@ -329,6 +332,7 @@ fn scenario_of(
         },
         output_rate: spec.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE),
         compare_compensation: spec.compare_compensation.unwrap_or(false),
+        optimal_control: spec.optimal_control.clone(),
         envelope: EnvelopeLimits {
             max_tilt: envelope
                 .and_then(|e| e.max_tilt)

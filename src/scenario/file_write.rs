@@ -131,6 +131,25 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "envelope.max_position_error",
         "distance from the position reference (m)",
     ),
+    FieldDoc::section(
+        "optimal_control",
+        "the trajectory optimization of muav optimize (Box-FDDP over the plant)",
+    ),
+    FieldDoc::new("optimal_control.knots", "number of knots N"),
+    FieldDoc::new("optimal_control.dt", "knot length (s)"),
+    FieldDoc::new(
+        "optimal_control.integrator",
+        "\"euler\" (semi-implicit) or \"rk4\"",
+    ),
+    FieldDoc::new("optimal_control.max_iterations", "largest number of iterations"),
+    FieldDoc::new(
+        "optimal_control.tolerance",
+        "stop when the expected improvement is below",
+    ),
+    FieldDoc::new(
+        "optimal_control.costs",
+        "{ kind, weight, weights, terminal_weight, target, reference } each",
+    ),
     FieldDoc::section("model", "").above(
         "The model (a model file's content under [model]; or model_file = \"vehicle.toml\")",
     ),
@@ -220,6 +239,7 @@ impl ScenarioSpec {
                 max_tilt: Some(sc.envelope.max_tilt),
                 max_position_error: Some(sc.envelope.max_position_error),
             }),
+            optimal_control: sc.optimal_control.clone(),
             model_file: None,
             model: toml::Value::try_from(model_spec(&sc.model, &sc.rotors)).ok(),
         }

@@ -9,6 +9,8 @@ mod definition;
 mod file;
 mod file_write;
 mod metrics;
+mod optimize;
+mod optimize_output;
 mod outputs;
 mod report;
 mod run;
@@ -18,6 +20,8 @@ pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
 pub use definition::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 pub use file::{ScenarioSpec, SignalSpec, get_field, load_model_file, load_scenario, set_field};
 pub use file_write::{SCENARIO_DOCS, default_model_file, scenario_file};
+pub use optimize::{Plan, initial_plant_state, optimize, plant_of};
+pub use optimize_output::{trajectory_columns, write_plan};
 pub use outputs::{
     CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,
     output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,

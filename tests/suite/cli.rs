@@ -25,7 +25,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).to_string()
 }
 
-fn assert_input_error(o: &Output, needle: &str) {
+pub fn assert_input_error(o: &Output, needle: &str) {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(o));
     let e = stderr(o);
     let lines: Vec<&str> = e.lines().filter(|l| !l.starts_with("warning:")).collect();

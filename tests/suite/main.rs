@@ -5,6 +5,7 @@
 mod arm_control;
 mod cli;
 mod cli_limits;
+mod cli_optimize;
 mod common;
 mod dynamics_conservation;
 mod dynamics_crosscheck;
@@ -24,6 +25,7 @@ mod lyapunov_jacobian_free;
 mod model_file;
 mod model_roundtrip;
 mod model_urdf;
+mod ocp_plant;
 mod ocp_systems;
 mod ode_accuracy;
 mod ode_arenstorf;

@@ -9,7 +9,7 @@ use nalgebra::DMatrix;
 use std::sync::Arc;
 
 /// `max |a − b| / max(1, max |b|)` over all entries.
-fn rel_err(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+pub(crate) fn rel_err(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     assert_eq!(a.shape(), b.shape());
     let scale = b.amax().max(1.0);
     (a - b).amax() / scale
@@ -76,7 +76,11 @@ fn central_differences<D: ControlledDynamics>(
 
 /// Checks `calc_diff` against `calc` and central differences at `(x, u)`; returns the
 /// largest relative error of `F`, `ℓ_z` and `ℓ_zz`.
-fn check_model<D: ControlledDynamics>(model: &ActionModel<D>, x: &[f64], u: &[f64]) -> f64 {
+pub(crate) fn check_model<D: ControlledDynamics>(
+    model: &ActionModel<D>,
+    x: &[f64],
+    u: &[f64],
+) -> f64 {
     let (nx, nu) = (x.len(), u.len());
     let mut data = model.create_data();
     model.calc_diff(&mut data, x, u).unwrap();

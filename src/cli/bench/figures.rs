@@ -227,10 +227,44 @@ pub fn lyapunov_figures() -> Result<Vec<(String, f64)>> {
     ])
 }
 
+/// The optimal-control figures: `fddp_iteration_us`, the median time of one Box-FDDP
+/// iteration (derivatives, backward pass, line search) over the solves of `optimize-reach`
+/// shortened to 30 knots (the paper's vehicle, semi-implicit Euler), and `optimize_reach_ms`,
+/// one such solve from the hover guess.
+pub fn optimal_control_figures() -> Result<Vec<(String, f64)>> {
+    let mut sc = builtin("optimize-reach")?;
+    if let Some(oc) = sc.optimal_control.as_mut() {
+        oc.knots = 30;
+    }
+    let spec = sc
+        .optimal_control
+        .clone()
+        .unwrap_or_else(|| unreachable!("a built-in problem"));
+    let plant = muav::scenario::plant_of(&sc)?;
+    let x0 = muav::scenario::initial_plant_state(&sc, &plant)?;
+    let mut per_iteration = Vec::new();
+    let total = median_ms(7, || {
+        let mut solver = spec.solver(&plant, &x0)?;
+        let r = solver.solve()?;
+        per_iteration.extend(solver.history().iter().map(|h| h.time_s * 1e6));
+        Ok(r)
+    })?;
+    per_iteration.sort_by(f64::total_cmp);
+    let median = per_iteration
+        .get(per_iteration.len() / 2)
+        .copied()
+        .unwrap_or(f64::NAN);
+    Ok(vec![
+        ("fddp_iteration_us".into(), median),
+        ("optimize_reach_ms".into(), total),
+    ])
+}
+
 /// Every figure of `muav bench`, in a fixed order.
 pub fn all_figures() -> Result<Vec<(String, f64)>> {
     let mut v = dynamics_figures();
     v.extend(closed_loop_figures()?);
     v.extend(lyapunov_figures()?);
+    v.extend(optimal_control_figures()?);
     Ok(v)
 }

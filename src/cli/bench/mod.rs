@@ -10,7 +10,7 @@ use muav::error::Result;
 /// Flags of `muav bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Print one flat JSON object of `*_ns` / `*_ms` medians.
+    /// Print one flat JSON object of `*_ns` / `*_us` / `*_ms` medians.
     #[arg(long)]
     json: bool,
 }

@@ -1,7 +1,10 @@
-//! The continuous-time controlled system a shooting problem discretises.
+//! The continuous-time controlled system a shooting problem discretises, and the task-space
+//! quantities its cost terms read. The plant implements both; the optimal-control solver
+//! works on any implementation (the tests' small systems too), so it needs no higher layer.
 
 use crate::error::Result;
 use crate::scalar::Scalar;
+use crate::spatial::Vec3;
 
 /// Continuous-time controlled dynamics `ẋ = f(t, x, u)`, generic over the scalar so that the
 /// same code gives values (`f64`) and exact derivatives (dual numbers).
@@ -13,7 +16,7 @@ use crate::scalar::Scalar;
 pub trait ControlledDynamics: Send + Sync {
     /// Scratch space of one evaluation in scalar `T`, so that evaluations allocate nothing.
     /// (The knots are evaluated in parallel only where it is `Send` for `f64` and the dual
-    /// type, see [`super::BoxFddp::set_parallel`].)
+    /// type.)
     type Workspace<T: Scalar>;
     /// Length of the state `x`.
     fn nx(&self) -> usize;
@@ -45,4 +48,25 @@ pub trait ControlledDynamics: Send + Sync {
     );
     /// Lower and upper control bounds (each of length [`Self::nu`]; infinite where unbounded).
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>);
+}
+
+/// The task-space quantities at one state: what the tip, vehicle and contact cost terms read.
+#[derive(Clone, Copy, Debug)]
+pub struct TaskPoint<T: Scalar> {
+    /// Vehicle (body origin) position, world (m).
+    pub vehicle_position: Vec3<T>,
+    /// End-effector (tip) position, world (m).
+    pub tip: Vec3<T>,
+    /// Tip velocity, world (m/s).
+    pub tip_velocity: Vec3<T>,
+    /// Normal contact force at the tip (N; 0 out of contact).
+    pub normal_force: T,
+}
+
+/// A controlled system with an end effector: its task-space quantities at a state, generic
+/// over the scalar so that cost terms on them have exact derivatives.
+pub trait TaskSpace: ControlledDynamics {
+    /// The vehicle position, tip position and velocity and the tip's normal contact force at
+    /// the state `x`.
+    fn task_point<T: Scalar>(&self, x: &[T], ws: &mut Self::Workspace<T>) -> Result<TaskPoint<T>>;
 }

@@ -1,0 +1,237 @@
+//! The `[optimal_control]` section of a scenario and the shooting problem it describes over
+//! the plant: knots, step, discretisation, solver limits and the cost terms (state, control,
+//! acceleration, tip position and velocity, contact force, vehicle position), each with its
+//! running weight, per-component weights and terminal weight.
+
+use super::{
+    AccelerationResidual, BoxFddp, ControlResidual, CostModel, CostTerm, FddpOptions, Integrator,
+    ShootingProblem, StateResidual, TaskQuantity, TaskResidual,
+};
+use crate::error::{Error, Result};
+use crate::plant::Plant;
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+/// `[optimal_control]`: the problem and the solver's limits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimalControlSpec {
+    /// Number of running knots N.
+    pub knots: usize,
+    /// Knot length (s).
+    pub dt: f64,
+    /// `"euler"` (semi-implicit, the default) or `"rk4"`.
+    pub integrator: Option<String>,
+    /// Largest number of solver iterations, default 200.
+    pub max_iterations: Option<usize>,
+    /// Stop when the expected improvement is below this, default 1e-9.
+    pub tolerance: Option<f64>,
+    /// The cost terms.
+    pub costs: Vec<CostSpec>,
+}
+
+/// A vector given as a list or, for one component, a plain number.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ValuesSpec {
+    /// One value.
+    Number(f64),
+    /// A list of values.
+    List(Vec<f64>),
+}
+
+impl ValuesSpec {
+    fn to_vec(&self) -> Vec<f64> {
+        match self {
+            ValuesSpec::Number(v) => vec![*v],
+            ValuesSpec::List(v) => v.clone(),
+        }
+    }
+}
+
+/// A reference: a name (`"hover"`, `"zero"`) or a vector.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ReferenceSpec {
+    /// A named reference.
+    Named(String),
+    /// Explicit values.
+    Values(Vec<f64>),
+}
+
+/// One cost term, `{ kind, weight, weights, terminal_weight, target, reference }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CostSpec {
+    /// `"state"`, `"control"`, `"acceleration"`, `"tip_position"`, `"tip_velocity"`,
+    /// `"contact_force"` or `"vehicle_position"`.
+    pub kind: String,
+    /// Running weight; default 1, or 0 when only a terminal weight is given.
+    pub weight: Option<f64>,
+    /// Per-component weights, default all 1.
+    pub weights: Option<Vec<f64>>,
+    /// Weight at the final knot, default 0.
+    pub terminal_weight: Option<f64>,
+    /// Target of a task-space term: tip or vehicle position (m), tip velocity (m/s, default
+    /// zero), the normal contact force F_d (N).
+    pub target: Option<ValuesSpec>,
+    /// Reference of `state` (a vector, default the initial state) or `control` (`"hover"`,
+    /// the default, `"zero"` or a vector).
+    pub reference: Option<ReferenceSpec>,
+}
+
+impl OptimalControlSpec {
+    /// The discretisation.
+    pub fn integrator(&self) -> Result<Integrator> {
+        Integrator::parse(self.integrator.as_deref().unwrap_or("euler"))
+            .map_err(|e| field_error(e, "optimal_control."))
+    }
+
+    /// The solver settings: Crocoddyl's defaults with this section's limits.
+    pub fn solver_options(&self) -> Result<FddpOptions> {
+        let d = FddpOptions::default();
+        let tolerance = self.tolerance.unwrap_or(d.tolerance);
+        crate::error::check_positive("optimal_control.tolerance", tolerance)?;
+        Ok(FddpOptions {
+            max_iterations: self.max_iterations.unwrap_or(d.max_iterations),
+            tolerance,
+            ..d
+        })
+    }
+
+    /// The shooting problem over `plant` from `x0`; errors name the field
+    /// (`optimal_control.costs.<i>.<key>`).
+    pub fn problem(&self, plant: &Plant, x0: &[f64]) -> Result<ShootingProblem<Plant>> {
+        if self.knots == 0 {
+            return Err(Error::input("optimal_control.knots", "must be at least 1"));
+        }
+        crate::error::check_positive("optimal_control.dt", self.dt)?;
+        if self.costs.is_empty() {
+            return Err(Error::input(
+                "optimal_control.costs",
+                "needs at least one cost term",
+            ));
+        }
+        let terms = self
+            .costs
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                cost_term(plant, c, x0)
+                    .map_err(|e| field_error(e, &format!("optimal_control.costs.{i}.")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let costs = CostModel::new(terms)?;
+        ShootingProblem::new(
+            plant.clone(),
+            x0.to_vec(),
+            self.knots,
+            self.dt,
+            self.integrator()?,
+            costs,
+        )
+    }
+
+    /// The solver of this problem, started from the hover guess (hover thrusts, zero joint
+    /// torques, every state `x0`).
+    pub fn solver(&self, plant: &Plant, x0: &[f64]) -> Result<BoxFddp<Plant>> {
+        let mut solver = BoxFddp::new(self.problem(plant, x0)?, self.solver_options()?);
+        let u = DVector::from_vec(plant.hover_controls()?);
+        let xs = vec![DVector::from_row_slice(x0); self.knots + 1];
+        solver.set_initial_guess(&xs, &vec![u; self.knots])?;
+        Ok(solver)
+    }
+}
+
+/// `e` with its field prefixed (`prefix` ends in `.` or `: `).
+fn field_error(e: Error, prefix: &str) -> Error {
+    match e {
+        Error::Input { field, message, .. } => Error::input(&format!("{prefix}{field}"), message),
+        e => e,
+    }
+}
+
+/// The cost term of `c` over `plant` (the state reference defaulting to `x0`).
+fn cost_term(plant: &Plant, c: &CostSpec, x0: &[f64]) -> Result<CostTerm<Plant>> {
+    let task = |q: TaskQuantity, default: Option<Vec<f64>>| -> Result<TaskResidual> {
+        let target = match (&c.target, default) {
+            (Some(t), _) => t.to_vec(),
+            (None, Some(d)) => d,
+            (None, None) => return Err(Error::input("target", "missing (required for this kind)")),
+        };
+        TaskResidual::new(q, target).map_err(|e| field_error(e, ""))
+    };
+    let mut term = match c.kind.as_str() {
+        "state" => CostTerm::new(StateResidual::new(plant, state_reference(c, x0)?)?, 1.0),
+        "control" => CostTerm::new(
+            ControlResidual::new(plant, control_reference(plant, c)?)?,
+            1.0,
+        ),
+        "acceleration" => CostTerm::new(AccelerationResidual::new(plant), 1.0),
+        "tip_position" => CostTerm::new(task(TaskQuantity::TipPosition, None)?, 1.0),
+        "tip_velocity" => CostTerm::new(task(TaskQuantity::TipVelocity, Some(vec![0.0; 3]))?, 1.0),
+        "vehicle_position" => CostTerm::new(
+            task(TaskQuantity::VehiclePosition, Some(x0[3..6].to_vec()))?,
+            1.0,
+        ),
+        "contact_force" => CostTerm::new(task(TaskQuantity::ContactForce, None)?, 1.0),
+        other => {
+            return Err(Error::input(
+                "kind",
+                format!(
+                    "\"{other}\" is not one of \"state\", \"control\", \"acceleration\", \
+                     \"tip_position\", \"tip_velocity\", \"contact_force\", \"vehicle_position\""
+                ),
+            ));
+        }
+    };
+    if c.kind != "state" && c.kind != "control" && c.reference.is_some() {
+        return Err(Error::input(
+            "reference",
+            "only state and control terms have one (tip, vehicle and force terms have a target)",
+        ));
+    }
+    let terminal = c.terminal_weight.unwrap_or(0.0);
+    let weight = c.weight.unwrap_or(if c.terminal_weight.is_some() {
+        0.0
+    } else {
+        1.0
+    });
+    term = CostTerm { weight, ..term }.terminal(terminal);
+    if let Some(w) = &c.weights {
+        term = term.weights(w.clone());
+    }
+    // the term's own checks name `<kind>.<key>`; here the key alone, under the term's index
+    term.check().map_err(|e| match e {
+        Error::Input { field, message, .. } => {
+            let key = field.rsplit('.').next().unwrap_or(&field).to_string();
+            Error::input(&key, message)
+        }
+        e => e,
+    })?;
+    Ok(term)
+}
+
+fn state_reference(c: &CostSpec, x0: &[f64]) -> Result<Vec<f64>> {
+    match &c.reference {
+        None => Ok(x0.to_vec()),
+        Some(ReferenceSpec::Values(v)) => Ok(v.clone()),
+        Some(ReferenceSpec::Named(s)) => Err(Error::input(
+            "reference",
+            format!("\"{s}\": a state reference is a vector (default: the initial state)"),
+        )),
+    }
+}
+
+fn control_reference(plant: &Plant, c: &CostSpec) -> Result<Vec<f64>> {
+    match &c.reference {
+        None => plant.hover_controls(),
+        Some(ReferenceSpec::Named(s)) if s == "hover" => plant.hover_controls(),
+        Some(ReferenceSpec::Named(s)) if s == "zero" => Ok(vec![0.0; plant.n_controls()]),
+        Some(ReferenceSpec::Values(v)) => Ok(v.clone()),
+        Some(ReferenceSpec::Named(s)) => Err(Error::input(
+            "reference",
+            format!("\"{s}\" is neither \"hover\", \"zero\" nor a vector"),
+        )),
+    }
+}
