@@ -5,6 +5,11 @@
 //! (continued by a trailing `\`) is followed by the output it must print (stdout and stderr
 //! together; `...` alone on a line stands for any lines, `[..]` for any text within one), and
 //! exits with 0, or with N where the command ends in the comment `# exit code N`.
+//!
+//! After a page's blocks ran, each number of its prose followed by a marker
+//! `<!-- check: FILE KEY … -->` is compared with the value KEY of the file FILE that the
+//! blocks wrote, to the precision the number is written with (see [`Check`]): a number that
+//! the program no longer gives fails the page's test.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -217,6 +222,369 @@ fn run_page(name: &str, text: &str, dir: &Path) -> Vec<String> {
             ));
         }
     }
+    failures.extend(check_marked_numbers(name, text, dir));
+    failures
+}
+
+/// A number of a page's prose with the marker `<!-- check: FILE KEY [×FACTOR] [±TOL] [≤] -->`
+/// after it: the value KEY of FILE (written by the page's blocks, in its working directory),
+/// times FACTOR, must equal the number to the precision it is written with (half a unit of
+/// its last digit), or within TOL (`±0.05`, or `±5%` of the number) where given, or with
+/// `≤` not exceed it.
+#[derive(Debug, PartialEq)]
+struct Check {
+    /// 1-based line of the marker.
+    line: usize,
+    /// The number as written, its value and half a unit of its last digit.
+    written: String,
+    stated: f64,
+    half_unit: f64,
+    file: String,
+    key: String,
+    factor: f64,
+    /// An explicit tolerance: absolute, or relative to the number when it ends in `%`.
+    tolerance: Option<(f64, bool)>,
+    /// `≤`: the number is a bound ("within 1e-7 m") that the value must not exceed.
+    at_most: bool,
+}
+
+/// The last number written in `text` (`−0.261`, `9 407`, `1,600`, `3.49e-3`): its text,
+/// value and half a unit of its last digit.
+fn last_number(text: &str) -> Option<(String, f64, f64)> {
+    let c: Vec<char> = text.chars().collect();
+    let digit = |k: usize| c.get(k).is_some_and(|x| x.is_ascii_digit());
+    let mut found = None;
+    let mut i = 0;
+    while i < c.len() {
+        let sign = matches!(c[i], '-' | '−' | '+') && digit(i + 1);
+        let starts = (digit(i) || sign)
+            && (i == 0 || !(c[i - 1].is_alphanumeric() || c[i - 1] == '_' || c[i - 1] == '.'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let mut s: String = if sign {
+            c[i].to_string()
+        } else {
+            String::new()
+        };
+        let mut k = i + usize::from(sign);
+        let mut decimals = 0i32;
+        while digit(k) {
+            s.push(c[k]);
+            k += 1;
+            // Thousands separated by a space or a comma: exactly three digits follow.
+            let group = matches!(c.get(k), Some(' ' | ',' | '\u{202f}'))
+                && (1..=3).all(|d| digit(k + d))
+                && !digit(k + 4);
+            if group {
+                k += 1;
+            }
+        }
+        if c.get(k) == Some(&'.') && digit(k + 1) {
+            s.push('.');
+            k += 1;
+            while digit(k) {
+                s.push(c[k]);
+                decimals += 1;
+                k += 1;
+            }
+        }
+        let mut exponent = 0i32;
+        let e_sign = matches!(c.get(k + 1), Some('-' | '−' | '+'));
+        if c.get(k) == Some(&'e') && digit(k + 1 + usize::from(e_sign)) {
+            let negative = matches!(c[k + 1], '-' | '−');
+            let mut e = String::from(if negative { "-" } else { "" });
+            k += 1 + usize::from(e_sign);
+            while digit(k) {
+                e.push(c[k]);
+                k += 1;
+            }
+            exponent = e.parse().unwrap();
+        }
+        let value: f64 = s.replace('−', "-").parse::<f64>().unwrap() * 10f64.powi(exponent);
+        let written: String = c[i..k].iter().collect();
+        found = Some((written, value, 0.5 * 10f64.powi(exponent - decimals)));
+        i = k;
+    }
+    found
+}
+
+/// The checked numbers of a page (markers inside fenced blocks are not read).
+fn checks(text: &str) -> Result<Vec<Check>, String> {
+    const OPEN: &str = "<!-- check:";
+    let mut out = Vec::new();
+    let mut fenced = false;
+    for (n, line) in text.lines().enumerate() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+        }
+        if fenced {
+            continue;
+        }
+        let mut from = 0;
+        while let Some(k) = line[from..].find(OPEN).map(|k| k + from) {
+            let at = |m: &str| format!("{}: {m}", n + 1);
+            let end = line[k..].find("-->").ok_or_else(|| at("unclosed marker"))? + k;
+            let (written, stated, half_unit) =
+                last_number(&line[from..k]).ok_or_else(|| at("no number before the marker"))?;
+            out.push(marker(
+                &line[k + OPEN.len()..end],
+                n + 1,
+                written,
+                stated,
+                half_unit,
+            )?);
+            from = end + 3;
+        }
+    }
+    Ok(out)
+}
+
+/// The fields of a marker's text `FILE KEY [×FACTOR] [±TOL] [≤]`.
+fn marker(
+    spec: &str,
+    line: usize,
+    written: String,
+    stated: f64,
+    half_unit: f64,
+) -> Result<Check, String> {
+    let words: Vec<&str> = spec.split_whitespace().collect();
+    let [file, rest @ ..] = words.as_slice() else {
+        return Err(format!("{line}: a marker names a file and a key"));
+    };
+    let (mut factor, mut tolerance, mut key, mut at_most) = (1.0, None, Vec::new(), false);
+    for w in rest {
+        let number = |s: &str| {
+            s.parse::<f64>()
+                .map_err(|_| format!("{line}: not a number in the marker: {w}"))
+        };
+        if *w == "≤" {
+            at_most = true;
+        } else if let Some(f) = w.strip_prefix('×') {
+            factor = number(f)?;
+        } else if let Some(t) = w.strip_prefix('±') {
+            tolerance = Some(match t.strip_suffix('%') {
+                Some(p) => (number(p)? / 100.0, true),
+                None => (number(t)?, false),
+            });
+        } else {
+            key.push(*w);
+        }
+    }
+    if key.is_empty() {
+        return Err(format!("{line}: the marker names no key in {file}"));
+    }
+    Ok(Check {
+        line,
+        written,
+        stated,
+        half_unit,
+        file: file.to_string(),
+        key: key.join(" "),
+        factor,
+        tolerance,
+        at_most,
+    })
+}
+
+/// The value `key` of the JSON file `v`: a dotted path (`exponents.0`, `exponents.-1` for
+/// the last, `exponent_of_state.theta`, `exponents.len` for a length), `abs(A - B)` or `A / B` of two.
+fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
+    if let Some((a, b)) = key
+        .strip_prefix("abs(")
+        .and_then(|k| k.strip_suffix(')'))
+        .and_then(|k| k.split_once(" - "))
+    {
+        return Ok((json_value(v, a.trim())? - json_value(v, b.trim())?).abs());
+    }
+    if let Some((a, b)) = key.split_once(" / ") {
+        return Ok(json_value(v, a.trim())? / json_value(v, b.trim())?);
+    }
+    let mut at = v;
+    for part in key.split('.') {
+        at = match (at, part.parse::<i64>()) {
+            (serde_json::Value::Array(a), _) if part == "len" => return Ok(a.len() as f64),
+            (serde_json::Value::Array(a), Ok(i)) => {
+                let k = if i < 0 { a.len() as i64 + i } else { i };
+                a.get(k as usize)
+                    .ok_or(format!("no element {i} in {key}"))?
+            }
+            _ => at.get(part).ok_or(format!("no '{part}' in {key}"))?,
+        };
+    }
+    at.as_f64().ok_or(format!("{key} is not a number: {at}"))
+}
+
+/// The columns of a CSV file by name.
+type Columns = std::collections::HashMap<String, Vec<f64>>;
+
+/// The columns of the CSV file at `path` (an empty field is NaN).
+fn read_csv(path: &Path) -> Columns {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let names: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for row in r.records() {
+        for (c, v) in cols.iter_mut().zip(row.unwrap().iter()) {
+            c.push(v.parse().unwrap_or(f64::NAN));
+        }
+    }
+    names.into_iter().zip(cols).collect()
+}
+
+/// The value `key` of a CSV file's columns: `REDUCER(EXPR) [if COND [and COND…]]`.
+/// REDUCER is `last`, `max`, `min`, `maxabs`, `median`, `mean`, `rms`, `settle` (the time
+/// after which EXPR stays within 1 % of its last value) or `count` (of the rows where its
+/// argument, a COND, holds); EXPR is a sum of columns and numbers (`x - x_ref`,
+/// `tip_x_des + x_ref - x`), optionally in `abs(…)`; COND is `EXPR OP NUMBER` with OP one of
+/// `>`, `<`, `>=`, `<=`, or `COLUMN empty`. Rows where EXPR is empty are left out.
+fn csv_value(cols: &Columns, key: &str) -> Result<f64, String> {
+    let (head, cond) = key.split_once(" if ").unwrap_or((key, ""));
+    let (reducer, expr) = head
+        .trim()
+        .strip_suffix(')')
+        .and_then(|h| h.split_once('('))
+        .ok_or(format!("not REDUCER(EXPR): {key}"))?;
+    let rows = cols.values().next().ok_or("an empty CSV")?.len();
+    let mut keep = vec![true; rows];
+    let mut conditions: Vec<&str> = cond
+        .split(" and ")
+        .filter(|c| !c.trim().is_empty())
+        .collect();
+    if reducer == "count" {
+        conditions.push(expr);
+    }
+    for c in conditions {
+        let holds = condition(cols, c)?;
+        keep.iter_mut().zip(holds).for_each(|(k, h)| *k &= h);
+    }
+    if reducer == "count" {
+        return Ok(keep.iter().filter(|k| **k).count() as f64);
+    }
+    let values = linear(cols, expr)?;
+    let rows: Vec<usize> = (0..rows)
+        .filter(|&r| keep[r] && !values[r].is_nan())
+        .collect();
+    let Some(&end) = rows.last() else {
+        return Err(format!("no rows for {key}"));
+    };
+    if reducer == "settle" {
+        let t = cols.get("t").ok_or("no column 't'")?;
+        let tol = 0.01 * values[end].abs();
+        let k = rows
+            .iter()
+            .rposition(|&r| (values[r] - values[end]).abs() > tol);
+        return Ok(t[rows[k.map_or(0, |k| (k + 1).min(rows.len() - 1))]]);
+    }
+    let mut v: Vec<f64> = rows.iter().map(|&r| values[r]).collect();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Ok(match reducer {
+        "last" => values[end],
+        "max" => v[n - 1],
+        "min" => v[0],
+        "maxabs" => v[0].abs().max(v[n - 1].abs()),
+        "median" => 0.5 * (v[(n - 1) / 2] + v[n / 2]),
+        "mean" => v.iter().sum::<f64>() / n as f64,
+        "rms" => (v.iter().map(|x| x * x).sum::<f64>() / n as f64).sqrt(),
+        _ => return Err(format!("unknown reducer '{reducer}' in {key}")),
+    })
+}
+
+/// The rows' values of `expr`: columns and numbers joined by ` + ` and ` - `, optionally in
+/// `abs(…)`.
+fn linear(cols: &Columns, expr: &str) -> Result<Vec<f64>, String> {
+    let expr = expr.trim();
+    if let Some(inner) = expr.strip_prefix("abs(").and_then(|e| e.strip_suffix(')')) {
+        return Ok(linear(cols, inner)?.into_iter().map(f64::abs).collect());
+    }
+    let rows = cols.values().next().map_or(0, Vec::len);
+    let mut sum = vec![0.0; rows];
+    let mut sign = 1.0;
+    for (k, token) in expr.split_whitespace().enumerate() {
+        match (k % 2, token) {
+            (1, "+") => sign = 1.0,
+            (1, "-") => sign = -1.0,
+            (1, _) => return Err(format!("not + or - in '{expr}': {token}")),
+            _ => match token.parse::<f64>() {
+                Ok(x) => sum.iter_mut().for_each(|s| *s += sign * x),
+                Err(_) => {
+                    let col = cols.get(token).ok_or(format!("no column '{token}'"))?;
+                    sum.iter_mut().zip(col).for_each(|(s, c)| *s += sign * c);
+                }
+            },
+        }
+    }
+    Ok(sum)
+}
+
+/// Which rows satisfy `EXPR OP NUMBER` or `COLUMN empty`.
+fn condition(cols: &Columns, c: &str) -> Result<Vec<bool>, String> {
+    if let Some(name) = c.trim().strip_suffix(" empty") {
+        let col = cols
+            .get(name.trim())
+            .ok_or(format!("no column '{}'", name.trim()))?;
+        return Ok(col.iter().map(|x| x.is_nan()).collect());
+    }
+    /// A comparison of a row's value with the bound.
+    type Compare = fn(f64, f64) -> bool;
+    let ops: [(&str, Compare); 4] = [
+        (">=", |a, b| a >= b),
+        ("<=", |a, b| a <= b),
+        (">", |a, b| a > b),
+        ("<", |a, b| a < b),
+    ];
+    let (op, (lhs, bound)) = ops
+        .iter()
+        .find_map(|(s, f)| c.split_once(s).map(|p| (f, p)))
+        .ok_or(format!("not EXPR OP NUMBER: {c}"))?;
+    let bound: f64 = bound
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a number: {c}"))?;
+    Ok(linear(cols, lhs)?.iter().map(|x| op(*x, bound)).collect())
+}
+
+/// The value a marker names, from the files in `dir`.
+fn checked_value(dir: &Path, c: &Check) -> Result<f64, String> {
+    let path = dir.join(&c.file);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", c.file))?;
+    let v = if c.file.ends_with(".json") {
+        let v: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", c.file))?;
+        json_value(&v, &c.key)?
+    } else if c.file.ends_with(".csv") {
+        csv_value(&read_csv(&path), &c.key)?
+    } else {
+        return Err(format!("{}: a checked file is JSON or CSV", c.file));
+    };
+    Ok(v * c.factor)
+}
+
+/// Checks the marked numbers of the page `text` against the files its blocks wrote in `dir`:
+/// one message per number that the program does not give.
+fn check_marked_numbers(name: &str, text: &str, dir: &Path) -> Vec<String> {
+    let checks = match checks(text) {
+        Ok(c) => c,
+        Err(e) => return vec![format!("{name}:{e}")],
+    };
+    let mut failures = Vec::new();
+    for c in checks {
+        let tol = match c.tolerance {
+            Some((t, true)) => t * c.stated.abs(),
+            Some((t, false)) => t,
+            None => c.half_unit,
+        };
+        match checked_value(dir, &c) {
+            Ok(v) if c.at_most && v <= c.stated => {}
+            Ok(v) if !c.at_most && (v - c.stated).abs() <= tol * (1.0 + 1e-9) => {}
+            Ok(v) => failures.push(format!(
+                "{name}:{}: says {} (±{tol:.1e}), {} {} gives {v}",
+                c.line, c.written, c.file, c.key
+            )),
+            Err(e) => failures.push(format!("{name}:{}: {e}", c.line)),
+        }
+    }
     failures
 }
 
@@ -229,8 +597,8 @@ fn check_page(path: &str) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Every page with shell blocks has a test below, and every shell block of the other pages
-/// is marked 'not run'.
+/// Every page with shell blocks or checked numbers has a test below, and every shell block
+/// of the other pages is marked 'not run'.
 #[test]
 fn every_page_with_shell_blocks_is_tested() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -248,22 +616,26 @@ fn every_page_with_shell_blocks_is_tested() {
         let text = std::fs::read_to_string(root.join(&p)).unwrap();
         let runs = blocks(&text)
             .iter()
-            .any(|b| matches!(b.lang.as_str(), "sh" | "console") && b.not_run.is_none());
+            .any(|b| matches!(b.lang.as_str(), "sh" | "console") && b.not_run.is_none())
+            || checks(&text).is_ok_and(|c| !c.is_empty());
         let name = p.display().to_string();
         assert!(
             !runs || TESTED.contains(&name.as_str()),
-            "{name} has shell blocks: add it to TESTED and a test"
+            "{name} has shell blocks or checked numbers: add it to TESTED and a test"
         );
     }
 }
 
 /// The pages whose shell blocks run, one test each.
-const TESTED: [&str; 5] = [
+const TESTED: [&str; 8] = [
     "README.md",
     "examples/README.md",
     "docs/controllers.md",
     "docs/lyapunov.md",
     "docs/reliability.md",
+    "docs/performance.md",
+    "docs/arm-control.md",
+    "docs/figures.md",
 ];
 
 #[test]
@@ -289,6 +661,21 @@ fn lyapunov() {
 #[test]
 fn reliability() {
     check_page(TESTED[4]);
+}
+
+#[test]
+fn performance() {
+    check_page(TESTED[5]);
+}
+
+#[test]
+fn arm_control() {
+    check_page(TESTED[6]);
+}
+
+#[test]
+fn figures() {
+    check_page(TESTED[7]);
 }
 
 /// The harness itself: a broken example fails, a correct one passes, a marked one is skipped.
@@ -332,6 +719,52 @@ $ muav scenarios   # exit code 2
         .map(|f| f.split(':').nth(1).unwrap().parse().unwrap())
         .collect();
     assert_eq!(lines, [16, 21, 25], "{}", failures.join("\n\n"));
+}
+
+/// The number checks: a number the program gives passes at the precision it is written
+/// with, a drifted one fails, and so does a marker naming a key the file lacks.
+#[test]
+fn a_drifted_number_fails() {
+    let page = "\
+# A page
+
+```console
+$ muav simulate --no-plots --no-report
+...
+```
+
+The force settles at 0.8621 N <!-- check: out/trajectory-tracking/summary.json contact_force_final -->,
+to three digits 0.862 N <!-- check: out/trajectory-tracking/summary.json contact_force_final -->,
+in mN 862.1 <!-- check: out/trajectory-tracking/summary.json contact_force_final ×1e3 -->;
+x moves 17.4 mm <!-- check: out/trajectory-tracking/timeseries.csv max(x - x_ref) ×1e3 --> at most.
+Drifted: 0.8630 N <!-- check: out/trajectory-tracking/summary.json contact_force_final -->,
+or within 1 %: 0.87 N <!-- check: out/trajectory-tracking/summary.json contact_force_final ±1% -->.
+Drifted: 18.4 mm <!-- check: out/trajectory-tracking/timeseries.csv max(x - x_ref) ×1e3 -->.
+A key the file lacks: 1 <!-- check: out/trajectory-tracking/summary.json no_such_key -->.
+";
+    let dir = workdir("numbers-self-test");
+    let failures = run_page("page.md", page, &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    let lines: Vec<usize> = failures
+        .iter()
+        .map(|f| f.split(':').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(lines, [12, 14, 15], "{}", failures.join("\n\n"));
+}
+
+/// Numbers as the pages write them: signs, thousands, exponents and their last digit.
+#[test]
+fn written_numbers() {
+    let n = last_number;
+    assert_eq!(n("λ1 = −0.261 /s"), Some(("−0.261".into(), -0.261, 0.0005)));
+    assert_eq!(n("9 407 evaluations"), Some(("9 407".into(), 9407.0, 0.5)));
+    assert_eq!(n("Of the 1,600 cells"), Some(("1,600".into(), 1600.0, 0.5)));
+    assert_eq!(n("(1, 2 and 3)"), Some(("3".into(), 3.0, 0.5)));
+    assert_eq!(n("λ1 = +0.035"), Some(("+0.035".into(), 0.035, 0.0005)));
+    let (w, v, h) = n("error 3.49e-3 m").unwrap();
+    assert_eq!(w, "3.49e-3");
+    assert!((v - 3.49e-3).abs() < 1e-15 && (h - 5e-6).abs() < 1e-18);
+    assert_eq!(n("the x_2 axis, DOP853"), None);
 }
 
 #[test]
@@ -456,278 +889,31 @@ fn docs_name_no_rust_path() {
     }
 }
 
-/// The columns of a CSV file by name.
-fn read_csv(path: &Path) -> std::collections::HashMap<String, Vec<f64>> {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let names: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-    for row in r.records() {
-        for (c, v) in cols.iter_mut().zip(row.unwrap().iter()) {
-            c.push(v.parse().unwrap_or(f64::NAN));
-        }
-    }
-    names.into_iter().zip(cols).collect()
-}
-
-/// Runs `muav simulate` of the built-in `scenario` without figures into a fresh directory:
-/// its columns and summary.
-fn simulated(
-    scenario: &str,
-) -> (
-    std::collections::HashMap<String, Vec<f64>>,
-    serde_json::Value,
-    PathBuf,
-) {
-    let dir = workdir(&format!("numbers-{scenario}"));
-    let o = Command::new(env!("CARGO_BIN_EXE_muav"))
-        .args([
-            "simulate",
-            "--scenario",
-            scenario,
-            "--no-plots",
-            "--no-report",
-            "--out",
-        ])
-        .arg(&dir)
-        .env("CI", "true")
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let summary =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    (read_csv(&dir.join("timeseries.csv")), summary, dir)
-}
-
-/// Checks that the page's text holds each number as the runs give it, to the digits the
-/// page states: `(template, value, decimals)`, `{}` standing for the value.
-fn check_numbers(page: &str, numbers: &[(&str, f64, usize)]) {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(page))
-        .unwrap()
-        .replace('−', "-");
-    let missing: Vec<String> = numbers
+/// Every figure `muav bench` prints (the `"…_ns"` and `"…_ms"` names of its source) is
+/// described in docs/performance.md, which says how to measure it.
+#[test]
+fn every_bench_figure_is_described() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let source = std::fs::read_to_string(root.join("src/cli/bench/figures.rs")).unwrap();
+    let page = std::fs::read_to_string(root.join("docs/performance.md")).unwrap();
+    let names: Vec<&str> = source
+        .split('"')
+        .skip(1)
+        .step_by(2)
+        .filter(|s| {
+            (s.ends_with("_ns") || s.ends_with("_ms"))
+                && s.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+        })
+        .collect();
+    assert!(names.len() >= 10, "bench figures found: {names:?}");
+    let missing: Vec<&&str> = names
         .iter()
-        .map(|(t, v, d)| t.replace("{}", &format!("{v:.d$}", d = *d)))
-        .filter(|s| !text.contains(&s.replace('−', "-")))
+        .filter(|n| !page.contains(&format!("`{n}`")))
         .collect();
     assert!(
         missing.is_empty(),
-        "{page} does not say what the program gives; expected:\n{}",
-        missing.join("\n")
-    );
-}
-
-fn max_of(v: &[f64]) -> f64 {
-    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-}
-
-fn last(v: &[f64]) -> f64 {
-    *v.last().unwrap()
-}
-
-/// The first time after which `v` stays within `tol` of its final value.
-fn settling_time(t: &[f64], v: &[f64], tol: f64) -> f64 {
-    let end = last(v);
-    let k = v
-        .iter()
-        .rposition(|x| (x - end).abs() > tol)
-        .map_or(0, |k| k + 1);
-    t[k]
-}
-
-/// The numbers of docs/figures.md, from the runs they describe.
-#[test]
-fn figures_numbers_match_the_runs() {
-    let (tt, tts, d1) = simulated("trajectory-tracking");
-    let (ft, fts, d2) = simulated("force-tracking");
-    let n = |s: &serde_json::Value, k: &str| s[k].as_f64().unwrap();
-    let dev = |c: &std::collections::HashMap<String, Vec<f64>>, a: &str, sign: f64| {
-        max_of(
-            &c[a]
-                .iter()
-                .zip(&c[&format!("{a}_ref")])
-                .map(|(x, r)| sign * (x - r))
-                .collect::<Vec<_>>(),
-        )
-    };
-    let abs_dev = |c: &std::collections::HashMap<String, Vec<f64>>, a: &str| {
-        dev(c, a, 1.0).max(dev(c, a, -1.0))
-    };
-    let tip_err = |c: &std::collections::HashMap<String, Vec<f64>>| {
-        (last(&c["tip_x"]) - last(&c["tip_x_des"])).abs()
-    };
-    let settle = |c: &std::collections::HashMap<String, Vec<f64>>, s: &serde_json::Value| {
-        settling_time(
-            &c["t"],
-            &c["contact_force"],
-            0.01 * n(s, "contact_force_final"),
-        )
-    };
-    check_numbers(
-        "docs/figures.md",
-        &[
-            ("x moves {} mm toward the wall", 1e3 * dev(&tt, "x", 1.0), 1),
-            ("is pushed back {} mm at most", 1e3 * dev(&tt, "x", -1.0), 1),
-            (
-                "settles to {} mm of the reference",
-                1e3 * (last(&tt["x"]) - 1.0).abs(),
-                1,
-            ),
-            ("z within {} mm", 1e3 * abs_dev(&tt, "z"), 2),
-            (
-                "steady pitch {} rad (trajectory)",
-                n(&tts, "pitch_final"),
-                4,
-            ),
-            ("and {} rad (force)", n(&fts, "pitch_final"), 4),
-            ("U1 {} N", last(&tt["U1"]), 3),
-            ("settles at {} N", last(&tt["U3"]), 3),
-            ("({} N) holding", last(&ft["U3"]), 3),
-            ("contact at {} s", n(&tts, "contact_onset_s"), 4),
-            ("({} s); x_d", n(&fts, "contact_onset_s"), 4),
-            ("x_d settles at {} m", last(&tt["tip_x_des"]), 5),
-            ("a peaks at {} rad", n(&tts, "max_joint_angle"), 3),
-            ("({}), settles", n(&fts, "max_joint_angle"), 3),
-            ("settles at {} rad", last(&tt["a"]), 3),
-            ("rad ({}): above", last(&ft["a"]), 3),
-            ("settles at {} N (law", n(&tts, "contact_force_final"), 4),
-            ("(law: {})", n(&tts, "contact_force_expected"), 5),
-            ("and {} N (law: 1)", n(&fts, "contact_force_final"), 5),
-            ("within 1 % after {} s", settle(&tt, &tts), 2),
-            ("({} s) |", settle(&ft, &fts), 2),
-            ("T_a settles at {} N·m", last(&tt["joint_torque"]), 4),
-            ("N·m ({}): holds", last(&ft["joint_torque"]), 4),
-        ],
-    );
-    let (on, ons, d3) = simulated("coupling");
-    let off = read_csv(&d3.join("timeseries_uncompensated.csv"));
-    let peak = |c: &std::collections::HashMap<String, Vec<f64>>| {
-        let after: Vec<f64> = c["t"]
-            .iter()
-            .zip(&c["theta"])
-            .filter(|(t, _)| **t >= 2.0)
-            .map(|(_, th)| th.abs())
-            .collect();
-        max_of(&after)
-    };
-    let (rms_off, rms_on) = (
-        n(&ons, "pitch_rms_uncompensated"),
-        n(&ons, "pitch_rms_compensated"),
-    );
-    check_numbers(
-        "docs/figures.md",
-        &[
-            ("pitch RMS {} rad without", rms_off, 4),
-            ("{} rad with compensation", rms_on, 4),
-            ("({} %)", 100.0 * rms_on / rms_off, 0),
-            ("after the first 2 s {} →", peak(&off), 4),
-            ("→ {} rad |", peak(&on), 4),
-        ],
-    );
-    let _ = std::fs::remove_dir_all(d3);
-    // controllers.md: without the contact feed-forward the target leaves the arm's reach.
-    let dir = workdir("numbers-plain");
-    let (code, out) = run_shell(
-        &dir,
-        "muav config default --scenario trajectory-tracking \\
-         | sed 's/^contact_feedforward = true/contact_feedforward = false/' > plain.toml
-         muav simulate --config plain.toml --no-plots --no-report --out plain",
-    );
-    assert_eq!(code, 0, "{out}");
-    let plain = read_csv(&dir.join("plain/timeseries.csv"));
-    let out_of_reach = (0..plain["t"].len())
-        .filter(|&k| {
-            let reach = plain["tip_x_des"][k] + plain["x_ref"][k] - plain["x"][k];
-            (reach / 0.2).abs() > 0.99
-        })
-        .count() as f64
-        * 1e-3;
-    check_numbers(
-        "docs/controllers.md",
-        &[
-            ("leaves\nthe arm's reach for {} s", out_of_reach, 2),
-            ("the joint peaks at {} rad", n(&tts, "max_joint_angle"), 2),
-            ("settles within 1 % in about {} s", settle(&tt, &tts), 1),
-        ],
-    );
-    let _ = std::fs::remove_dir_all(dir);
-    assert!(abs_dev(&tt, "y") < 1e-7, "y stays at its reference");
-    assert!(tip_err(&tt) < 2e-7, "the tip follows x_d");
-    for d in [d1, d2] {
-        let _ = std::fs::remove_dir_all(d);
-    }
-}
-
-/// Runs `muav ARGS… --no-plots --no-report --out DIR` and reads DIR/spectrum.json.
-fn spectrum(name: &str, args: &[&str]) -> serde_json::Value {
-    let dir = workdir(&format!("numbers-{name}"));
-    let o = Command::new(env!("CARGO_BIN_EXE_muav"))
-        .args(args)
-        .args(["--no-plots", "--no-report", "--out"])
-        .arg(&dir)
-        .env("CI", "true")
-        .output()
-        .unwrap();
-    assert!(
-        o.status.code() == Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("spectrum.json")).unwrap()).unwrap();
-    let _ = std::fs::remove_dir_all(dir);
-    v
-}
-
-/// The spectra of docs/lyapunov.md's table of Figs. 3–6, from the runs.
-#[test]
-fn lyapunov_table_matches_the_runs() {
-    let hold = spectrum("hold", &["lyapunov", "--scenario", "lyapunov-hold"]);
-    let sine = spectrum("sine", &["lyapunov", "--scenario", "lyapunov-sine"]);
-    let row = |label: &str, f: &dyn Fn(&serde_json::Value) -> f64, d: usize| {
-        format!("| {label} | {:.d$} | {:.d$} |", f(&hold), f(&sine))
-    };
-    let first = |s: &serde_json::Value| s["exponents"][0].as_f64().unwrap();
-    let fastest = |s: &serde_json::Value| {
-        let e = s["exponents"].as_array().unwrap();
-        e[e.len() - 1].as_f64().unwrap()
-    };
-    let of = |state: &'static str| {
-        move |s: &serde_json::Value| s["exponent_of_state"][state].as_f64().unwrap()
-    };
-    let sum = |s: &serde_json::Value| s["sum"].as_f64().unwrap();
-    let rows = [
-        row("λ1 (largest)", &first, 3),
-        row(
-            "exponent of θ (pitch, via its Lyapunov vector)",
-            &of("theta"),
-            3,
-        ),
-        row("exponent of the joint angle a", &of("a"), 3),
-        row("exponent of φ (roll)", &of("phi"), 3),
-        row("exponent of ψ (yaw)", &of("psi"), 3),
-        row("λ23 (fastest)", &fastest, 2),
-        row("sum = time-averaged tr J", &sum, 2),
-    ];
-    let text =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/lyapunov.md"))
-            .unwrap()
-            .replace('−', "-");
-    let missing: Vec<&String> = rows.iter().filter(|r| !text.contains(r.as_str())).collect();
-    assert!(
-        missing.is_empty(),
-        "docs/lyapunov.md should say:\n{missing:#?}"
-    );
-    check_numbers(
-        "docs/figures.md",
-        &[
-            ("−0.26 … {} /s at 20 s", fastest(&hold), 1),
-            ("largest {} /s", first(&sine), 3),
-            ("({} at hover)", first(&hold), 4),
-            ("most θ: {} →", of("theta")(&hold), 3),
-            ("→ {} /s; most a", of("theta")(&sine), 3),
-            ("most a (joint): {} →", of("a")(&hold), 3),
-            ("→ {} /s | the paper's", of("a")(&sine), 3),
-        ],
+        "docs/performance.md does not describe {missing:?}"
     );
 }
 

@@ -7,13 +7,13 @@ use muav::output::{ImageFormat, Outputs};
 #[derive(Args, Debug, Default, Clone)]
 pub struct OutputArgs {
     /// Image format of the figures: png (anti-aliased, at twice the nominal size), svg or pdf.
-    #[arg(long, value_enum, default_value_t = FormatArg::Png)]
+    #[arg(long, global = true, value_enum, default_value_t = FormatArg::Png)]
     format: FormatArg,
     /// Skip the figures.
-    #[arg(long)]
+    #[arg(long, global = true)]
     no_plots: bool,
     /// Skip the interactive HTML report (report.html).
-    #[arg(long)]
+    #[arg(long, global = true)]
     no_report: bool,
 }
 
