@@ -627,7 +627,7 @@ fn every_page_with_shell_blocks_is_tested() {
 }
 
 /// The pages whose shell blocks run, one test each.
-const TESTED: [&str; 8] = [
+const TESTED: [&str; 9] = [
     "README.md",
     "examples/README.md",
     "docs/controllers.md",
@@ -636,6 +636,7 @@ const TESTED: [&str; 8] = [
     "docs/performance.md",
     "docs/arm-control.md",
     "docs/figures.md",
+    "docs/scenarios.md",
 ];
 
 #[test]
@@ -676,6 +677,11 @@ fn arm_control() {
 #[test]
 fn figures() {
     check_page(TESTED[7]);
+}
+
+#[test]
+fn scenarios() {
+    check_page(TESTED[8]);
 }
 
 /// The harness itself: a broken example fails, a correct one passes, a marked one is skipped.
