@@ -16,14 +16,27 @@ pub struct OptimizeArgs {
     /// Output directory; default ./out/<scenario>/.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Warm start from a trajectory.csv (a previous plan of the same problem, or one made
+    /// elsewhere with the same columns) instead of the hover guess.
+    #[arg(long)]
+    guess: Option<PathBuf>,
 }
 
 /// Runs `muav optimize`: solves, re-simulates, writes the files and prints a summary.
 pub fn run(a: OptimizeArgs) -> Result<()> {
     let name = a.scenario.or(Some("optimize-reach".into()));
     let sc = super::simulate::load(&name, &a.config)?;
-    let plan = muav::scenario::optimize(&sc)?;
     let plant = muav::scenario::plant_of(&sc)?;
+    let guess = match (&a.guess, &sc.optimal_control) {
+        (Some(path), Some(oc)) => Some(muav::scenario::guess_from_csv(
+            &plant,
+            &super::read_file(path)?,
+            &path.display().to_string(),
+            oc.knots,
+        )?),
+        _ => None,
+    };
+    let plan = muav::scenario::optimize_from(&sc, guess.as_ref())?;
     let dir = a.out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
     let written = muav::scenario::write_plan(&plant, &plan, &dir)?;
     let r = &plan.report;

@@ -20,7 +20,9 @@ pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
 pub use definition::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 pub use file::{ScenarioSpec, SignalSpec, get_field, load_model_file, load_scenario, set_field};
 pub use file_write::{SCENARIO_DOCS, default_model_file, scenario_file};
-pub use optimize::{Plan, initial_plant_state, optimize, plant_of};
+pub use optimize::{
+    Guess, Plan, guess_from_csv, initial_plant_state, optimize, optimize_from, plant_of,
+};
 pub use optimize_output::{trajectory_columns, write_plan};
 pub use outputs::{
     CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,

@@ -61,6 +61,66 @@ pub fn initial_plant_state(sc: &Scenario, plant: &Plant) -> Result<Vec<f64>> {
 /// Solves the scenario's `[optimal_control]` problem from the hover guess and re-simulates
 /// the plan; errors name the field when the scenario has no such section or it is invalid.
 pub fn optimize(sc: &Scenario) -> Result<Plan> {
+    optimize_from(sc, None)
+}
+
+/// A warm start: the states `x_0 … x_N` and controls `u_0 … u_{N−1}` to start from.
+pub type Guess = (Vec<DVector<f64>>, Vec<DVector<f64>>);
+
+/// The warm start in the text of a `trajectory.csv` (as `muav optimize` writes it: one row
+/// per knot, the state and control columns by name; other columns ignored) for `knots`
+/// knots; `origin` names the file in errors.
+pub fn guess_from_csv(plant: &Plant, text: &str, origin: &str, knots: usize) -> Result<Guess> {
+    let bad = |m: String| Error::input_line(format!("{origin}: {m}"));
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| bad(e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let names = &super::trajectory_columns(plant)[1..1 + plant.n_state() + plant.n_controls()];
+    let index = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .ok_or_else(|| bad(format!("no column {n}")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let (nx, nu) = (plant.n_state(), plant.n_controls());
+    let (mut xs, mut us) = (Vec::new(), Vec::new());
+    for (k, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| bad(format!("row {}: {e}", k + 1)))?;
+        let value = |c: usize| {
+            record
+                .get(index[c])
+                .and_then(|v| v.trim().parse::<f64>().ok())
+        };
+        let x: Option<Vec<f64>> = (0..nx).map(value).collect();
+        xs.push(DVector::from_vec(x.ok_or_else(|| {
+            bad(format!("row {}: a state value is not a number", k + 1))
+        })?));
+        if k < knots {
+            let u: Option<Vec<f64>> = (nx..nx + nu).map(value).collect();
+            us.push(DVector::from_vec(u.ok_or_else(|| {
+                bad(format!("row {}: a control value is not a number", k + 1))
+            })?));
+        }
+    }
+    if xs.len() != knots + 1 {
+        return Err(bad(format!(
+            "expected {} rows (one per knot), got {}",
+            knots + 1,
+            xs.len()
+        )));
+    }
+    Ok((xs, us))
+}
+
+/// [`optimize`] from the warm start `guess` (the hover guess when `None`).
+pub fn optimize_from(sc: &Scenario, guess: Option<&Guess>) -> Result<Plan> {
     let spec = sc.optimal_control.as_ref().ok_or_else(|| {
         Error::input(
             "optimal_control",
@@ -70,6 +130,9 @@ pub fn optimize(sc: &Scenario) -> Result<Plan> {
     let plant = plant_of(sc)?;
     let x0 = initial_plant_state(sc, &plant)?;
     let mut solver = spec.solver(&plant, &x0)?;
+    if let Some((xs, us)) = guess {
+        solver.set_initial_guess(xs, us)?;
+    }
     let report = solver.solve()?;
     let (tips, contact_forces) = task_along(&plant, solver.xs())?;
     let mut plan = Plan {

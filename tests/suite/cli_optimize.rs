@@ -57,6 +57,29 @@ fn optimize_reach_converges_to_its_tip_target_and_flies_close_to_the_plan() {
             .starts_with("t,phi,theta,psi,x,y,z,a,")
     );
     assert!(d.join("plan.png").exists());
+    // warm-started from its own plan, the solver stops at once
+    let warm = d.join("warm");
+    let guess = d.join("trajectory.csv");
+    let o = muav(&[
+        "optimize",
+        "--scenario",
+        "optimize-reach",
+        "--guess",
+        guess.to_str().unwrap(),
+        "--out",
+        warm.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(warm.join("solution.json")).unwrap())
+            .unwrap();
+    assert_eq!(w["stop_reason"], "converged");
+    assert!(
+        w["iterations"].as_u64().unwrap() <= 2,
+        "{}",
+        w["iterations"]
+    );
+    assert!((w["cost"].as_f64().unwrap() - cost).abs() < 1e-9 * cost);
 }
 
 #[test]
