@@ -195,8 +195,9 @@ def test_constructors_take_their_documented_arguments():
         WallContactEnv(reward_weights={"forse": 1.0})
     with pytest.raises(ValueError, match="observation_delay"):
         WallContactEnv(observation_delay=-1)
-    with pytest.raises(ValueError, match="randomize"):
-        WallContactEnv(randomize={"vehicle_mass": (0.9, 1.1)})  # setpoint mode
+    WallContactEnv(randomize={"vehicle_mass": (0.9, 1.1)})  # setpoint mode too
+    with pytest.raises(ValueError, match="randomize.motor_time_constant"):
+        WallContactEnv(randomize={"motor_time_constant": (0.9, 1.1)})  # no lag in the scenario
     with pytest.raises(ValueError, match="autoreset_mode"):
         WallContactVectorEnv(num_envs=2, autoreset_mode="later")
 
@@ -287,3 +288,27 @@ def test_the_sb3_adapter_stores_only_real_transitions():
             lengths.append(steps[i])
             steps[i] = 0
     assert lengths == [5] * 8
+
+
+def test_ppo_trains_on_64_environments_through_the_sb3_adapter_without_bogus_transitions():
+    """PPO's rollout buffer over WallContactVectorEnv(64): in every environment the episode
+    starts are exactly the time limit (5 control periods) apart, so no stored transition
+    spans a reset, and every finished episode is 5 steps long."""
+    pytest.importorskip("stable_baselines3")
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from muav.envs.sb3 import WallContactSB3VecEnv
+
+    torch.set_num_threads(1)
+    venv = VecMonitor(WallContactSB3VecEnv(num_envs=64, time_limit=0.05, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=12, batch_size=256, n_epochs=1, seed=0)
+    model.learn(2 * 64 * 12)
+    assert model.num_timesteps == 2 * 64 * 12
+    lengths = [ep["l"] for ep in model.ep_info_buffer]
+    assert len(lengths) == 100 and set(lengths) == {5}
+    starts = model.rollout_buffer.episode_starts  # (n_steps, num_envs)
+    for i in range(64):
+        k = np.flatnonzero(starts[:, i])
+        assert len(k) >= 2 and set(np.diff(k)) == {5}

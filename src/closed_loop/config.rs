@@ -15,6 +15,10 @@ use crate::vehicle::RotorSet;
 #[derive(Clone, Debug)]
 pub struct ClosedLoop {
     pub(crate) plant: Plant,
+    /// The plant the controller was built for, once [`ClosedLoop::set_plant`] flies another:
+    /// the controller's model-based terms (mass, inertia, gravity torques, allocation) stay
+    /// those of this nominal plant. `None`: the flown plant is the nominal one.
+    pub(crate) nominal: Option<Plant>,
     pub(crate) controller: Cascade,
     /// Where the flight envelope ends (default [`EnvelopeLimits::default`]): the simulator
     /// stops there, and a Lyapunov run counts the vehicle as having lost control.
@@ -70,6 +74,7 @@ impl ClosedLoopBuilder {
         let controller = Cascade::new(&plant, self.gains, self.options, self.references)?;
         Ok(ClosedLoop {
             plant,
+            nominal: None,
             controller,
             envelope_limits: self.envelope,
         })
@@ -134,12 +139,16 @@ impl ClosedLoop {
     /// invariant of the loop.
     pub fn set_wall(&mut self, wall: Option<Wall>) {
         self.plant.set_wall(wall);
+        if let Some(p) = &mut self.nominal {
+            p.set_wall(wall);
+        }
     }
 
     /// Flies another plant of the same structure (the same joints, rotors and rotor states)
     /// under the same controller, e.g. the nominal plant with perturbed masses: the controller
-    /// keeps what it derived from the plant it was built for (model mismatch). Fails, naming
-    /// `plant`, when the structure differs.
+    /// keeps computing with the plant it was built for (model mismatch, as a real controller
+    /// meets a vehicle that differs from its model). Fails, naming `plant`, when the
+    /// structure differs.
     pub fn set_plant(&mut self, plant: Plant) -> Result<()> {
         let shape = |p: &Plant| {
             (
@@ -155,8 +164,14 @@ impl ClosedLoop {
                 "a plant replacing another needs the same joints, rotors, motor lag and tip frame",
             ));
         }
-        self.plant = plant;
+        let flown = std::mem::replace(&mut self.plant, plant);
+        self.nominal.get_or_insert(flown);
         Ok(())
+    }
+
+    /// The plant the controller computes with: the nominal one (see [`ClosedLoop::set_plant`]).
+    pub fn nominal_plant(&self) -> &Plant {
+        self.nominal.as_ref().unwrap_or(&self.plant)
     }
 
     /// The multibody model.
@@ -196,7 +211,8 @@ impl ClosedLoop {
     /// What the controller's force law predicts at the contact equilibrium with the tip
     /// reference of time `t` ([`Cascade::force_law_prediction`]); `None` without a wall.
     pub fn force_law_prediction(&self, t: f64) -> Option<ForceLawPrediction> {
-        self.controller.force_law_prediction(&self.plant, t)
+        self.controller
+            .force_law_prediction(self.nominal_plant(), t)
     }
 
     /// A one-line warning when force tracking without integral action settles away from

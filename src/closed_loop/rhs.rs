@@ -5,15 +5,18 @@ use super::controller::{Controller, RotorCommand};
 use super::{ClosedLoop, Signals};
 use crate::error::Result;
 use crate::model::Model;
-use crate::plant::{Observation, PlantWorkspace, RotorInput};
+use crate::plant::{Observation, Plant, PlantWorkspace, RotorInput};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
 #[derive(Clone, Debug)]
 pub struct ClosedLoopWorkspace<T: Scalar> {
-    /// The plant's buffers (its multibody workspace holds the kinematics of the state).
+    /// The plant's buffers (its multibody workspace holds the kinematics of the state); made
+    /// for the flown plant, so made again after [`ClosedLoop::set_plant`].
     pub plant: PlantWorkspace<T>,
+    /// The nominal plant's buffers, for the controller, once the flown plant differs.
+    nominal: Option<PlantWorkspace<T>>,
     /// The controller's generalized force τ: its joint entries are the joint torques it
     /// commands (the vehicle entries are unused).
     pub(crate) tau: Vec<T>,
@@ -35,6 +38,7 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
         let n = sys.model().n_joints();
         Self {
             plant: PlantWorkspace::new(&sys.plant),
+            nominal: None,
             tau: vec![T::zero(); nv],
             nudot_ref: vec![T::zero(); nv],
             q_d: vec![T::zero(); n],
@@ -60,7 +64,10 @@ impl ClosedLoop {
         let lay = self.controller.layout();
         let n_model = lay.n_plant;
         let obs = self.plant.observe(&x[..n_model], &mut ws.plant)?;
-        let command = self.controller.command(&self.plant, t, x, &obs, ws, dx)?;
+        let command = match &self.nominal {
+            None => self.controller.command(&self.plant, t, x, &obs, ws, dx)?,
+            Some(nominal) => self.nominal_command(nominal, t, x, ws, dx)?,
+        };
         let input = match &command {
             RotorCommand::Wrench(force, torque) => RotorInput::Wrench {
                 force: *force,
@@ -85,6 +92,33 @@ impl ClosedLoop {
         )?;
         self.record_plant_signals(&obs, &wrench, &mut ws.signals);
         Ok(())
+    }
+
+    /// The controller's command when the flown plant is not the nominal one
+    /// ([`ClosedLoop::set_plant`]): computed in the nominal plant's own multibody buffers
+    /// (made at the first call), so that its model-based terms use the nominal masses and
+    /// inertias; the kinematics and the contact are the same in both (masses do not enter
+    /// them).
+    fn nominal_command<T: Scalar>(
+        &self,
+        nominal: &Plant,
+        t: f64,
+        x: &[T],
+        ws: &mut ClosedLoopWorkspace<T>,
+        dx: &mut [T],
+    ) -> Result<RotorCommand<T>> {
+        let n_model = self.controller.layout().n_plant;
+        let mut own = ws
+            .nominal
+            .take()
+            .unwrap_or_else(|| PlantWorkspace::new(nominal));
+        std::mem::swap(&mut ws.plant, &mut own);
+        let command = nominal
+            .observe(&x[..n_model], &mut ws.plant)
+            .and_then(|obs| self.controller.command(nominal, t, x, &obs, ws, dx));
+        std::mem::swap(&mut ws.plant, &mut own);
+        ws.nominal = Some(own);
+        command
     }
 
     /// The plant's signals of the evaluation: the produced wrench, the tip, the contact.

@@ -225,21 +225,14 @@ impl TaskConfig {
         }
         check_positive("atol", self.atol)?;
         self.realism.validate()?;
-        if self.action_mode == ActionMode::Setpoint {
-            if self.realism.motor_time_constant.is_some() {
-                return Err(Error::input(
-                    "motor_time_constant",
-                    "actuator mode only (in setpoint mode the scenario's rotors.motor_time_constant applies)",
-                ));
-            }
-            if !self.realism.randomize.is_off() {
-                return Err(Error::input(
-                    "randomize",
-                    "actuator mode only (in setpoint mode the built-in controllers would share the randomised model)",
-                ));
-            }
+        if self.action_mode == ActionMode::Setpoint && self.realism.motor_time_constant.is_some() {
+            return Err(Error::input(
+                "motor_time_constant",
+                "actuator mode only (in setpoint mode the scenario's rotors.motor_time_constant applies)",
+            ));
         }
-        if self.realism.motor_time_constant.is_none()
+        if self.action_mode == ActionMode::Actuators
+            && self.realism.motor_time_constant.is_none()
             && self.realism.randomize.motor_time_constant != Range::ONE
         {
             return Err(Error::input(

@@ -1,7 +1,7 @@
 //! The task's template and one environment: a stepped system, a task judging it, and the
 //! episode's parameters drawn from a seeded stream.
 
-use super::config::{ActionMode, EpisodeParameters, Overrides, TaskConfig};
+use super::config::{ActionMode, EpisodeParameters, Overrides, Range, TaskConfig};
 use super::random::Uniform;
 use super::realism::{ActionQueue, Sensor};
 use super::reward::{Task, Transition, WallContactReward};
@@ -63,6 +63,14 @@ impl WallContactTask {
                 return Err(Error::input(
                     "controller.joint_reference",
                     "setpoint mode commands the tip: it needs \"inverse-kinematics\" (or use action_mode = \"actuators\")",
+                ));
+            }
+            if config.realism.randomize.motor_time_constant != Range::ONE
+                && sc.rotors.motor_time_constant().is_none()
+            {
+                return Err(Error::input(
+                    "randomize.motor_time_constant",
+                    "needs the scenario's rotors.motor_time_constant in setpoint mode",
                 ));
             }
             sc.options.impedance = ImpedanceMode::Force { f_d: 0.0 };

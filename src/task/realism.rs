@@ -69,8 +69,10 @@ impl SensorLevels {
     }
 }
 
-/// Factor ranges of the per-episode randomisation of the plant (actuator mode); a factor
-/// is drawn uniformly from each range at every reset. `[1, 1]`: not randomised.
+/// Factor ranges of the per-episode randomisation of the plant; a factor is drawn uniformly
+/// from each range at every reset. `[1, 1]`: not randomised. In setpoint mode the built-in
+/// controllers keep the nominal model, as a real controller meets a vehicle that differs
+/// from its model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Randomization {
     /// Factor on the vehicle's mass.
@@ -83,7 +85,8 @@ pub struct Randomization {
     pub k_t: Range,
     /// Factor on the drag-torque coefficient k_Q.
     pub k_q: Range,
-    /// Factor on the motor time constant (with `motor_time_constant` set).
+    /// Factor on the motor time constant (actuator mode: with `motor_time_constant` set;
+    /// setpoint mode: the scenario's `rotors.motor_time_constant`, which it needs).
     pub motor_time_constant: Range,
 }
 
@@ -150,7 +153,7 @@ pub struct Realism {
     /// model, solved exactly over each control period; None: thrusts follow the action at
     /// once.
     pub motor_time_constant: Option<f64>,
-    /// Per-episode randomisation of the plant (actuator mode).
+    /// Per-episode randomisation of the plant (both modes).
     pub randomize: Randomization,
 }
 
@@ -172,13 +175,6 @@ impl Realism {
             || !self.observation_bias_walk.is_zero()
             || self.observation_delay > 0
     }
-}
-
-/// A standard normal number (Box–Muller on two uniform numbers of `rng`).
-pub(crate) fn normal(rng: &mut Uniform) -> f64 {
-    let u1 = 1.0 - rng.next();
-    let u2 = rng.next();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// The sensor model of one environment: bias, noise and delay of the observation.
@@ -229,10 +225,10 @@ impl Sensor {
         let sq = dt.sqrt();
         for (k, o) in obs.iter_mut().enumerate() {
             if self.walk[k] > 0.0 && dt > 0.0 {
-                self.bias[k] += self.walk[k] * sq * normal(rng);
+                self.bias[k] += self.walk[k] * sq * rng.normal();
             }
             let noise = if self.noise[k] > 0.0 {
-                self.noise[k] * normal(rng)
+                self.noise[k] * rng.normal()
             } else {
                 0.0
             };

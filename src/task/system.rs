@@ -131,9 +131,10 @@ impl SteppedSystem {
         }
     }
 
-    /// Scales the nominal plant by the factors `f` of [`super::Randomization::draw`]
-    /// (vehicle mass and inertia, arm masses, k_T, k_Q, motor time constant), until the next
-    /// call.
+    /// Flies the nominal plant scaled by the factors `f` of [`super::Randomization::draw`]
+    /// (vehicle mass and inertia, arm masses, k_T, k_Q, motor time constant: the task's lag in
+    /// actuator mode, the scenario's in setpoint mode), until the next call. In setpoint
+    /// mode the built-in controllers keep computing with the nominal plant.
     pub fn randomize(&mut self, f: [f64; 6]) -> Result<()> {
         let mut m = self.nominal_model.clone();
         m.base.mass *= f[0];
@@ -148,13 +149,14 @@ impl SteppedSystem {
             r.k_t() * f[3],
             r.k_q() * f[4],
             r.w_max(),
-            r.motor_time_constant(),
+            r.motor_time_constant().map(|t| t * f[5]),
         )?;
         self.lag = self.nominal_lag.map(|t| t * f[5]);
         let wall = self.sys.plant().wall().copied();
         self.sys.set_plant(Plant::new(m, rotors, wall)?)?;
-        // actuator mode only: the closed loop's workspace is not used
+        // the multibody buffers hold the inertias of the plant they were made for
         self.plant = PlantWorkspace::new(self.sys.plant());
+        self.ws.plant = PlantWorkspace::new(self.sys.plant());
         Ok(())
     }
 

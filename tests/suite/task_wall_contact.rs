@@ -518,7 +518,8 @@ fn delays_shift_actions_and_observations_by_whole_periods() {
     }
 }
 
-/// Randomisation and motor lag belong to actuator mode; bad ranges name their field.
+/// The task's motor lag belongs to actuator mode, and setpoint mode randomises a motor time
+/// constant only where the scenario has one; bad ranges name their field.
 #[test]
 fn realism_options_are_checked() {
     let sc = builtin("force-tracking").unwrap();
@@ -532,11 +533,48 @@ fn realism_options_are_checked() {
         WallContactTask::new(&sc, c).unwrap_err().to_string()
     };
     let mut r = Realism::default();
-    r.randomize.vehicle_mass = Range { lo: 0.9, hi: 1.1 };
-    assert!(with(r.clone(), ActionMode::Setpoint).contains("randomize"));
+    r.randomize.motor_time_constant = Range { lo: 0.9, hi: 1.1 };
+    assert!(with(r.clone(), ActionMode::Setpoint).contains("randomize.motor_time_constant"));
+    r.motor_time_constant = Some(0.03);
+    assert!(with(r, ActionMode::Setpoint).contains("motor_time_constant"));
+    let mut r = Realism::default();
     r.randomize.vehicle_mass = Range { lo: 1.1, hi: 0.9 };
     assert!(with(r, ActionMode::Actuators).contains("randomize.vehicle_mass"));
     let mut r = Realism::default();
     r.observation_noise.gyro = -1.0;
     assert!(with(r, ActionMode::Actuators).contains("observation_noise.gyro"));
+}
+
+/// In setpoint mode the randomised plant is flown by controllers that keep the nominal
+/// model: a vehicle 20 % heavier than the position loop's feedforward assumes sinks below
+/// the nominal one's height in the first half second (where the integral action has not yet
+/// made up the missing thrust), and a repeated seed repeats the episode bit for bit.
+#[test]
+fn in_setpoint_mode_randomisation_meets_the_nominal_controllers() {
+    let sc = builtin("force-tracking").unwrap();
+    let with = |vehicle_mass: Range| {
+        let config = TaskConfig {
+            realism: Realism {
+                randomize: Randomization {
+                    vehicle_mass,
+                    ..Randomization::default()
+                },
+                ..Realism::default()
+            },
+            ..WallContactTask::default_config(&sc, ActionMode::Setpoint).unwrap()
+        };
+        Arc::new(WallContactTask::new(&sc, config).unwrap())
+    };
+    let height = |task: &Arc<WallContactTask>| {
+        let mut env = TaskEnv::new(task.clone(), 3).unwrap();
+        run_scripted(&mut env, 0.5);
+        env.state()[5]
+    };
+    let heavy = with(Range { lo: 1.2, hi: 1.2 });
+    let (nominal, heavier) = (height(&with(Range::ONE)), height(&heavy));
+    assert!(
+        heavier < nominal - 1e-3,
+        "heavier {heavier} m, nominal {nominal} m"
+    );
+    assert_eq!(height(&heavy).to_bits(), heavier.to_bits());
 }
