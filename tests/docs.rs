@@ -627,7 +627,7 @@ fn every_page_with_shell_blocks_is_tested() {
 }
 
 /// The pages whose shell blocks run, one test each.
-const TESTED: [&str; 9] = [
+const TESTED: [&str; 10] = [
     "README.md",
     "examples/README.md",
     "docs/controllers.md",
@@ -637,6 +637,7 @@ const TESTED: [&str; 9] = [
     "docs/arm-control.md",
     "docs/figures.md",
     "docs/scenarios.md",
+    "docs/paper-notes.md",
 ];
 
 #[test]
@@ -682,6 +683,11 @@ fn figures() {
 #[test]
 fn scenarios() {
     check_page(TESTED[8]);
+}
+
+#[test]
+fn paper_notes() {
+    check_page(TESTED[9]);
 }
 
 /// The harness itself: a broken example fails, a correct one passes, a marked one is skipped.

@@ -58,7 +58,8 @@ pub fn write_map(dir: &Path, grid: MapGrid, outputs: &Outputs) -> Result<Vec<Pat
         let positive = h.values.iter().filter(|v| **v > 0.0).count();
         let lost_count = grid.lost.iter().filter(|l| l.is_some()).count();
         let page = Page {
-            title: format!("muav sweep: {} × {}", grid.x_name, grid.y_name),
+            // the figure's title: both parameters, the scenario and the averaging time
+            title: format!("muav sweep: {}", h.title),
             kind: PageKind::Sweep,
             notes: vec![format!(
                 "{} cells: {positive} with λ1 > 0, {lost_count} where the vehicle lost control (ringed; \
