@@ -6,15 +6,18 @@ use super::controller::{Controller, RotorCommand};
 use super::{ClosedLoop, Signals};
 use crate::error::Result;
 use crate::model::Model;
-use crate::plant::{Observation, PlantWorkspace, RotorInput};
+use crate::plant::{Observation, Plant, PlantWorkspace, RotorInput};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
 #[derive(Clone, Debug)]
 pub struct ClosedLoopWorkspace<T: Scalar> {
-    /// The plant's buffers (its multibody workspace holds the kinematics of the state).
+    /// The plant's buffers (its multibody workspace holds the kinematics of the state); made
+    /// for the flown plant, so made again after [`ClosedLoop::set_plant`].
     pub plant: PlantWorkspace<T>,
+    /// The nominal plant's buffers, for the controller, once the flown plant differs.
+    nominal: Option<PlantWorkspace<T>>,
     /// The controller's generalized force τ: its joint entries are the joint torques it
     /// commands (the vehicle entries are unused).
     pub(crate) tau: Vec<T>,
@@ -36,6 +39,7 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
         let n = sys.model().n_joints();
         Self {
             plant: PlantWorkspace::new(&sys.plant),
+            nominal: None,
             tau: vec![T::zero(); nv],
             nudot_ref: vec![T::zero(); nv],
             q_d: vec![T::zero(); n],
@@ -86,7 +90,7 @@ impl ClosedLoop {
         let obs = self
             .plant
             .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
-        let command = self.controller.command(&self.plant, t, x, &obs, ws, dx)?;
+        let command = self.controller_command(t, x, &obs, ws, dx)?;
         self.apply(x, &obs, &command, dx, ws)
     }
 
@@ -122,13 +126,55 @@ impl ClosedLoop {
         let obs = self
             .plant
             .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
-        held.command = self
-            .controller
-            .command(&self.plant, t, x, &obs, ws, &mut held.rates)?;
+        held.command = self.controller_command(t, x, &obs, ws, &mut held.rates)?;
         held.joint_torques
             .copy_from_slice(&ws.tau[Model::joint_index(0)..]);
         held.signals.clone_from(&ws.signals);
         Ok(())
+    }
+
+    /// The controller's command and its states' rates at `(t, x)` observed as `obs`, with the
+    /// nominal plant's model when the flown plant differs ([`ClosedLoop::set_plant`]).
+    #[inline]
+    fn controller_command<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        obs: &Observation<T>,
+        ws: &mut ClosedLoopWorkspace<T>,
+        dx: &mut [T],
+    ) -> Result<RotorCommand<T>> {
+        match &self.nominal {
+            None => self.controller.command(&self.plant, t, x, obs, ws, dx),
+            Some(nominal) => self.nominal_command(nominal, t, x, ws, dx),
+        }
+    }
+
+    /// The controller's command when the flown plant is not the nominal one
+    /// ([`ClosedLoop::set_plant`]): computed in the nominal plant's own multibody buffers
+    /// (made at the first call), so that its model-based terms use the nominal masses and
+    /// inertias; the kinematics and the contact are the same in both (masses do not enter
+    /// them).
+    fn nominal_command<T: Scalar>(
+        &self,
+        nominal: &Plant,
+        t: f64,
+        x: &[T],
+        ws: &mut ClosedLoopWorkspace<T>,
+        dx: &mut [T],
+    ) -> Result<RotorCommand<T>> {
+        let n_model = self.controller.layout().n_plant;
+        let mut own = ws
+            .nominal
+            .take()
+            .unwrap_or_else(|| PlantWorkspace::new(nominal));
+        std::mem::swap(&mut ws.plant, &mut own);
+        let command = nominal
+            .observe(&x[..n_model], &mut ws.plant)
+            .and_then(|obs| self.controller.command(nominal, t, x, &obs, ws, dx));
+        std::mem::swap(&mut ws.plant, &mut own);
+        ws.nominal = Some(own);
+        command
     }
 
     /// The plant's right-hand side under the controller's command: the model's and the
