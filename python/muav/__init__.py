@@ -33,6 +33,7 @@ from ._muav import (
     builtin_names,
     linearize,
     lyapunov,
+    optimize,
     simulate,
     sweep,
 )
@@ -51,6 +52,7 @@ __all__ = [
     "envs",
     "linearize",
     "lyapunov",
+    "optimize",
     "simulate",
     "sweep",
 ]

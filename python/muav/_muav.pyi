@@ -194,6 +194,10 @@ _Target = Union[Scenario, str, PathLike]
 def builtin_names() -> List[str]:
     """The names of the built-in scenarios."""
 
+def optimize(scenario: Scenario, *, out: Optional[_Path] = None) -> Dict[str, Any]:
+    """Plans by optimal control (``muav optimize``): the ``solution.json`` keys, ``columns``,
+    ``xs`` (knots x states) and ``us`` (knots - 1 x controls)."""
+
 def simulate(
     scenario: Scenario,
     *,

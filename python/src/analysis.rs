@@ -79,7 +79,12 @@ fn outputs(figures: Option<&str>, report: bool) -> PyResult<Outputs> {
     Ok(Outputs { figures, report })
 }
 
-fn matrix(py: Python<'_>, rows: usize, cols: usize, data: Vec<f64>) -> Bound<'_, PyArray2<f64>> {
+pub(crate) fn matrix(
+    py: Python<'_>,
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+) -> Bound<'_, PyArray2<f64>> {
     data.into_pyarray(py)
         .reshape([rows, cols])
         .expect("rows × cols values")

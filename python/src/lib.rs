@@ -7,6 +7,7 @@ mod analysis;
 mod env;
 mod errors;
 mod model;
+mod optimize;
 mod scenario;
 
 use pyo3::prelude::*;
@@ -28,6 +29,7 @@ fn _muav(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analysis::lyapunov, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::linearize, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::builtin_names, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -77,6 +77,24 @@ def test_simulate_equals_the_cli(cli, tmp_path):
     assert list(frame.columns) == columns and len(frame) == len(data)
 
 
+def test_optimize_equals_the_cli(cli, tmp_path):
+    out = cli("optimize", "--scenario", "optimize-reach", "--out", tmp_path)
+    assert out.returncode == 0, out.stderr
+    plan = muav.optimize(muav.Scenario.builtin("optimize-reach"))
+    ref = json.loads((tmp_path / "solution.json").read_text())
+    for k in ["cost", "cost_terms", "iterations", "stop_reason", "tip_final", "resimulation"]:
+        assert plan[k] == ref[k], k
+    with open(tmp_path / "trajectory.csv") as f:
+        rows = list(csv.reader(f))
+    columns = rows[0]
+    data = np.array([[float(v) if v else math.nan for v in r] for r in rows[1:]])
+    nx = plan["xs"].shape[1]
+    assert plan["columns"] == columns[1 : 1 + nx + plan["us"].shape[1]]
+    np.testing.assert_array_equal(plan["xs"], data[:, 1 : 1 + nx])
+    with pytest.raises(ValueError, match="optimal_control"):
+        muav.optimize(muav.Scenario.builtin("force-tracking"))
+
+
 def test_simulate_writes_files_only_when_asked(tmp_path):
     sc = muav.Scenario.builtin("trajectory-tracking")
     run = muav.simulate(sc, t_end=0.5, rate=100)

@@ -23,7 +23,7 @@ pub use file_write::{SCENARIO_DOCS, default_model_file, scenario_file};
 pub use optimize::{
     Guess, Plan, guess_from_csv, initial_plant_state, optimize, optimize_from, plant_of,
 };
-pub use optimize_output::{trajectory_columns, write_plan};
+pub use optimize_output::{solution_json, trajectory_columns, write_plan};
 pub use outputs::{
     CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,
     output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,

@@ -90,7 +90,12 @@ fn write_trajectory(plant: &Plant, plan: &Plan, path: &Path) -> Result<()> {
     w.finish()
 }
 
-fn solution_json(plan: &Plan) -> SolutionJson {
+/// The content of `solution.json` as a JSON value (what the Python `muav.optimize` returns).
+pub fn solution_json(plan: &Plan) -> serde_json::Value {
+    serde_json::to_value(solution(plan)).unwrap_or(serde_json::Value::Null)
+}
+
+fn solution(plan: &Plan) -> SolutionJson {
     let mut cost_terms = BTreeMap::new();
     for (name, cost) in &plan.cost_terms {
         let mut key = name.clone();
