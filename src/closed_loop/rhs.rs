@@ -135,7 +135,7 @@ impl ClosedLoop {
 
     /// The controller's command and its states' rates at `(t, x)` observed as `obs`, with the
     /// nominal plant's model when the flown plant differs ([`ClosedLoop::set_plant`]).
-    #[inline]
+    #[inline(always)]
     fn controller_command<T: Scalar>(
         &self,
         t: f64,
@@ -179,7 +179,7 @@ impl ClosedLoop {
 
     /// The plant's right-hand side under the controller's command: the model's and the
     /// rotor speeds' rates into `dx`, the plant's signals into `ws.signals`.
-    #[inline]
+    #[inline(always)]
     fn apply<T: Scalar>(
         &self,
         x: &[T],

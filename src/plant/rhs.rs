@@ -123,7 +123,7 @@ impl Plant {
     /// into `ws`, the vehicle's world velocity, Euler rates and the tip position) and the
     /// wall's contact force on the tip (paper eq. 18, with damping and friction when the wall
     /// has them; the tip velocity only if the force needs it).
-    #[inline]
+    #[inline(always)]
     pub fn observe<T: Scalar>(
         &self,
         x: &[T],
@@ -146,7 +146,7 @@ impl Plant {
         w.depth(&[p[0], p[1], p[2]])
     }
 
-    #[inline]
+    #[inline(always)]
     fn kinematics<T: Scalar>(&self, x: &[T], d: &mut Workspace<T>) -> Result<Kinematics<T>> {
         let m = &self.model;
         let nv = m.nv();
@@ -172,7 +172,7 @@ impl Plant {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     fn contact<T: Scalar>(&self, kin: &Kinematics<T>, d: &Workspace<T>) -> ContactState<T> {
         let (force, f, normal, depth) = match &self.wall {
             Some(w) => {
@@ -207,7 +207,7 @@ impl Plant {
     /// motor lag on, `w` are the rotor-speed states and `dw` receives their rates. Returns
     /// the body wrench (force, torque) the rotors produce.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn derivative<T: Scalar>(
         &self,
         x: &[T],
@@ -256,7 +256,7 @@ impl Plant {
     }
 
     /// The rotors' body wrench; with the motor lag, the speed states' rates into `dw`.
-    #[inline]
+    #[inline(always)]
     fn rotor_wrench<T: Scalar>(
         &self,
         input: RotorInput<'_, T>,
