@@ -247,10 +247,11 @@ def test_ctrl_c_interrupts_a_long_simulation():
 
 def test_ctrl_c_stops_a_long_lyapunov_run():
     # after the interrupt the process must be idle: the computation stopped, not left running
+    # (a run of minutes: a long Lorenz run ends at its step limit within half a second)
     code = (
         "import time\n"
         "try:\n"
-        "    muav.lyapunov('lorenz', t_end=1e7)\n"
+        "    muav.lyapunov(muav.Scenario.builtin('lyapunov-hold'), t_end=1e6)\n"
         "except KeyboardInterrupt:\n"
         "    c0 = time.process_time(); time.sleep(1.0)\n"
         "    print('cpu', time.process_time() - c0, flush=True)\n"

@@ -1,55 +1,14 @@
-//! `muav lyapunov` and `muav linearize`.
+//! `muav lyapunov`: the Lyapunov spectrum of a system.
 
 use super::progress::fraction_bar;
 use super::simulate::short;
+use super::source::Source;
 use clap::Args;
 use muav::analysis::{OptionOverrides, Target, write_spectrum};
 use muav::error::{Error, Result};
-use muav::lyapunov::{EquationSystem, LyapunovOptions, TangentScheme};
+use muav::lyapunov::{LyapunovOptions, TangentScheme};
 use muav::output::{OutputEstimate, OutputLimit};
 use std::path::PathBuf;
-
-/// Where the system comes from (shared by `lyapunov` and `linearize`).
-#[derive(Args, Debug, Default, Clone)]
-pub struct Source {
-    /// Built-in scenario (default lyapunov-hold).
-    #[arg(long, conflicts_with_all = ["config", "system", "equations"])]
-    scenario: Option<String>,
-    /// Scenario file (TOML).
-    #[arg(long, conflicts_with_all = ["system", "equations"])]
-    config: Option<PathBuf>,
-    /// Built-in reference system: lorenz or rossler.
-    #[arg(long, conflicts_with = "equations")]
-    system: Option<String>,
-    /// User-defined ODE system: an equation file (docs/file-formats.md, "Equation files").
-    #[arg(long)]
-    equations: Option<PathBuf>,
-    /// Analyse the open-loop plant (hover thrust, joint loop only) instead of the closed loop.
-    #[arg(long)]
-    plant: bool,
-}
-
-impl Source {
-    fn target(&self) -> Result<Target> {
-        if let Some(s) = &self.system {
-            return Target::reference(s);
-        }
-        if let Some(p) = &self.equations {
-            let e = EquationSystem::from_file(p)?;
-            return Ok(Target::Equations(Box::new(e), p.display().to_string()));
-        }
-        let sc = if self.scenario.is_none() && self.config.is_none() {
-            muav::scenario::builtin("lyapunov-hold")?
-        } else {
-            super::simulate::load(&self.scenario, &self.config)?
-        };
-        Ok(if self.plant {
-            Target::Plant(Box::new(sc))
-        } else {
-            Target::ClosedLoop(Box::new(sc))
-        })
-    }
-}
 
 /// Flags of `muav lyapunov`.
 #[derive(Args, Debug)]
@@ -230,88 +189,4 @@ pub fn run(a: LyapunovArgs) -> Result<()> {
         ))),
         None => Ok(()),
     }
-}
-
-/// Flags of `muav linearize`.
-#[derive(Args, Debug)]
-pub struct LinearizeArgs {
-    #[command(flatten)]
-    source: Source,
-    /// Linearize at the end of the scenario's run (the settled state, e.g. the contact
-    /// equilibrium) instead of the initial state.
-    #[arg(long, conflicts_with = "state")]
-    at_end: bool,
-    /// Linearize at the closed-loop state in this JSON file: an array of numbers, or an
-    /// object with "state" (and optionally "t"), one entry per state (see state_names).
-    #[arg(long)]
-    state: Option<PathBuf>,
-}
-
-/// Reads `--state FILE`: `(t, x)` with `x` of length `dim`.
-fn read_state(path: &std::path::Path, dim: usize) -> Result<(f64, Vec<f64>)> {
-    let field = "--state";
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.display().to_string(),
-        source: e,
-    })?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| Error::input(field, format!("{}: not JSON ({e})", path.display())))?;
-    let (t, x) = match &v {
-        serde_json::Value::Object(o) => (o.get("t").cloned(), o.get("state").cloned()),
-        _ => (None, Some(v.clone())),
-    };
-    let x: Vec<f64> = x
-        .and_then(|x| serde_json::from_value(x).ok())
-        .ok_or_else(|| Error::input(field, "needs an array of numbers (or {\"state\": [...]})"))?;
-    if x.len() != dim {
-        return Err(Error::input(
-            field,
-            format!(
-                "needs {dim} entries, one per closed-loop state (got {})",
-                x.len()
-            ),
-        ));
-    }
-    if x.iter().any(|v| !v.is_finite()) {
-        return Err(Error::input(field, "entries must be finite"));
-    }
-    let t = match t {
-        None => 0.0,
-        Some(t) => t
-            .as_f64()
-            .filter(|t| t.is_finite())
-            .ok_or_else(|| Error::input(field, "t must be a finite number"))?,
-    };
-    Ok((t, x))
-}
-
-/// Runs `muav linearize`: the exact Jacobian and its eigenvalues, JSON, at the initial state,
-/// the end of the run (`--at-end`) or a given state (`--state`).
-pub fn run_linearize(a: LinearizeArgs) -> Result<()> {
-    let target = a.source.target()?;
-    if (a.at_end || a.state.is_some()) && !matches!(target, Target::ClosedLoop(_)) {
-        return Err(Error::input(
-            if a.at_end { "--at-end" } else { "--state" },
-            "needs a closed-loop scenario (--scenario or --config)",
-        ));
-    }
-    let at = if a.at_end {
-        Some(target.end_state()?)
-    } else if let Some(p) = &a.state {
-        Some(read_state(p, target.dim()?)?)
-    } else {
-        None
-    };
-    let lin = match &at {
-        Some((t, x)) => target.linearize_at(*t, x)?,
-        None => target.linearize()?,
-    };
-    let mut v = serde_json::to_value(&lin).map_err(|e| Error::input_line(e.to_string()))?;
-    if let (Some((t, x)), serde_json::Value::Object(o)) = (at, &mut v) {
-        o.insert("t".into(), t.into());
-        o.insert("state".into(), x.into());
-    }
-    let s = serde_json::to_string(&v).map_err(|e| Error::input_line(e.to_string()))?;
-    println!("{s}");
-    Ok(())
 }

@@ -4,11 +4,13 @@ mod bench;
 mod config;
 pub mod cpu;
 mod dynamics;
+mod linearize;
 mod lyapunov;
 mod optimize;
 mod outputs;
 mod progress;
 mod simulate;
+mod source;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -38,7 +40,7 @@ enum Command {
     Lyapunov(lyapunov::LyapunovArgs),
     /// The exact closed-loop Jacobian and its eigenvalues (JSON), at the initial state, the
     /// settled end of the run (--at-end) or a given state (--state).
-    Linearize(lyapunov::LinearizeArgs),
+    Linearize(linearize::LinearizeArgs),
     /// Stability map: maximal Lyapunov exponent over a grid of two parameters (CSV, heatmap,
     /// report.html).
     Sweep(sweep::SweepArgs),
@@ -63,7 +65,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Some(Command::Config(a)) => config::run(a),
         Some(Command::Dynamics(a)) => dynamics::run(a),
         Some(Command::Lyapunov(a)) => lyapunov::run(a),
-        Some(Command::Linearize(a)) => lyapunov::run_linearize(a),
+        Some(Command::Linearize(a)) => linearize::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
         Some(Command::Optimize(a)) => optimize::run(a),
         Some(Command::Bench(a)) => bench::run(a),

@@ -129,6 +129,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     if let Some(w) = sc.closed_loop(None)?.force_law_warning(sc.t_end) {
         eprintln!("{w}");
     }
+    if let Some(w) = sc.initial_contact_warning()? {
+        eprintln!("{w}");
+    }
     let pb = fraction_bar(&format!("simulate {}", sc.name));
     let w = run_to_dir_with(
         &sc,

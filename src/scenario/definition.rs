@@ -187,6 +187,22 @@ impl Scenario {
         self.closed_loop(None)
     }
 
+    /// A one-line warning when the tip starts inside the wall (the contact force then acts
+    /// at once, before any approach), naming the depth.
+    pub fn initial_contact_warning(&self) -> Result<Option<String>> {
+        let sys = self.closed_loop(None)?;
+        let mut ws = crate::plant::PlantWorkspace::new(sys.plant());
+        let depth = sys
+            .plant()
+            .contact_depth(&self.initial_plant_state(), &mut ws);
+        Ok((depth > 0.0).then(|| {
+            format!(
+                "warning: the tip starts {:.1} mm inside the wall (initial); the wall pushes at once",
+                1e3 * depth
+            )
+        }))
+    }
+
     /// The initial plant state of paper eq. (8) (at rest).
     pub fn initial_plant_state(&self) -> Vec<f64> {
         let n = self.model.n_joints();

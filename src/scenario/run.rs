@@ -13,6 +13,7 @@ use crate::ode::{
     StepView, StopReason, Tolerance,
 };
 use crate::plant::PlantWorkspace;
+use std::cell::Cell;
 use std::time::Instant;
 
 /// Receives the sampled rows of a run (see [`timeseries_columns`]).
@@ -140,20 +141,24 @@ pub fn simulate_with(
             EventAction::Restart,
         ));
     }
+    let saturation = SaturationWatch::default();
     let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
-    let mut saturated = false;
+    watch.causes = Causes {
+        saturation: Some(&saturation),
+        initial_depth: depth0,
+    };
     let outcome = if sys.control_rate() > 0.0 {
         let mut run = Segments {
             solver: &mut solver,
             events: &mut events,
             watch: &mut watch,
         };
-        run.integrate_sampled(&sys, &mut x, sc.t_end, &mut saturated)
+        run.integrate_sampled(&sys, &mut x, sc.t_end, &saturation)
     } else {
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
         let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
             let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
-            saturated |= ws.signals.saturated;
+            saturation.note(t, ws.signals.saturated);
             r
         };
         let mut observer = |s: &StepView| watch.observe(s);
@@ -169,7 +174,7 @@ pub fn simulate_with(
         stats: solver.stats(),
         metrics: &watch.metrics,
         initially_in_contact: depth0 > 0.0,
-        saturated,
+        saturated: saturation.any.get(),
         wall_time_s: started.elapsed().as_secs_f64(),
     };
     let summary = summarize(sc, &sys, &end)?;
@@ -190,14 +195,14 @@ struct Segments<'r, 'e, 'a, 'b> {
 impl Segments<'_, '_, '_, '_> {
     /// Integrates the sampled-data loop one sample period at a time: at each sample instant
     /// `t_k = k / rate` the controller's command is computed from the state there and held
-    /// over `[t_k, t_k+1]`, so no step spans a sample. Sets `saturated` when a held command
-    /// saturated a rotor.
+    /// over `[t_k, t_k+1]`, so no step spans a sample. Tells `saturation` whether each held
+    /// command saturated a rotor.
     fn integrate_sampled(
         &mut self,
         sys: &ClosedLoop,
         x: &mut [f64],
         t_end: f64,
-        saturated: &mut bool,
+        saturation: &SaturationWatch,
     ) -> std::result::Result<Outcome, OdeError> {
         let rate = sys.control_rate();
         let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
@@ -211,7 +216,7 @@ impl Segments<'_, '_, '_, '_> {
                     t: t_k,
                     message: e.to_string(),
                 })?;
-            *saturated |= ws.signals.saturated;
+            saturation.note(t_k, ws.signals.saturated);
             self.watch.hold(&held);
             let t_next = ((k + 1) as f64 / rate).min(t_end);
             let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
@@ -256,6 +261,60 @@ fn contact_depth(sys: &ClosedLoop) -> impl FnMut(&[f64]) -> f64 + '_ {
     move |y: &[f64]| sys.plant().contact_depth(y, &mut ws)
 }
 
+/// Whether the rotors saturated, as the right-hand side's evaluations saw it: for the
+/// summary's flag and to name saturation as the likely cause of a divergence.
+#[derive(Debug, Default)]
+struct SaturationWatch {
+    /// Whether any evaluation saturated.
+    any: Cell<bool>,
+    /// Whether the last evaluation did.
+    now: Cell<bool>,
+    /// The latest time of an evaluation without saturation.
+    clear_until: Cell<f64>,
+}
+
+impl SaturationWatch {
+    /// Takes an evaluation at `t`.
+    fn note(&self, t: f64, saturated: bool) {
+        if saturated {
+            self.any.set(true);
+        } else {
+            self.clear_until.set(self.clear_until.get().max(t));
+        }
+        self.now.set(saturated);
+    }
+
+    /// The time since which the rotors have stayed saturated, when they are now.
+    fn since(&self) -> Option<f64> {
+        self.now.get().then(|| self.clear_until.get())
+    }
+}
+
+/// What a divergence's message names as its likely causes.
+#[derive(Debug, Default)]
+struct Causes<'a> {
+    saturation: Option<&'a SaturationWatch>,
+    /// The tip's depth in the wall at the start (m; positive: inside).
+    initial_depth: f64,
+}
+
+impl Causes<'_> {
+    /// The likely causes at a divergence, `"; "`-separated, each with `"; "` in front.
+    fn describe(&self) -> String {
+        let mut out = String::new();
+        if let Some(t) = self.saturation.and_then(SaturationWatch::since) {
+            out += &format!("; the rotors have been saturated since t ≈ {t:.3} s");
+        }
+        if self.initial_depth > 0.0 {
+            out += &format!(
+                "; the tip started {:.1} mm inside the wall",
+                1e3 * self.initial_depth
+            );
+        }
+        out
+    }
+}
+
 /// Watches the accepted steps: the cancel flag, summary metrics on every step, the flight
 /// envelope, and fixed-rate samples into the sink.
 struct RunObserver<'a, 'b> {
@@ -271,6 +330,8 @@ struct RunObserver<'a, 'b> {
     dbuf: Vec<f64>,
     row: Vec<f64>,
     envelope: Envelope,
+    /// What a divergence's message names as likely causes.
+    causes: Causes<'a>,
     /// Why the run stopped early: cancelled, the sink failed, or the state left the envelope.
     stop: Option<Error>,
 }
@@ -295,6 +356,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             dbuf: vec![0.0; sys.dim()],
             row: Vec::with_capacity(sys.output_columns().len()),
             envelope: Envelope::of(sys),
+            causes: Causes::default(),
             stop: None,
         })
     }
@@ -312,8 +374,9 @@ impl<'a, 'b> RunObserver<'a, 'b> {
         if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
             let names = sys.state_names();
             let reason = format!(
-                "simulation diverged at t = {:.6} s ({why}); state: {}",
+                "simulation diverged at t = {:.6} s ({why}{}); state: {}",
                 s.t_new,
+                self.causes.describe(),
                 describe_state(&names, s.y_new)
             );
             let state = names.into_iter().zip(s.y_new.iter().copied()).collect();
@@ -417,4 +480,51 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         pitch_rms_uncompensated: None,
         pitch_rms_compensated: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::RotorSet;
+
+    #[test]
+    fn saturation_is_dated_from_the_last_evaluation_without_it() {
+        let w = SaturationWatch::default();
+        w.note(0.1, false);
+        w.note(0.2, true);
+        w.note(0.3, true);
+        assert_eq!(w.since(), Some(0.1));
+        w.note(0.4, false);
+        assert_eq!(w.since(), None);
+        assert!(w.any.get());
+    }
+
+    #[test]
+    fn a_run_that_falls_for_want_of_thrust_names_the_saturation() {
+        let mut sc = super::super::builtin("trajectory-tracking").unwrap();
+        let r = sc.rotors.clone();
+        let hover = r
+            .hover_speed(sc.model.total_mass(), sc.model.gravity)
+            .unwrap();
+        let l = r.rotors()[0].position[0];
+        sc.rotors = RotorSet::paper_quad_plus(l, r.k_t(), r.k_q(), 0.9 * hover).unwrap();
+        sc.envelope.max_position_error = 0.2;
+        match simulate(&sc, None, None) {
+            Err(Error::Diverged { reason, .. }) => {
+                assert!(reason.contains("position"), "{reason}");
+                assert!(reason.contains("saturated since t ≈ 0.000 s"), "{reason}");
+            }
+            other => panic!("expected a divergence, got {:?}", other.map(|r| r.summary)),
+        }
+    }
+
+    #[test]
+    fn a_tip_that_starts_inside_the_wall_is_named_at_a_divergence() {
+        let c = Causes {
+            saturation: None,
+            initial_depth: 0.002,
+        };
+        assert_eq!(c.describe(), "; the tip started 2.0 mm inside the wall");
+        assert_eq!(Causes::default().describe(), "");
+    }
 }

@@ -221,3 +221,22 @@ fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
         }
     }
 }
+
+#[test]
+fn a_tip_that_starts_inside_the_wall_is_warned_of_with_its_depth() {
+    for name in muav::scenario::builtin_names() {
+        let sc = builtin(name).unwrap();
+        assert_eq!(sc.initial_contact_warning().unwrap(), None, "{name}");
+    }
+    let mut sc = builtin("trajectory-tracking").unwrap();
+    let sys = sc.closed_loop(None).unwrap();
+    let mut ws = muav::plant::PlantWorkspace::new(sys.plant());
+    // the paper's wall faces −x: its depth is the tip's x beyond the wall's
+    let depth = sys
+        .plant()
+        .contact_depth(&sc.initial_plant_state(), &mut ws);
+    let tip_x = 1.09 + depth;
+    sc.wall = Some(muav::environment::Wall::paper(tip_x - 0.003).unwrap());
+    let w = sc.initial_contact_warning().unwrap().unwrap();
+    assert!(w.contains("3.0 mm inside the wall"), "{w}");
+}
