@@ -723,14 +723,21 @@ $ muav scenarios   # exit code 2
 ...
 ```
 ";
-    let dir = workdir("harness-self-test");
+    let (lines, failures) = failing_lines("harness-self-test", page);
+    assert_eq!(lines, [16, 21, 25], "{}", failures.join("\n\n"));
+}
+
+/// Runs `page` as `page.md` in a fresh work folder `name`: the line numbers of its failures,
+/// and the failures' texts.
+fn failing_lines(name: &str, page: &str) -> (Vec<usize>, Vec<String>) {
+    let dir = workdir(name);
     let failures = run_page("page.md", page, &dir);
     let _ = std::fs::remove_dir_all(&dir);
-    let lines: Vec<usize> = failures
+    let lines = failures
         .iter()
         .map(|f| f.split(':').nth(1).unwrap().parse().unwrap())
         .collect();
-    assert_eq!(lines, [16, 21, 25], "{}", failures.join("\n\n"));
+    (lines, failures)
 }
 
 /// The number checks: a number the program gives passes at the precision it is written
@@ -754,13 +761,7 @@ or within 1 %: 0.87 N <!-- check: out/trajectory-tracking/summary.json contact_f
 Drifted: 18.4 mm <!-- check: out/trajectory-tracking/timeseries.csv max(x - x_ref) ×1e3 -->.
 A key the file lacks: 1 <!-- check: out/trajectory-tracking/summary.json no_such_key -->.
 ";
-    let dir = workdir("numbers-self-test");
-    let failures = run_page("page.md", page, &dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    let lines: Vec<usize> = failures
-        .iter()
-        .map(|f| f.split(':').nth(1).unwrap().parse().unwrap())
-        .collect();
+    let (lines, failures) = failing_lines("numbers-self-test", page);
     assert_eq!(lines, [12, 14, 15], "{}", failures.join("\n\n"));
 }
 
