@@ -6,6 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
+# the library without its default features (no command-line program, no figures)
+cargo clippy --no-default-features --lib -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 # the optimised test build without link-time optimisation: fat LTO of every test binary costs
 # more time than the tests take

@@ -30,7 +30,7 @@ pub enum FormatArg {
 }
 
 impl OutputArgs {
-    /// The outputs the flags ask for.
+    /// The outputs the flags ask for; no figures from a build without the `plots` feature.
     pub fn outputs(&self) -> Outputs {
         let format = match self.format {
             FormatArg::Png => ImageFormat::Png,
@@ -38,7 +38,7 @@ impl OutputArgs {
             FormatArg::Pdf => ImageFormat::Pdf,
         };
         Outputs {
-            figures: (!self.no_plots).then_some(format),
+            figures: (!self.no_plots && muav::output::DRAWS_FIGURES).then_some(format),
             report: !self.no_report,
         }
     }

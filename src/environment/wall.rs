@@ -55,7 +55,7 @@ impl Wall {
         non_negative("stiffness", stiffness)?;
         Ok(Wall {
             point,
-            normal: (n / norm).into(),
+            normal: unit_fixed_point(n / norm).into(),
             stiffness,
             damping: 0.0,
             friction: 0.0,
@@ -149,3 +149,16 @@ impl Wall {
 }
 
 use crate::error::check_non_negative as non_negative;
+
+/// `n` (unit to rounding) normalised again until normalising no longer changes it, so that
+/// a wall written out and read back is the same wall to the last bit.
+fn unit_fixed_point(mut n: Vector3<f64>) -> Vector3<f64> {
+    for _ in 0..8 {
+        let next = n / n.norm();
+        if next == n {
+            break;
+        }
+        n = next;
+    }
+    n
+}

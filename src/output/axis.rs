@@ -46,12 +46,14 @@ pub(crate) fn padded_range(extent: Option<(f64, f64)>, margin: f64) -> (f64, f64
 
 /// How tick values of an axis are printed: fixed with a number of decimals, or scientific
 /// with a number of mantissa decimals; trailing zeros are dropped either way.
+#[cfg(feature = "plots")]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TickFormat {
     decimals: usize,
     scientific: bool,
 }
 
+#[cfg(feature = "plots")]
 impl TickFormat {
     /// The format for ticks on `[lo, hi]`, assuming about eight ticks: enough decimals to tell
     /// neighbouring ticks apart, scientific notation for magnitudes ≥ 1e5 or < 1e-3.
@@ -95,6 +97,7 @@ impl TickFormat {
 }
 
 /// `s` without trailing zeros after a decimal point (and without a bare trailing point).
+#[cfg(feature = "plots")]
 fn trim_zeros(s: &str) -> String {
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -132,6 +135,7 @@ mod tests {
         assert!(lo.is_finite() && hi.is_finite() && lo < hi);
     }
 
+    #[cfg(feature = "plots")]
     #[test]
     fn tick_labels_follow_step() {
         let f = TickFormat::for_range(0.0, 1.0);

@@ -98,8 +98,8 @@ impl ColourScale {
     }
 
     /// The scale of `kind` for data spanning `extent`.
-    pub(crate) fn for_kind(kind: super::heatmap::MapKind, extent: Option<(f64, f64)>) -> Self {
-        use super::heatmap::MapKind;
+    pub(crate) fn for_kind(kind: super::chart::MapKind, extent: Option<(f64, f64)>) -> Self {
+        use super::chart::MapKind;
         match (kind, extent) {
             (MapKind::Auto, _) => Self::for_extent(extent),
             (MapKind::Diverging, Some((lo, hi))) if lo.abs().max(hi.abs()) > 0.0 => {

@@ -12,6 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::TickFormat;
+use super::chart::{ImageFormat, PNG_SCALE};
 use super::files::{create_parent_dirs, io_failure};
 use super::font;
 use crate::error::{Error, Result};
@@ -33,8 +34,6 @@ pub(crate) trait Figure {
 pub(crate) const MIN_SIZE: (u32, u32) = (160, 120);
 /// Largest image accepted, in pixels (width × height).
 const MAX_PIXELS: u64 = 100_000_000;
-/// A PNG has this many pixels per nominal pixel along each axis.
-pub const PNG_SCALE: u32 = 2;
 /// Plotters places everything on whole pixels; figures are drawn on a canvas this many
 /// times the nominal size (and the SVG scaled back by its `viewBox`), so that a curve's
 /// points are placed to a quarter of a nominal pixel and a nearly flat line shows no steps.
@@ -48,39 +47,6 @@ pub(crate) const fn px(v: u32) -> u32 {
 /// `v` nominal pixels in drawing pixels, signed.
 pub(crate) const fn pxi(v: i32) -> i32 {
     v * DRAW_SCALE as i32
-}
-
-/// The image formats a figure can be written in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum ImageFormat {
-    /// Anti-aliased bitmap at twice the nominal size.
-    #[default]
-    Png,
-    /// Vector graphics, the font named by family.
-    Svg,
-    /// Vector graphics, the font embedded.
-    Pdf,
-}
-
-impl ImageFormat {
-    /// The file extension, without the dot.
-    pub fn extension(self) -> &'static str {
-        match self {
-            ImageFormat::Png => "png",
-            ImageFormat::Svg => "svg",
-            ImageFormat::Pdf => "pdf",
-        }
-    }
-
-    /// The format named `name` (`png`, `svg` or `pdf`, any case).
-    pub fn parse(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "png" => Some(ImageFormat::Png),
-            "svg" => Some(ImageFormat::Svg),
-            "pdf" => Some(ImageFormat::Pdf),
-            _ => None,
-        }
-    }
 }
 
 /// The format named by the extension of `path`.

@@ -14,57 +14,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::{PLOT_LIMIT, TickFormat, extent};
+use super::chart::Heatmap;
 use super::colormap::{ColourScale, MISSING};
 use super::contour::zero_level;
 use super::figure::{DrawResult, Figure, FontSizes, px, pxi, render_rgb, save};
 use crate::error::{Error, Result};
-
-/// Which colour map a heatmap uses.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum MapKind {
-    /// Diverging when the data take both signs, sequential otherwise.
-    #[default]
-    Auto,
-    /// Always the diverging map, symmetric about zero (for quantities whose sign matters,
-    /// so that maps of the same quantity compare).
-    Diverging,
-    /// Always viridis over the data range.
-    Sequential,
-}
-
-/// A quantity sampled on a rectangular grid of parameter values.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Heatmap {
-    /// Figure title.
-    pub title: String,
-    /// Horizontal axis description with unit.
-    pub x_label: String,
-    /// Vertical axis description with unit.
-    pub y_label: String,
-    /// Description of the value, with unit, shown on the colour bar.
-    pub value_label: String,
-    /// Horizontal grid values, strictly increasing (cell centres; spacing may vary).
-    pub x: Vec<f64>,
-    /// Vertical grid values, strictly increasing.
-    pub y: Vec<f64>,
-    /// Values, row-major with y the slow index: `values[j * x.len() + i]` at `(x[i], y[j])`.
-    pub values: Vec<f64>,
-    /// Whether to draw the zero level (where the sign changes between neighbouring nodes).
-    pub contour_zero: bool,
-    /// Cells marked with a black dot over their colour, same layout as `values` (empty:
-    /// none), e.g. the sweep cells where the vehicle lost control. The colour scale spans
-    /// the unmarked cells' values; marked cells beyond it take the colours of its ends.
-    pub marked: Vec<bool>,
-    /// What a mark means, shown under the colour bar when some cell is marked.
-    pub mark_label: String,
-    /// Names of the columns, one per `x` value, written on the horizontal axis instead of
-    /// numbers (empty: numeric ticks).
-    pub x_names: Vec<String>,
-    /// Names of the rows, one per `y` value (empty: numeric ticks).
-    pub y_names: Vec<String>,
-    /// The colour map.
-    pub map: MapKind,
-}
 
 /// Writes `heatmap` to `path` (`.png` or `.svg`), of `size` = (width, height) pixels,
 /// creating parent directories. Errors (naming the file): empty or non-increasing or

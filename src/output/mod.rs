@@ -23,24 +23,44 @@
 
 mod axis;
 pub mod budget;
+mod chart;
+#[cfg(feature = "plots")]
 mod colormap;
+#[cfg(feature = "plots")]
 mod contour;
+#[cfg(feature = "plots")]
 mod figure;
 mod files;
+#[cfg(feature = "plots")]
 mod font;
-pub mod heatmap;
+#[cfg(feature = "plots")]
+mod heatmap;
 pub mod json;
-pub mod plot;
+#[cfg(not(feature = "plots"))]
+mod no_plots;
+#[cfg(feature = "plots")]
+mod plot;
 pub mod report;
+#[cfg(feature = "plots")]
 mod side_view;
 pub mod timeseries;
 
 pub use budget::{OutputEstimate, OutputLimit};
-pub use figure::{ImageFormat, PNG_SCALE};
-pub use heatmap::{Heatmap, MapKind, plot_heatmap, render_heatmap_rgb};
+pub use chart::{Heatmap, ImageFormat, Line, LineStyle, MapKind, PNG_SCALE, Panel, SideView};
+#[cfg(feature = "plots")]
+pub use heatmap::{plot_heatmap, render_heatmap_rgb};
 pub use json::write_json;
-pub use plot::{Line, LineStyle, Panel, plot_panels, render_panels_rgb};
-pub use side_view::{SideView, render_side_view_rgb};
+#[cfg(not(feature = "plots"))]
+pub use no_plots::{
+    plot_heatmap, plot_panels, render_heatmap_rgb, render_panels_rgb, render_side_view_rgb,
+};
+#[cfg(feature = "plots")]
+pub use plot::{plot_panels, render_panels_rgb};
+#[cfg(feature = "plots")]
+pub use side_view::render_side_view_rgb;
+
+/// Whether this build draws figures (the `plots` feature).
+pub const DRAWS_FIGURES: bool = cfg!(feature = "plots");
 pub use timeseries::TimeSeriesWriter;
 
 /// Which of the optional outputs a command writes.
@@ -53,10 +73,10 @@ pub struct Outputs {
 }
 
 impl Default for Outputs {
-    /// PNG figures and the report.
+    /// PNG figures (in a build that draws them) and the report.
     fn default() -> Self {
         Outputs {
-            figures: Some(ImageFormat::Png),
+            figures: DRAWS_FIGURES.then_some(ImageFormat::Png),
             report: true,
         }
     }

@@ -14,98 +14,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{TickFormat, extent, padded_range, plottable};
+use super::chart::{Line, LineStyle, Panel};
 use super::colormap::line_colour;
 use super::figure::{DrawResult, Figure, FontSizes, px, pxi, render_rgb, save};
 use crate::error::{Error, Result};
-
-/// How a line is stroked.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum LineStyle {
-    /// A continuous line (measured or simulated data).
-    #[default]
-    Solid,
-    /// Dashes (references and set points).
-    Dashed,
-    /// Dots (secondary references).
-    Dotted,
-}
-
-/// One curve of a panel: `y` against `x`, point by point.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Line {
-    /// Legend entry; an empty label leaves the line out of the legend.
-    pub label: String,
-    /// Abscissae.
-    pub x: Vec<f64>,
-    /// Ordinates, as many as abscissae.
-    pub y: Vec<f64>,
-    /// Stroke.
-    pub style: LineStyle,
-}
-
-impl Line {
-    /// A solid line.
-    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
-        Line {
-            label: label.into(),
-            x,
-            y,
-            style: LineStyle::Solid,
-        }
-    }
-
-    /// The same line with stroke `style`.
-    pub fn styled(mut self, style: LineStyle) -> Self {
-        self.style = style;
-        self
-    }
-}
-
-/// One set of axes with its lines.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Panel {
-    /// Caption above the axes (may be empty).
-    pub title: String,
-    /// Horizontal axis description, with its unit, e.g. `"t [s]"`.
-    pub x_label: String,
-    /// Vertical axis description, with its unit, e.g. `"θ [rad]"`.
-    pub y_label: String,
-    /// The curves, coloured in order (beyond the seven colours of the palette, the next
-    /// seven solid lines are dashed, then dotted, then long-dashed).
-    pub lines: Vec<Line>,
-    /// When set, the vertical range covers only the points at x ≥ this value (e.g. leaving
-    /// out the first moments of a running average); lines are clipped to it.
-    pub y_range_from: Option<f64>,
-}
-
-impl Panel {
-    /// An empty panel with a caption and axis descriptions.
-    pub fn new(
-        title: impl Into<String>,
-        x_label: impl Into<String>,
-        y_label: impl Into<String>,
-    ) -> Self {
-        Panel {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            lines: Vec::new(),
-            y_range_from: None,
-        }
-    }
-
-    /// The same panel with `line` added.
-    pub fn with_line(mut self, line: Line) -> Self {
-        self.lines.push(line);
-        self
-    }
-
-    /// The same panel with its vertical range set by the points at x ≥ `x0` alone.
-    pub fn with_y_range_from(mut self, x0: f64) -> Self {
-        self.y_range_from = Some(x0);
-        self
-    }
-}
 
 /// Writes a figure titled `title` with `panels` laid out row by row on a grid of `columns`
 /// columns (one column stacks them) to `path`, of `size` = (width, height) pixels. The format

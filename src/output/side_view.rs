@@ -4,33 +4,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::chart::SideView;
 use super::figure::{DrawResult, Figure, FontSizes, px, pxi, render_rgb};
 use crate::error::{Error, Result};
-
-/// What the side view shows, in world (x, z) coordinates (m).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SideView {
-    /// Centre of the picture (the station).
-    pub centre: [f64; 2],
-    /// The vehicle's centre.
-    pub body: [f64; 2],
-    /// The rotor centres.
-    pub rotors: Vec<[f64; 2]>,
-    /// The arm's links, joint to joint and the last to the tip.
-    pub links: Vec<[[f64; 2]; 2]>,
-    /// The tip.
-    pub tip: [f64; 2],
-    /// A point of the wall (x infinite: no wall).
-    pub wall_point: [f64; 2],
-    /// The wall's outward normal in the x–z plane.
-    pub wall_normal: [f64; 2],
-    /// Measured contact force (N).
-    pub contact_force: f64,
-    /// Desired contact force (N).
-    pub force_desired: f64,
-    /// Time (s).
-    pub time: f64,
-}
 
 /// Half the width of the picture (m); the height follows the image's aspect ratio.
 const HALF_WIDTH: f64 = 0.5;

@@ -58,7 +58,8 @@ pub fn trajectory_columns(plant: &Plant) -> Vec<String> {
     c
 }
 
-/// Writes the plan's files into `dir`; returns their paths.
+/// Writes the plan's files into `dir` (the figure in a build that draws figures); returns
+/// their paths.
 pub fn write_plan(plant: &Plant, plan: &Plan, dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| crate::error::Error::Io {
         path: dir.display().to_string(),
@@ -68,9 +69,13 @@ pub fn write_plan(plant: &Plant, plan: &Plan, dir: &Path) -> Result<Vec<PathBuf>
     write_trajectory(plant, plan, &csv)?;
     let json = dir.join("solution.json");
     write_json(&json, &solution_json(plan))?;
-    let png = dir.join("plan.png");
-    plot_plan(plant, plan, &png)?;
-    Ok(vec![csv, json, png])
+    let mut files = vec![csv, json];
+    if crate::output::DRAWS_FIGURES {
+        let png = dir.join("plan.png");
+        plot_plan(plant, plan, &png)?;
+        files.push(png);
+    }
+    Ok(files)
 }
 
 fn write_trajectory(plant: &Plant, plan: &Plan, path: &Path) -> Result<()> {
