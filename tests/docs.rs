@@ -627,7 +627,7 @@ fn every_page_with_shell_blocks_is_tested() {
 }
 
 /// The pages whose shell blocks run, one test each.
-const TESTED: [&str; 10] = [
+const TESTED: [&str; 13] = [
     "README.md",
     "examples/README.md",
     "docs/controllers.md",
@@ -638,6 +638,9 @@ const TESTED: [&str; 10] = [
     "docs/figures.md",
     "docs/scenarios.md",
     "docs/paper-notes.md",
+    "docs/optimal-control.md",
+    "docs/model.md",
+    "docs/glossary.md",
 ];
 
 #[test]
@@ -688,6 +691,21 @@ fn scenarios() {
 #[test]
 fn paper_notes() {
     check_page(TESTED[9]);
+}
+
+#[test]
+fn optimal_control() {
+    check_page(TESTED[10]);
+}
+
+#[test]
+fn model() {
+    check_page(TESTED[11]);
+}
+
+#[test]
+fn glossary() {
+    check_page(TESTED[12]);
 }
 
 /// The harness itself: a broken example fails, a correct one passes, a marked one is skipped.
