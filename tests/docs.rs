@@ -627,7 +627,7 @@ fn every_page_with_shell_blocks_is_tested() {
 }
 
 /// The pages whose shell blocks run, one test each.
-const TESTED: [&str; 13] = [
+const TESTED: [&str; 14] = [
     "README.md",
     "examples/README.md",
     "docs/controllers.md",
@@ -641,6 +641,7 @@ const TESTED: [&str; 13] = [
     "docs/optimal-control.md",
     "docs/model.md",
     "docs/glossary.md",
+    "docs/python.md",
 ];
 
 #[test]
@@ -706,6 +707,11 @@ fn model() {
 #[test]
 fn glossary() {
     check_page(TESTED[12]);
+}
+
+#[test]
+fn python() {
+    check_page(TESTED[13]);
 }
 
 /// The harness itself: a broken example fails, a correct one passes, a marked one is skipped.
