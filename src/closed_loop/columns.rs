@@ -1,8 +1,8 @@
 //! The columns of a run's time series (`timeseries.csv`): names and row values defined
 //! together, column by column, so they cannot drift apart.
 //!
-//! `t`, the plant state (paper eq. 8), the position and attitude references, U1–U4, the rotor
-//! speeds, then per joint the reference and the controller torque (`a_ref`, `joint_torque`
+//! `t`, the plant state (paper eq. 8), the position and attitude references, U1–U4, per rotor
+//! (1-based, any number of rotors) the thrust `thrust_<i>` and the speed `w_<i>`, then per joint the reference and the controller torque (`a_ref`, `joint_torque`
 //! for the paper's one-joint arm; `q_ref_<joint>`, `tau_<joint>` for several joints), the tip
 //! along world x from the position reference (reference x_r, desired x_d, actual) and the
 //! contact force. Arms with several joints or closed-loop inverse kinematics add the tip along
@@ -14,6 +14,7 @@ use super::{ClosedLoop, JointReferenceMode, Signals};
 enum Label {
     Fixed(&'static str),
     Plant(usize),
+    Thrust(usize),
     Rotor(usize),
     Joint(usize, &'static str, &'static str),
 }
@@ -31,7 +32,7 @@ impl ClosedLoop {
     /// Visits every column: its label and its value at `(t, y)` with the signals `s` of the
     /// right-hand side evaluated there.
     fn visit_columns(&self, t: f64, y: &[f64], s: &Signals, mut out: impl FnMut(Label, f64)) {
-        use Label::{Fixed, Joint, Plant, Rotor};
+        use Label::{Fixed, Joint, Plant, Rotor, Thrust};
         out(Fixed("t"), t);
         for (k, v) in y[..self.layout().n_plant].iter().enumerate() {
             out(Plant(k), *v);
@@ -48,10 +49,11 @@ impl ClosedLoop {
         for (name, v) in ["U1", "U2", "U3", "U4"].iter().zip(s.u()) {
             out(Fixed(name), v);
         }
-        for (k, w) in s.rotor_speeds()[..self.plant.rotors().len()]
-            .iter()
-            .enumerate()
-        {
+        let n_rotors = self.plant.rotors().len();
+        for (k, f) in s.rotor_forces[..n_rotors].iter().enumerate() {
+            out(Thrust(k), *f);
+        }
+        for (k, w) in s.rotor_speeds()[..n_rotors].iter().enumerate() {
             out(Rotor(k), *w);
         }
         for (k, v) in s.joint_ref.iter().enumerate() {
@@ -86,7 +88,8 @@ impl ClosedLoop {
             names.push(match label {
                 Label::Fixed(n) => n.to_string(),
                 Label::Plant(k) => plant[k].clone(),
-                Label::Rotor(k) => format!("w{}", k + 1),
+                Label::Thrust(k) => format!("thrust_{}", k + 1),
+                Label::Rotor(k) => format!("w_{}", k + 1),
                 Label::Joint(k, paper, prefix) => self.plant.model().joint_label(k, paper, prefix),
             })
         });

@@ -1,6 +1,7 @@
 //! The closed loop: a plant and one controller, built by [`ClosedLoopBuilder`].
 
-use super::cascade::{Cascade, ControllerOptions, ForceLawPrediction, References};
+use super::cascade::{Cascade, ControllerOptions, ForceLawPrediction, References, VehicleControl};
+use super::wrench::Wrench;
 use super::{EnvelopeLimits, StateLayout};
 use crate::control::{Gains, JointPids};
 use crate::environment::Wall;
@@ -19,10 +20,57 @@ pub struct ClosedLoop {
     /// the controller's model-based terms (mass, inertia, gravity torques, allocation) stay
     /// those of this nominal plant. `None`: the flown plant is the nominal one.
     pub(crate) nominal: Option<Plant>,
-    pub(crate) controller: Cascade,
+    pub(crate) controller: LoopController,
     /// Where the flight envelope ends (default [`EnvelopeLimits::default`]): the simulator
     /// stops there, and a Lyapunov run counts the vehicle as having lost control.
     pub envelope_limits: EnvelopeLimits,
+}
+
+/// The controller of a closed loop: the paper's cascade or the wrench controller of fully
+/// actuated vehicles (`controller.vehicle`). Both carry a [`Cascade`] (the wrench controller
+/// for its references, gains and arm stages), which it dereferences to.
+#[derive(Clone, Debug)]
+pub(crate) enum LoopController {
+    /// The paper's cascade.
+    Cascade(Cascade),
+    /// The wrench controller.
+    Wrench(Wrench),
+}
+
+impl std::ops::Deref for LoopController {
+    type Target = Cascade;
+    fn deref(&self) -> &Cascade {
+        match self {
+            Self::Cascade(c) => c,
+            Self::Wrench(w) => w.cascade(),
+        }
+    }
+}
+
+impl std::ops::DerefMut for LoopController {
+    fn deref_mut(&mut self) -> &mut Cascade {
+        match self {
+            Self::Cascade(c) => c,
+            Self::Wrench(w) => w.cascade_mut(),
+        }
+    }
+}
+
+impl super::Controller for LoopController {
+    fn command<T: crate::scalar::Scalar>(
+        &self,
+        plant: &Plant,
+        t: f64,
+        x: &[T],
+        obs: &crate::plant::Observation<T>,
+        ws: &mut super::ClosedLoopWorkspace<T>,
+        dx: &mut [T],
+    ) -> Result<super::RotorCommand<T>> {
+        match self {
+            Self::Cascade(c) => c.command(plant, t, x, obs, ws, dx),
+            Self::Wrench(w) => w.command(plant, t, x, obs, ws, dx),
+        }
+    }
 }
 
 /// The parts of a [`ClosedLoop`], named: `ClosedLoop::builder(model, rotors)`, then the
@@ -71,7 +119,11 @@ impl ClosedLoopBuilder {
     pub fn build(self) -> Result<ClosedLoop> {
         self.envelope.validate()?;
         let plant = Plant::new(self.model, self.rotors, self.wall)?;
-        let controller = Cascade::new(&plant, self.gains, self.options, self.references)?;
+        let cascade = Cascade::new(&plant, self.gains, self.options, self.references)?;
+        let controller = match cascade.options().vehicle {
+            VehicleControl::Cascade => LoopController::Cascade(cascade),
+            VehicleControl::Wrench => LoopController::Wrench(Wrench::new(&plant, cascade)?),
+        };
         Ok(ClosedLoop {
             plant,
             nominal: None,
@@ -107,12 +159,13 @@ impl ClosedLoop {
         self.controller.layout()
     }
 
-    /// The controller.
+    /// The controller's cascade: the paper's controller, or the settings, references and arm
+    /// stages of the wrench controller.
     pub fn controller(&self) -> &Cascade {
         &self.controller
     }
 
-    /// The controller, to change its references while the layout stays.
+    /// The controller's cascade, to change its references while the layout stays.
     pub fn controller_mut(&mut self) -> &mut Cascade {
         &mut self.controller
     }

@@ -98,7 +98,7 @@ impl StateLayout {
             v.push("w_c".into());
         }
         for k in 0..self.n_rotor_states {
-            v.push(format!("w{}", k + 1));
+            v.push(format!("w_{}", k + 1));
         }
         v
     }

@@ -19,10 +19,11 @@ mod envelope;
 mod layout;
 mod rhs;
 mod signals;
+mod wrench;
 
 pub use cascade::{
     Cascade, ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ForceLawPrediction,
-    ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References, tip_rule_gains,
+    ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References, VehicleControl, tip_rule_gains,
 };
 pub use config::{ClosedLoop, ClosedLoopBuilder};
 pub use controller::{Controller, RotorCommand};
@@ -32,3 +33,4 @@ pub use envelope::{
 pub use layout::{OptionalStates, StateLayout};
 pub use rhs::{ClosedLoopWorkspace, HeldCommand};
 pub use signals::Signals;
+pub use wrench::Wrench;

@@ -2,19 +2,20 @@
 
 use super::{InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+    ControllerOptions, DEFAULT_FORCE_INTEGRAL, EnvelopeLimits, ImpedanceMode, JointReferenceMode,
+    References, VehicleControl,
 };
 use crate::control::{Gains, Signal};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
 use crate::environment::{DEFAULT_FRICTION_VELOCITY, PAPER_WALL_STIFFNESS, Wall};
 use crate::error::{Error, Result};
-use crate::model::{Model, UrdfOptions, load_urdf_arm};
+use crate::model::{Model, PaperParameters, UrdfOptions, load_urdf_arm};
 use crate::optimal_control::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
 use crate::spatial::Vec3;
-use crate::vehicle::RotorSet;
+use crate::vehicle::{DEFAULT_W_MAX, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 8] = [
+pub const BUILTIN: [(&str, &str); 9] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -46,6 +47,10 @@ pub const BUILTIN: [(&str, &str); 8] = [
     (
         "optimize-reach",
         "muav optimize: the paper's vehicle and arm at hover plan a 0.3 m tip move along x in 0.99 s (33 knots x 30 ms, semi-implicit Euler) with bounded thrusts",
+    ),
+    (
+        "hexa-push",
+        "fully actuated 2.5 kg hexarotor (rotors tilted +-30 deg about their arms), wrench controller: the paper's arm pushes the paper's wall with F_d = 5 N (force integral) while staying level, 20 s",
     ),
 ];
 
@@ -129,6 +134,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "arm2-force" => arm2_force(),
         "arm3-slide" => arm3_slide(),
         "optimize-reach" => Ok(optimize_reach()),
+        "hexa-push" => hexa_push(contact(name, ImpedanceMode::Force { f_d: 5.0 })?),
         "lyapunov-sine" => Ok(hover(
             name,
             Signal::Sine {
@@ -248,6 +254,32 @@ fn arm3_slide() -> Result<Scenario> {
             terms: vec![r.clone(), slide],
         };
     }
+    Ok(s)
+}
+
+/// `hexa-push`: force tracking's wall and arm on a hexarotor with rotors tilted ±30° about
+/// their arms, flown by the wrench controller; F_d = 5 N with the force integral (the paper's
+/// law alone would settle at 1.55 N with this tip reference). The base weighs 2.5 kg (inertia
+/// scaled with the mass): the paper's 0.875 kg vehicle, hovering on 1.85 N per rotor, could push
+/// only about 2.7 N sideways before a rotor's thrust reaches zero.
+fn hexa_push(mut s: Scenario) -> Result<Scenario> {
+    let paper = PaperParameters::default();
+    let m1 = 2.5;
+    s.model = PaperParameters {
+        m1,
+        inertia: paper.inertia.map(|i| i * m1 / paper.m1),
+        ..paper
+    }
+    .model();
+    s.rotors = RotorSet::hexa_tilted(
+        PAPER_ARM_LENGTH,
+        30f64.to_radians(),
+        PAPER_K_T,
+        PAPER_K_Q,
+        DEFAULT_W_MAX,
+    )?;
+    s.options.vehicle = VehicleControl::Wrench;
+    s.options.force_integral = DEFAULT_FORCE_INTEGRAL;
     Ok(s)
 }
 

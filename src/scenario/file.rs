@@ -17,6 +17,7 @@ use super::file_write::scenario_file;
 use super::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
     ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+    VehicleControl,
 };
 use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::Wall;
@@ -99,6 +100,8 @@ pub enum JointReferenceSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
+    /// The vehicle's law: `"cascade"` (default) or `"wrench"` (fully actuated layouts).
+    pub vehicle: Option<String>,
     /// Newton–Euler coupling feed-forward.
     pub coupling_compensation: Option<bool>,
     /// Contact-wrench feed-forward, default on.
@@ -485,7 +488,18 @@ fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOpt
         clik.epsilon = k.epsilon.unwrap_or(clik.epsilon);
         clik.k_0 = k.k_0.unwrap_or(clik.k_0);
     }
+    let vehicle = match c.vehicle.as_deref() {
+        None | Some("cascade") => VehicleControl::Cascade,
+        Some("wrench") => VehicleControl::Wrench,
+        Some(other) => {
+            return Err(Error::input(
+                "controller.vehicle",
+                format!("\"{other}\" is not \"cascade\" or \"wrench\""),
+            ));
+        }
+    };
     Ok(ControllerOptions {
+        vehicle,
         coupling_compensation: c.coupling_compensation.unwrap_or(d.coupling_compensation),
         contact_feedforward: c.contact_feedforward.unwrap_or(d.contact_feedforward),
         force_integral: c.force_integral.unwrap_or(d.force_integral),

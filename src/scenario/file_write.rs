@@ -6,7 +6,7 @@ use super::file::{
     ClikSpec, ControllerSpec, EnvelopeSpec, GainsSpec, InitialSpec, JointReferenceSpec,
     ReferencesSpec, ScenarioSpec, SignalSpec, SolverSpec, WallSpec,
 };
-use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode};
+use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, VehicleControl};
 use crate::control::Signal;
 use crate::environment::Wall;
 use crate::model::{
@@ -56,6 +56,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "tip reference x_r per world axis from the position reference (m); tip_x = .. is short for [tip_x, 0, 0]",
     ),
     FieldDoc::section("controller", ""),
+    FieldDoc::new(
+        "controller.vehicle",
+        "cascade (the paper's) or wrench: body force and torque, level attitude (fully actuated rotors only)",
+    ),
     FieldDoc::new(
         "controller.coupling_compensation",
         "Newton-Euler coupling feed-forward (paper Fig. 7)",
@@ -264,6 +268,7 @@ impl ControllerSpec {
         };
         let axes = ["x", "y", "z"].iter().zip(o.clik.task_axes);
         Self {
+            vehicle: (o.vehicle == VehicleControl::Wrench).then(|| "wrench".to_string()),
             coupling_compensation: Some(o.coupling_compensation),
             contact_feedforward: Some(o.contact_feedforward),
             joint_reference: Some(joint_reference),

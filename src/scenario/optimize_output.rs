@@ -51,7 +51,7 @@ pub fn trajectory_columns(plant: &Plant) -> Vec<String> {
     let m: &Model = plant.model();
     let mut c = vec!["t".to_string()];
     c.extend(m.state_names());
-    c.extend((0..plant.rotors().n_states()).map(|k| format!("w{}", k + 1)));
+    c.extend((0..plant.rotors().n_states()).map(|k| format!("w_{}", k + 1)));
     c.extend((0..plant.rotors().len()).map(|k| format!("thrust_{}", k + 1)));
     c.extend((0..m.n_joints()).map(|k| m.joint_label(k, "joint_torque", "tau")));
     c.extend(["tip_x", "tip_y", "tip_z", "contact_force"].map(String::from));

@@ -492,14 +492,15 @@ fn attitude_figure(ts: &TimeSeries) -> Result<Figure> {
     })
 }
 
-/// Total thrust and the mixer outputs (paper Figs. 12/19).
+/// Total thrust and the mixer outputs (paper Figs. 12/19) for the paper's four rotors, the
+/// body torque for other layouts, and every rotor's thrust.
 fn thrust_figure(ts: &TimeSeries) -> Result<Figure> {
-    let panels = vec![
-        panel(
-            "total thrust U1",
-            "U1 [N]",
-            vec![curve(ts, "U1", "U1", false)],
-        )?,
+    let n_rotors = ts
+        .columns
+        .iter()
+        .filter(|c| c.starts_with("thrust_"))
+        .count();
+    let middle = if n_rotors == 4 {
         panel(
             "mixer outputs U2, U3, U4 (eq. 4)",
             "U2, U3, U4 [N]",
@@ -509,13 +510,40 @@ fn thrust_figure(ts: &TimeSeries) -> Result<Figure> {
                 // dashed: U4 often lies on U2 (both zero), which shows between the dashes
                 curve(ts, "U4", "U4 = F1 − F2 + F3 − F4", true),
             ],
+        )?
+    } else {
+        panel(
+            "body torque",
+            "τ [N·m]",
+            vec![
+                curve(ts, "U2", "τ_x", false),
+                curve(ts, "U3", "τ_y", false),
+                curve(ts, "U4", "τ_z", true),
+            ],
+        )?
+    };
+    let rotors = (1..=n_rotors)
+        .map(|i| curve(ts, &format!("thrust_{i}"), &format!("F{i}"), i % 2 == 0))
+        .collect();
+    let panels = vec![
+        panel(
+            "total thrust U1",
+            "U1 [N]",
+            vec![curve(ts, "U1", "U1", false)],
         )?,
+        middle,
+        panel("rotor thrusts", "F_i [N]", rotors)?,
     ];
+    let title = if n_rotors == 4 {
+        "thrust and U1–U4 (paper Figs. 12/19)"
+    } else {
+        "thrust, body torque and rotor thrusts"
+    };
     Ok(Figure {
         file: "thrust",
-        title: "thrust and U1–U4 (paper Figs. 12/19)",
+        title,
         panels,
-        height: 800,
+        height: 1100,
     })
 }
 

@@ -453,8 +453,15 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         .sqrt();
     let mass = sys.model().total_mass();
     let expected_f = sys.force_law_prediction(sc.t_end).map(|p| p.force);
-    let expected_pitch =
-        expected_f.map(|_| (sg.contact_force / (mass * sys.model().gravity)).atan());
+    // the cascade tilts to push; the wrench controller stays level
+    let level = sys.controller().options().vehicle == crate::closed_loop::VehicleControl::Wrench;
+    let expected_pitch = expected_f.map(|_| {
+        if level {
+            0.0
+        } else {
+            (sg.contact_force / (mass * sys.model().gravity)).atan()
+        }
+    });
     Ok(Summary {
         scenario: sc.name.clone(),
         t_end: outcome.t,

@@ -44,7 +44,8 @@ pub struct Summary {
     /// `false` means the arm saturated short of its target and the force cannot reach F_d.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_target_reachable: Option<bool>,
-    /// The steady pitch `atan(f / (m g))` for the final contact force, if a wall.
+    /// The steady pitch `atan(f / (m g))` for the final contact force, if a wall (0 with the
+    /// wrench controller, which stays level).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch_expected: Option<f64>,
     /// `coupling` only: pitch RMS without compensation.

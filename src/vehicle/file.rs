@@ -27,10 +27,12 @@ fn up() -> [f64; 3] {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RotorsSpec {
-    /// "quad-plus" (paper eq. 4, default), "quad-x", "hexa" or "custom".
+    /// "quad-plus" (paper eq. 4, default), "quad-x", "hexa", "hexa-tilted" or "custom".
     pub layout: Option<String>,
     /// Centre to rotor axis L (m), for the symmetric layouts.
     pub arm_length: Option<f64>,
+    /// Tilt of each rotor about its arm (rad), alternating ±, for "hexa-tilted".
+    pub tilt: Option<f64>,
     /// Thrust constant k_T (N·s²): F = k_T w².
     pub k_t: Option<f64>,
     /// Torque constant k_Q (N·m·s²): Q = k_Q w².
@@ -94,10 +96,22 @@ impl RotorsSpec {
                 "individual rotors need layout = \"custom\"",
             ));
         }
+        if layout != "hexa-tilted" && self.tilt.is_some() {
+            return Err(Error::input(
+                "rotors.tilt",
+                "a tilt needs layout = \"hexa-tilted\"",
+            ));
+        }
         let set = match layout {
             "quad-plus" => RotorSet::paper_quad_plus(l, k_t, k_q, w_max),
             "quad-x" => RotorSet::quad_x(l, k_t, k_q, w_max),
             "hexa" => RotorSet::hexa(l, k_t, k_q, w_max),
+            "hexa-tilted" => {
+                let tilt = self.tilt.ok_or_else(|| {
+                    Error::input("rotors.tilt", "layout = \"hexa-tilted\" needs a tilt (rad)")
+                })?;
+                RotorSet::hexa_tilted(l, tilt, k_t, k_q, w_max)
+            }
             "custom" => {
                 let list = self.rotor.as_ref().ok_or_else(|| {
                     Error::input(
@@ -128,7 +142,9 @@ impl RotorsSpec {
             other => {
                 return Err(Error::input(
                     "rotors.layout",
-                    format!("unknown layout \"{other}\" (quad-plus, quad-x, hexa, custom)"),
+                    format!(
+                        "unknown layout \"{other}\" (quad-plus, quad-x, hexa, hexa-tilted, custom)"
+                    ),
                 ));
             }
         }
@@ -151,9 +167,13 @@ impl RotorsSpec {
 pub const ROTORS_DOCS: &[FieldDoc] = &[
     FieldDoc::new(
         "layout",
-        "quad-plus (paper: 1 at +x, 2 at +y, 3 at -x, 4 at -y), quad-x, hexa, custom",
+        "quad-plus (paper: 1 at +x, 2 at +y, 3 at -x, 4 at -y), quad-x, hexa, hexa-tilted, custom",
     ),
     FieldDoc::new("arm_length", "centre to rotor axis L (m)"),
+    FieldDoc::new(
+        "tilt",
+        "hexa-tilted: rotor i tilted about its arm by +tilt (odd i) or -tilt (even i), rad",
+    ),
     FieldDoc::new("k_t", "thrust constant (N s²)").above(
         "Table 1's C_T and C_Q are used directly as k_t and k_q: the paper's formula\n\
          F = ½ ρ A C_T R_q² w² read literally needs ~7,000 rad/s to hover. To use that formula\n\

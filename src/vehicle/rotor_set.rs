@@ -48,6 +48,9 @@ pub struct RotorSet {
     /// Rows x and y of `D B⁺` (D the 3×n rotor axes): the lateral body force per unit wrench,
     /// `None` when it is exactly zero (all rotors upright).
     pub(super) lateral: Option<[[f64; 4]; 2]>,
+    /// Least-norm right inverse of the 6×n allocation `A = [a_i; r_i × a_i + s_i (k_Q/k_T) a_i]`
+    /// (n×6, rows beyond n zero): `F = A⁺ [force; torque]`; `None` when A has rank < 6.
+    pub(super) a_pinv: Option<[[f64; 6]; MAX_ROTORS]>,
 }
 
 impl RotorSet {
@@ -113,6 +116,7 @@ impl RotorSet {
         };
         let gxy = [lateral_row(0), lateral_row(1)];
         let lateral = gxy.iter().flatten().any(|&g| g != 0.0).then_some(gxy);
+        let a_pinv = super::wrench_allocation::full_pseudo_inverse(&force_dir, &torque_arm, n);
         Ok(RotorSet {
             rotors,
             k_t,
@@ -124,6 +128,7 @@ impl RotorSet {
             b,
             b_pinv,
             lateral,
+            a_pinv,
         })
     }
 
@@ -187,6 +192,38 @@ impl RotorSet {
     /// (rotors 1, 3, 5 give +z reaction torque). The allocation is the least-norm solution.
     pub fn hexa(l: f64, k_t: f64, k_q: f64, w_max: f64) -> Result<Self> {
         RotorSet::ring(6, l, 0.0, k_t, k_q, w_max)
+    }
+
+    /// A fully actuated hexarotor: rotors at [`RotorSet::hexa`]'s positions, rotor `i`
+    /// (1-based) tilted about its arm (the outward radial direction) by `+tilt` for odd `i`
+    /// and `−tilt` for even `i`, so that equal thrusts still push straight up; odd rotors turn
+    /// [`Spin::Ccw`], so that each rotor's reaction torque and the yaw torque of its tilt add.
+    /// `tilt` (rad) within (0, π/2) makes the 6×n allocation rank 6.
+    pub fn hexa_tilted(l: f64, tilt: f64, k_t: f64, k_q: f64, w_max: f64) -> Result<Self> {
+        positive("arm_length", l)?;
+        if !tilt.is_finite() || tilt.abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(Error::input(
+                "tilt",
+                format!("must be finite and within (-pi/2, pi/2) rad, got {tilt}"),
+            ));
+        }
+        let (st, ct) = tilt.sin_cos();
+        let rotors = (0..6)
+            .map(|i| {
+                let angle = std::f64::consts::TAU * i as f64 / 6.0;
+                let (s, c) = angle.sin_cos();
+                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                let spin = if i % 2 == 0 { Spin::Ccw } else { Spin::Cw };
+                // e_z turned about the arm e_r = (c, s, 0): cos(tilt) e_z + sin(tilt) e_r × e_z
+                let axis = [sign * st * s, -sign * st * c, ct];
+                Rotor {
+                    position: [l * c, l * s, 0.0],
+                    axis,
+                    spin,
+                }
+            })
+            .collect();
+        RotorSet::new(rotors, k_t, k_q, w_max, None)
     }
 
     /// A rotor set whose `k_T`, `k_Q` come from the paper's aerodynamic formula (see [`Aero`]).

@@ -43,3 +43,4 @@ mod sweep_merge;
 mod sweep_resume;
 mod task_wall_contact;
 mod vehicle_allocation;
+mod vehicle_wrench;

@@ -107,7 +107,7 @@ fn saturating_climb_stays_bounded_and_settles() {
     });
     assert!(s.saturated);
     assert!(s.position_error_final < 0.01);
-    let w1 = ts.column("w1").unwrap();
+    let w1 = ts.column("w_1").unwrap();
     assert!(w1.iter().all(|w| (0.0..=1000.0).contains(w)));
     assert!(w1.contains(&1000.0), "some rotor at its limit");
 }
@@ -169,10 +169,12 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
         "U2",
         "U3",
         "U4",
-        "w1",
-        "w2",
-        "w3",
-        "w4",
+        "thrust_1",
+        "thrust_4",
+        "w_1",
+        "w_2",
+        "w_3",
+        "w_4",
         "a_ref",
         "tip_x_ref",
         "tip_x_des",
@@ -216,7 +218,7 @@ fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
         assert!(rel(s.pitch_final, steady_pitch(s.contact_force_final)) < 0.02);
         if lag {
             // rotor speeds are states: they start at hover and stay continuous
-            let w = ts.column("w1").unwrap();
+            let w = ts.column("w_1").unwrap();
             assert!((w[0] - 471.918).abs() < 0.01, "{}", w[0]);
         }
     }

@@ -17,7 +17,7 @@ pub(crate) use clik::ClikWorkspace;
 pub use clik::{REACH_TOLERANCE, tip_rule_gains};
 pub use options::{
     ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ImpedanceMode, JointReferenceMode,
-    References,
+    References, VehicleControl,
 };
 
 use super::controller::{Controller, RotorCommand};
@@ -30,7 +30,8 @@ use crate::plant::{Observation, Plant};
 use crate::scalar::Scalar;
 use arm::ArmReference;
 use options::{analytic_arm_length, check_direct_references, check_force_options};
-use stages::{Correction, ReferencePoint};
+use stages::Correction;
+pub(crate) use stages::{ReferencePoint, minus_offset};
 
 /// The cascade: gains, switches and references, with what they fix once the plant is known
 /// (the state layout, the resolved joint gains, the nominal posture). Fields are private so
@@ -149,11 +150,11 @@ impl Cascade {
 
 /// What the cascade's stages of one evaluation hand to its signals stage (borrowed: the
 /// stages' results stay where they were computed).
-struct Evaluation<'a, T: Scalar> {
-    refs: &'a ReferencePoint,
-    corr: &'a Correction<T>,
-    arm: &'a ArmReference,
-    cmd: &'a crate::control::position::PositionCommand<T>,
+pub(crate) struct Evaluation<'a, T: Scalar> {
+    pub(crate) refs: &'a ReferencePoint,
+    pub(crate) corr: &'a Correction<T>,
+    pub(crate) arm: &'a ArmReference,
+    pub(crate) cmd: &'a crate::control::position::PositionCommand<T>,
 }
 
 impl Controller for Cascade {
@@ -205,7 +206,7 @@ impl Controller for Cascade {
 impl Cascade {
     /// Signals stage: the controller's values at hand for output (references, the joint
     /// references and torques, the force integral, reachability).
-    fn record_signals<T: Scalar>(
+    pub(crate) fn record_signals<T: Scalar>(
         &self,
         x: &[T],
         obs: &Observation<T>,

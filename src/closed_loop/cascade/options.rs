@@ -68,9 +68,22 @@ impl ClikSettings {
     }
 }
 
+/// Which law flies the vehicle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VehicleControl {
+    /// The paper's cascade: thrust along body z, the attitude tilted to steer it.
+    #[default]
+    Cascade,
+    /// The wrench controller of fully actuated layouts: a body force in three axes and a
+    /// torque, the attitude held level.
+    Wrench,
+}
+
 /// Switches of the controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControllerOptions {
+    /// The vehicle's control law (default the cascade).
+    pub vehicle: VehicleControl,
     /// Newton–Euler coupling feed-forward (paper Fig. 7).
     pub coupling_compensation: bool,
     /// Contact-wrench feed-forward; on by default.
@@ -107,6 +120,7 @@ impl ControllerOptions {
         let clik = joint_reference == JointReferenceMode::Clik;
         let force = matches!(impedance, ImpedanceMode::Force { .. });
         Self {
+            vehicle: VehicleControl::Cascade,
             coupling_compensation: false,
             contact_feedforward: true,
             joint_reference,
