@@ -192,3 +192,22 @@ fn wrench_controller_on_a_quadrotor_is_one_line_naming_the_field() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("controller.vehicle"), "{err}");
 }
+
+/// The wrench controller's closed loop differentiates exactly: in wall contact at t = 1 s
+/// (every thrust within its bounds) its dual-number Jacobian equals central differences.
+#[test]
+fn wrench_closed_loop_jacobian_in_contact_matches_finite_differences() {
+    use muav::lyapunov::{AdSystem, jacobian_discrepancy};
+    let mut sc = builtin("hexa-push").unwrap();
+    sc.t_end = 1.0;
+    let run = simulate(&sc, None, None).unwrap();
+    let sys = sc.closed_loop(None).unwrap();
+    let x = run.final_state;
+    let mut ws = muav::closed_loop::ClosedLoopWorkspace::<f64>::new(&sys);
+    let mut f = vec![0.0; x.len()];
+    sys.rhs(1.0, &x, &mut f, &mut ws).unwrap();
+    assert!(ws.signals.contact_force > 1.0 && !ws.signals.saturated);
+    let mut ad = AdSystem::new(sys);
+    let d = jacobian_discrepancy(&mut ad, 1.0, &x).unwrap();
+    assert!(d < 1e-6, "discrepancy {d}");
+}
