@@ -23,11 +23,11 @@ fn refusal(o: &Output, needles: &[&str]) -> String {
 fn oversized_time_series_are_refused_before_the_run() {
     let d = tmp("limits-big");
     let out = d.to_str().unwrap();
-    // 10^12 samples at the default 1 kHz: 35 columns, about 560 TB
+    // 10^12 samples at the default 1 kHz: 39 columns, about 624 TB
     refusal(
         &muav(&["simulate", "--t-end", "1e9", "--no-plots", "--out", out]),
         &[
-            "error: --t-end 1e9 with the scenario's output rate of 1000 Hz: timeseries.csv would get about 1e12 rows (560 TB)",
+            "error: --t-end 1e9 with the scenario's output rate of 1000 Hz: timeseries.csv would get about 1e12 rows (624 TB)",
             "--max-output SIZE",
         ],
     );
@@ -52,12 +52,12 @@ fn oversized_time_series_are_refused_before_the_run() {
         ],
     );
     assert!(!d.join("timeseries.csv").exists(), "nothing is written");
-    // the limit is the user's: 2001 rows of 35 columns are about 1.1 MB
+    // the limit is the user's: 2001 rows of 39 columns are about 1.2 MB
     let small = ["simulate", "--t-end", "2", "--no-plots", "--out", out];
     let e = refusal(
         &muav(&[&small[..], &["--max-output", "1M"]].concat()),
         &[
-            "2001 rows (1.1 MB)",
+            "2001 rows (1.2 MB)",
             "above the limit of 1 MB and 10000 rows",
         ],
     );
