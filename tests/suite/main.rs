@@ -15,6 +15,7 @@ mod dynamics_physics;
 mod dynamics_properties;
 mod environment_wall;
 mod fuzz_corpus;
+mod layers;
 mod lyapunov_benchmark;
 mod lyapunov_engine;
 mod lyapunov_envelope;
