@@ -326,6 +326,34 @@
       scene.add(wall);
     }
 
+    const surfaceMaterial = new THREE.MeshStandardMaterial({ color: 0x8899aa, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false });
+    for (const s of a.surfaces || []) {
+      let mesh;
+      const p = new THREE.Vector3(...s.point);
+      if (s.kind === "sphere") {
+        mesh = new THREE.Mesh(new THREE.SphereGeometry(s.radius, 32, 20), surfaceMaterial);
+      } else if (s.kind === "cylinder") {
+        mesh = new THREE.Mesh(new THREE.CylinderGeometry(s.radius, s.radius, 1.5 * span, 40, 1, true), surfaceMaterial);
+        const u = new THREE.Vector3(...s.direction).normalize();
+        mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), u);
+        p.add(centre.clone().sub(p).projectOnVector(u));
+      } else if (s.kind === "box") {
+        const h = s.half_extents;
+        mesh = new THREE.Mesh(new THREE.BoxGeometry(2 * h[0], 2 * h[1], 2 * h[2]), surfaceMaterial);
+        const m = new THREE.Matrix4();
+        const c = s.axes;
+        m.set(c[0], c[3], c[6], 0, c[1], c[4], c[7], 0, c[2], c[5], c[8], 0, 0, 0, 0, 1);
+        mesh.quaternion.setFromRotationMatrix(m);
+      } else {
+        const n = new THREE.Vector3(...s.direction).normalize();
+        mesh = new THREE.Mesh(new THREE.PlaneGeometry(1.5 * span, 1.5 * span), surfaceMaterial);
+        mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), n);
+        p.add(centre.clone().sub(p).projectOnPlane(n));
+      }
+      mesh.position.copy(p);
+      scene.add(mesh);
+    }
+
     // The vehicle: a body box and the rotor discs, posed by the base position and quaternion.
     const vehicle = new THREE.Group();
     const grey = new THREE.MeshStandardMaterial({ color: 0x555555, metalness: 0.2, roughness: 0.6 });
@@ -391,8 +419,9 @@
       tip.position.copy(tp);
       trailGeo.setDrawRange(0, k + 1);
       const f = a.force ? a.force[k] : 0;
-      if (a.wall && f > 1e-6) {
-        const dir = new THREE.Vector3(...a.force_direction);
+      const fd = a.force_directions;
+      if ((a.wall || fd) && f > 1e-6) {
+        const dir = fd ? new THREE.Vector3(fd[3 * k], fd[3 * k + 1], fd[3 * k + 2]) : new THREE.Vector3(...a.force_direction);
         arrow.visible = true;
         arrow.position.copy(tp);
         arrow.setDirection(dir);

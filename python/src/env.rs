@@ -414,6 +414,7 @@ impl WallContactCore {
         d.set_item("force_desired", p.force_desired)?;
         d.set_item("wall_distance", p.wall_distance)?;
         d.set_item("stiffness", p.stiffness)?;
+        d.set_item("collision", self.env.collision())?;
         Ok(d)
     }
 

@@ -136,10 +136,16 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
         "joint_kd" => joint_gains(sc)?.iter_mut().for_each(|p| p.kd = value),
         "position_kp" => sc.gains.position_xy.kp = value,
         "wall_stiffness" => {
-            let w = sc
-                .wall
-                .ok_or_else(|| Error::input(name, "the scenario has no wall"))?;
-            sc.wall = Some(w.with_stiffness(value)?);
+            // the wall's and every surface's stiffness; damping and friction stay
+            if sc.wall.is_none() && sc.environment.surfaces.is_empty() {
+                return Err(Error::input(name, "the scenario has no wall or surface"));
+            }
+            if let Some(w) = sc.wall {
+                sc.wall = Some(w.with_stiffness(value)?);
+            }
+            for s in &mut sc.environment.surfaces {
+                *s = s.clone().with_law(s.law().with_stiffness(value)?);
+            }
         }
         _ => {
             return Err(Error::input(

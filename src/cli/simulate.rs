@@ -164,6 +164,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             100.0 * c / u
         );
     }
+    if let Some(w) = s.collision_warning() {
+        eprintln!("{w}");
+    }
     if s.tip_target_reachable == Some(false) {
         eprintln!(
             "warning: the tip target lies out of the arm's reach at the end of the run: the arm saturates short of it and the contact force cannot reach its reference"

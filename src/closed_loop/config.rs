@@ -6,7 +6,7 @@ use crate::control::{Gains, JointPids};
 use crate::environment::Wall;
 use crate::error::Result;
 use crate::model::Model;
-use crate::plant::Plant;
+use crate::plant::{Environment, Plant};
 use crate::vehicle::RotorSet;
 
 /// A complete closed-loop system: the plant (multibody model, rotors, optional wall) and its
@@ -33,6 +33,7 @@ pub struct ClosedLoopBuilder {
     model: Model,
     rotors: RotorSet,
     wall: Option<Wall>,
+    environment: Environment,
     gains: Gains,
     options: ControllerOptions,
     references: References,
@@ -43,6 +44,12 @@ impl ClosedLoopBuilder {
     /// The wall the tip touches (none by default).
     pub fn wall(mut self, wall: Option<Wall>) -> Self {
         self.wall = wall;
+        self
+    }
+    /// The surfaces, further contact points and vehicle geometry (default: none, the tip
+    /// only).
+    pub fn environment(mut self, environment: Environment) -> Self {
+        self.environment = environment;
         self
     }
     /// The controller's gains (default: the paper's).
@@ -70,7 +77,8 @@ impl ClosedLoopBuilder {
     /// direct joint references work for any arm), then the envelope. Errors name the field.
     pub fn build(self) -> Result<ClosedLoop> {
         self.envelope.validate()?;
-        let plant = Plant::new(self.model, self.rotors, self.wall)?;
+        let plant =
+            Plant::new(self.model, self.rotors, self.wall)?.with_environment(self.environment)?;
         let controller = Cascade::new(&plant, self.gains, self.options, self.references)?;
         Ok(ClosedLoop {
             plant,
@@ -88,6 +96,7 @@ impl ClosedLoop {
             model,
             rotors,
             wall: None,
+            environment: Environment::default(),
             gains: Gains::default(),
             options: ControllerOptions::default(),
             references: References::hover_at([0.0; 3]),

@@ -39,6 +39,25 @@ pub enum Signal {
         #[serde(default)]
         offset: f64,
     },
+    /// r(t) = offset + amplitude · sin(phase + s(t)), s a quintic ramp from 0 to `sweep`
+    /// (rad) over `[start, start + duration]`: one coordinate of a point sliding along a
+    /// circular arc (e.g. around a pipe), at rest at both ends.
+    Arc {
+        /// Amplitude (the arc's radius).
+        amplitude: f64,
+        /// Phase at the start (rad).
+        #[serde(default)]
+        phase: f64,
+        /// Offset.
+        #[serde(default)]
+        offset: f64,
+        /// Angle swept (rad).
+        sweep: f64,
+        /// Start time (s).
+        start: f64,
+        /// Duration (s), positive.
+        duration: f64,
+    },
     /// The sum of several signals (e.g. a ramp to a point, then a slide from it).
     Sum {
         /// The terms.
@@ -94,6 +113,28 @@ impl Signal {
                     d * ddp / (duration * duration),
                 ]
             }
+            Signal::Arc {
+                amplitude,
+                phase,
+                offset,
+                sweep,
+                start,
+                duration,
+            } => {
+                let ramp = Signal::QuinticRamp {
+                    from: 0.0,
+                    to: sweep,
+                    start,
+                    duration,
+                };
+                let [s, ds, dds] = ramp.eval_varying(t);
+                let (sn, cs) = sin_cos_f64(phase + s);
+                [
+                    offset + amplitude * sn,
+                    amplitude * cs * ds,
+                    amplitude * (cs * dds - sn * ds * ds),
+                ]
+            }
             Signal::Sine {
                 amplitude,
                 frequency,
@@ -141,6 +182,22 @@ impl Signal {
                 phase,
                 offset,
             } => vec![amplitude, frequency, phase, offset],
+            Signal::Arc {
+                amplitude,
+                phase,
+                offset,
+                sweep,
+                start,
+                duration,
+            } => {
+                if duration.is_nan() || duration <= 0.0 {
+                    return Err(crate::error::Error::input(
+                        &format!("{field}.duration"),
+                        "must be positive",
+                    ));
+                }
+                vec![amplitude, phase, offset, sweep, start, duration]
+            }
         };
         if vals.iter().all(|v| v.is_finite()) {
             Ok(())
@@ -171,6 +228,14 @@ mod tests {
                 frequency: 0.5,
                 phase: 0.3,
                 offset: 0.1,
+            },
+            Signal::Arc {
+                amplitude: 0.1,
+                phase: -1.2,
+                offset: 0.05,
+                sweep: 1.0,
+                start: 0.0,
+                duration: 1.0,
             },
         ];
         for s in &sigs {

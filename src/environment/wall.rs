@@ -2,12 +2,9 @@
 
 use nalgebra::Vector3;
 
+use super::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
-
-/// Default regularisation speed of the Coulomb friction (m/s): below about this tangential
-/// speed the friction force grows linearly instead of jumping.
-pub const DEFAULT_FRICTION_VELOCITY: f64 = 0.01;
 
 /// Paper §5: wall stiffness k_e (N/m).
 pub const PAPER_WALL_STIFFNESS: f64 = 100.0;
@@ -21,10 +18,7 @@ pub const PAPER_WALL_STIFFNESS: f64 = 100.0;
 pub struct Wall {
     point: [f64; 3],
     normal: [f64; 3],
-    stiffness: f64,
-    damping: f64,
-    friction: f64,
-    friction_velocity: f64,
+    law: ContactLaw,
 }
 
 impl Wall {
@@ -52,14 +46,10 @@ impl Wall {
                 format!("must be non-zero, got {normal:?}"),
             ));
         }
-        non_negative("stiffness", stiffness)?;
         Ok(Wall {
             point,
             normal: (n / norm).into(),
-            stiffness,
-            damping: 0.0,
-            friction: 0.0,
-            friction_velocity: DEFAULT_FRICTION_VELOCITY,
+            law: ContactLaw::new(stiffness)?,
         })
     }
 
@@ -71,8 +61,7 @@ impl Wall {
 
     /// The same wall (damping and friction kept) with stiffness `k_e ≥ 0` (N/m).
     pub fn with_stiffness(mut self, stiffness: f64) -> Result<Self> {
-        non_negative("stiffness", stiffness)?;
-        self.stiffness = stiffness;
+        self.law = self.law.with_stiffness(stiffness)?;
         Ok(self)
     }
 
@@ -90,23 +79,15 @@ impl Wall {
 
     /// The same wall with normal damping `d ≥ 0` (N·s/m).
     pub fn with_damping(mut self, damping: f64) -> Result<Self> {
-        non_negative("damping", damping)?;
-        self.damping = damping;
+        self.law = self.law.with_damping(damping)?;
         Ok(self)
     }
 
     /// The same wall with Coulomb friction coefficient `mu ≥ 0`, regularised below the
-    /// tangential speed `v_eps > 0` (m/s; [`DEFAULT_FRICTION_VELOCITY`] is a sensible choice).
+    /// tangential speed `v_eps > 0` (m/s; [`super::DEFAULT_FRICTION_VELOCITY`] is a sensible
+    /// choice).
     pub fn with_friction(mut self, mu: f64, v_eps: f64) -> Result<Self> {
-        non_negative("friction", mu)?;
-        if !(v_eps.is_finite() && v_eps > 0.0) {
-            return Err(Error::input(
-                "friction_velocity",
-                format!("must be finite and > 0, got {v_eps}"),
-            ));
-        }
-        self.friction = mu;
-        self.friction_velocity = v_eps;
+        self.law = self.law.with_friction(mu, v_eps)?;
         Ok(self)
     }
 
@@ -118,21 +99,25 @@ impl Wall {
     pub fn normal(&self) -> [f64; 3] {
         self.normal
     }
+    /// The contact law: stiffness, damping, friction.
+    pub fn law(&self) -> &ContactLaw {
+        &self.law
+    }
     /// Stiffness k_e (N/m).
     pub fn stiffness(&self) -> f64 {
-        self.stiffness
+        self.law.stiffness()
     }
     /// Normal damping d (N·s/m).
     pub fn damping(&self) -> f64 {
-        self.damping
+        self.law.damping()
     }
     /// Coulomb friction coefficient mu.
     pub fn friction(&self) -> f64 {
-        self.friction
+        self.law.friction()
     }
     /// Friction regularisation speed v_eps (m/s).
     pub fn friction_velocity(&self) -> f64 {
-        self.friction_velocity
+        self.law.friction_velocity()
     }
 
     /// Penetration depth `(point − tip) · n` (m): positive inside the wall, for any scalar.
@@ -147,5 +132,3 @@ impl Wall {
         self.penetration(&Vector3::from(*tip))
     }
 }
-
-use crate::error::check_non_negative as non_negative;

@@ -40,7 +40,7 @@ pub use figure::{ImageFormat, PNG_SCALE};
 pub use heatmap::{Heatmap, MapKind, plot_heatmap, render_heatmap_rgb};
 pub use json::write_json;
 pub use plot::{Line, LineStyle, Panel, plot_panels, render_panels_rgb};
-pub use side_view::{SideView, render_side_view_rgb};
+pub use side_view::{SideView, render_side_view_rgb, save_side_view};
 pub use timeseries::TimeSeriesWriter;
 
 /// Which of the optional outputs a command writes.

@@ -24,6 +24,12 @@ pub struct SideView {
     pub wall_point: [f64; 2],
     /// The wall's outward normal in the x–z plane.
     pub wall_normal: [f64; 2],
+    /// Surfaces seen as circles in the x–z plane (a pipe along y, a sphere): centre, radius.
+    pub circles: Vec<([f64; 2], f64)>,
+    /// The tip's path so far (empty: none drawn).
+    pub trail: Vec<[f64; 2]>,
+    /// The contact force on the tip in the x–z plane (N), drawn as an arrow of 0.1 m per N.
+    pub force: [f64; 2],
     /// Measured contact force (N).
     pub contact_force: f64,
     /// Desired contact force (N).
@@ -86,6 +92,20 @@ impl Figure for SideView {
                 BLACK.stroke_width(px(3)),
             ))?;
         }
+        let grey = RGBColor(200, 200, 205);
+        for &(c, r) in &self.circles {
+            let (cx, cz) = at(c);
+            let radius = (r * scale).round().max(1.0) as i32;
+            root.draw(&Circle::new((cx, cz), radius, grey.filled()))?;
+            root.draw(&Circle::new((cx, cz), radius, BLACK.stroke_width(px(3))))?;
+        }
+        if self.trail.len() > 1 {
+            let path: Vec<(i32, i32)> = self.trail.iter().map(|p| at(*p)).collect();
+            root.draw(&PathElement::new(
+                path,
+                RGBColor(255, 127, 14).stroke_width(px(1)),
+            ))?;
+        }
         // the station
         let s = at(self.centre);
         root.draw(&Cross::new(
@@ -118,6 +138,19 @@ impl Figure for SideView {
             orange
         };
         root.draw(&Circle::new(at(self.tip), px(5), tip_colour.filled()))?;
+        let [fx, fz] = self.force;
+        if in_contact && fx.hypot(fz) > 1e-9 {
+            let head = [self.tip[0] + 0.1 * fx, self.tip[1] + 0.1 * fz];
+            root.draw(&PathElement::new(
+                vec![at(self.tip), at(head)],
+                RGBColor(214, 39, 40).stroke_width(px(3)),
+            ))?;
+            root.draw(&Circle::new(
+                at(head),
+                px(3),
+                RGBColor(214, 39, 40).filled(),
+            ))?;
+        }
         let fonts = FontSizes::for_panel((w, h));
         let text = format!(
             "t = {:.2} s, f = {:.3} N, F_d = {:.3} N",
@@ -130,6 +163,11 @@ impl Figure for SideView {
         ))?;
         Ok(())
     }
+}
+
+/// Draws `view` into the file `path` (PNG, SVG or PDF by extension) of `size` pixels.
+pub fn save_side_view(path: &std::path::Path, view: &SideView, size: (u32, u32)) -> Result<()> {
+    super::figure::save(path, view, size)
 }
 
 /// Draws `view` into an RGB buffer (3 bytes a pixel, row-major, top row first) of `size`

@@ -13,12 +13,16 @@
 //! input is the actuator vector `u = (F_1 … F_m, τ_1 … τ_n)`: rotor thrusts (N, held within
 //! `[0, k_T w_max²]`) and joint torques (N·m).
 
+mod collision;
+mod environment;
 mod rhs;
 
+pub use collision::Part;
+pub use environment::{DEFAULT_BASE_SIZE, DEFAULT_ROTOR_RADIUS, Environment, VehicleGeometry};
 pub(crate) use rhs::v3;
 pub use rhs::{ContactState, Kinematics, Observation, PlantWorkspace, RotorInput};
 
-use crate::environment::Wall;
+use crate::environment::{Surface, Wall};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::vehicle::RotorSet;
@@ -31,6 +35,10 @@ pub struct Plant {
     rotors: RotorSet,
     wall: Option<Wall>,
     tip_frame: usize,
+    /// Surfaces, further contact frames and the vehicle's collision geometry.
+    environment: Environment,
+    /// The frames of `environment.contact_points` other than the tip.
+    contact_frames: Vec<usize>,
 }
 
 impl Plant {
@@ -49,7 +57,18 @@ impl Plant {
             rotors,
             wall,
             tip_frame,
+            environment: Environment::default(),
+            contact_frames: Vec::new(),
         })
+    }
+
+    /// The same plant touching the surfaces of `environment` too, with its further contact
+    /// points (frame names; errors name `contact.points`) and vehicle geometry.
+    pub fn with_environment(mut self, environment: Environment) -> Result<Self> {
+        self.contact_frames = environment.contact_frames(&self.model, self.tip_frame)?;
+        environment.vehicle.validate()?;
+        self.environment = environment;
+        Ok(self)
     }
 
     /// The multibody model.
@@ -63,6 +82,18 @@ impl Plant {
     /// The wall, if any.
     pub fn wall(&self) -> Option<&Wall> {
         self.wall.as_ref()
+    }
+    /// The surfaces besides the wall (`[[surfaces]]`).
+    pub fn surfaces(&self) -> &[Surface] {
+        &self.environment.surfaces
+    }
+    /// Surfaces, contact points and vehicle geometry.
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+    /// The contact frames other than the tip.
+    pub fn contact_frames(&self) -> &[usize] {
+        &self.contact_frames
     }
     /// Index of the end-effector (tip) frame, the contact point.
     pub fn tip_frame(&self) -> usize {

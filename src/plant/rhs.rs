@@ -34,7 +34,7 @@ pub struct Kinematics<T: Scalar> {
     pub tip: Vec3<T>,
 }
 
-/// The wall's action on the tip.
+/// The surfaces' action on the tip.
 #[derive(Clone, Copy, Debug)]
 pub struct ContactState<T: Scalar> {
     /// Contact force (world): normal push plus friction.
@@ -45,11 +45,12 @@ pub struct ContactState<T: Scalar> {
     pub force_body: Vec3<T>,
     /// Its moment about the body origin, `r_tip × F` (vehicle axes; zero out of contact).
     pub moment: Vec3<T>,
-    /// The wall's outward normal n (zero without a wall).
+    /// The outward normal n at the contact: of the surface nearest the tip (the deepest in
+    /// contact), evaluated at the tip; zero without a wall or surface.
     pub normal: [f64; 3],
-    /// Penetration depth (0 without a wall).
+    /// Penetration depth into that surface (0 without a wall or surface).
     pub depth: f64,
-    /// Whether the wall pushes (f > 0).
+    /// Whether any surface pushes the tip.
     pub in_contact: bool,
 }
 
@@ -88,6 +89,19 @@ pub struct PlantWorkspace<T: Scalar> {
     pub dynamics: Workspace<T>,
     /// Generalized force τ (vehicle wrench, then joint torques).
     tau: Vec<T>,
+    /// The contact forces on the further contact frames at the last observation.
+    points: Vec<PointForce<T>>,
+}
+
+/// A contact force on a contact frame other than the tip.
+#[derive(Clone, Copy, Debug)]
+pub struct PointForce<T: Scalar> {
+    /// The frame.
+    pub frame: usize,
+    /// Its position in vehicle axes from the body origin.
+    pub r: Vec3<T>,
+    /// The force in vehicle axes.
+    pub force_body: Vec3<T>,
 }
 
 impl<T: Scalar> PlantWorkspace<T> {
@@ -96,6 +110,7 @@ impl<T: Scalar> PlantWorkspace<T> {
         Self {
             dynamics: Workspace::new(&plant.model),
             tau: vec![T::zero(); plant.model.nv()],
+            points: Vec::new(),
         }
     }
 }
@@ -131,6 +146,9 @@ impl Plant {
     ) -> Result<Observation<T>> {
         let kin = self.kinematics(x, &mut ws.dynamics)?;
         let contact = self.contact(&kin, &ws.dynamics);
+        if !self.contact_frames.is_empty() {
+            self.point_contacts(&kin, &ws.dynamics, &mut ws.points);
+        }
         Ok(Observation { kin, contact })
     }
 
@@ -172,17 +190,42 @@ impl Plant {
         })
     }
 
+    /// The tip's contact: the wall's and every surface's force summed; the normal, normal
+    /// force and depth those of the nearest surface (the deepest in contact, else the closest:
+    /// the one the force controller acts on).
     #[inline(always)]
     fn contact<T: Scalar>(&self, kin: &Kinematics<T>, d: &Workspace<T>) -> ContactState<T> {
-        let (force, f, normal, depth) = match &self.wall {
+        let tip_velocity = || frame_velocity(&self.model, d, self.tip_frame);
+        let (mut force, mut f, mut normal, mut depth) = match &self.wall {
             Some(w) => {
-                let c = w.contact_by(&kin.tip, || frame_velocity(&self.model, d, self.tip_frame));
+                let c = w.contact_by(&kin.tip, tip_velocity);
                 (c.force, c.normal_force, w.normal(), c.depth.val())
             }
             None => (Vec3::zeros(), T::zero(), [0.0; 3], 0.0),
         };
+        let mut pushing = f.val() > 0.0;
+        if !self.environment.surfaces.is_empty() {
+            let mut nearest = if self.wall.is_some() {
+                -depth
+            } else {
+                f64::INFINITY
+            };
+            let mut velocity = None;
+            for s in &self.environment.surfaces {
+                let sc = s.contact_by(&kin.tip, || *velocity.get_or_insert_with(tip_velocity));
+                force += sc.contact.force;
+                pushing |= sc.contact.normal_force.val() > 0.0;
+                let distance = -sc.contact.depth.val();
+                if distance < nearest {
+                    nearest = distance;
+                    f = sc.contact.normal_force;
+                    normal = [0, 1, 2].map(|k| sc.normal[k].val());
+                    depth = -distance;
+                }
+            }
+        }
         // out of contact the force is zero and every contact term downstream vanishes
-        let in_contact = f.val() > 0.0;
+        let in_contact = pushing;
         let (force_body, moment) = if in_contact {
             let f_body = mat_tr_vec(&d.rot, &force);
             (f_body, cross(&kin.r_tip, &f_body))
@@ -197,6 +240,63 @@ impl Plant {
             normal,
             depth,
             in_contact,
+        }
+    }
+
+    /// The contact forces on the further contact frames (`contact.points` besides the tip),
+    /// each the sum over the wall and the surfaces, into `out` as (frame, position in vehicle
+    /// axes, force in vehicle axes) for the frames that touch.
+    fn point_contacts<T: Scalar>(
+        &self,
+        kin: &Kinematics<T>,
+        d: &Workspace<T>,
+        out: &mut Vec<PointForce<T>>,
+    ) {
+        out.clear();
+        for &frame in &self.contact_frames {
+            let r = frame_in_base(&self.model, d, frame);
+            let p = kin.pos + mat_vec(&d.rot, &r);
+            let mut velocity = None;
+            let mut v = || *velocity.get_or_insert_with(|| frame_velocity(&self.model, d, frame));
+            let mut force = Vec3::zeros();
+            let mut pushing = false;
+            if let Some(w) = &self.wall {
+                let c = w.contact_by(&p, &mut v);
+                force += c.force;
+                pushing |= c.normal_force.val() > 0.0;
+            }
+            for s in &self.environment.surfaces {
+                let c = s.contact_by(&p, &mut v).contact;
+                force += c.force;
+                pushing |= c.normal_force.val() > 0.0;
+            }
+            if pushing {
+                out.push(PointForce {
+                    frame,
+                    r,
+                    force_body: mat_tr_vec(&d.rot, &force),
+                });
+            }
+        }
+    }
+
+    /// The penetration depth of contact frame `frame` into the wall (`surface = None`) or
+    /// surface `surface` at the model state `x` (m; negative: free), from the joint
+    /// transforms alone: an event function whose zero crossings are contact onset and exit.
+    pub fn point_depth(
+        &self,
+        x: &[f64],
+        ws: &mut PlantWorkspace<f64>,
+        frame: usize,
+        surface: Option<usize>,
+    ) -> f64 {
+        let m = &self.model;
+        joint_transforms(m, &mut ws.dynamics, &x[..m.nv()]);
+        let pos = Vec3::new(x[3], x[4], x[5]);
+        let p = frame_position(m, &ws.dynamics, &pos, frame);
+        match surface {
+            None => self.wall.map_or(-1.0, |w| w.depth(&[p[0], p[1], p[2]])),
+            Some(i) => -self.environment.surfaces[i].distance(&p),
         }
     }
 
@@ -221,6 +321,7 @@ impl Plant {
     ) -> Result<(Vec3<T>, Vec3<T>)> {
         let (force, torque) = self.rotor_wrench(rotors, w, dw);
         let (m, tau) = (&self.model, &mut ws.tau);
+        let dynamics = &ws.dynamics;
         for k in 0..3 {
             tau[k] = torque[k];
             tau[3 + k] = force[k];
@@ -234,12 +335,20 @@ impl Plant {
             }
             add_arm_point_force(
                 m,
-                &ws.dynamics,
+                dynamics,
                 self.tip_frame,
                 &obs.kin.r_tip,
                 &c.force_body,
                 tau,
             );
+        }
+        for p in &ws.points {
+            let moment = cross(&p.r, &p.force_body);
+            for k in 0..3 {
+                tau[k] += moment[k];
+                tau[3 + k] += p.force_body[k];
+            }
+            add_arm_point_force(m, dynamics, p.frame, &p.r, &p.force_body, tau);
         }
         // the kinematics of (q, ν) and the rates η̇, R v from the observation are still at hand
         let n = m.n_state();

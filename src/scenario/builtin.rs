@@ -6,7 +6,10 @@ use crate::closed_loop::{
 };
 use crate::control::{Gains, Signal};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
-use crate::environment::{DEFAULT_FRICTION_VELOCITY, PAPER_WALL_STIFFNESS, Wall};
+use crate::environment::surface::Cylinder;
+use crate::environment::{
+    ContactLaw, DEFAULT_FRICTION_VELOCITY, PAPER_WALL_STIFFNESS, Shape, Surface, Wall,
+};
 use crate::error::{Error, Result};
 use crate::model::{Model, UrdfOptions, load_urdf_arm};
 use crate::optimal_control::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
@@ -14,7 +17,7 @@ use crate::spatial::Vec3;
 use crate::vehicle::RotorSet;
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 8] = [
+pub const BUILTIN: [(&str, &str); 9] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -44,6 +47,10 @@ pub const BUILTIN: [(&str, &str); 8] = [
         "yaw-pitch-pitch arm (examples/models/arm3.urdf) against a tilted wall with friction mu = 0.3: holds F_d = 1 N, then slides 0.1 m along the wall from t = 6 s (2 s), 10 s",
     ),
     (
+        "pipe-slide",
+        "yaw-pitch-pitch arm (examples/models/arm3.urdf) on a horizontal pipe (radius 0.1 m, mu = 0.3): holds F_d = 1 N, then slides its tip 60 degrees up around the pipe from t = 6 s (2 s), 10 s",
+    ),
+    (
         "optimize-reach",
         "muav optimize: the paper's vehicle and arm at hover plan a 0.3 m tip move along x in 0.99 s (33 knots x 30 ms, semi-implicit Euler) with bounded thrusts",
     ),
@@ -66,6 +73,7 @@ fn hover(name: &str, joint: Signal) -> Scenario {
         model: Model::paper(),
         rotors: RotorSet::paper_default(),
         wall: None,
+        environment: Default::default(),
         gains: Gains::default(),
         options: ControllerOptions {
             coupling_compensation: false,
@@ -128,6 +136,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "lyapunov-hold" => Ok(hover(name, Signal::constant(0.0))),
         "arm2-force" => arm2_force(),
         "arm3-slide" => arm3_slide(),
+        "pipe-slide" => pipe_slide(),
         "optimize-reach" => Ok(optimize_reach()),
         "lyapunov-sine" => Ok(hover(
             name,
@@ -244,6 +253,44 @@ fn arm3_slide() -> Result<Scenario> {
             start: 6.0,
             duration: 2.0,
         };
+        *r = Signal::Sum {
+            terms: vec![r.clone(), slide],
+        };
+    }
+    Ok(s)
+}
+
+/// Radius of `pipe-slide`'s pipe (m).
+pub const PIPE_RADIUS: f64 = 0.1;
+
+/// `pipe-slide`: the three-joint arm on a horizontal pipe along world y (radius 0.1 m,
+/// μ = 0.3, tip-only), its tip target 1 cm inside the pipe's side facing the vehicle; holds
+/// F_d = 1 N, then from t = 6 s slides the tip target 60° up around the pipe in 2 s, the
+/// contact normal turning from −x toward +z.
+fn pipe_slide() -> Result<Scenario> {
+    let tip = [0.12, 0.05, -0.15];
+    let mut s = clik_force_scenario("pipe-slide", arm3_model()?, vec![0.0, 0.2, 0.4], tip, 1.0)?;
+    let inset = PIPE_RADIUS - 0.01;
+    let centre = [1.0 + tip[0] + inset, 1.0 + tip[1], 1.0 + tip[2]];
+    let law =
+        ContactLaw::new(PAPER_WALL_STIFFNESS)?.with_friction(0.3, DEFAULT_FRICTION_VELOCITY)?;
+    let pipe = Cylinder::new(centre, [0.0, 1.0, 0.0], PIPE_RADIUS)?;
+    s.environment.surfaces = vec![Surface::new(Shape::Cylinder(pipe), law)?.with_tip_only(true)];
+    // the target on the circle of radius `inset`: x = c_x − a cos α, z = c_z + a sin α
+    let arc = |phase: f64, offset: f64| Signal::Arc {
+        amplitude: inset,
+        phase,
+        offset,
+        sweep: std::f64::consts::FRAC_PI_3,
+        start: 6.0,
+        duration: 2.0,
+    };
+    let slide = [
+        arc(-std::f64::consts::FRAC_PI_2, inset),
+        Signal::constant(0.0),
+        arc(0.0, 0.0),
+    ];
+    for (r, slide) in s.references.tip.iter_mut().zip(slide) {
         *r = Signal::Sum {
             terms: vec![r.clone(), slide],
         };

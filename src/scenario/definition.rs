@@ -7,6 +7,7 @@ use crate::control::Gains;
 use crate::environment::Wall;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::plant::Environment;
 use crate::vehicle::RotorSet;
 
 /// The initial plant state: at rest, attitude and joint angles given.
@@ -55,8 +56,11 @@ pub struct Scenario {
     pub model: Model,
     /// The rotors.
     pub rotors: RotorSet,
-    /// The wall, if any.
+    /// The wall, if any (`[wall]`: a plane touched by the tip only).
     pub wall: Option<Wall>,
+    /// Surfaces of any shape (`[[surfaces]]`), further contact points (`contact.points`) and
+    /// the vehicle's collision geometry.
+    pub environment: Environment,
     /// Controller gains.
     pub gains: Gains,
     /// Controller switches.
@@ -166,6 +170,7 @@ impl Scenario {
         self.envelope.validate()?;
         let sys = ClosedLoop::builder(self.model.clone(), self.rotors.clone())
             .wall(self.wall)
+            .environment(self.environment.clone())
             .gains(self.gains.clone())
             .options(options)
             .references(self.references.clone())

@@ -19,10 +19,11 @@ use crate::closed_loop::{
     ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
 };
 use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
-use crate::environment::Wall;
+use crate::environment::{ContactLaw, DEFAULT_FRICTION_VELOCITY, Shape, Surface, Wall};
 use crate::error::{Error, Result};
 use crate::model::{Model, ModelSpec, Warning, parse_toml};
 use crate::optimal_control::OptimalControlSpec;
+use crate::plant::{Environment, VehicleGeometry};
 use crate::vehicle::{RotorSet, RotorsSpec};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -171,6 +172,38 @@ pub struct WallSpec {
     pub friction_velocity: Option<f64>,
 }
 
+/// `[[surfaces]]`: one surface of any kind (`kind = "plane" | "sphere" | "cylinder" |
+/// "box"` with its geometry keys) and its contact law.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceSpec {
+    /// The kind and its geometry.
+    #[serde(flatten)]
+    pub shape: Shape,
+    /// Stiffness k_e (N/m).
+    pub stiffness: f64,
+    /// Damping (N·s/m), default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Coulomb friction coefficient, default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Regularisation speed of the friction (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_velocity: Option<f64>,
+    /// Only the arm's contact points touch it (no vehicle collision check); default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_only: Option<bool>,
+}
+
+/// `[contact]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// The frames that touch the surfaces (default `["tip"]`); only the tip is
+    /// force-controlled.
+    pub points: Option<Vec<String>>,
+}
+
 /// `[envelope]`: where the flight envelope ends (defaults 1.45 rad, 100 m).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -207,6 +240,12 @@ pub struct ScenarioSpec {
     pub gains: Option<GainsSpec>,
     /// The wall, if any.
     pub wall: Option<WallSpec>,
+    /// Surfaces of any shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surfaces: Option<Vec<SurfaceSpec>>,
+    /// Contact points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactSpec>,
     /// The flight envelope (default: [`EnvelopeLimits::default`]).
     pub envelope: Option<EnvelopeSpec>,
     /// The optimal control problem of `muav optimize`, if any.
@@ -241,7 +280,8 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
     let pre = |e: Error| prefixed(e, &format!("{source}: "));
     let (model, rotors, warnings) = model_of(&spec, path, &source)?;
     let wall = spec.wall.as_ref().map(wall_of).transpose().map_err(pre)?;
-    let sc = scenario_of(&spec, model, rotors, wall).map_err(pre)?;
+    let mut sc = scenario_of(&spec, model, rotors, wall).map_err(pre)?;
+    sc.environment = environment_of(&spec, path).map_err(pre)?;
     sc.validate().map_err(pre)?;
     sc.closed_loop(None).map_err(pre)?;
     Ok((sc, warnings))
@@ -296,6 +336,76 @@ fn wall_of(w: &WallSpec) -> Result<Wall> {
     Ok(wall)
 }
 
+/// The surface of a `[[surfaces]]` entry; errors name the field without the entry's prefix.
+fn surface_of(s: &SurfaceSpec) -> Result<Surface> {
+    let mut law = ContactLaw::new(s.stiffness)?;
+    if let Some(d) = s.damping {
+        law = law.with_damping(d)?;
+    }
+    if s.friction.is_some() || s.friction_velocity.is_some() {
+        let v = s.friction_velocity.unwrap_or(DEFAULT_FRICTION_VELOCITY);
+        law = law.with_friction(s.friction.unwrap_or(0.0), v)?;
+    }
+    let surface = Surface::new(s.shape.clone(), law)?;
+    Ok(surface.with_tip_only(s.tip_only.unwrap_or(false)))
+}
+
+/// The surfaces (errors name `surfaces[i].…`), contact points and vehicle geometry of a
+/// scenario file.
+fn environment_of(spec: &ScenarioSpec, path: &Path) -> Result<Environment> {
+    let surfaces = spec.surfaces.as_deref().unwrap_or_default();
+    let surfaces = surfaces
+        .iter()
+        .enumerate()
+        .map(|(i, s)| surface_of(s).map_err(|e| prefixed(e, &format!("surfaces[{i}]."))))
+        .collect::<Result<Vec<_>>>()?;
+    let contact_points = spec
+        .contact
+        .as_ref()
+        .and_then(|c| c.points.clone())
+        .unwrap_or_default();
+    let vehicle = vehicle_geometry_of(spec, path)?;
+    Ok(Environment {
+        surfaces,
+        contact_points,
+        vehicle,
+    })
+}
+
+/// The vehicle's collision geometry from the model's `rotors.radius` and `base.size` (inline
+/// or in the model file), each absent key from its default; errors name `model.…`.
+fn vehicle_geometry_of(spec: &ScenarioSpec, path: &Path) -> Result<VehicleGeometry> {
+    let file_model = match &spec.model_file {
+        Some(f) => {
+            let p = path.parent().unwrap_or(Path::new(".")).join(f);
+            let text = std::fs::read_to_string(&p).map_err(|e| Error::Io {
+                path: p.display().to_string(),
+                source: e,
+            })?;
+            toml::from_str::<toml::Value>(&text).ok()
+        }
+        None => None,
+    };
+    let mut g = VehicleGeometry::default();
+    let Some(model) = spec.model.as_ref().or(file_model.as_ref()) else {
+        return Ok(g);
+    };
+    if let Some(r) = model.get("rotors").and_then(|r| r.get("radius")) {
+        g.rotor_radius = r
+            .as_float()
+            .or_else(|| r.as_integer().map(|i| i as f64))
+            .ok_or_else(|| Error::input("model.rotors.radius", "must be a number"))?;
+    }
+    if let Some(s) = model.get("base").and_then(|b| b.get("size")) {
+        g.base_size = s
+            .clone()
+            .try_into()
+            .map_err(|_| Error::input("model.base.size", "must be three numbers [x, y, z] (m)"))?;
+    }
+    g.validate().map_err(|e| prefixed(e, "model."))?;
+    Ok(g)
+}
+
 /// The scenario of a file's keys, every absent key from its default.
 fn scenario_of(
     spec: &ScenarioSpec,
@@ -316,6 +426,7 @@ fn scenario_of(
         model,
         rotors,
         wall,
+        environment: Environment::default(),
         gains: gains_of(spec.gains.as_ref(), clik),
         options,
         references: references_of(&spec.references)?,

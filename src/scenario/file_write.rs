@@ -3,15 +3,17 @@
 
 use super::Scenario;
 use super::file::{
-    ClikSpec, ControllerSpec, EnvelopeSpec, GainsSpec, InitialSpec, JointReferenceSpec,
-    ReferencesSpec, ScenarioSpec, SignalSpec, SolverSpec, WallSpec,
+    ClikSpec, ContactSpec, ControllerSpec, EnvelopeSpec, GainsSpec, InitialSpec,
+    JointReferenceSpec, ReferencesSpec, ScenarioSpec, SignalSpec, SolverSpec, SurfaceSpec,
+    WallSpec,
 };
 use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode};
 use crate::control::Signal;
-use crate::environment::Wall;
+use crate::environment::{DEFAULT_FRICTION_VELOCITY, Surface, Wall};
 use crate::model::{
     DEFAULT_MODEL_HEADER, DocTables, FieldDoc, MODEL_DOCS, Model, ModelSpec, commented_toml,
 };
+use crate::plant::VehicleGeometry;
 use crate::vehicle::{ROTORS_DOCS, RotorSet, RotorsSpec};
 
 /// The comment on every key of a scenario file that is not part of its model.
@@ -208,6 +210,7 @@ impl ScenarioSpec {
     pub fn from_scenario(sc: &Scenario) -> Self {
         let r = &sc.references;
         let g = &sc.gains;
+        let env = &sc.environment;
         Self {
             name: sc.name.clone(),
             description: Some(sc.description.clone()),
@@ -239,13 +242,20 @@ impl ScenarioSpec {
                 impedance: Some(g.impedance),
             }),
             wall: sc.wall.as_ref().map(WallSpec::from_wall),
+            surfaces: (!env.surfaces.is_empty())
+                .then(|| env.surfaces.iter().map(SurfaceSpec::from_surface).collect()),
+            contact: (!env.contact_points.is_empty()).then(|| ContactSpec {
+                points: Some(env.contact_points.clone()),
+            }),
             envelope: Some(EnvelopeSpec {
                 max_tilt: Some(sc.envelope.max_tilt),
                 max_position_error: Some(sc.envelope.max_position_error),
             }),
             optimal_control: sc.optimal_control.clone(),
             model_file: None,
-            model: toml::Value::try_from(model_spec(&sc.model, &sc.rotors)).ok(),
+            model: toml::Value::try_from(model_spec(&sc.model, &sc.rotors))
+                .ok()
+                .map(|m| with_geometry(m, &env.vehicle)),
         }
     }
 }
@@ -293,6 +303,43 @@ impl ControllerSpec {
 /// `joint_reference = "inverse-kinematics"`.
 fn ik() -> JointReferenceSpec {
     JointReferenceSpec::Named("inverse-kinematics".into())
+}
+
+/// The model table `m` with the vehicle's collision geometry where it is not the default
+/// (`rotors.radius`, `base.size`).
+fn with_geometry(mut m: toml::Value, g: &VehicleGeometry) -> toml::Value {
+    let d = VehicleGeometry::default();
+    let Some(t) = m.as_table_mut() else { return m };
+    if g.rotor_radius != d.rotor_radius
+        && let Some(r) = t.get_mut("rotors").and_then(|r| r.as_table_mut())
+    {
+        r.insert("radius".into(), toml::Value::Float(g.rotor_radius));
+    }
+    if g.base_size != d.base_size
+        && let Some(b) = t.get_mut("base").and_then(|b| b.as_table_mut())
+    {
+        let size = g.base_size.iter().map(|s| toml::Value::Float(*s)).collect();
+        b.insert("size".into(), toml::Value::Array(size));
+    }
+    m
+}
+
+impl SurfaceSpec {
+    /// The `[[surfaces]]` entry of `s` (the friction's regularisation speed only where it
+    /// matters or differs from the default).
+    fn from_surface(s: &Surface) -> Self {
+        let law = s.law();
+        let v = law.friction_velocity();
+        Self {
+            shape: s.shape().clone(),
+            stiffness: law.stiffness(),
+            damping: Some(law.damping()),
+            friction: Some(law.friction()),
+            friction_velocity: (law.friction() > 0.0 || v != DEFAULT_FRICTION_VELOCITY)
+                .then_some(v),
+            tip_only: Some(s.tip_only()),
+        }
+    }
 }
 
 impl WallSpec {

@@ -14,6 +14,7 @@ mod optimize_output;
 mod outputs;
 mod report;
 mod run;
+mod side_view;
 mod summary;
 
 pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
@@ -29,4 +30,5 @@ pub use outputs::{
     output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,
 };
 pub use run::{RunResult, SampleSink, TimeSeries, simulate, simulate_with, timeseries_columns};
-pub use summary::Summary;
+pub use side_view::{SideViewExtras, side_view};
+pub use summary::{Collision, Summary};

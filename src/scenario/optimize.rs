@@ -44,7 +44,8 @@ pub struct Plan {
 
 /// The plant of a scenario: its model, rotors and wall.
 pub fn plant_of(sc: &Scenario) -> Result<Plant> {
-    Plant::new(sc.model.clone(), sc.rotors.clone(), sc.wall)
+    Plant::new(sc.model.clone(), sc.rotors.clone(), sc.wall)?
+        .with_environment(sc.environment.clone())
 }
 
 /// The scenario's initial plant state; with the motor lag on, the rotors spin at hover.

@@ -5,10 +5,10 @@ use super::simulate_with;
 use super::{Scenario, Summary, TimeSeries, run::SampleSink, simulate};
 use crate::cancel::Cancel;
 use crate::closed_loop::ImpedanceMode;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::output::{
-    ImageFormat, Line, LineStyle, OutputEstimate, Outputs, Panel, TimeSeriesWriter, plot_panels,
-    write_json,
+    ImageFormat, Line, LineStyle, OutputEstimate, Outputs, Panel, SideView, TimeSeriesWriter,
+    plot_panels, save_side_view, write_json,
 };
 use std::path::{Path, PathBuf};
 
@@ -223,6 +223,11 @@ fn write_summary_and_figures(
     let specs = figure_specs(sc, ts, uncompensated)?;
     if let Some(format) = outputs.figures {
         files.extend(write_figures(&specs, dir, format)?);
+        if !sc.environment.surfaces.is_empty() {
+            let path = dir.join(format!("side_view.{}", format.extension()));
+            save_side_view(&path, &final_side_view(sc, ts)?, (900, 700))?;
+            files.push(path);
+        }
     }
     if outputs.report {
         let path = dir.join("report.html");
@@ -230,6 +235,41 @@ fn write_summary_and_figures(
         files.push(path);
     }
     Ok(files)
+}
+
+/// The side view at the end of a run of `sc` sampled in `ts`, with the tip's path and the
+/// contact force at the last sample (for scenarios with surfaces, drawn as circles).
+fn final_side_view(sc: &Scenario, ts: &TimeSeries) -> Result<SideView> {
+    let sys = sc.closed_loop(None)?;
+    let n = sys.plant().n_model_state();
+    let width = ts.columns.len();
+    let rows = ts.len();
+    if rows == 0 {
+        return Err(Error::input("timeseries", "no samples to draw"));
+    }
+    let x = &ts.data[(rows - 1) * width + 1..(rows - 1) * width + 1 + n];
+    let mut ws = crate::plant::PlantWorkspace::new(sys.plant());
+    let obs = sys.plant().observe(x, &mut ws)?;
+    let world = |axis: &str| -> Result<Vec<f64>> {
+        let tip = ts.column(&format!("tip_{axis}"))?;
+        let reference = ts.column(&format!("{axis}_ref"))?;
+        Ok(tip.iter().zip(&reference).map(|(a, b)| a + b).collect())
+    };
+    let (tx, tz) = (world("x")?, world("z")?);
+    let t = ts.column("t")?;
+    let f_d = match sc.options.impedance {
+        crate::closed_loop::ImpedanceMode::Force { f_d } => f_d,
+        crate::closed_loop::ImpedanceMode::Trajectory => 0.0,
+    };
+    let extras = super::SideViewExtras {
+        time: t[rows - 1],
+        station: [0, 1, 2].map(|k| sc.references.position[k].eval(t[rows - 1])[0]),
+        contact_force: obs.contact.f,
+        force_desired: f_d,
+        force: [0, 1, 2].map(|k| obs.contact.force[k]),
+        trail: tx.iter().zip(&tz).map(|(x, z)| [*x, *z]).collect(),
+    };
+    Ok(super::side_view(&sys, x, extras))
 }
 
 /// What [`simulate_in_memory`] returns: the summary, the samples, and for the coupling
@@ -378,16 +418,15 @@ pub fn figure_specs(
     uncompensated: Option<&TimeSeries>,
 ) -> Result<Vec<FigureSpec>> {
     let t = ts.column("t")?;
+    let touches = sc.wall.is_some() || !sc.environment.surfaces.is_empty();
     let figures = [
         uncompensated.map(|off| compensation_figure(ts, off, t.len())),
         Some(position_figure(ts)),
         Some(attitude_figure(ts)),
         Some(thrust_figure(ts)),
-        sc.wall.is_some().then(|| tip_figure(ts)),
+        touches.then(|| tip_figure(ts)),
         Some(joint_figure(sc, ts)),
-        sc.wall
-            .is_some()
-            .then(|| contact_force_figure(sc, ts, t.len())),
+        touches.then(|| contact_force_figure(sc, ts, t.len())),
         Some(joint_torque_figure(sc, ts)),
     ];
     figures

@@ -17,6 +17,7 @@ use super::{Scenario, Summary, TimeSeries};
 use crate::dynamics::{
     Workspace, body_origin_in_base, body_rotation_to_base, joint_transforms, vehicle_rotation,
 };
+use crate::environment::{Shape, Surface};
 use crate::error::Result;
 use crate::output::report::{Page, PageKind, decimation, display_values, write_report};
 use crate::spatial::{Mat3, Vec3};
@@ -47,6 +48,45 @@ struct WallData {
     normal: [f64; 3],
 }
 
+/// A surface as the page draws it: its kind and the geometry of that kind.
+#[derive(Serialize)]
+struct SurfaceData {
+    kind: &'static str,
+    point: [f64; 3],
+    /// Plane: the normal; cylinder: the axis.
+    direction: [f64; 3],
+    radius: f64,
+    half_extents: [f64; 3],
+    /// Box axes in world axes, column by column.
+    axes: [f64; 9],
+}
+
+impl SurfaceData {
+    fn of(s: &Surface) -> Self {
+        let mut d = SurfaceData {
+            kind: "plane",
+            point: [0.0; 3],
+            direction: [0.0, 0.0, 1.0],
+            radius: 0.0,
+            half_extents: [0.0; 3],
+            axes: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        };
+        match s.shape() {
+            Shape::Plane(p) => (d.point, d.direction) = (p.point(), p.unit_normal()),
+            Shape::Sphere(p) => (d.kind, d.point, d.radius) = ("sphere", p.centre(), p.radius()),
+            Shape::Cylinder(c) => {
+                (d.kind, d.point, d.direction, d.radius) =
+                    ("cylinder", c.point(), c.axis(), c.radius());
+            }
+            Shape::Box(b) => {
+                (d.kind, d.point, d.half_extents) = ("box", b.centre(), b.half_extents());
+                d.axes.copy_from_slice(b.axes().as_slice());
+            }
+        }
+        d
+    }
+}
+
 /// The 3-D animation: points per sample (index 0 the vehicle's centre of mass), the links
 /// as pairs of point indices, and the vehicle's attitude.
 #[derive(Serialize)]
@@ -64,6 +104,13 @@ struct Animation {
     rotor_radius: f64,
     body_radius: f64,
     wall: Option<WallData>,
+    /// The surfaces besides the wall.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    surfaces: Vec<SurfaceData>,
+    /// With surfaces: the direction of the contact force per sample (the normal at the tip
+    /// of the surface nearest it), 3 per sample.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    force_directions: Vec<f32>,
     /// Contact force magnitude per sample (N).
     force: Vec<f32>,
     /// Direction of the wall's force on the tip (the wall normal towards the vehicle).
@@ -196,6 +243,23 @@ fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Result<Animation>
         if side >= 0.0 { n } else { n.map(|v| -v) }
     });
     let t = ts.column("t")?;
+    let surfaces = &sc.environment.surfaces;
+    let mut force_directions = Vec::new();
+    if !surfaces.is_empty() {
+        for k in 0..idx.len() {
+            let at = 3 * (k * n_points + sk.tip_point);
+            let tip = Vec3::new(
+                points[at] as f64,
+                points[at + 1] as f64,
+                points[at + 2] as f64,
+            );
+            let nearest = surfaces
+                .iter()
+                .min_by(|a, b| a.distance(&tip).total_cmp(&b.distance(&tip)));
+            let n = nearest.map_or(Vec3::zeros(), |s| s.normal(&tip));
+            force_directions.extend(n.iter().map(|v| *v as f32));
+        }
+    }
     Ok(Animation {
         t: idx.iter().map(|&k| t[k]).collect(),
         n_points,
@@ -208,6 +272,8 @@ fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Result<Animation>
         rotor_radius: 0.35 * body_radius,
         body_radius,
         wall,
+        surfaces: surfaces.iter().map(SurfaceData::of).collect(),
+        force_directions,
         force_scale: force_col
             .iter()
             .copied()

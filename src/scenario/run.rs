@@ -2,7 +2,7 @@
 
 use super::Scenario;
 use super::metrics::Metrics;
-use super::summary::Summary;
+use super::summary::{Collision, Summary};
 use crate::cancel::Cancel;
 use crate::closed_loop::{
     ClosedLoop, ClosedLoopWorkspace, Envelope, HeldCommand, JointReferenceMode,
@@ -12,7 +12,7 @@ use crate::ode::{
     Control, Direction, Dopri5, Event, EventAction, OdeError, Options, Outcome, Sampler, Stats,
     StepView, StopReason, Tolerance,
 };
-use crate::plant::PlantWorkspace;
+use crate::plant::{Part, PlantWorkspace};
 use std::cell::Cell;
 use std::time::Instant;
 
@@ -141,6 +141,10 @@ pub fn simulate_with(
             EventAction::Restart,
         ));
     }
+    events.extend(surface_contact_events(&sys));
+    let n_contact_events = events.len();
+    let parts = sys.plant().collision_parts();
+    events.extend(collision_events(&sys, &parts));
     let saturation = SaturationWatch::default();
     let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
     watch.causes = Causes {
@@ -174,6 +178,8 @@ pub fn simulate_with(
         stats: solver.stats(),
         metrics: &watch.metrics,
         initially_in_contact: depth0 > 0.0,
+        n_contact_events,
+        parts: &parts,
         saturated: saturation.any.get(),
         wall_time_s: started.elapsed().as_secs_f64(),
     };
@@ -252,6 +258,47 @@ fn solver_options(sc: &Scenario) -> Options {
         max_steps: sc.solver.max_steps,
         ..Options::default()
     }
+}
+
+/// The contact onset and exit events of the surfaces (`[[surfaces]]`) at the tip and of the
+/// wall and the surfaces at the further contact frames: the depths' zero crossings.
+fn surface_contact_events(sys: &ClosedLoop) -> Vec<Event<'_>> {
+    let plant = sys.plant();
+    let mut pairs: Vec<(usize, Option<usize>)> = Vec::new();
+    let surfaces = 0..plant.surfaces().len();
+    pairs.extend(surfaces.clone().map(|s| (plant.tip_frame(), Some(s))));
+    for &frame in plant.contact_frames() {
+        if plant.wall().is_some() {
+            pairs.push((frame, None));
+        }
+        pairs.extend(surfaces.clone().map(|s| (frame, Some(s))));
+    }
+    pairs
+        .into_iter()
+        .map(|(frame, surface)| {
+            let mut ws = PlantWorkspace::new(plant);
+            Event::new(
+                move |_t, y| plant.point_depth(y, &mut ws, frame, surface),
+                Direction::Either,
+                EventAction::Restart,
+            )
+        })
+        .collect()
+}
+
+/// One event per vehicle part checked for collisions: its clearance falling through zero.
+fn collision_events<'a>(sys: &'a ClosedLoop, parts: &[Part]) -> Vec<Event<'a>> {
+    let plant = sys.plant();
+    parts
+        .iter()
+        .map(|&part| {
+            Event::new(
+                move |_t, y| plant.clearance(y, part),
+                Direction::Falling,
+                EventAction::Restart,
+            )
+        })
+        .collect()
 }
 
 /// The penetration depth of the tip into the wall at a closed-loop state (negative: free;
@@ -430,6 +477,9 @@ struct EndOfRun<'a> {
     stats: Stats,
     metrics: &'a Metrics,
     initially_in_contact: bool,
+    /// How many of the events are contact onsets and exits (the rest: collisions of `parts`).
+    n_contact_events: usize,
+    parts: &'a [Part],
     saturated: bool,
     wall_time_s: f64,
 }
@@ -440,7 +490,22 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
     let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
     sys.rhs(sc.t_end, x, &mut vec![0.0; sys.dim()], &mut ws)?;
     let sg = ws.signals;
-    let fired: Vec<f64> = outcome.fired.iter().map(|&(_, t)| t).collect();
+    let fired: Vec<f64> = outcome
+        .fired
+        .iter()
+        .filter(|&&(i, _)| i < end.n_contact_events)
+        .map(|&(_, t)| t)
+        .collect();
+    let mut collisions: Vec<Collision> = Vec::new();
+    for &(i, t) in &outcome.fired {
+        let Some(part) = i.checked_sub(end.n_contact_events).map(|k| end.parts[k]) else {
+            continue;
+        };
+        let part = part.to_string();
+        if !collisions.iter().any(|c| c.part == part) {
+            collisions.push(Collision { t, part });
+        }
+    }
     let onset = if end.initially_in_contact {
         None
     } else {
@@ -464,6 +529,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         wall_time_s: end.wall_time_s,
         contact_onset_s: onset,
         contact_events_s: fired,
+        collisions,
         contact_force_final: sg.contact_force,
         pitch_final: x[1],
         position_error_final: pos_err,

@@ -21,6 +21,10 @@ pub struct Summary {
     pub contact_onset_s: Option<f64>,
     /// Every contact onset and exit time (s), in order.
     pub contact_events_s: Vec<f64>,
+    /// The first touch of each vehicle part (rotor disc, base) on a surface checked against
+    /// the vehicle, in order; absent when none touched.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub collisions: Vec<Collision>,
     /// Contact force at t_end.
     pub contact_force_final: f64,
     /// Pitch θ at t_end.
@@ -55,7 +59,31 @@ pub struct Summary {
     pub pitch_rms_compensated: Option<f64>,
 }
 
+/// A vehicle part's first touch on a surface.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Collision {
+    /// Time (s).
+    pub t: f64,
+    /// The part: "rotor i" (1-based) or "base".
+    pub part: String,
+}
+
 impl Summary {
+    /// One warning line naming each part that touched a surface and when, if any did.
+    pub fn collision_warning(&self) -> Option<String> {
+        let hits: Vec<String> = self
+            .collisions
+            .iter()
+            .map(|c| format!("{} at t = {:.4} s", c.part, c.t))
+            .collect();
+        (!hits.is_empty()).then(|| {
+            format!(
+                "warning: the vehicle touched a surface: {} (the run went on without a contact force on the vehicle)",
+                hits.join(", ")
+            )
+        })
+    }
+
     /// Completes the summary of a compensated run with the run `uncompensated` (the coupling
     /// comparison, paper Fig. 7): both pitch RMS values, the wall time of both.
     pub fn add_comparison(&mut self, uncompensated: &Summary) {

@@ -240,6 +240,9 @@ pub struct StepOutcome {
     pub truncated: bool,
     /// Why the integration failed, if it did (the state is the last good one).
     pub failure: Option<String>,
+    /// The vehicle part that touched a surface ("rotor 2", "base"), if one did: the default
+    /// task terminates the episode then.
+    pub collision: Option<String>,
 }
 
 /// One environment: a [`SteppedSystem`] judged by a [`Task`], with the episode's parameters
@@ -357,6 +360,12 @@ impl TaskEnv {
         self.system.time()
     }
 
+    /// The vehicle part inside a surface checked against the vehicle at the current state
+    /// ("rotor 2", "base"), if any.
+    pub fn collision(&self) -> Option<String> {
+        self.system.collision().map(|p| p.to_string())
+    }
+
     /// The measured contact force at the current state (N), without sensor noise.
     pub fn contact_force(&self) -> f64 {
         self.system.contact_force()
@@ -423,6 +432,7 @@ impl TaskEnv {
             action: sys.action(),
             out_of_envelope: sys.out_of_envelope(),
             failed: failure.is_some(),
+            collision: sys.collision(),
         };
         let terminated = self.task.terminated(&step);
         let outcome = StepOutcome {
@@ -430,6 +440,7 @@ impl TaskEnv {
             terminated,
             truncated: sys.steps() >= self.template.config.max_steps(),
             failure,
+            collision: step.collision.map(|p| p.to_string()),
         };
         let dt = sys.control_period();
         self.true_observation();

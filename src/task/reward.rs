@@ -2,6 +2,7 @@
 //! trait so that a user can replace it without touching the physics or the batching.
 
 use super::config::{ActionMode, EpisodeParameters, RewardWeights};
+use crate::plant::Part;
 
 /// What one control period did, as a task judges it.
 #[derive(Clone, Copy, Debug)]
@@ -26,6 +27,8 @@ pub struct Transition<'a> {
     pub out_of_envelope: bool,
     /// The integration failed (the state is the last good one).
     pub failed: bool,
+    /// The vehicle part that touched a surface checked against the vehicle, if any.
+    pub collision: Option<Part>,
 }
 
 /// Reward and termination of an environment; the truncation at the time limit is the
@@ -34,10 +37,10 @@ pub trait Task: std::fmt::Debug + Send + Sync {
     /// The reward of a step; `terminated` is this task's verdict on the same step.
     fn reward(&self, step: &Transition<'_>, terminated: bool) -> f64;
 
-    /// Whether the episode ends at this step (default: leaving the envelope, or a failed
-    /// integration).
+    /// Whether the episode ends at this step (default: leaving the envelope, a failed
+    /// integration, or a rotor or the base touching a surface).
     fn terminated(&self, step: &Transition<'_>) -> bool {
-        step.out_of_envelope || step.failed
+        step.out_of_envelope || step.failed || step.collision.is_some()
     }
 }
 

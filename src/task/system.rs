@@ -5,15 +5,13 @@
 use super::config::{ActionMode, TaskConfig};
 use crate::closed_loop::{ClosedLoop, ClosedLoopWorkspace, Envelope};
 use crate::control::Signal;
-use crate::dynamics::{frame_in_base, joint_transforms};
 use crate::environment::Wall;
 use crate::error::Result;
 use crate::model::Model;
 use crate::ode::{Control, Dopri5, Observer, Options, Stats, StepView, Tolerance};
 use crate::output::SideView;
-use crate::plant::{Plant, PlantWorkspace, RotorInput};
-use crate::spatial::Vec3;
-use crate::spatial::products::mat_vec;
+use crate::plant::{Part, Plant, PlantWorkspace, RotorInput};
+use crate::scenario::{SideViewExtras, side_view};
 use crate::vehicle::RotorSet;
 
 /// How a normalised action in [−1, 1] becomes commands (see the module documentation of
@@ -153,7 +151,9 @@ impl SteppedSystem {
         )?;
         self.lag = self.nominal_lag.map(|t| t * f[5]);
         let wall = self.sys.plant().wall().copied();
-        self.sys.set_plant(Plant::new(m, rotors, wall)?)?;
+        let environment = self.sys.plant().environment().clone();
+        self.sys
+            .set_plant(Plant::new(m, rotors, wall)?.with_environment(environment)?)?;
         // the multibody buffers hold the inertias of the plant they were made for
         self.plant = PlantWorkspace::new(self.sys.plant());
         self.ws.plant = PlantWorkspace::new(self.sys.plant());
@@ -217,6 +217,16 @@ impl SteppedSystem {
     /// The integrator's work since the system was made.
     pub fn stats(&self) -> Stats {
         self.solver.stats()
+    }
+
+    /// The first vehicle part (rotor disc, base) inside a surface checked against the
+    /// vehicle at the current state, if any.
+    pub fn collision(&self) -> Option<Part> {
+        let plant = self.sys.plant();
+        plant
+            .collision_parts()
+            .into_iter()
+            .find(|&p| plant.clearance(&self.x, p) < 0.0)
     }
 
     /// Whether the state leaves the flight envelope (tilt or distance from the station).
@@ -344,59 +354,14 @@ impl SteppedSystem {
     /// The side view (x–z plane) of the vehicle, arm, wall and contact force, with the
     /// episode's `force_desired` written beside f.
     pub fn side_view(&self, force_desired: f64) -> SideView {
-        let m = &self.sys.model();
-        let mut d = crate::dynamics::Workspace::<f64>::new(m);
-        joint_transforms(m, &mut d, &self.x[..m.nv()]);
-        let pos = Vec3::new(self.x[3], self.x[4], self.x[5]);
-        let rot = d.rotation();
-        let world = |r: &Vec3<f64>| {
-            let p = pos + mat_vec(&rot, r);
-            [p[0], p[2]]
-        };
-        let origin = |b: usize| -> Vec3<f64> {
-            if b == 0 {
-                Vec3::zeros()
-            } else {
-                let x = d.body_from_base(b);
-                x.trans
-            }
-        };
-        let mut links: Vec<[[f64; 2]; 2]> = (1..m.n_bodies())
-            .map(|b| [world(&origin(m.parent(b))), world(&origin(b))])
-            .collect();
-        let tip_frame = self.sys.tip_frame();
-        let tip = world(&frame_in_base(m, &d, tip_frame));
-        links.push([world(&origin(m.frames[tip_frame].body)), tip]);
-        let rotors = self
-            .sys
-            .plant()
-            .rotors()
-            .rotors()
-            .iter()
-            .map(|r| world(&Vec3::new(r.position[0], r.position[1], r.position[2])))
-            .collect();
-        let (wall_point, wall_normal) = self
-            .sys
-            .plant()
-            .wall()
-            .map(|w| {
-                let (p, n) = (w.point(), w.normal());
-                ([p[0], p[2]], [n[0], n[2]])
-            })
-            .unwrap_or(([f64::INFINITY, 0.0], [-1.0, 0.0]));
-        let s = self.station(self.time());
-        SideView {
-            centre: [s[0], s[2]],
-            body: world(&Vec3::zeros()),
-            rotors,
-            links,
-            tip,
-            wall_point,
-            wall_normal,
+        let extras = SideViewExtras {
+            time: self.time(),
+            station: self.station(self.time()),
             contact_force: self.force,
             force_desired,
-            time: self.time(),
-        }
+            ..SideViewExtras::default()
+        };
+        side_view(&self.sys, &self.x, extras)
     }
 }
 

@@ -58,7 +58,8 @@ impl RotorsSpec {
             e @ Error::Input { .. } => Error::input_line(format!("rotors.{e}")),
             e => e,
         };
-        let aero = [self.rho, self.radius, self.c_t, self.c_q];
+        // the radius alone is the rotor disc's size (collision checks), not the formula's
+        let aero = [self.rho, self.c_t, self.c_q];
         let (k_t, k_q) = if aero.iter().any(|v| v.is_some()) {
             if self.k_t.is_some() || self.k_q.is_some() {
                 return Err(Error::input(

@@ -39,6 +39,7 @@ mod output_timeseries;
 mod plant;
 mod sampled_data;
 mod scenario_physics;
+mod surfaces;
 mod sweep_merge;
 mod sweep_resume;
 mod task_wall_contact;

@@ -79,6 +79,7 @@ fn spec() -> impl Strategy<Value = ModelSpec> {
             mass,
             inertia,
             com,
+            size: None,
         },
     );
     let frame = (name(), name(), triple()).prop_map(|(name, body, position)| FrameSpec {

@@ -55,6 +55,15 @@ fn task_jacobian<T: Scalar>(jac: &[T], nv: usize, axes: &[usize; 3], i: usize, k
     jac[(3 + axes[i]) * nv + Model::joint_index(k)]
 }
 
+/// The desired tip (world) and its rate: `X_T = p_ref + x_r + c (−n)`, n the outward normal
+/// at the contact (no surface: n = 0, no c term).
+fn tip_target<T: Scalar>(refs: &ReferencePoint, corr: &Correction<T>) -> (Vec3<T>, Vec3<T>) {
+    let n = &corr.normal;
+    let target = Vec3::from_fn(|k, _| corr.c * (-n[k]) + (refs.p_ref[k] + refs.tip[k][0]));
+    let rate = Vec3::from_fn(|k, _| corr.c_dot * (-n[k]) + (refs.v_ref[k] + refs.tip[k][1]));
+    (target, rate)
+}
+
 impl Cascade {
     /// CLIK stage: the joint references are the states q_d; their rates from the
     /// damped-least-squares law, written into `dx` and `ws.q_d_dot`.
@@ -86,7 +95,7 @@ impl Cascade {
         let omega = v3(&x[nv..nv + 3]);
         let v_body = v3(&x[nv + 3..nv + 6]);
         let v_base = mat_vec(rot, &(v_body + cross(&omega, &r_tip)));
-        let (target, target_rate) = self.tip_target(plant, refs, corr);
+        let (target, target_rate) = tip_target(refs, corr);
         let e = -(tip - target);
         let k_ik = self.options.clik.k_ik;
         let (axes, ns) = self.task_axes();
@@ -133,19 +142,6 @@ impl Cascade {
         Ok(ArmReference {
             reachable: err2.sqrt() < REACH_TOLERANCE,
         })
-    }
-
-    /// The desired tip (world) and its rate: `X_T = p_ref + x_r + c (−n)` (no wall: no c term).
-    fn tip_target<T: Scalar>(
-        &self,
-        plant: &Plant,
-        refs: &ReferencePoint,
-        corr: &Correction<T>,
-    ) -> (Vec3<T>, Vec3<T>) {
-        let n = plant.wall().map(|w| w.normal()).unwrap_or([0.0; 3]);
-        let target = Vec3::from_fn(|k, _| corr.c * (-n[k]) + (refs.p_ref[k] + refs.tip[k][0]));
-        let rate = Vec3::from_fn(|k, _| corr.c_dot * (-n[k]) + (refs.v_ref[k] + refs.tip[k][1]));
-        (target, rate)
     }
 
     /// The task axes as indices (first `ns` entries) and their number.

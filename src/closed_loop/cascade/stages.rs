@@ -37,10 +37,12 @@ pub(crate) struct ReferencePoint {
 /// The impedance filter's state and input.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Correction<T: Scalar> {
-    /// Correction c along the wall's inward normal.
+    /// Correction c along the inward normal −n at the contact.
     pub c: T,
     /// Its rate ċ.
     pub c_dot: T,
+    /// The outward normal n at the contact (zero without a surface).
+    pub normal: [f64; 3],
 }
 
 /// `[sin ψ, cos ψ]`, exact and free for the usual ψ = 0.
@@ -94,7 +96,11 @@ impl Cascade {
         };
         dx[o] = c_dot;
         dx[o + 1] = correction_acceleration(&self.gains.impedance, c, c_dot, e);
-        Correction { c, c_dot }
+        Correction {
+            c,
+            c_dot,
+            normal: contact.normal,
+        }
     }
 
     /// Force-integral stage: `z_f' = F_d − f` while the tip pushes, the target is `reachable`

@@ -85,6 +85,7 @@ impl ModelSpec {
                 mass: model.base.mass,
                 inertia: InertiaSpec::from_matrix(&model.base.inertia),
                 com: Some(a3(&model.base.com)),
+                size: None,
             },
             link,
             arm: None,

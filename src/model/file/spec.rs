@@ -40,6 +40,10 @@ pub struct BaseSpec {
     /// Centre of mass in frame B (m); default zero (B is at the centre of mass).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub com: Option<[f64; 3]>,
+    /// Side lengths of the base as a box centred at B (m), for collision checks against
+    /// surfaces; not part of the dynamics. Default 0.2 × 0.2 × 0.1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 3]>,
 }
 
 /// The kind of a link's joint.
