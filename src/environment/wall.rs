@@ -48,7 +48,7 @@ impl Wall {
         }
         Ok(Wall {
             point,
-            normal: (n / norm).into(),
+            normal: unit_fixed_point(n / norm).into(),
             law: ContactLaw::new(stiffness)?,
         })
     }
@@ -131,4 +131,17 @@ impl Wall {
     pub fn depth(&self, tip: &[f64; 3]) -> f64 {
         self.penetration(&Vector3::from(*tip))
     }
+}
+
+/// `n` (unit to rounding) normalised again until normalising no longer changes it, so that
+/// a wall written out and read back is the same wall to the last bit.
+pub(crate) fn unit_fixed_point(mut n: Vector3<f64>) -> Vector3<f64> {
+    for _ in 0..8 {
+        let next = n / n.norm();
+        if next == n {
+            break;
+        }
+        n = next;
+    }
+    n
 }

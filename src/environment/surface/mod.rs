@@ -199,7 +199,7 @@ pub(crate) fn unit(field: &str, v: [f64; 3]) -> Result<[f64; 3]> {
     if norm < 1e-12 {
         return Err(Error::input(field, format!("must be non-zero, got {v:?}")));
     }
-    Ok((n / norm).into())
+    Ok(super::wall::unit_fixed_point(n / norm).into())
 }
 
 /// Checks that every entry of `v` is finite; errors name `field`.
