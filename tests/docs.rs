@@ -388,7 +388,7 @@ fn marker(
     })
 }
 
-/// The value `key` of the JSON file `v`: a dotted path (`exponents.0`, `exponents.-1` for
+/// The value `key` of the JSON file `v` (see also [`json_max_difference`]): a dotted path (`exponents.0`, `exponents.-1` for
 /// the last, `exponent_of_state.theta`, `exponents.len` for a length), `abs(A - B)` or `A / B` of two.
 fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
     if let Some((a, b)) = key
@@ -414,6 +414,45 @@ fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
         };
     }
     at.as_f64().ok_or(format!("{key} is not a number: {at}"))
+}
+
+/// The largest difference `max |a_i − b_i|` between the arrays at the dotted path `path` of
+/// the JSON file `v` and of the JSON file `other` in `dir` (`maxdiff(exponents, other.json)`):
+/// how far two runs' spectra lie apart.
+fn json_max_difference(
+    v: &serde_json::Value,
+    path: &str,
+    dir: &Path,
+    other: &str,
+) -> Result<f64, String> {
+    let text = std::fs::read_to_string(dir.join(other)).map_err(|e| format!("{other}: {e}"))?;
+    let w: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{other}: {e}"))?;
+    let array = |v: &serde_json::Value| -> Result<Vec<f64>, String> {
+        let mut at = v;
+        for part in path.split('.') {
+            at = match (at, part.parse::<usize>()) {
+                (serde_json::Value::Array(a), Ok(i)) => a.get(i),
+                _ => at.get(part),
+            }
+            .ok_or(format!("no '{part}' in {path}"))?;
+        }
+        let a = at.as_array().ok_or(format!("{path} is not an array"))?;
+        a.iter()
+            .map(|x| x.as_f64().ok_or(format!("{path} holds a non-number: {x}")))
+            .collect()
+    };
+    let (a, b) = (array(v)?, array(&w)?);
+    if a.len() != b.len() {
+        return Err(format!(
+            "{path}: {} against {} entries in {other}",
+            a.len(),
+            b.len()
+        ));
+    }
+    Ok(a.iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max))
 }
 
 /// The columns of a CSV file by name.
@@ -552,7 +591,15 @@ fn checked_value(dir: &Path, c: &Check) -> Result<f64, String> {
     let v = if c.file.ends_with(".json") {
         let v: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", c.file))?;
-        json_value(&v, &c.key)?
+        match c
+            .key
+            .strip_prefix("maxdiff(")
+            .and_then(|k| k.strip_suffix(')'))
+            .and_then(|k| k.split_once(", "))
+        {
+            Some((path, other)) => json_max_difference(&v, path.trim(), dir, other.trim())?,
+            None => json_value(&v, &c.key)?,
+        }
     } else if c.file.ends_with(".csv") {
         csv_value(&read_csv(&path), &c.key)?
     } else {
@@ -787,6 +834,26 @@ A key the file lacks: 1 <!-- check: out/trajectory-tracking/summary.json no_such
 ";
     let (lines, failures) = failing_lines("numbers-self-test", page);
     assert_eq!(lines, [12, 14, 15], "{}", failures.join("\n\n"));
+}
+
+/// Two runs' arrays compared across files: the largest difference of their entries.
+#[test]
+fn cross_file_differences() {
+    let d = workdir("maxdiff-self-test");
+    std::fs::write(d.join("a.json"), r#"{"e": [1.0, -2.0], "s": {"x": [0.5]}}"#).unwrap();
+    std::fs::write(
+        d.join("b.json"),
+        r#"{"e": [1.25, -2.5], "s": {"x": [0.5, 1]}}"#,
+    )
+    .unwrap();
+    let value = |spec: &str| checked_value(&d, &marker(spec, 1, "0".into(), 0.0, 0.5).unwrap());
+    assert_eq!(value("a.json maxdiff(e, b.json)"), Ok(0.5));
+    assert!(
+        value("a.json maxdiff(s.x, b.json)").is_err(),
+        "lengths differ"
+    );
+    assert!(value("a.json maxdiff(e, c.json)").is_err(), "no such file");
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// Numbers as the pages write them: signs, thousands, exponents and their last digit.
