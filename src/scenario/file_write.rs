@@ -7,7 +7,7 @@ use super::file::{
     JointReferenceSpec, ReferencesSpec, ScenarioSpec, SignalSpec, SolverSpec, SurfaceSpec,
     WallSpec,
 };
-use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode};
+use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, VehicleControl};
 use crate::control::Signal;
 use crate::environment::{DEFAULT_FRICTION_VELOCITY, Surface, Wall};
 use crate::model::{
@@ -58,6 +58,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "tip reference x_r per world axis from the position reference (m); tip_x = .. is short for [tip_x, 0, 0]",
     ),
     FieldDoc::section("controller", ""),
+    FieldDoc::new(
+        "controller.vehicle",
+        "cascade (the paper's) or wrench: body force and torque, level attitude (fully actuated rotors only)",
+    ),
     FieldDoc::new(
         "controller.coupling_compensation",
         "Newton-Euler coupling feed-forward (paper Fig. 7)",
@@ -274,6 +278,7 @@ impl ControllerSpec {
         };
         let axes = ["x", "y", "z"].iter().zip(o.clik.task_axes);
         Self {
+            vehicle: (o.vehicle == VehicleControl::Wrench).then(|| "wrench".to_string()),
             coupling_compensation: Some(o.coupling_compensation),
             contact_feedforward: Some(o.contact_feedforward),
             joint_reference: Some(joint_reference),
