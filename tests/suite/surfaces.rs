@@ -9,7 +9,10 @@ use muav::control::signal::Signal;
 use muav::environment::surface::{Cuboid, Cylinder, Plane, Sphere};
 use muav::environment::{ContactLaw, Geometry, Shape, Surface};
 use muav::plant::PlantWorkspace;
-use muav::scenario::{RunResult, Scenario, TimeSeries, builtin, simulate, timeseries_columns};
+use muav::scenario::{
+    RunResult, Scenario, TimeSeries, builtin, load_scenario, scenario_file, simulate,
+    timeseries_columns,
+};
 use muav::spatial::euler_zyx;
 use muav::task::{ActionMode, TaskEnv, WallContactTask};
 use nalgebra::Vector3;
@@ -332,4 +335,29 @@ fn a_second_contact_point_adds_its_force_at_its_frame() {
         assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{k}: {a} vs {b}");
     }
     assert!(a[9..].iter().any(|v| v.abs() > 1e-3));
+}
+
+/// A scenario with surfaces of every kind and a further contact point, written out, loads
+/// back to the same scenario; a bad entry is refused naming its field.
+#[test]
+fn surfaces_round_trip_through_the_scenario_file() {
+    let mut sc = builtin("pipe-slide").unwrap();
+    let law = ContactLaw::new(50.0).unwrap().with_damping(0.5).unwrap();
+    let shapes = [
+        Shape::Plane(Plane::new([0.0, 0.0, 0.2], [0.0, 0.3, 1.0]).unwrap()),
+        Shape::Sphere(Sphere::new([2.0, 1.0, 1.0], 0.3).unwrap()),
+        Shape::Box(Cuboid::new([0.0, 3.0, 1.0], [0.1, 0.2, 0.3], Some([0.1, 0.2, 0.3])).unwrap()),
+    ];
+    for s in shapes {
+        sc.environment.surfaces.push(Surface::new(s, law).unwrap());
+    }
+    sc.environment.contact_points = vec!["tip".into()];
+    sc.environment.vehicle.rotor_radius = 0.12;
+    let path = std::path::Path::new("surfaces.toml");
+    let text = scenario_file(&sc);
+    let (back, _) = load_scenario(&text, path).unwrap();
+    assert_eq!(back, sc);
+    let bad = text.replacen("radius = 0.1,", "radius = -0.1,", 1);
+    let e = load_scenario(&bad, path).unwrap_err().to_string();
+    assert!(e.contains("surfaces[0].radius"), "{e}");
 }
