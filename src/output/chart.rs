@@ -192,6 +192,12 @@ pub struct SideView {
     pub wall_point: [f64; 2],
     /// The wall's outward normal in the x–z plane.
     pub wall_normal: [f64; 2],
+    /// Surfaces seen as circles in the x–z plane (a pipe along y, a sphere): centre, radius.
+    pub circles: Vec<([f64; 2], f64)>,
+    /// The tip's path so far (empty: none drawn).
+    pub trail: Vec<[f64; 2]>,
+    /// The contact force on the tip in the x–z plane (N), drawn as an arrow of 0.1 m per N.
+    pub force: [f64; 2],
     /// Measured contact force (N).
     pub contact_force: f64,
     /// Desired contact force (N).

@@ -53,11 +53,12 @@ pub use json::write_json;
 #[cfg(not(feature = "plots"))]
 pub use no_plots::{
     plot_heatmap, plot_panels, render_heatmap_rgb, render_panels_rgb, render_side_view_rgb,
+    save_side_view,
 };
 #[cfg(feature = "plots")]
 pub use plot::{plot_panels, render_panels_rgb};
 #[cfg(feature = "plots")]
-pub use side_view::render_side_view_rgb;
+pub use side_view::{render_side_view_rgb, save_side_view};
 
 /// Whether this build draws figures (the `plots` feature).
 pub const DRAWS_FIGURES: bool = cfg!(feature = "plots");

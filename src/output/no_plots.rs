@@ -49,3 +49,8 @@ pub fn render_heatmap_rgb(_heatmap: &Heatmap, _size: (u32, u32)) -> Result<Vec<u
 pub fn render_side_view_rgb(_view: &SideView, _size: (u32, u32)) -> Result<Vec<u8>> {
     no_figures()
 }
+
+/// See the `plots` build: writes the side view.
+pub fn save_side_view(_path: &Path, _view: &SideView, _size: (u32, u32)) -> Result<()> {
+    no_figures()
+}

@@ -41,6 +41,7 @@ mod plant;
 mod sampled_data;
 mod scenario_physics;
 mod scenario_roundtrip;
+mod surfaces;
 mod sweep_merge;
 mod sweep_resume;
 mod task_wall_contact;
