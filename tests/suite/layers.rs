@@ -31,7 +31,14 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     (
         "optimal_control",
-        &["dynamics", "environment", "model", "plant", "spatial", "vehicle"],
+        &[
+            "dynamics",
+            "environment",
+            "model",
+            "plant",
+            "spatial",
+            "vehicle",
+        ],
     ),
     ("ode", &[]),
     ("lyapunov", &["ode"]),
