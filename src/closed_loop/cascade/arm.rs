@@ -26,6 +26,7 @@ impl Cascade {
     /// compensation) the reference joint accelerations `ws.nudot_ref[6..]`; CLIK also writes
     /// the derivatives of its joint-reference states.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub(crate) fn joint_reference_stage<T: Scalar>(
         &self,
         plant: &Plant,
@@ -81,6 +82,7 @@ impl Cascade {
     /// Joint-loop stage, paper eq. (22) per joint with its own gains,
     /// `T = Kp (q_d − q) + Ki ∫(q_d − q) + Kd (q̇_d − q̇)`, plus the joint feed-forwards when
     /// on; writes the joint torques into `ws.tau[6..]` and the error integrals' derivatives.
+    #[inline(always)]
     pub(crate) fn joint_loop_stage<T: Scalar>(
         &self,
         plant: &Plant,

@@ -206,6 +206,7 @@ impl Controller for Cascade {
 impl Cascade {
     /// Signals stage: the controller's values at hand for output (references, the joint
     /// references and torques, the force integral, reachability).
+    #[inline(always)]
     pub(crate) fn record_signals<T: Scalar>(
         &self,
         x: &[T],

@@ -78,6 +78,7 @@ impl Cascade {
     /// `M_d c'' + B_d c' + K_d c = E` with `E = −f` (trajectory tracking), `F_d − f`
     /// (force tracking) or `F_d − f + K_fi z_f` (force tracking with integral action); writes
     /// `(ċ, c'')` into `dx`.
+    #[inline(always)]
     pub(crate) fn impedance_stage<T: Scalar>(
         &self,
         x: &[T],
@@ -105,6 +106,7 @@ impl Cascade {
 
     /// Force-integral stage: `z_f' = F_d − f` while the tip pushes, the target is `reachable`
     /// and `|K_fi z_f|` stays below a tenth of K_d (anti-windup); zero otherwise.
+    #[inline(always)]
     pub(crate) fn force_integral_stage<T: Scalar>(
         &self,
         x: &[T],
@@ -130,6 +132,7 @@ impl Cascade {
     /// with the contact-wrench feed-forward `a += f (−n)/m`; writes the position-error
     /// integrals' derivatives.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub(crate) fn position_stage<T: Scalar>(
         &self,
         plant: &Plant,
@@ -161,6 +164,7 @@ impl Cascade {
 
     /// Attitude-loop stage: the body torque toward the reference attitude; writes the
     /// attitude-error integrals' derivatives.
+    #[inline(always)]
     pub(crate) fn attitude_stage<T: Scalar>(
         &self,
         plant: &Plant,
@@ -189,6 +193,7 @@ impl Cascade {
     /// subtract the coupling torque, carry the arm through the coupling force) and the
     /// contact torque `τ_b −= r_tip × F`. Returns the thrust U1 and the body torque.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub(crate) fn vehicle_feedforward_stage<T: Scalar>(
         &self,
         plant: &Plant,
@@ -222,6 +227,7 @@ impl Cascade {
 
     /// Allocation stage: rotor forces from (U1, τ_b) with saturation. Without motor lag, the
     /// body wrench they produce; with it, the clamped thrusts that the rotor speeds follow.
+    #[inline(always)]
     pub(crate) fn allocation_stage<T: Scalar>(
         &self,
         plant: &Plant,
