@@ -168,12 +168,7 @@ impl Signal {
                 start,
                 duration,
             } => {
-                if duration.is_nan() || duration <= 0.0 {
-                    return Err(crate::error::Error::input(
-                        &format!("{field}.duration"),
-                        "must be positive",
-                    ));
-                }
+                positive_duration(field, duration)?;
                 vec![from, to, start, duration]
             }
             Signal::Sine {
@@ -190,12 +185,7 @@ impl Signal {
                 start,
                 duration,
             } => {
-                if duration.is_nan() || duration <= 0.0 {
-                    return Err(crate::error::Error::input(
-                        &format!("{field}.duration"),
-                        "must be positive",
-                    ));
-                }
+                positive_duration(field, duration)?;
                 vec![amplitude, phase, offset, sweep, start, duration]
             }
         };
@@ -208,6 +198,17 @@ impl Signal {
             ))
         }
     }
+}
+
+/// A ramp's or arc's `duration` must be positive; the error names `FIELD.duration`.
+fn positive_duration(field: &str, duration: f64) -> crate::error::Result<()> {
+    if duration.is_nan() || duration <= 0.0 {
+        return Err(crate::error::Error::input(
+            &format!("{field}.duration"),
+            "must be positive",
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -138,6 +138,17 @@ impl Plant {
         Ok(u)
     }
 
+    /// The vehicle parts checked for collisions ([`Environment::collision_parts`]).
+    pub fn collision_parts(&self) -> Vec<Part> {
+        self.environment.collision_parts(&self.rotors)
+    }
+
+    /// The clearance of `part` at the model state `x` (m), the event function of a
+    /// collision ([`Environment::clearance`]).
+    pub fn clearance(&self, x: &[f64], part: Part) -> f64 {
+        self.environment.clearance(&self.rotors, x, part)
+    }
+
     /// Puts another wall (or none) in front of the plant: the wall enters no cached value.
     pub fn set_wall(&mut self, wall: Option<Wall>) {
         self.wall = wall;

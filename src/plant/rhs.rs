@@ -105,12 +105,13 @@ pub struct PointForce<T: Scalar> {
 }
 
 impl<T: Scalar> PlantWorkspace<T> {
-    /// Buffers for `plant`.
+    /// Buffers for `plant` (room for a force on every further contact frame, so that the
+    /// right-hand side never allocates).
     pub fn new(plant: &Plant) -> Self {
         Self {
             dynamics: Workspace::new(&plant.model),
             tau: vec![T::zero(); plant.model.nv()],
-            points: Vec::new(),
+            points: Vec::with_capacity(plant.contact_frames.len()),
         }
     }
 }
