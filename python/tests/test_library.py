@@ -260,3 +260,11 @@ def test_ctrl_c_stops_a_long_lyapunov_run():
     assert elapsed < 5, err
     cpu = float(out.split()[-1])
     assert cpu < 0.3, f"{cpu} s of CPU in the second after Ctrl-C: {out} {err}"
+
+
+def test_simulate_runs_mpc_and_reports_its_steps():
+    run = muav.simulate(muav.Scenario.builtin("mpc-force"), t_end=0.5, rate=100)
+    m = run.summary["mpc"]
+    assert m["steps"] == 50 and m["iterations_mean"] == 1.0 and m["iterations_max"] == 1
+    assert 0.0 < m["step_time_median_s"] <= m["step_time_max_s"]
+    assert "mpc" not in muav.simulate(muav.Scenario.builtin("force-tracking"), t_end=0.1).summary

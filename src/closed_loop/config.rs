@@ -1,6 +1,7 @@
 //! The closed loop: a plant and one controller, built by [`ClosedLoopBuilder`].
 
 use super::cascade::{Cascade, ControllerOptions, ForceLawPrediction, References, VehicleControl};
+use super::mpc::{ControllerMemory, Mpc};
 use super::wrench::Wrench;
 use super::{EnvelopeLimits, StateLayout};
 use crate::control::{Gains, JointPids};
@@ -35,6 +36,8 @@ pub(crate) enum LoopController {
     Cascade(Cascade),
     /// The wrench controller.
     Wrench(Wrench),
+    /// Model predictive control (`controller.kind = "mpc"`).
+    Mpc(Box<Mpc>),
 }
 
 impl std::ops::Deref for LoopController {
@@ -43,6 +46,7 @@ impl std::ops::Deref for LoopController {
         match self {
             Self::Cascade(c) => c,
             Self::Wrench(w) => w.cascade(),
+            Self::Mpc(m) => m.cascade(),
         }
     }
 }
@@ -52,6 +56,7 @@ impl std::ops::DerefMut for LoopController {
         match self {
             Self::Cascade(c) => c,
             Self::Wrench(w) => w.cascade_mut(),
+            Self::Mpc(m) => m.cascade_mut(),
         }
     }
 }
@@ -69,6 +74,7 @@ impl super::Controller for LoopController {
         match self {
             Self::Cascade(c) => c.command(plant, t, x, obs, ws, dx),
             Self::Wrench(w) => w.command(plant, t, x, obs, ws, dx),
+            Self::Mpc(m) => m.command(plant, t, x, obs, ws, dx),
         }
     }
 }
@@ -127,10 +133,21 @@ impl ClosedLoopBuilder {
         self.envelope.validate()?;
         let plant =
             Plant::new(self.model, self.rotors, self.wall)?.with_environment(self.environment)?;
-        let cascade = Cascade::new(&plant, self.gains, self.options, self.references)?;
-        let controller = match cascade.options().vehicle {
-            VehicleControl::Cascade => LoopController::Cascade(cascade),
-            VehicleControl::Wrench => LoopController::Wrench(Wrench::new(&plant, cascade)?),
+        let mut options = self.options;
+        if let Some(m) = &options.mpc {
+            options.rate = mpc_rate(m.spec.rate, options.rate)?;
+        }
+        let cascade = Cascade::new(&plant, self.gains, options, self.references)?;
+        let controller = match (cascade.options().mpc.clone(), cascade.options().vehicle) {
+            (Some(_), VehicleControl::Wrench) => {
+                return Err(crate::error::Error::input(
+                    "controller.vehicle",
+                    "\"wrench\" is a law of the cascade; controller.kind = \"mpc\" commands the thrusts itself",
+                ));
+            }
+            (Some(config), _) => LoopController::Mpc(Box::new(Mpc::new(&plant, cascade, config)?)),
+            (None, VehicleControl::Cascade) => LoopController::Cascade(cascade),
+            (None, VehicleControl::Wrench) => LoopController::Wrench(Wrench::new(&plant, cascade)?),
         };
         Ok(ClosedLoop {
             plant,
@@ -138,6 +155,27 @@ impl ClosedLoopBuilder {
             controller,
             envelope_limits: self.envelope,
         })
+    }
+}
+
+/// The MPC's sampled-data rate: `controller.mpc.rate`, else `controller.rate`; one of them
+/// positive, and the two equal where both are given.
+fn mpc_rate(mpc: Option<f64>, controller: f64) -> Result<f64> {
+    match mpc {
+        Some(r) if !(r.is_finite() && r > 0.0) => Err(crate::error::Error::input(
+            "controller.mpc.rate",
+            format!("must be positive (got {r})"),
+        )),
+        Some(r) if controller > 0.0 && controller != r => Err(crate::error::Error::input(
+            "controller.mpc.rate",
+            format!("{r} Hz differs from controller.rate = {controller} Hz; give one of them"),
+        )),
+        Some(r) => Ok(r),
+        None if controller > 0.0 => Ok(controller),
+        None => Err(crate::error::Error::input(
+            "controller.mpc.rate",
+            "missing: MPC is sampled-data control; give its rate (Hz) here or as controller.rate",
+        )),
     }
 }
 
@@ -161,6 +199,26 @@ impl ClosedLoop {
     /// ([`ClosedLoop::rhs_held`]).
     pub fn control_rate(&self) -> f64 {
         self.controller.options().rate
+    }
+
+    /// Whether the controller is MPC (`controller.kind = "mpc"`).
+    pub fn is_mpc(&self) -> bool {
+        matches!(self.controller, LoopController::Mpc(_))
+    }
+
+    /// A run's memory of the controller from the closed-loop state `x` at its start: the
+    /// MPC's solver (over its own model or the nominal plant); empty for other controllers.
+    pub fn controller_memory(&self, x: &[f64]) -> Result<ControllerMemory> {
+        let mpc = match &self.controller {
+            LoopController::Mpc(m) => {
+                let lay = self.layout();
+                let mut xp = x[..lay.n_plant].to_vec();
+                xp.extend_from_slice(&x[lay.rotor_speeds..lay.rotor_speeds + lay.n_rotor_states]);
+                Some(m.memory(self.nominal_plant(), &xp)?)
+            }
+            _ => None,
+        };
+        Ok(ControllerMemory { mpc })
     }
 
     /// The state layout.
@@ -280,6 +338,9 @@ impl ClosedLoop {
     /// What the controller's force law predicts at the contact equilibrium with the tip
     /// reference of time `t` ([`Cascade::force_law_prediction`]); `None` without a wall.
     pub fn force_law_prediction(&self, t: f64) -> Option<ForceLawPrediction> {
+        if self.is_mpc() {
+            return None;
+        }
         self.controller
             .force_law_prediction(self.nominal_plant(), t)
     }

@@ -17,6 +17,7 @@ mod config;
 mod controller;
 mod envelope;
 mod layout;
+mod mpc;
 mod rhs;
 mod signals;
 mod wrench;
@@ -31,6 +32,7 @@ pub use envelope::{
     DEFAULT_MAX_POSITION_ERROR, DEFAULT_MAX_TILT, Envelope, EnvelopeLimits, TILT_LIMIT,
 };
 pub use layout::{OptionalStates, StateLayout};
+pub use mpc::{ControllerMemory, Feedback, Mpc, MpcConfig, MpcMemory, MpcStats};
 pub use rhs::{ClosedLoopWorkspace, HeldCommand};
 pub use signals::Signals;
 pub use wrench::Wrench;

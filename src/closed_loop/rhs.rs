@@ -2,7 +2,9 @@
 //! controller commands (continuously, or at sample instants with the command held between
 //! them), the plant's right-hand side applies.
 
+use super::config::LoopController;
 use super::controller::{Controller, RotorCommand};
+use super::mpc::{ControllerMemory, Feedback};
 use super::{ClosedLoop, Signals};
 use crate::error::Result;
 use crate::model::Model;
@@ -59,6 +61,9 @@ pub struct HeldCommand<T: Scalar> {
     /// Rates of the closed-loop state at the sample (the controller's entries are used).
     rates: Vec<T>,
     signals: Signals,
+    /// The MPC's feedback law `u = clamp(u_0 + K_0 (x − x_0))`, evaluated at each state
+    /// between samples instead of the held command.
+    feedback: Option<Feedback>,
 }
 
 impl<T: Scalar> HeldCommand<T> {
@@ -70,6 +75,7 @@ impl<T: Scalar> HeldCommand<T> {
             joint_torques: vec![T::zero(); n],
             rates: vec![T::zero(); sys.dim()],
             signals: Signals::new(n),
+            feedback: matches!(sys.controller, LoopController::Mpc(_)).then(Feedback::default),
         }
     }
 }
@@ -109,9 +115,35 @@ impl ClosedLoop {
             .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
         // the plant's entries are overwritten by its right-hand side below
         dx.copy_from_slice(&held.rates);
-        ws.tau[Model::joint_index(0)..].copy_from_slice(&held.joint_torques);
         ws.signals.clone_from(&held.signals);
+        if let Some(fb) = &held.feedback {
+            let command = self.feedback_command(fb, x, ws);
+            return self.apply(x, &obs, &command, dx, ws);
+        }
+        ws.tau[Model::joint_index(0)..].copy_from_slice(&held.joint_torques);
         self.apply(x, &obs, &held.command, dx, ws)
+    }
+
+    /// The MPC's held feedback law at `x`: thrusts and joint torques (into `ws.tau`) clamped
+    /// to their bounds, with the saturation, thrust and torque signals.
+    fn feedback_command<T: Scalar>(
+        &self,
+        fb: &Feedback,
+        x: &[T],
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) -> RotorCommand<T> {
+        let m = self.plant.rotors().len();
+        let torques = &mut ws.tau[Model::joint_index(0)..];
+        let (thrusts, saturated) = fb.command(self.layout(), x, m, torques);
+        let s = &mut ws.signals;
+        s.saturated = saturated;
+        for (o, t) in s.joint_torque.iter_mut().zip(torques.iter()) {
+            *o = t.val();
+        }
+        for (o, f) in s.rotor_forces.iter_mut().zip(&thrusts[..m]) {
+            *o = f.val();
+        }
+        RotorCommand::Thrusts(thrusts)
     }
 
     /// Computes the controller's command at the sample instant `t` from the state `x` into
@@ -122,14 +154,56 @@ impl ClosedLoop {
         x: &[T],
         ws: &mut ClosedLoopWorkspace<T>,
         held: &mut HeldCommand<T>,
+        memory: &mut ControllerMemory,
     ) -> Result<()> {
         let obs = self
             .plant
             .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
+        if let LoopController::Mpc(mpc) = &self.controller {
+            return self.sample_mpc(mpc, t, x, &obs, ws, held, memory);
+        }
         held.command = self.controller_command(t, x, &obs, ws, &mut held.rates)?;
         held.joint_torques
             .copy_from_slice(&ws.tau[Model::joint_index(0)..]);
         held.signals.clone_from(&ws.signals);
+        Ok(())
+    }
+
+    /// The MPC's control step at the sample instant `t` from `x` (observed as `obs`): the
+    /// feedback law to hold into `held`, with the sample's reference and tip signals.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_mpc<T: Scalar>(
+        &self,
+        mpc: &super::mpc::Mpc,
+        t: f64,
+        x: &[T],
+        obs: &Observation<T>,
+        ws: &mut ClosedLoopWorkspace<T>,
+        held: &mut HeldCommand<T>,
+        memory: &mut ControllerMemory,
+    ) -> Result<()> {
+        let mem = memory.mpc.as_mut().ok_or_else(|| {
+            crate::error::Error::input("controller.kind", "the MPC's run memory is missing")
+        })?;
+        mpc.step(t, x, self.layout(), mem)?;
+        let fb = held.feedback.get_or_insert_with(Feedback::default);
+        fb.clone_from(&mem.feedback);
+        let s = &mut held.signals;
+        let refs = mpc.cascade().references();
+        for k in 0..3 {
+            s.position_ref[k] = refs.position[k].eval(t)[0];
+            s.tip_ref[k] = refs.tip[k].eval(t)[0];
+            s.tip_desired[k] = s.tip_ref[k];
+            s.tip[k] = obs.kin.tip[k].val() - s.position_ref[k];
+        }
+        s.attitude_ref = [0.0, 0.0, refs.yaw];
+        s.reachable = true;
+        ws.signals.clone_from(&held.signals);
+        let command = self.feedback_command(&mem.feedback, x, ws);
+        held.signals.saturated = ws.signals.saturated;
+        held.command = command;
+        held.joint_torques
+            .copy_from_slice(&ws.tau[Model::joint_index(0)..]);
         Ok(())
     }
 

@@ -143,6 +143,10 @@ impl<D: ControlledDynamics> ActionModel<D> {
     pub fn time(&self) -> f64 {
         self.t
     }
+    /// Moves the knot to start at `t` (a receding horizon's knots move with the sample time).
+    pub fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
     /// Length of the knot (0 for the terminal knot).
     pub fn dt(&self) -> f64 {
         self.dt

@@ -43,6 +43,18 @@ fn increase(reg: f64, opts: &FddpOptions) -> f64 {
         .min(opts.regularization_max)
 }
 
+/// `μ` after a step of length `accepted`: lowered after a long step, raised after a failed
+/// or tiny one.
+fn adapt(reg: f64, accepted: f64, opts: &FddpOptions) -> f64 {
+    if accepted > 0.5 {
+        (reg / opts.regularization_factor).max(opts.regularization_min)
+    } else if accepted <= 0.01 {
+        increase(reg, opts)
+    } else {
+        reg
+    }
+}
+
 /// Settings of [`BoxFddp`]; the defaults are Crocoddyl's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FddpOptions {
@@ -316,6 +328,30 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         Ok(())
     }
 
+    /// Moves the trajectory `knots` knots ahead for the next receding-horizon step:
+    /// `x_k ← x_{k+knots}`, `u_k ← u_{k+knots}`, the last state and control repeated where
+    /// the old trajectory ends. Allocates nothing.
+    pub fn shift_trajectory(&mut self, knots: usize) {
+        let n = self.problem.knots();
+        let s = knots.min(n);
+        if s == 0 {
+            return;
+        }
+        self.xs.rotate_left(s);
+        let (head, tail) = self.xs.split_at_mut(n + 1 - s);
+        for x in tail {
+            x.copy_from(&head[n - s]);
+        }
+        self.us.rotate_left(s.min(n));
+        if s < n {
+            let (head, tail) = self.us.split_at_mut(n - s);
+            for u in tail {
+                u.copy_from(&head[n - s - 1]);
+            }
+        }
+        self.feasible = false;
+    }
+
     /// Derivatives at the trajectory and its gaps.
     fn calc_diff(&mut self) -> Result<()> {
         self.cost = (self.derivatives)(&self.problem, &mut self.data, &self.xs, &self.us)?;
@@ -542,12 +578,68 @@ where
 }
 
 impl<D: ControlledDynamics> BoxFddp<D> {
+    /// Backtracking line search `α = 1, ½, …, 2⁻⁹` on the expected improvement of the last
+    /// backward pass; takes the first acceptable step and returns its length (0: none).
+    fn line_search(&mut self, opts: &FddpOptions) -> f64 {
+        for alpha in (0..10).map(|i| 0.5f64.powi(i)) {
+            let Ok((cost_try, dv)) = self.forward_pass(alpha) else {
+                continue;
+            };
+            let d1 = self.dg + dv;
+            let d2 = self.dq - 2.0 * dv;
+            let expected = alpha * (d1 + 0.5 * alpha * d2);
+            let actual = self.cost - cost_try;
+            let small = d1.abs() < 1e-12;
+            let ok = if expected >= 0.0 {
+                small || actual > opts.accept_step * expected
+            } else {
+                small || actual > opts.accept_negative_step * expected
+            };
+            if ok {
+                std::mem::swap(&mut self.xs, &mut self.xs_try);
+                std::mem::swap(&mut self.us, &mut self.us_try);
+                self.feasible = self.feasible || alpha == 1.0;
+                self.cost = cost_try;
+                return alpha;
+            }
+        }
+        0.0
+    }
+
+    /// At most `iterations` iterations (derivatives, backward pass, line search) from the
+    /// current trajectory, as a receding-horizon controller runs them (Crocoddyl's
+    /// `solve(maxiter = n)`): no derivative pass after the last step, so the feedback gains
+    /// ([`Self::gains`]) are those of the last backward pass, the one whose step was taken.
+    /// Returns why it stopped (`MaxIterations` when it used them all) and the iterations.
+    pub fn iterate(&mut self, iterations: usize) -> Result<(StopReason, usize)> {
+        let opts = self.options.clone();
+        let mut reg = opts.regularization_init;
+        let mut recalc = true;
+        for i in 0..iterations {
+            if recalc {
+                self.calc_diff()?;
+            }
+            while !self.backward_pass(reg) {
+                reg = increase(reg, &opts);
+                if reg >= opts.regularization_max {
+                    return Ok((StopReason::RegularizationLimit, i));
+                }
+            }
+            if self.feasible && (self.dg + 0.5 * self.dq).abs() < opts.tolerance {
+                return Ok((StopReason::Converged, i));
+            }
+            let accepted = self.line_search(&opts);
+            recalc = accepted > 0.0;
+            reg = adapt(reg, accepted, &opts);
+        }
+        Ok((StopReason::MaxIterations, iterations))
+    }
+
     /// Solves from the current trajectory (the initial guess, or the last solution: a warm
     /// start). Errors only when the dynamics or costs fail at an accepted trajectory.
     pub fn solve(&mut self) -> Result<SolveReport> {
         let start = Instant::now();
         let opts = self.options.clone();
-        let alphas = (0..10).map(|i| 0.5f64.powi(i));
         let mut reg = opts.regularization_init;
         self.history.clear();
         self.history.reserve(opts.max_iterations);
@@ -579,37 +671,9 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             }
             iterations += 1;
             let (gap, gradient, reg_used) = (self.gap, self.gradient, reg);
-            // backtracking line search on the expected improvement
-            let mut accepted = 0.0;
-            for alpha in alphas.clone() {
-                let Ok((cost_try, dv)) = self.forward_pass(alpha) else {
-                    continue;
-                };
-                let d1 = self.dg + dv;
-                let d2 = self.dq - 2.0 * dv;
-                let expected = alpha * (d1 + 0.5 * alpha * d2);
-                let actual = self.cost - cost_try;
-                let small = d1.abs() < 1e-12;
-                let ok = if expected >= 0.0 {
-                    small || actual > opts.accept_step * expected
-                } else {
-                    small || actual > opts.accept_negative_step * expected
-                };
-                if ok {
-                    std::mem::swap(&mut self.xs, &mut self.xs_try);
-                    std::mem::swap(&mut self.us, &mut self.us_try);
-                    self.feasible = self.feasible || alpha == 1.0;
-                    self.cost = cost_try;
-                    accepted = alpha;
-                    break;
-                }
-            }
+            let accepted = self.line_search(&opts);
             recalc = accepted > 0.0;
-            if accepted > 0.5 {
-                reg = (reg / opts.regularization_factor).max(opts.regularization_min);
-            } else if accepted <= 0.01 {
-                reg = increase(reg, &opts);
-            }
+            reg = adapt(reg, accepted, &opts);
             self.history.push(Iteration {
                 cost: self.cost,
                 gradient,

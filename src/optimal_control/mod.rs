@@ -35,8 +35,8 @@ pub use fddp::{BoxFddp, FddpOptions, Iteration, SolveReport, StopReason};
 pub use integrator::Integrator;
 pub use problem::{ProblemData, ShootingProblem};
 pub use residual::{AccelerationResidual, ControlResidual, Point, Residual, StateResidual};
-pub use spec::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
-pub use task_residual::{TaskQuantity, TaskResidual};
+pub use spec::{CostSpec, MpcSpec, OptimalControlSpec, ReferenceSpec, TargetDefaults, ValuesSpec};
+pub use task_residual::{Target, TargetFn, TaskQuantity, TaskResidual};
 
 /// Directions per dual pass of [`ActionModel::calc_diff`].
 pub const DUAL_WIDTH: usize = 8;

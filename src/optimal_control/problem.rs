@@ -139,6 +139,16 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
         self.x0.as_mut_slice().copy_from_slice(x0);
         Ok(())
     }
+    /// Moves the knots to start at `t0`: knot k at `t0 + Σ_{j<k} dt_j`, the terminal knot at
+    /// the end (for receding-horizon use: time-varying targets follow the sample time).
+    pub fn set_start_time(&mut self, t0: f64) {
+        let mut t = t0;
+        for m in &mut self.running {
+            m.set_time(t);
+            t += m.dt();
+        }
+        self.terminal.set_time(t);
+    }
     /// The running knots.
     pub fn running(&self) -> &[ActionModel<D>] {
         &self.running

@@ -5,7 +5,7 @@
 
 use super::{
     AccelerationResidual, BoxFddp, ControlResidual, CostModel, CostTerm, FddpOptions, Integrator,
-    ShootingProblem, StateResidual, TaskQuantity, TaskResidual,
+    ShootingProblem, StateResidual, Target, TaskQuantity, TaskResidual,
 };
 use crate::error::{Error, Result};
 use crate::plant::Plant;
@@ -28,6 +28,123 @@ pub struct OptimalControlSpec {
     pub tolerance: Option<f64>,
     /// The cost terms.
     pub costs: Vec<CostSpec>,
+}
+
+/// `[controller.mpc]`: the receding-horizon problem that the MPC controller solves at each
+/// sample instant, with the cost terms of `[optimal_control]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MpcSpec {
+    /// Number of running knots N of the horizon.
+    pub knots: usize,
+    /// Knot length (s).
+    pub dt: f64,
+    /// Box-FDDP iterations per control step, default 1.
+    pub iterations: Option<usize>,
+    /// Sampled-data rate (Hz); absent: `controller.rate`.
+    pub rate: Option<f64>,
+    /// `"euler"` (semi-implicit, the default) or `"rk4"`.
+    pub integrator: Option<String>,
+    /// The cost terms.
+    pub costs: Vec<CostSpec>,
+    /// The MPC's own model file (model mismatch), relative to the scenario file; absent: the
+    /// flown model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_file: Option<String>,
+}
+
+/// Targets of the task-space cost terms that give none: the tip, the vehicle position and
+/// the contact force.
+#[derive(Clone, Debug, Default)]
+pub struct TargetDefaults {
+    /// Of `tip_position` (world, m).
+    pub tip: Option<Target>,
+    /// Of `vehicle_position` (world, m).
+    pub position: Option<Target>,
+    /// Of `contact_force` (N).
+    pub force: Option<Target>,
+}
+
+impl MpcSpec {
+    /// Default number of Box-FDDP iterations per control step.
+    pub const DEFAULT_ITERATIONS: usize = 1;
+
+    /// Iterations per control step.
+    pub fn iterations(&self) -> usize {
+        self.iterations.unwrap_or(Self::DEFAULT_ITERATIONS)
+    }
+
+    /// Checks the keys that do not need the plant; errors name `controller.mpc.<key>`.
+    pub fn validate(&self) -> Result<()> {
+        if self.knots == 0 {
+            return Err(Error::input("controller.mpc.knots", "must be at least 1"));
+        }
+        crate::error::check_positive("controller.mpc.dt", self.dt)?;
+        if self.iterations == Some(0) {
+            return Err(Error::input(
+                "controller.mpc.iterations",
+                "must be at least 1",
+            ));
+        }
+        if let Some(r) = self.rate {
+            crate::error::check_positive("controller.mpc.rate", r)?;
+        }
+        Integrator::parse(self.integrator.as_deref().unwrap_or("euler"))
+            .map_err(|e| field_error(e, "controller.mpc."))?;
+        Ok(())
+    }
+
+    /// The solver of the horizon over `plant` (the MPC's model) from `x0`, its targets from
+    /// `defaults` where a term gives none, started from the hover guess; errors name the
+    /// field (`controller.mpc.costs.<i>.<key>`).
+    pub fn solver(
+        &self,
+        plant: &Plant,
+        x0: &[f64],
+        defaults: &TargetDefaults,
+    ) -> Result<BoxFddp<Plant>> {
+        self.validate()?;
+        let costs = cost_model(plant, &self.costs, x0, defaults, "controller.mpc.costs")?;
+        let integrator = Integrator::parse(self.integrator.as_deref().unwrap_or("euler"))?;
+        let problem = ShootingProblem::new(
+            plant.clone(),
+            x0.to_vec(),
+            self.knots,
+            self.dt,
+            integrator,
+            costs,
+        )?;
+        let options = FddpOptions {
+            max_iterations: self.iterations(),
+            ..FddpOptions::default()
+        };
+        let mut solver = BoxFddp::new(problem, options);
+        let u = DVector::from_vec(plant.hover_controls()?);
+        let xs = vec![DVector::from_row_slice(x0); self.knots + 1];
+        solver.set_initial_guess(&xs, &vec![u; self.knots])?;
+        Ok(solver)
+    }
+}
+
+/// The cost model of the terms `specs` over `plant`; errors name `<prefix>.<i>.<key>`.
+fn cost_model(
+    plant: &Plant,
+    specs: &[CostSpec],
+    x0: &[f64],
+    defaults: &TargetDefaults,
+    prefix: &str,
+) -> Result<CostModel<Plant>> {
+    if specs.is_empty() {
+        return Err(Error::input(prefix, "needs at least one cost term"));
+    }
+    let terms = specs
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            cost_term(plant, c, x0, defaults).map_err(|e| field_error(e, &format!("{prefix}.{i}.")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    CostModel::new(terms)
 }
 
 /// A vector given as a list or, for one component, a plain number.
@@ -106,22 +223,11 @@ impl OptimalControlSpec {
             return Err(Error::input("optimal_control.knots", "must be at least 1"));
         }
         crate::error::check_positive("optimal_control.dt", self.dt)?;
-        if self.costs.is_empty() {
-            return Err(Error::input(
-                "optimal_control.costs",
-                "needs at least one cost term",
-            ));
-        }
-        let terms = self
-            .costs
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                cost_term(plant, c, x0)
-                    .map_err(|e| field_error(e, &format!("optimal_control.costs.{i}.")))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let costs = CostModel::new(terms)?;
+        let defaults = TargetDefaults {
+            position: Some(Target::Fixed(x0[3..6].to_vec())),
+            ..TargetDefaults::default()
+        };
+        let costs = cost_model(plant, &self.costs, x0, &defaults, "optimal_control.costs")?;
         ShootingProblem::new(
             plant.clone(),
             x0.to_vec(),
@@ -151,16 +257,24 @@ fn field_error(e: Error, prefix: &str) -> Error {
     }
 }
 
-/// The cost term of `c` over `plant` (the state reference defaulting to `x0`).
-fn cost_term(plant: &Plant, c: &CostSpec, x0: &[f64]) -> Result<CostTerm<Plant>> {
-    let task = |q: TaskQuantity, default: Option<Vec<f64>>| -> Result<TaskResidual> {
-        let target = match (&c.target, default) {
-            (Some(t), _) => t.to_vec(),
-            (None, Some(d)) => d,
-            (None, None) => return Err(Error::input("target", "missing (required for this kind)")),
-        };
-        TaskResidual::new(q, target).map_err(|e| field_error(e, ""))
+/// The cost term of `c` over `plant` (the state reference defaulting to `x0`, the targets
+/// to `defaults`).
+fn cost_term(
+    plant: &Plant,
+    c: &CostSpec,
+    x0: &[f64],
+    defaults: &TargetDefaults,
+) -> Result<CostTerm<Plant>> {
+    let task = |q: TaskQuantity, default: Option<&Target>| -> Result<TaskResidual> {
+        match (&c.target, default) {
+            (Some(t), _) => TaskResidual::new(q, t.to_vec()),
+            (None, Some(Target::Fixed(d))) => TaskResidual::new(q, d.clone()),
+            (None, Some(Target::Moving(f))) => Ok(TaskResidual::moving(q, f.clone())),
+            (None, None) => Err(Error::input("target", "missing (required for this kind)")),
+        }
+        .map_err(|e| field_error(e, ""))
     };
+    let zero = Target::Fixed(vec![0.0; 3]);
     let mut term = match c.kind.as_str() {
         "state" => CostTerm::new(StateResidual::new(plant, state_reference(c, x0)?)?, 1.0),
         "control" => CostTerm::new(
@@ -168,13 +282,18 @@ fn cost_term(plant: &Plant, c: &CostSpec, x0: &[f64]) -> Result<CostTerm<Plant>>
             1.0,
         ),
         "acceleration" => CostTerm::new(AccelerationResidual::new(plant), 1.0),
-        "tip_position" => CostTerm::new(task(TaskQuantity::TipPosition, None)?, 1.0),
-        "tip_velocity" => CostTerm::new(task(TaskQuantity::TipVelocity, Some(vec![0.0; 3]))?, 1.0),
+        "tip_position" => {
+            CostTerm::new(task(TaskQuantity::TipPosition, defaults.tip.as_ref())?, 1.0)
+        }
+        "tip_velocity" => CostTerm::new(task(TaskQuantity::TipVelocity, Some(&zero))?, 1.0),
         "vehicle_position" => CostTerm::new(
-            task(TaskQuantity::VehiclePosition, Some(x0[3..6].to_vec()))?,
+            task(TaskQuantity::VehiclePosition, defaults.position.as_ref())?,
             1.0,
         ),
-        "contact_force" => CostTerm::new(task(TaskQuantity::ContactForce, None)?, 1.0),
+        "contact_force" => CostTerm::new(
+            task(TaskQuantity::ContactForce, defaults.force.as_ref())?,
+            1.0,
+        ),
         other => {
             return Err(Error::input(
                 "kind",

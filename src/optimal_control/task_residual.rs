@@ -8,6 +8,30 @@ use crate::dynamics::{TaskPoint, TaskSpace};
 use crate::error::Result;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
+use std::sync::Arc;
+
+/// A target that moves with time: writes the target at the knot's time `t` (s) into its
+/// second argument (3 values, or 1 for the contact force).
+pub type TargetFn = Arc<dyn Fn(f64, &mut [f64]) + Send + Sync>;
+
+/// The target of a [`TaskResidual`]: fixed, or a function of the knot's time (a reference
+/// signal evaluated along a receding horizon).
+#[derive(Clone)]
+pub enum Target {
+    /// The same values at every knot.
+    Fixed(Vec<f64>),
+    /// The values at the knot's time.
+    Moving(TargetFn),
+}
+
+impl std::fmt::Debug for Target {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Target::Fixed(v) => f.debug_tuple("Fixed").field(v).finish(),
+            Target::Moving(_) => f.write_str("Moving"),
+        }
+    }
+}
 
 /// Which task-space quantity a [`TaskResidual`] compares with its target.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +78,7 @@ impl TaskQuantity {
 #[derive(Debug, Clone)]
 pub struct TaskResidual {
     quantity: TaskQuantity,
-    target: Vec<f64>,
+    target: Target,
 }
 
 impl TaskResidual {
@@ -66,7 +90,17 @@ impl TaskResidual {
             &target,
             quantity.dim(),
         )?;
-        Ok(TaskResidual { quantity, target })
+        Ok(TaskResidual {
+            quantity,
+            target: Target::Fixed(target),
+        })
+    }
+    /// The residual of `quantity` against a target that moves with the knot's time.
+    pub fn moving(quantity: TaskQuantity, target: TargetFn) -> Self {
+        TaskResidual {
+            quantity,
+            target: Target::Moving(target),
+        }
     }
     /// The quantity.
     pub fn quantity(&self) -> TaskQuantity {
@@ -92,7 +126,16 @@ impl<D: TaskSpace> Residual<D> for TaskResidual {
         ws: &mut D::Workspace<T>,
     ) -> Result<()> {
         let value = self.quantity.of(&dynamics.task_point(p.x, ws)?);
-        for (k, (ri, &target)) in r.iter_mut().zip(&self.target).enumerate() {
+        let mut moving = [0.0; 3];
+        let target = match &self.target {
+            Target::Fixed(v) => &v[..],
+            Target::Moving(f) => {
+                let m = &mut moving[..self.quantity.dim()];
+                f(p.t, m);
+                &m[..]
+            }
+        };
+        for (k, (ri, &target)) in r.iter_mut().zip(target).enumerate() {
             *ri = value[k] - T::c(target);
         }
         Ok(())

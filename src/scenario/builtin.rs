@@ -3,7 +3,7 @@
 use super::{InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
     ControllerOptions, DEFAULT_FORCE_INTEGRAL, EnvelopeLimits, ImpedanceMode, JointReferenceMode,
-    References, VehicleControl,
+    MpcConfig, References, VehicleControl,
 };
 use crate::control::{Gains, Signal};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
@@ -13,12 +13,12 @@ use crate::environment::{
 };
 use crate::error::{Error, Result};
 use crate::model::{Model, PaperParameters, UrdfOptions, load_urdf_arm};
-use crate::optimal_control::{CostSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
+use crate::optimal_control::{CostSpec, MpcSpec, OptimalControlSpec, ReferenceSpec, ValuesSpec};
 use crate::spatial::Vec3;
 use crate::vehicle::{DEFAULT_W_MAX, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 10] = [
+pub const BUILTIN: [(&str, &str); 11] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -58,6 +58,10 @@ pub const BUILTIN: [(&str, &str); 10] = [
     (
         "hexa-push",
         "fully actuated 2.5 kg hexarotor (rotors tilted +-30 deg about their arms), wrench controller: the paper's arm pushes the paper's wall with F_d = 5 N (force integral) while staying level, 20 s",
+    ),
+    (
+        "mpc-force",
+        "MPC (30 knots x 10 ms, 1 Box-FDDP iteration per step at 100 Hz): the paper's vehicle and arm hold F_d = 2 N on a stiff wall (k_e = 2000 N/m) where the paper's force law settles elsewhere, 20 s",
     ),
 ];
 
@@ -144,6 +148,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "pipe-slide" => pipe_slide(),
         "optimize-reach" => Ok(optimize_reach()),
         "hexa-push" => hexa_push(contact(name, ImpedanceMode::Force { f_d: 5.0 })?),
+        "mpc-force" => mpc_force(contact(name, ImpedanceMode::Force { f_d: 2.0 })?),
         "lyapunov-sine" => Ok(hover(
             name,
             Signal::Sine {
@@ -384,4 +389,58 @@ fn optimize_reach() -> Scenario {
         ],
     });
     s
+}
+
+/// Stiffness of `mpc-force`'s wall (N/m).
+pub const MPC_FORCE_STIFFNESS: f64 = 2000.0;
+
+/// A cost term of `kind` with its running weight and per-component weights.
+fn cost(kind: &str, weight: f64, weights: Option<Vec<f64>>) -> CostSpec {
+    CostSpec {
+        kind: kind.into(),
+        weight: Some(weight),
+        weights,
+        terminal_weight: None,
+        target: None,
+        reference: None,
+    }
+}
+
+/// The MPC of the built-ins for an arm of `n` joints: 30 knots of 10 ms (one per sample at
+/// 100 Hz), one Box-FDDP iteration per step; the costs hold the vehicle at its position
+/// reference, the tip on its reference and the contact force at F_d, with small state and
+/// control regularisation (the targets follow the scenario's references).
+fn mpc_config(n: usize, tip_weights: [f64; 3]) -> MpcConfig {
+    // state order: angles, position, joints, then body rates, velocities, joint rates
+    let mut state = vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+    state.extend(std::iter::repeat_n(0.1, n));
+    state.extend([1.0; 6]);
+    state.extend(std::iter::repeat_n(0.1, n));
+    MpcConfig {
+        spec: MpcSpec {
+            knots: 30,
+            dt: 0.01,
+            iterations: Some(1),
+            rate: Some(100.0),
+            integrator: Some("euler".into()),
+            costs: vec![
+                cost("state", 1.0, Some(state)),
+                cost("control", 1e-2, None),
+                cost("vehicle_position", 100.0, None),
+                cost("tip_position", 100.0, Some(tip_weights.to_vec())),
+                cost("contact_force", 10.0, None),
+            ],
+            model_file: None,
+        },
+        model: None,
+    }
+}
+
+/// `mpc-force`: force tracking's vehicle, arm and tip reference against a stiffer wall
+/// (k_e = 2000 N/m), F_d = 2 N, under MPC at 100 Hz.
+fn mpc_force(mut s: Scenario) -> Result<Scenario> {
+    s.wall = Some(Wall::paper(1.09)?.with_stiffness(MPC_FORCE_STIFFNESS)?);
+    s.options.mpc = Some(mpc_config(1, [1.0, 0.0, 0.0]));
+    s.options.rate = 100.0;
+    Ok(s)
 }

@@ -16,14 +16,14 @@
 use super::file_write::scenario_file;
 use super::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, References,
+    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, MpcConfig, References,
     VehicleControl,
 };
 use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::{ContactLaw, DEFAULT_FRICTION_VELOCITY, Shape, Surface, Wall};
 use crate::error::{Error, Result};
 use crate::model::{Model, ModelSpec, Warning, parse_toml};
-use crate::optimal_control::OptimalControlSpec;
+use crate::optimal_control::{MpcSpec, OptimalControlSpec};
 use crate::plant::{Environment, VehicleGeometry};
 use crate::vehicle::{RotorSet, RotorsSpec};
 use serde::{Deserialize, Serialize};
@@ -124,6 +124,13 @@ pub struct ControllerSpec {
     pub clik: Option<ClikSpec>,
     /// Sampled-data rate (Hz); 0 or absent: continuous control.
     pub rate: Option<f64>,
+    /// The controller: `"cascade"` (the default: the paper's, or the wrench controller of
+    /// `vehicle`) or `"mpc"` (model predictive control, `[controller.mpc]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    /// `[controller.mpc]`: the MPC's horizon, costs and rate.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mpc: Option<MpcSpec>,
 }
 
 /// `[controller.clik]`: the gains of the closed-loop inverse kinematics.
@@ -284,10 +291,56 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
     let (model, rotors, warnings) = model_of(&spec, path, &source)?;
     let wall = spec.wall.as_ref().map(wall_of).transpose().map_err(pre)?;
     let mut sc = scenario_of(&spec, model, rotors, wall).map_err(pre)?;
+    sc.options.mpc = mpc_of(&spec.controller, path).map_err(pre)?;
     sc.environment = environment_of(&spec, path).map_err(pre)?;
     sc.validate().map_err(pre)?;
     sc.closed_loop(None).map_err(pre)?;
     Ok((sc, warnings))
+}
+
+/// The MPC of `controller.kind = "mpc"` with `[controller.mpc]` (its `model_file` read
+/// relative to the scenario file at `path`); `None` for the cascade.
+fn mpc_of(c: &ControllerSpec, path: &Path) -> Result<Option<MpcConfig>> {
+    let spec = match (c.kind.as_deref(), &c.mpc) {
+        (None | Some("cascade"), None) => return Ok(None),
+        (None | Some("cascade"), Some(_)) => {
+            return Err(Error::input(
+                "controller.mpc",
+                "is the horizon of controller.kind = \"mpc\"; set that kind or remove the table",
+            ));
+        }
+        (Some("mpc"), None) => {
+            return Err(Error::input(
+                "controller.mpc",
+                "missing: controller.kind = \"mpc\" needs [controller.mpc] with knots, dt and costs",
+            ));
+        }
+        (Some("mpc"), Some(spec)) => spec,
+        (Some(other), _) => {
+            return Err(Error::input(
+                "controller.kind",
+                format!("\"{other}\" is not \"cascade\" or \"mpc\""),
+            ));
+        }
+    };
+    spec.validate()?;
+    let mut spec = spec.clone();
+    let model = match &spec.model_file {
+        None => None,
+        Some(file) => {
+            let field = "controller.mpc.model_file";
+            let at = path.parent().unwrap_or(Path::new(".")).join(file);
+            let at = std::fs::canonicalize(&at)
+                .map_err(|e| Error::input(field, format!("{}: {e}", at.display())))?;
+            let text = std::fs::read_to_string(&at)
+                .map_err(|e| Error::input(field, format!("{}: {e}", at.display())))?;
+            let (model, rotors, _) = load_model_file(&text, &at)
+                .map_err(|e| Error::input_line(format!("{field}: {e}")))?;
+            spec.model_file = Some(at.display().to_string());
+            Some((model, rotors))
+        }
+    };
+    Ok(Some(MpcConfig { spec, model }))
 }
 
 /// The model and rotors of a scenario file: from `model_file`, the `[model]` table, or the

@@ -97,6 +97,36 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "sampled-data rate (Hz): the command is held between samples; 0 is continuous",
     ),
     FieldDoc::new(
+        "controller.kind",
+        "cascade (the paper's loops, or the wrench controller) or mpc: Box-FDDP over the plant each sample",
+    ),
+    FieldDoc::section(
+        "controller.mpc",
+        "model predictive control: the horizon solved at each sample instant of its rate",
+    ),
+    FieldDoc::new("controller.mpc.knots", "knots N of the horizon"),
+    FieldDoc::new("controller.mpc.dt", "knot length (s)"),
+    FieldDoc::new(
+        "controller.mpc.iterations",
+        "Box-FDDP iterations per control step, warm-started from the last solution shifted by one knot",
+    ),
+    FieldDoc::new(
+        "controller.mpc.rate",
+        "control steps per second (Hz); absent: controller.rate",
+    ),
+    FieldDoc::new(
+        "controller.mpc.integrator",
+        "\"euler\" (semi-implicit) or \"rk4\"",
+    ),
+    FieldDoc::new(
+        "controller.mpc.costs",
+        "as optimal_control.costs; absent targets follow references.tip, references.position, force_reference",
+    ),
+    FieldDoc::new(
+        "controller.mpc.model_file",
+        "the MPC's own model (model mismatch); absent: the flown model",
+    ),
+    FieldDoc::new(
         "controller.clik",
         "tip-error gain (1/s), damping, its singular-value threshold, null-space gain (1/s)",
     ),
@@ -301,6 +331,8 @@ impl ControllerSpec {
                 k_0: Some(o.clik.k_0),
             }),
             rate: Some(o.rate),
+            kind: o.mpc.is_some().then(|| "mpc".to_string()),
+            mpc: o.mpc.as_ref().map(|m| m.spec.clone()),
         }
     }
 }

@@ -31,4 +31,4 @@ pub use outputs::{
 };
 pub use run::{RunResult, SampleSink, TimeSeries, simulate, simulate_with, timeseries_columns};
 pub use side_view::{SideViewExtras, side_view};
-pub use summary::{Collision, Summary};
+pub use summary::{Collision, MpcSummary, Summary};

@@ -2,10 +2,10 @@
 
 use super::Scenario;
 use super::metrics::Metrics;
-use super::summary::{Collision, Summary};
+use super::summary::{Collision, MpcSummary, Summary};
 use crate::cancel::Cancel;
 use crate::closed_loop::{
-    ClosedLoop, ClosedLoopWorkspace, Envelope, HeldCommand, JointReferenceMode,
+    ClosedLoop, ClosedLoopWorkspace, ControllerMemory, Envelope, HeldCommand, JointReferenceMode,
 };
 use crate::error::{Error, Result};
 use crate::ode::{
@@ -151,13 +151,14 @@ pub fn simulate_with(
         saturation: Some(&saturation),
         initial_depth: depth0,
     };
+    let mut memory = sys.controller_memory(&x)?;
     let outcome = if sys.control_rate() > 0.0 {
         let mut run = Segments {
             solver: &mut solver,
             events: &mut events,
             watch: &mut watch,
         };
-        run.integrate_sampled(&sys, &mut x, sc.t_end, &saturation)
+        run.integrate_sampled(&sys, &mut x, sc.t_end, &saturation, &mut memory)
     } else {
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
         let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
@@ -182,6 +183,8 @@ pub fn simulate_with(
         parts: &parts,
         saturated: saturation.any.get(),
         wall_time_s: started.elapsed().as_secs_f64(),
+        held: watch.held.as_ref(),
+        memory: &memory,
     };
     let summary = summarize(sc, &sys, &end)?;
     Ok(RunResult {
@@ -209,6 +212,7 @@ impl Segments<'_, '_, '_, '_> {
         x: &mut [f64],
         t_end: f64,
         saturation: &SaturationWatch,
+        memory: &mut ControllerMemory,
     ) -> std::result::Result<Outcome, OdeError> {
         let rate = sys.control_rate();
         let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
@@ -217,7 +221,7 @@ impl Segments<'_, '_, '_, '_> {
         let mut fired = Vec::new();
         for k in 0u64.. {
             let t_k = k as f64 / rate;
-            sys.sample_command(t_k, x, &mut ws, &mut held)
+            sys.sample_command(t_k, x, &mut ws, &mut held, memory)
                 .map_err(|e| OdeError::Rhs {
                     t: t_k,
                     message: e.to_string(),
@@ -482,13 +486,22 @@ struct EndOfRun<'a> {
     parts: &'a [Part],
     saturated: bool,
     wall_time_s: f64,
+    /// The command held at the end of a sampled-data run.
+    held: Option<&'a HeldCommand<f64>>,
+    /// The controller's run memory (the MPC's step statistics).
+    memory: &'a ControllerMemory,
 }
 
 /// The summary of a finished run: measured values beside the force law's predictions.
 fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary> {
     let (x, outcome, metrics) = (end.x, end.outcome, end.metrics);
     let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
-    sys.rhs(sc.t_end, x, &mut vec![0.0; sys.dim()], &mut ws)?;
+    let mut dx = vec![0.0; sys.dim()];
+    match end.held {
+        // MPC runs only at sample instants: its signals are those of the held law
+        Some(held) if sys.is_mpc() => sys.rhs_held(x, &mut dx, &mut ws, held)?,
+        _ => sys.rhs(sc.t_end, x, &mut dx, &mut ws)?,
+    }
     let sg = ws.signals;
     let fired: Vec<f64> = outcome
         .fired
@@ -552,6 +565,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         pitch_expected: expected_pitch,
         pitch_rms_uncompensated: None,
         pitch_rms_compensated: None,
+        mpc: end.memory.mpc_stats().map(MpcSummary::of),
     })
 }
 

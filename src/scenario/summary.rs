@@ -58,6 +58,49 @@ pub struct Summary {
     /// `coupling` only: pitch RMS with compensation.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pitch_rms_compensated: Option<f64>,
+    /// MPC only (`controller.kind = "mpc"`): its control steps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mpc: Option<MpcSummary>,
+}
+
+/// The MPC's control steps of a run: wall time and Box-FDDP iterations per step.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct MpcSummary {
+    /// Number of control steps (sample instants).
+    pub steps: usize,
+    /// Median wall time of a step (s).
+    pub step_time_median_s: f64,
+    /// Largest wall time of a step (s).
+    pub step_time_max_s: f64,
+    /// Mean iterations per step.
+    pub iterations_mean: f64,
+    /// Most iterations of a step.
+    pub iterations_max: usize,
+    /// Share of the steps that stopped at the iteration limit (in [0, 1]).
+    pub hit_limit_fraction: f64,
+}
+
+impl MpcSummary {
+    /// The summary of the steps `stats`.
+    pub fn of(stats: &crate::closed_loop::MpcStats) -> Self {
+        let n = stats.step_times.len();
+        let mut times = stats.step_times.clone();
+        times.sort_by(f64::total_cmp);
+        let median = match n {
+            0 => 0.0,
+            n if n % 2 == 1 => times[n / 2],
+            n => 0.5 * (times[n / 2 - 1] + times[n / 2]),
+        };
+        let per_step = |v: f64| if n == 0 { 0.0 } else { v / n as f64 };
+        Self {
+            steps: n,
+            step_time_median_s: median,
+            step_time_max_s: times.last().copied().unwrap_or(0.0),
+            iterations_mean: per_step(stats.iterations.iter().sum::<usize>() as f64),
+            iterations_max: stats.iterations.iter().copied().max().unwrap_or(0),
+            hit_limit_fraction: per_step(stats.hit_limit as f64),
+        }
+    }
 }
 
 /// A vehicle part's first touch on a surface.

@@ -24,6 +24,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "dynamics",
             "environment",
             "model",
+            "optimal_control",
             "plant",
             "spatial",
             "vehicle",

@@ -26,6 +26,7 @@ mod lyapunov_jacobian_free;
 mod model_file;
 mod model_roundtrip;
 mod model_urdf;
+mod mpc;
 mod ocp_plant;
 mod ocp_systems;
 mod ode_accuracy;

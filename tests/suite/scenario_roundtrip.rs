@@ -199,11 +199,15 @@ fn scenario(d: Draw) -> Scenario {
         o.contact_feedforward,
         o.joint_feedforward,
     ) = (cc, ff, jf);
-    (o.force_integral, o.rate) = (ki, rate);
-    o.impedance = match d.force {
-        Some(f_d) => ImpedanceMode::Force { f_d },
-        None => ImpedanceMode::Trajectory,
-    };
+    o.force_integral = ki;
+    // MPC needs its sampled-data rate, and F_d as its contact-force target
+    if o.mpc.is_none() {
+        o.rate = rate;
+        o.impedance = match d.force {
+            Some(f_d) => ImpedanceMode::Force { f_d },
+            None => ImpedanceMode::Trajectory,
+        };
+    }
     sc.wall = d.wall;
     (sc.envelope.max_tilt, sc.envelope.max_position_error) = d.envelope;
     sc

@@ -260,11 +260,51 @@ pub fn optimal_control_figures() -> Result<Vec<(String, f64)>> {
     ])
 }
 
+/// The MPC figures of `mpc-force` (the paper's vehicle and arm, 30 knots of 10 ms, one
+/// Box-FDDP iteration per control step at 100 Hz): `mpc_step_us`, the median wall time of a
+/// control step over the 2001 steps of the 20-s run, and `mpc_force_run_s`, the run's wall
+/// time (integration, output sampling and every control step).
+pub fn mpc_figures() -> Result<Vec<(String, f64)>> {
+    let sc = builtin("mpc-force")?;
+    let started = Instant::now();
+    let run = simulate(&sc, None, None)?;
+    let wall = started.elapsed().as_secs_f64();
+    let step = run.summary.mpc.map_or(f64::NAN, |m| m.step_time_median_s);
+    Ok(vec![
+        ("mpc_step_us".into(), step * 1e6),
+        ("mpc_force_run_s".into(), wall),
+    ])
+}
+
+/// The groups of figures of `muav bench`, by name, in a fixed order.
+pub const GROUPS: [&str; 5] = [
+    "dynamics",
+    "closed-loop",
+    "lyapunov",
+    "optimal-control",
+    "mpc",
+];
+
+/// The figures of the group `name` (one of [`GROUPS`]).
+pub fn group_figures(name: &str) -> Result<Vec<(String, f64)>> {
+    match name {
+        "dynamics" => Ok(dynamics_figures()),
+        "closed-loop" => closed_loop_figures(),
+        "lyapunov" => lyapunov_figures(),
+        "optimal-control" => optimal_control_figures(),
+        "mpc" => mpc_figures(),
+        other => Err(muav::error::Error::input(
+            "--only",
+            format!("\"{other}\" is not one of {}", GROUPS.join(", ")),
+        )),
+    }
+}
+
 /// Every figure of `muav bench`, in a fixed order.
 pub fn all_figures() -> Result<Vec<(String, f64)>> {
-    let mut v = dynamics_figures();
-    v.extend(closed_loop_figures()?);
-    v.extend(lyapunov_figures()?);
-    v.extend(optimal_control_figures()?);
+    let mut v = Vec::new();
+    for g in GROUPS {
+        v.extend(group_figures(g)?);
+    }
     Ok(v)
 }

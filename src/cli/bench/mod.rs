@@ -13,11 +13,18 @@ pub struct BenchArgs {
     /// Print one flat JSON object of `*_ns` / `*_us` / `*_ms` medians.
     #[arg(long)]
     json: bool,
+    /// Time one group of figures only: dynamics, closed-loop, lyapunov, optimal-control or
+    /// mpc.
+    #[arg(long)]
+    only: Option<String>,
 }
 
 /// Runs `muav bench`.
 pub fn run(a: BenchArgs) -> Result<()> {
-    let figures = figures::all_figures()?;
+    let figures = match &a.only {
+        Some(group) => figures::group_figures(group)?,
+        None => figures::all_figures()?,
+    };
     if a.json {
         let map: serde_json::Map<String, serde_json::Value> = figures
             .iter()

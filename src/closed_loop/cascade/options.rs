@@ -103,6 +103,9 @@ pub struct ControllerOptions {
     /// there and held until the next sample; 0 (the default) is continuous control, as the
     /// paper's Simulink model.
     pub rate: f64,
+    /// Model predictive control instead of the cascade (`controller.kind = "mpc"`), with its
+    /// horizon; `None`: the cascade (or the wrench controller).
+    pub mpc: Option<crate::closed_loop::MpcConfig>,
 }
 
 /// Default gain K_fi of the force integral with CLIK force tracking (1/s).
@@ -133,6 +136,7 @@ impl ControllerOptions {
             joint_feedforward: clik,
             clik: ClikSettings::for_joints(n_joints),
             rate: 0.0,
+            mpc: None,
         }
     }
 }
