@@ -1,12 +1,16 @@
 //! Criterion benchmarks of the dynamics hot paths on the default model (`Model::paper()`):
 //! the dynamics figures of `muav bench` (forward dynamics, mass matrix, inverse
-//! dynamics, coupling wrench, AD state Jacobian) plus the articulated body algorithm.
+//! dynamics, coupling wrench, AD state Jacobian) plus the articulated body algorithm, and
+//! the two ways of seeding a Jacobian by automatic differentiation (one dual pass per column
+//! or per chunk of columns) on Lorenz and on a dense test system of growing dimension.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use muav::dynamics::{
     StateJacobian, Workspace, aba, coupling_wrench, crba, forward_dynamics, rnea, state_derivative,
 };
+use muav::lyapunov::{AdStrategy, AdSystem, DynamicalSystem, GenericRhs, Lorenz};
 use muav::model::Model;
+use muav::scalar::Scalar;
 use std::hint::black_box;
 
 #[path = "../src/cli/bench/sample.rs"]
@@ -81,5 +85,52 @@ fn dynamics(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, dynamics);
+/// A dense nonlinear test system of any dimension: `f_i = sin(x_{i+1}) x_i + x_{i-1}²`.
+#[derive(Clone)]
+struct Ring(usize);
+
+impl GenericRhs for Ring {
+    type Workspace<T: Scalar> = ();
+    fn workspace<T: Scalar>(&self) {}
+    fn dim(&self) -> usize {
+        self.0
+    }
+    fn eval<T: Scalar>(&self, _t: f64, x: &[T], dx: &mut [T], _ws: &mut ()) -> Result<(), String> {
+        let n = self.0;
+        for i in 0..n {
+            let (next, prev) = (x[(i + 1) % n], x[(i + n - 1) % n]);
+            dx[i] = next.sin() * x[i] + prev * prev;
+        }
+        Ok(())
+    }
+}
+
+/// `f` and its Jacobian by both seeding strategies.
+fn bench_strategies<S: GenericRhs + Clone>(c: &mut Criterion, name: &str, system: S) {
+    let n = system.dim();
+    let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+    let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    for (label, strategy) in [
+        ("columns", AdStrategy::Columns),
+        ("chunks", AdStrategy::Chunks),
+    ] {
+        let mut sys = AdSystem::with_strategy(system.clone(), strategy);
+        c.bench_function(&format!("ad_strategy_{name}_{label}"), |b| {
+            b.iter(|| {
+                sys.rhs_and_jacobian(0.0, black_box(&x), &mut f, &mut jac)
+                    .unwrap();
+                black_box(jac[0])
+            })
+        });
+    }
+}
+
+fn ad_strategies(c: &mut Criterion) {
+    bench_strategies(c, "lorenz", Lorenz::default());
+    for n in [6, 12, 23] {
+        bench_strategies(c, &format!("ring{n}"), Ring(n));
+    }
+}
+
+criterion_group!(benches, dynamics, ad_strategies);
 criterion_main!(benches);

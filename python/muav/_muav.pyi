@@ -1,10 +1,30 @@
 """Type stubs of the native module ``muav._muav`` (re-exported by ``muav``)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "DivergedError",
+    "Model",
+    "Dynamics",
+    "Scenario",
+    "Run",
+    "Spectrum",
+    "Linearization",
+    "SweepResult",
+    "WallContactCore",
+    "WallContactBatchCore",
+    "simulate",
+    "lyapunov",
+    "linearize",
+    "sweep",
+    "optimize",
+    "builtin_names",
+    "__version__",
+]
 
 __version__: str
 
@@ -19,6 +39,7 @@ class DivergedError(RuntimeError):
     state: Dict[str, float]
     """State at which it stopped, by state name, as the message gives it."""
 
+@final
 class Dynamics:
     """The dynamics at one state (the numbers of ``muav dynamics``)."""
 
@@ -35,6 +56,7 @@ class Dynamics:
     coupling_torque: _F64
     """Torque the arm exerts on the vehicle (body axes, N m)."""
 
+@final
 class Model:
     """A multibody model of the vehicle and its arm, with its rotors."""
 
@@ -70,6 +92,7 @@ class Model:
     def jacobian(self, state: npt.ArrayLike, tau: npt.ArrayLike) -> _F64:
         """The exact state-derivative Jacobian (automatic differentiation)."""
 
+@final
 class Scenario:
     """A complete, runnable scenario; fields by dotted key (``sc["wall.stiffness"]``)."""
 
@@ -93,11 +116,12 @@ class Scenario:
     def copy(self) -> "Scenario":
         """A copy."""
     def __copy__(self) -> "Scenario": ...
-    def __getitem__(self, key: str) -> Any:
+    def __getitem__(self, key: str, /) -> Any:
         """The file field at a dotted key."""
-    def __setitem__(self, key: str, value: Any) -> None:
+    def __setitem__(self, key: str, value: Any, /) -> None:
         """Sets the file field at a dotted key (checked as in a file)."""
 
+@final
 class Run:
     """The result of ``simulate``."""
 
@@ -113,17 +137,18 @@ class Run:
     @property
     def data_uncompensated(self) -> Optional[_F64]:
         """The run without compensation of the ``coupling`` comparison, or None."""
-    def __getitem__(self, name: str) -> _F64:
+    def __getitem__(self, name: str, /) -> _F64:
         """A column by name."""
     def __len__(self) -> int: ...
     def to_pandas(self) -> Any:
         """The samples as a pandas DataFrame."""
     def save(
-        self, dir: _Path, figures: Optional[str] = "png", report: bool = True
+        self, dir: _Path, figures: Optional[str] = ..., report: bool = True
     ) -> List[str]:
         """Writes the CLI's files into ``dir``: the CSV and summary, the figures
         (``"png"``, ``"svg"``, ``"pdf"``; None: none) and ``report.html``."""
 
+@final
 class Spectrum:
     """A Lyapunov spectrum."""
 
@@ -163,11 +188,12 @@ class Spectrum:
     def to_dict(self) -> Dict[str, Any]:
         """The ``spectrum.json`` content."""
     def save(
-        self, dir: _Path, figures: Optional[str] = "png", report: bool = True
+        self, dir: _Path, figures: Optional[str] = ..., report: bool = True
     ) -> List[str]:
         """Writes ``spectrum.json``, the figures (``"png"``, ``"svg"``, ``"pdf"``; None:
         none) and ``report.html``."""
 
+@final
 class Linearization:
     """The linearization at the initial state."""
 
@@ -175,6 +201,7 @@ class Linearization:
     jacobian: _F64
     eigenvalues: npt.NDArray[np.complex128]
 
+@final
 class SweepResult:
     """A stability map."""
 
@@ -249,17 +276,18 @@ def sweep(
 ) -> SweepResult:
     """The maximal Lyapunov exponent over a grid of two parameters (``muav sweep``)."""
 
+@final
 class WallContactCore:
     """Native core of ``muav.envs.WallContactEnv``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenario: Optional[Scenario] = None,
         action_mode: str = "setpoint",
         seed: int = 0,
         settings: Optional[Dict[str, Any]] = None,
         dtype: str = "float32",
-    ) -> None: ...
+    ) -> "WallContactCore": ...
     def reset(
         self,
         seed: Optional[int] = None,
@@ -281,6 +309,7 @@ class WallContactCore:
     @property
     def observation_dim(self) -> int: ...
 
+@final
 class WallContactBatchCore:
     """Native core of ``muav.envs.WallContactVectorEnv``."""
 
@@ -290,8 +319,8 @@ class WallContactBatchCore:
     terminated: npt.NDArray[np.bool_]
     truncated: npt.NDArray[np.bool_]
     was_reset: npt.NDArray[np.bool_]
-    def __init__(
-        self,
+    def __new__(
+        cls,
         num_envs: int,
         scenario: Optional[Scenario] = None,
         action_mode: str = "setpoint",
@@ -299,7 +328,7 @@ class WallContactBatchCore:
         settings: Optional[Dict[str, Any]] = None,
         autoreset_mode: str = "next-step",
         dtype: str = "float32",
-    ) -> None: ...
+    ) -> "WallContactBatchCore": ...
     def reset(
         self,
         seed: Optional[int] = None,

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Python package: builds it (maturin, the quicker `python-ci` profile) into a virtual
-# environment under target/, with numpy, gymnasium, pytest and pandas from PyPI, and runs
-# its pytest suite, which compares the package's results with the command-line program's.
+# environment under target/, with numpy, gymnasium, pytest, pandas and mypy from PyPI, checks
+# the type stubs against the built module (stubtest), and runs its pytest suite, which
+# compares the package's results with the command-line program's.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -21,8 +22,8 @@ if [ ! -x "$venv/bin/python" ]; then
         fi
     fi
 fi
-if ! "$venv/bin/pip" install -q --disable-pip-version-check maturin numpy gymnasium pytest pandas; then
-    echo "SKIP python: cannot install maturin, numpy, gymnasium, pytest, pandas from PyPI"
+if ! "$venv/bin/pip" install -q --disable-pip-version-check maturin numpy gymnasium pytest pandas mypy==2.5.0; then
+    echo "SKIP python: cannot install maturin, numpy, gymnasium, pytest, pandas, mypy from PyPI"
     exit 0
 fi
 
@@ -36,4 +37,6 @@ cargo build --profile python-ci --bin muav
     cd python
     VIRTUAL_ENV=$venv PATH=$venv/bin:$PATH maturin develop --profile python-ci
 )
+# the stubs (python/muav/_muav.pyi) name every class, function and parameter the module has
+"$venv/bin/python" -m mypy.stubtest --ignore-disjoint-bases muav._muav
 MUAV_BIN=$root/target/python-ci/muav "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider

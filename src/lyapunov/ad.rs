@@ -392,33 +392,4 @@ mod tests {
             check(n, AdStrategy::Chunks);
         }
     }
-
-    fn time_per_jacobian<S: GenericRhs>(system: S, strategy: AdStrategy) -> f64 {
-        let n = system.dim();
-        let x: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
-        let mut sys = AdSystem::with_strategy(system, strategy);
-        let mut jac = vec![0.0; n * n];
-        let mut f = vec![0.0; n];
-        let reps = 20_000;
-        let start = std::time::Instant::now();
-        for _ in 0..reps {
-            sys.rhs_and_jacobian(0.0, &x, &mut f, &mut jac).unwrap();
-            std::hint::black_box(&jac);
-        }
-        start.elapsed().as_secs_f64() / reps as f64 * 1e9
-    }
-
-    /// Prints timings of the strategies (informative only; nothing is asserted on time).
-    #[test]
-    fn strategy_timing() {
-        use crate::lyapunov::Lorenz;
-        let cols = time_per_jacobian(Lorenz::default(), AdStrategy::Columns);
-        let chunks = time_per_jacobian(Lorenz::default(), AdStrategy::Chunks);
-        println!("Lorenz: ns per f+J: columns {cols:.0}, chunks {chunks:.0}");
-        for n in [3, 6, 8, 12, 23] {
-            let cols = time_per_jacobian(Ring(n), AdStrategy::Columns);
-            let chunks = time_per_jacobian(Ring(n), AdStrategy::Chunks);
-            println!("ring n = {n}: ns per f+J: columns {cols:.0}, chunks {chunks:.0}");
-        }
-    }
 }

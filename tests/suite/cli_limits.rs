@@ -190,18 +190,30 @@ fn a_failed_write_names_the_file_and_keeps_what_was_written() {
 
 #[test]
 fn an_unwritable_directory_is_one_line() {
-    // root may write anywhere, so this needs an ordinary user
-    if unsafe { libc::geteuid() } == 0 {
-        return;
-    }
     let d = tmp("limits-readonly");
     let ro = d.join("ro");
     std::fs::create_dir(&ro).unwrap();
     let mut p = std::fs::metadata(&ro).unwrap().permissions();
     std::os::unix::fs::PermissionsExt::set_mode(&mut p, 0o555);
     std::fs::set_permissions(&ro, p).unwrap();
-    refusal(
-        &muav(&["simulate", "--no-plots", "--out", ro.to_str().unwrap()]),
-        &["timeseries.csv: Permission denied"],
-    );
+    let mut c = Command::new(env!("CARGO_BIN_EXE_muav"));
+    c.args(["simulate", "--no-plots", "--out", ro.to_str().unwrap()])
+        .env("CI", "true");
+    // root may write anywhere: run the program as the unprivileged user `nobody`
+    if unsafe { libc::geteuid() } == 0 {
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            c.pre_exec(|| {
+                let nobody = 65534;
+                if libc::setgroups(0, std::ptr::null()) != 0
+                    || libc::setgid(nobody) != 0
+                    || libc::setuid(nobody) != 0
+                {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+    }
+    refusal(&c.output().unwrap(), &["timeseries.csv: Permission denied"]);
 }

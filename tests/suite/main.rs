@@ -7,6 +7,7 @@ mod cli;
 mod cli_limits;
 mod cli_optimize;
 mod common;
+mod docs_tables;
 mod dynamics_conservation;
 mod dynamics_crosscheck;
 mod dynamics_fast_paths;

@@ -70,7 +70,7 @@ fn figure_is_a_png_of_the_requested_size_and_not_blank() {
         (1200, 800),
     )
     .unwrap();
-    let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+    let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
     assert_eq!((image.width, image.height), (2 * 1200, 2 * 800));
     let colours = image.distinct_colours();
     assert!(colours > 50, "only {colours} colours");
@@ -80,10 +80,8 @@ fn figure_is_a_png_of_the_requested_size_and_not_blank() {
     assert_eq!(image.pixel(2, 2), [255, 255, 255]);
 }
 
-/// A minimal PNG decoder (8-bit RGB or RGBA, not interlaced) for checking written files
-/// without an image library: chunk CRCs, zlib (deflate with stored, fixed and dynamic Huffman
-/// blocks, Adler-32) and the five scanline filters.
-mod png {
+/// PNG files decoded by the `png` crate into 8-bit RGB pixels.
+mod raster {
     /// A decoded image.
     pub struct Image {
         pub width: u32,
@@ -104,325 +102,33 @@ mod png {
         pub fn contains(&self, c: [u8; 3]) -> bool {
             self.rgb.contains(&c)
         }
-    }
-
-    fn crc32(bytes: &[u8]) -> u32 {
-        let mut crc = 0xFFFF_FFFFu32;
-        for &b in bytes {
-            crc ^= u32::from(b);
-            for _ in 0..8 {
-                crc = if crc & 1 == 1 {
-                    (crc >> 1) ^ 0xEDB8_8320
-                } else {
-                    crc >> 1
-                };
-            }
+        /// How many pixels have colour `c`.
+        pub fn count(&self, c: [u8; 3]) -> usize {
+            self.rgb.iter().filter(|&&p| p == c).count()
         }
-        !crc
     }
 
-    fn be32(b: &[u8]) -> u32 {
-        u32::from_be_bytes([b[0], b[1], b[2], b[3]])
-    }
-
+    /// Decodes an 8-bit RGB or RGBA PNG (the alpha channel dropped).
     pub fn decode(file: &[u8]) -> Result<Image, String> {
-        const SIGNATURE: [u8; 8] = [137, 80, 78, 71, 13, 10, 26, 10];
-        if file.len() < 8 || file[..8] != SIGNATURE {
-            return Err("no PNG signature".into());
-        }
-        let (mut pos, mut header, mut idat, mut ended) = (8, None, Vec::new(), false);
-        while pos + 12 <= file.len() {
-            let len = be32(&file[pos..]) as usize;
-            let body = file.get(pos + 4..pos + 8 + len).ok_or("truncated chunk")?;
-            let crc = be32(
-                file.get(pos + 8 + len..pos + 12 + len)
-                    .ok_or("truncated CRC")?,
-            );
-            if crc32(body) != crc {
-                return Err("chunk CRC mismatch".into());
-            }
-            let (kind, data) = body.split_at(4);
-            match kind {
-                b"IHDR" => {
-                    header = Some((be32(data), be32(&data[4..]), data[8], data[9], data[12]))
-                }
-                b"IDAT" => idat.extend_from_slice(data),
-                b"IEND" => {
-                    ended = true;
-                    break;
-                }
-                _ => {}
-            }
-            pos += 12 + len;
-        }
-        let (width, height, depth, colour, interlace) = header.ok_or("no IHDR")?;
-        if !ended {
-            return Err("no IEND".into());
-        }
-        let bpp = match (depth, colour, interlace) {
-            (8, 2, 0) => 3,
-            (8, 6, 0) => 4,
-            other => return Err(format!("unsupported format {other:?}")),
+        let mut reader = png::Decoder::new(std::io::Cursor::new(file))
+            .read_info()
+            .map_err(|e| e.to_string())?;
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+        let channels = match (info.color_type, info.bit_depth) {
+            (png::ColorType::Rgb, png::BitDepth::Eight) => 3,
+            (png::ColorType::Rgba, png::BitDepth::Eight) => 4,
+            other => return Err(format!("not 8-bit RGB(A): {other:?}")),
         };
-        let raw = zlib(&idat)?;
-        let stride = width as usize * bpp;
-        if raw.len() != height as usize * (stride + 1) {
-            return Err(format!(
-                "{} bytes of scanlines for {width}×{height}",
-                raw.len()
-            ));
-        }
-        let mut pixels = vec![0u8; height as usize * stride];
-        for y in 0..height as usize {
-            let filter = raw[y * (stride + 1)];
-            let line = &raw[y * (stride + 1) + 1..(y + 1) * (stride + 1)];
-            for i in 0..stride {
-                let a = if i >= bpp {
-                    pixels[y * stride + i - bpp]
-                } else {
-                    0
-                };
-                let b = if y > 0 {
-                    pixels[(y - 1) * stride + i]
-                } else {
-                    0
-                };
-                let c = if y > 0 && i >= bpp {
-                    pixels[(y - 1) * stride + i - bpp]
-                } else {
-                    0
-                };
-                let predicted = match filter {
-                    0 => 0,
-                    1 => a,
-                    2 => b,
-                    3 => ((u16::from(a) + u16::from(b)) / 2) as u8,
-                    4 => {
-                        let p = i16::from(a) + i16::from(b) - i16::from(c);
-                        let (pa, pb, pc) = (
-                            (p - i16::from(a)).abs(),
-                            (p - i16::from(b)).abs(),
-                            (p - i16::from(c)).abs(),
-                        );
-                        if pa <= pb && pa <= pc {
-                            a
-                        } else if pb <= pc {
-                            b
-                        } else {
-                            c
-                        }
-                    }
-                    f => return Err(format!("bad filter {f}")),
-                };
-                pixels[y * stride + i] = line[i].wrapping_add(predicted);
-            }
-        }
-        let rgb = pixels
-            .chunks_exact(bpp)
+        let rgb = buf[..info.buffer_size()]
+            .chunks_exact(channels)
             .map(|p| [p[0], p[1], p[2]])
             .collect();
-        Ok(Image { width, height, rgb })
-    }
-
-    struct Bits<'a> {
-        data: &'a [u8],
-        pos: usize,
-    }
-
-    impl Bits<'_> {
-        fn bit(&mut self) -> Result<u32, String> {
-            let byte = *self
-                .data
-                .get(self.pos / 8)
-                .ok_or("deflate stream ends early")?;
-            let b = (byte >> (self.pos % 8)) & 1;
-            self.pos += 1;
-            Ok(u32::from(b))
-        }
-        fn bits(&mut self, n: u32) -> Result<u32, String> {
-            let mut v = 0;
-            for k in 0..n {
-                v |= self.bit()? << k;
-            }
-            Ok(v)
-        }
-    }
-
-    /// A canonical Huffman code from code lengths.
-    struct Huffman {
-        counts: [u16; 16],
-        symbols: Vec<u16>,
-    }
-
-    impl Huffman {
-        fn new(lengths: &[u8]) -> Self {
-            let mut counts = [0u16; 16];
-            for &l in lengths {
-                counts[l as usize] += 1;
-            }
-            counts[0] = 0;
-            let mut symbols = Vec::new();
-            for len in 1..16 {
-                for (s, &l) in lengths.iter().enumerate() {
-                    if l as usize == len {
-                        symbols.push(s as u16);
-                    }
-                }
-            }
-            Huffman { counts, symbols }
-        }
-        fn decode(&self, bits: &mut Bits) -> Result<u16, String> {
-            let (mut code, mut first, mut index) = (0i32, 0i32, 0i32);
-            for len in 1..16 {
-                code |= bits.bit()? as i32;
-                let count = i32::from(self.counts[len]);
-                if code - first < count {
-                    return Ok(self.symbols[(index + code - first) as usize]);
-                }
-                index += count;
-                first = (first + count) << 1;
-                code <<= 1;
-            }
-            Err("bad Huffman code".into())
-        }
-    }
-
-    const LBASE: [u16; 29] = [
-        3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115,
-        131, 163, 195, 227, 258,
-    ];
-    const LEXT: [u8; 29] = [
-        0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0,
-    ];
-    const DBASE: [u16; 30] = [
-        1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537,
-        2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577,
-    ];
-    const DEXT: [u8; 30] = [
-        0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12,
-        13, 13,
-    ];
-    const ORDER: [usize; 19] = [
-        16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15,
-    ];
-
-    fn zlib(data: &[u8]) -> Result<Vec<u8>, String> {
-        if data.len() < 6
-            || data[0] & 0x0F != 8
-            || (u16::from(data[0]) * 256 + u16::from(data[1])) % 31 != 0
-        {
-            return Err("bad zlib header".into());
-        }
-        let mut bits = Bits {
-            data: &data[2..],
-            pos: 0,
-        };
-        let mut out = Vec::new();
-        loop {
-            let last = bits.bit()?;
-            match bits.bits(2)? {
-                0 => {
-                    bits.pos = bits.pos.div_ceil(8) * 8;
-                    let len = bits.bits(16)? as usize;
-                    let _nlen = bits.bits(16)?;
-                    let start = bits.pos / 8;
-                    out.extend_from_slice(
-                        bits.data
-                            .get(start..start + len)
-                            .ok_or("stored block ends early")?,
-                    );
-                    bits.pos += 8 * len;
-                }
-                1 => {
-                    let mut lengths = [0u8; 288];
-                    lengths[..144].fill(8);
-                    lengths[144..256].fill(9);
-                    lengths[256..280].fill(7);
-                    lengths[280..].fill(8);
-                    inflate_block(
-                        &mut bits,
-                        &mut out,
-                        &Huffman::new(&lengths),
-                        &Huffman::new(&[5; 30]),
-                    )?;
-                }
-                2 => {
-                    let hlit = bits.bits(5)? as usize + 257;
-                    let hdist = bits.bits(5)? as usize + 1;
-                    let hclen = bits.bits(4)? as usize + 4;
-                    let mut cl = [0u8; 19];
-                    for &k in &ORDER[..hclen] {
-                        cl[k] = bits.bits(3)? as u8;
-                    }
-                    let cl = Huffman::new(&cl);
-                    let mut lengths = Vec::with_capacity(hlit + hdist);
-                    while lengths.len() < hlit + hdist {
-                        match cl.decode(&mut bits)? {
-                            s @ 0..=15 => lengths.push(s as u8),
-                            16 => {
-                                let prev = *lengths.last().ok_or("repeat with no length")?;
-                                for _ in 0..3 + bits.bits(2)? {
-                                    lengths.push(prev);
-                                }
-                            }
-                            17 => {
-                                lengths.extend(std::iter::repeat_n(0, 3 + bits.bits(3)? as usize))
-                            }
-                            _ => {
-                                lengths.extend(std::iter::repeat_n(0, 11 + bits.bits(7)? as usize))
-                            }
-                        }
-                    }
-                    let lit = Huffman::new(&lengths[..hlit]);
-                    let dist = Huffman::new(&lengths[hlit..hlit + hdist]);
-                    inflate_block(&mut bits, &mut out, &lit, &dist)?;
-                }
-                _ => return Err("reserved block type".into()),
-            }
-            if last == 1 {
-                break;
-            }
-        }
-        let end = 2 + bits.pos.div_ceil(8);
-        let adler = be32(data.get(end..end + 4).ok_or("no Adler-32")?);
-        let (mut s1, mut s2) = (1u32, 0u32);
-        for &b in &out {
-            s1 = (s1 + u32::from(b)) % 65521;
-            s2 = (s2 + s1) % 65521;
-        }
-        if (s2 << 16 | s1) != adler {
-            return Err("Adler-32 mismatch".into());
-        }
-        Ok(out)
-    }
-
-    fn inflate_block(
-        bits: &mut Bits,
-        out: &mut Vec<u8>,
-        lit: &Huffman,
-        dist: &Huffman,
-    ) -> Result<(), String> {
-        loop {
-            let s = lit.decode(bits)? as usize;
-            if s < 256 {
-                out.push(s as u8);
-            } else if s == 256 {
-                return Ok(());
-            } else {
-                let k = s - 257;
-                let len = usize::from(*LBASE.get(k).ok_or("bad length code")?)
-                    + bits.bits(u32::from(LEXT[k]))? as usize;
-                let d = dist.decode(bits)? as usize;
-                let back = usize::from(*DBASE.get(d).ok_or("bad distance code")?)
-                    + bits.bits(u32::from(DEXT[d]))? as usize;
-                if back > out.len() {
-                    return Err("distance beyond output".into());
-                }
-                for _ in 0..len {
-                    out.push(out[out.len() - back]);
-                }
-            }
-        }
+        Ok(Image {
+            width: info.width,
+            height: info.height,
+            rgb,
+        })
     }
 }
 
@@ -433,7 +139,7 @@ fn png_file_is_the_rendering_at_twice_the_size() {
     let panels = response_panels();
     let path = out_dir("same_pixels").join("stacked.png");
     plot_panels(&path, "stacked", &panels[..2], 1, (700, 700)).unwrap();
-    let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+    let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
     assert_eq!((image.width, image.height), (1400, 1400));
     let rgb = muav::output::render_panels_rgb("stacked", &panels[..2], 1, (700, 700)).unwrap();
     let mut worst = 0.0_f64;
@@ -504,16 +210,39 @@ fn degenerate_panels() -> Vec<Panel> {
 fn degenerate_data_still_make_a_valid_image() {
     let path = out_dir("degenerate").join("edge_cases.png");
     plot_panels(&path, "edge cases", &degenerate_panels(), 3, (1200, 900)).unwrap();
-    let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+    let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
     assert_eq!((image.width, image.height), (2 * 1200, 2 * 900));
     assert!(image.distinct_colours() > 20);
     // Every panel on its own, too (each alone decides the axis ranges).
     for (k, panel) in degenerate_panels().into_iter().enumerate() {
         let path = out_dir("degenerate").join(format!("panel{k}.png"));
         plot_panels(&path, "", std::slice::from_ref(&panel), 1, (400, 300)).unwrap();
-        let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+        let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
         assert_eq!((image.width, image.height), (2 * 400, 2 * 300));
-        assert!(image.distinct_colours() > 2, "panel {k} is blank");
+        // a panel with a finite point draws its line in the first palette colour (beyond
+        // its legend swatch: the panel without the data has only that); one without says
+        // "no data" (grey text)
+        let mut bare = panel.clone();
+        for line in &mut bare.lines {
+            (line.x, line.y) = (vec![], vec![]);
+        }
+        let bare_path = out_dir("degenerate").join(format!("panel{k}_bare.png"));
+        plot_panels(&bare_path, "", std::slice::from_ref(&bare), 1, (400, 300)).unwrap();
+        let bare_image = raster::decode(&std::fs::read(&bare_path).unwrap()).unwrap();
+        let blue = [0x00, 0x72, 0xB2];
+        let drawn = image.count(blue) - bare_image.count(blue).min(image.count(blue));
+        if matches!(k, 0 | 5 | 7) {
+            assert_eq!(drawn, 0, "panel {k}");
+            assert!(
+                image.contains([0x80, 0x80, 0x80]),
+                "panel {k}: no \"no data\""
+            );
+        } else {
+            assert!(
+                drawn > 20,
+                "panel {k}: its line is not drawn ({drawn} pixels)"
+            );
+        }
     }
 }
 
@@ -634,7 +363,7 @@ fn heatmap_is_a_valid_png_with_both_signs_and_the_zero_contour() {
     let mut map = sweep_heatmap();
     map.values[5] = f64::NAN;
     plot_heatmap(&path, &map, (900, 650)).unwrap();
-    let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+    let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
     assert_eq!((image.width, image.height), (2 * 900, 2 * 650));
     // Missing cell grey, contour black, both ends of the diverging map appear.
     assert!(image.contains([0x9E, 0x9E, 0x9E]));
@@ -706,9 +435,23 @@ fn heatmap_edge_cases_do_not_break() {
     for (name, map) in cases {
         let path = out_dir("heatmap_edges").join(format!("{name}.png"));
         plot_heatmap(&path, &map, (500, 400)).unwrap();
-        let image = png::decode(&std::fs::read(&path).unwrap()).unwrap();
+        let image = raster::decode(&std::fs::read(&path).unwrap()).unwrap();
         assert_eq!((image.width, image.height), (2 * 500, 2 * 400), "{name}");
-        assert!(image.distinct_colours() > 2, "{name} is blank");
+        // the cells fill the plot area: coloured where finite, grey where missing
+        let area = image.rgb.len() / 100;
+        if name == "all_nan" {
+            assert!(
+                image.count([0x9E, 0x9E, 0x9E]) > area,
+                "{name}: no grey cells"
+            );
+        } else {
+            let coloured = image
+                .rgb
+                .iter()
+                .filter(|p| p[0] != p[1] || p[1] != p[2])
+                .count();
+            assert!(coloured > area, "{name}: {coloured} coloured pixels");
+        }
     }
     let bad = Heatmap {
         values: vec![0.0; 3],

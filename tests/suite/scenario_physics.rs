@@ -190,11 +190,49 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
     for (k, tk) in t.iter().enumerate() {
         assert_eq!(*tk, k as f64 * 1e-3);
     }
-    // the CSV's tip columns are consistent: x_d = x_r + c and the tip starts at the vehicle
+    // the tip starts at the vehicle
     let tip = ts.column("tip_x").unwrap();
     assert!(tip[0].abs() < 1e-12);
     // U1 at the start is the hover thrust (m1 + m2) g, produced by the rotors
     assert!((ts.column("U1").unwrap()[0] - 0.981 * 9.8).abs() < 1e-9);
+}
+
+/// The desired tip is the reference moved along the wall's inward normal by the impedance
+/// correction c: settled, `K_d c = −f` (trajectory tracking), so `x_d = x_r − f / K_d` along
+/// x (the wall faces −x); on a tilted wall the correction moves it along the wall's normal.
+#[test]
+fn the_desired_tip_is_the_reference_moved_by_the_settled_correction() {
+    let sc = builtin("trajectory-tracking").unwrap();
+    let k_d = sc.gains.impedance.k_d;
+    let (s, ts) = run("trajectory-tracking", |_| {});
+    let col = |name: &str| ts.column(name).unwrap();
+    let (x_r, x_d) = (col("tip_x_ref"), col("tip_x_des"));
+    let f = s.contact_force_final;
+    assert!(f > 0.5, "in contact: {f}");
+    let end = x_d.len() - 1;
+    let want = x_r[end] - f / k_d;
+    assert!((x_d[end] - want).abs() < 1e-6, "{} vs {want}", x_d[end]);
+    // on arm3-slide's tilted wall the correction moves the desired tip along −n: one c for
+    // every axis, and none along z (n_z = 0)
+    let sc = builtin("arm3-slide").unwrap();
+    let n = sc.wall.as_ref().unwrap().normal();
+    assert!(n[0] != 0.0 && n[1] != 0.0 && n[2] == 0.0);
+    let (_, ts) = run("arm3-slide", |_| {});
+    let col = |name: &str| ts.column(name).unwrap();
+    let (x_r, x_d, y_r, y_d) = (
+        col("tip_x_ref"),
+        col("tip_x_des"),
+        col("tip_y_ref"),
+        col("tip_y_des"),
+    );
+    assert_eq!(col("tip_z_ref"), col("tip_z_des"));
+    let mut largest: f64 = 0.0;
+    for k in 0..x_r.len() {
+        let (cx, cy) = ((x_r[k] - x_d[k]) / n[0], (y_r[k] - y_d[k]) / n[1]);
+        assert!((cx - cy).abs() < 1e-12, "row {k}: {cx} vs {cy}");
+        largest = largest.max(cx.abs());
+    }
+    assert!(largest > 1e-3, "the correction acts: {largest}");
 }
 
 #[test]
