@@ -395,7 +395,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             sys,
             sink,
             cancel,
-            metrics: Metrics::default(),
+            metrics: Metrics::new(sys.model()),
             sampler: Sampler::new(0.0, 1.0 / sc.output_rate)
                 .map_err(|e| Error::input("output_rate", e))?,
             sample_ws: ClosedLoopWorkspace::<f64>::new(sys),
@@ -414,10 +414,9 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             return Control::Stop;
         }
         let sys = self.sys;
-        let has_joint = sys.model().n_joints() > 0;
         let refs = &sys.controller().references().position;
         let eval = |t, i| s.eval_component(i, t);
-        self.metrics.step(s.t_old, s.t_new, eval, has_joint, refs);
+        self.metrics.step(s.t_old, s.t_new, eval, refs);
         if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
             let names = sys.state_names();
             let reason = format!(
@@ -507,7 +506,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         }
     }
     let onset = if end.initially_in_contact {
-        None
+        Some(0.0)
     } else {
         fired.first().copied()
     };

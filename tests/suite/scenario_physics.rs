@@ -235,6 +235,44 @@ fn the_desired_tip_is_the_reference_moved_by_the_settled_correction() {
     assert!(largest > 1e-3, "the correction acts: {largest}");
 }
 
+/// A tip that starts in contact has its contact onset at the start, not `null`.
+#[test]
+fn a_tip_that_starts_in_contact_has_its_onset_at_zero() {
+    let (s, _) = run("trajectory-tracking", |sc| {
+        // the tip starts at the vehicle's x: the wall 1 mm behind it
+        let x0 = sc.initial.position[0];
+        sc.wall = Some(muav::environment::Wall::paper(x0 - 0.001).unwrap());
+        sc.t_end = 0.2;
+    });
+    assert_eq!(s.contact_onset_s, Some(0.0));
+    let (s, _) = run("trajectory-tracking", |sc| sc.t_end = 0.2);
+    assert_eq!(s.contact_onset_s, None, "no contact within 0.2 s");
+}
+
+/// `max_joint_angle` is the largest |q| of every revolute joint, not of the first only: on
+/// arm3-slide it is the sampled columns' largest (to 0.1 %: it is taken at other instants).
+#[test]
+fn the_largest_joint_angle_covers_every_joint() {
+    let (s, ts) = run("arm3-slide", |_| {});
+    let largest = |name: &str| {
+        ts.column(name)
+            .unwrap()
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+    };
+    let per_joint = ["q_yaw", "q_shoulder", "q_elbow"].map(largest);
+    let sampled = per_joint.iter().copied().fold(0.0, f64::max);
+    assert!(
+        per_joint[0] < sampled,
+        "another joint swings further: {per_joint:?}"
+    );
+    assert!(
+        (s.max_joint_angle - sampled).abs() < 1e-3 * sampled,
+        "{} vs {sampled}",
+        s.max_joint_angle
+    );
+}
+
 #[test]
 fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
     use muav::vehicle::{PAPER_K_Q, PAPER_K_T, RotorSet};
