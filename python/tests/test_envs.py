@@ -181,6 +181,27 @@ def test_a_two_joint_arm_from_its_scenario_holds_the_desired_force():
     assert np.all(np.abs(last - info["force_desired"]) < 0.05 * info["force_desired"])
 
 
+def test_an_episode_terminates_when_a_rotor_meets_a_surface():
+    """The wall's plane as a surface checked against the vehicle: the paper's rotors reach
+    past it, so the first step terminates and names the rotor in info["collision"]; the
+    same scenario without that surface runs on."""
+    base = muav.Scenario.builtin("force-tracking")
+    point, normal = base["wall.point"], base["wall.normal"]
+    text = base.to_toml() + (
+        f'\n[[surfaces]]\nkind = "plane"\npoint = {list(point)}\nnormal = {list(normal)}\n'
+        "stiffness = 100.0\n"
+    )
+    for sc, hits in [(muav.Scenario.from_toml(text), True), (base, False)]:
+        env = WallContactEnv(scenario=sc, wall_distance=(0.1, 0.1))
+        _, info = env.reset(seed=0)
+        _, _, term, _, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+        assert term == hits
+        if hits:
+            assert info["collision"].startswith("rotor "), info
+        else:
+            assert info["collision"] is None
+
+
 def test_constructors_take_their_documented_arguments():
     venv = WallContactVectorEnv(num_envs=2, seed=None)
     a, _ = WallContactVectorEnv(num_envs=2, seed=7).reset()
