@@ -190,11 +190,87 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
     for (k, tk) in t.iter().enumerate() {
         assert_eq!(*tk, k as f64 * 1e-3);
     }
-    // the CSV's tip columns are consistent: x_d = x_r + c and the tip starts at the vehicle
+    // the tip starts at the vehicle
     let tip = ts.column("tip_x").unwrap();
     assert!(tip[0].abs() < 1e-12);
     // U1 at the start is the hover thrust (m1 + m2) g, produced by the rotors
     assert!((ts.column("U1").unwrap()[0] - 0.981 * 9.8).abs() < 1e-9);
+}
+
+/// The desired tip is the reference moved along the wall's inward normal by the impedance
+/// correction c: settled, `K_d c = −f` (trajectory tracking), so `x_d = x_r − f / K_d` along
+/// x (the wall faces −x); on a tilted wall the correction moves it along the wall's normal.
+#[test]
+fn the_desired_tip_is_the_reference_moved_by_the_settled_correction() {
+    let sc = builtin("trajectory-tracking").unwrap();
+    let k_d = sc.gains.impedance.k_d;
+    let (s, ts) = run("trajectory-tracking", |_| {});
+    let col = |name: &str| ts.column(name).unwrap();
+    let (x_r, x_d) = (col("tip_x_ref"), col("tip_x_des"));
+    let f = s.contact_force_final;
+    assert!(f > 0.5, "in contact: {f}");
+    let end = x_d.len() - 1;
+    let want = x_r[end] - f / k_d;
+    assert!((x_d[end] - want).abs() < 1e-6, "{} vs {want}", x_d[end]);
+    // on arm3-slide's tilted wall the correction moves the desired tip along −n: one c for
+    // every axis, and none along z (n_z = 0)
+    let sc = builtin("arm3-slide").unwrap();
+    let n = sc.wall.as_ref().unwrap().normal();
+    assert!(n[0] != 0.0 && n[1] != 0.0 && n[2] == 0.0);
+    let (_, ts) = run("arm3-slide", |_| {});
+    let col = |name: &str| ts.column(name).unwrap();
+    let (x_r, x_d, y_r, y_d) = (
+        col("tip_x_ref"),
+        col("tip_x_des"),
+        col("tip_y_ref"),
+        col("tip_y_des"),
+    );
+    assert_eq!(col("tip_z_ref"), col("tip_z_des"));
+    let mut largest: f64 = 0.0;
+    for k in 0..x_r.len() {
+        let (cx, cy) = ((x_r[k] - x_d[k]) / n[0], (y_r[k] - y_d[k]) / n[1]);
+        assert!((cx - cy).abs() < 1e-12, "row {k}: {cx} vs {cy}");
+        largest = largest.max(cx.abs());
+    }
+    assert!(largest > 1e-3, "the correction acts: {largest}");
+}
+
+/// A tip that starts in contact has its contact onset at the start, not `null`.
+#[test]
+fn a_tip_that_starts_in_contact_has_its_onset_at_zero() {
+    let (s, _) = run("trajectory-tracking", |sc| {
+        // the tip starts at the vehicle's x: the wall 1 mm behind it
+        let x0 = sc.initial.position[0];
+        sc.wall = Some(muav::environment::Wall::paper(x0 - 0.001).unwrap());
+        sc.t_end = 0.2;
+    });
+    assert_eq!(s.contact_onset_s, Some(0.0));
+    let (s, _) = run("trajectory-tracking", |sc| sc.t_end = 0.2);
+    assert_eq!(s.contact_onset_s, None, "no contact within 0.2 s");
+}
+
+/// `max_joint_angle` is the largest |q| of every revolute joint, not of the first only: on
+/// arm3-slide it is the sampled columns' largest (to 0.1 %: it is taken at other instants).
+#[test]
+fn the_largest_joint_angle_covers_every_joint() {
+    let (s, ts) = run("arm3-slide", |_| {});
+    let largest = |name: &str| {
+        ts.column(name)
+            .unwrap()
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()))
+    };
+    let per_joint = ["q_yaw", "q_shoulder", "q_elbow"].map(largest);
+    let sampled = per_joint.iter().copied().fold(0.0, f64::max);
+    assert!(
+        per_joint[0] < sampled,
+        "another joint swings further: {per_joint:?}"
+    );
+    assert!(
+        (s.max_joint_angle - sampled).abs() < 1e-3 * sampled,
+        "{} vs {sampled}",
+        s.max_joint_angle
+    );
 }
 
 #[test]
