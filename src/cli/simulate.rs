@@ -167,9 +167,12 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     if let Some(w) = s.collision_warning() {
         eprintln!("{w}");
     }
+    if let Some(w) = s.limits_warning() {
+        eprintln!("{w}");
+    }
     if s.tip_target_reachable == Some(false) {
         eprintln!(
-            "warning: the tip target lies out of the arm's reach at the end of the run: the arm saturates short of it and the contact force cannot reach its reference"
+            "warning: the tip target lies out of the arm's reach (within its joint limits) at the end of the run: the arm saturates short of it and the contact force cannot reach its reference"
         );
     }
     println!("  wrote {} files to {}", w.files.len(), dir.display());

@@ -44,6 +44,39 @@ pub struct Joint {
     /// `joint_X_parent`: the fixed transform from the parent body's frame to the joint frame
     /// (Featherstone's `X_tree`).
     pub placement: Transform<f64>,
+    /// The joint's range, speed and effort limits (none by default).
+    pub limits: JointLimits,
+}
+
+/// A joint's limits, each optional (URDF `<limit lower upper velocity effort>`): the range
+/// `[lower, upper]` (rad or m), the largest speed |q̇| (rad/s or m/s) and the largest
+/// actuator effort |τ| (N·m or N).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointLimits {
+    /// Lower end of the range.
+    pub lower: Option<f64>,
+    /// Upper end of the range.
+    pub upper: Option<f64>,
+    /// Largest speed.
+    pub velocity: Option<f64>,
+    /// Largest effort (torque of a revolute joint, force of a prismatic one).
+    pub effort: Option<f64>,
+}
+
+impl JointLimits {
+    /// Whether any limit is given.
+    pub fn any(&self) -> bool {
+        self.lower.is_some()
+            || self.upper.is_some()
+            || self.velocity.is_some()
+            || self.effort.is_some()
+    }
+
+    /// `q` held within `[lower, upper]` (unchanged without a range).
+    pub fn clamp_position(&self, q: f64) -> f64 {
+        let q = self.lower.map_or(q, |l| q.max(l));
+        self.upper.map_or(q, |u| q.min(u))
+    }
 }
 
 /// A link of the arm: the joint that carries a body, and that body.

@@ -12,7 +12,7 @@ mod paper;
 mod urdf;
 mod validate;
 
-pub use body::{Body, Frame, Joint, JointKind, Link};
+pub use body::{Body, Frame, Joint, JointKind, JointLimits, Link};
 pub use file::{
     ArmSpec, BaseSpec, DEFAULT_MODEL_HEADER, DocTables, FieldDoc, FrameSpec, InertiaSpec,
     JointKindSpec, LinkSpec, MODEL_DOCS, ModelSpec, commented_toml, default_model_toml,

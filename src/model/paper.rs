@@ -58,6 +58,7 @@ impl PaperParameters {
                     kind: JointKind::Revolute,
                     axis: Vec3::new(0.0, -1.0, 0.0),
                     placement: Transform::identity(),
+                    limits: Default::default(),
                 },
                 body: Body {
                     name: "arm".into(),

@@ -7,9 +7,11 @@
 //!   (centre of mass and inertia combined by the parallel-axis theorem).
 //! - `revolute` and `continuous` joints become [`JointKind::Revolute`] links, `prismatic` joints
 //!   [`JointKind::Prismatic`] links, in depth-first order from the root (children in document
-//!   order), so parents precede children. `floating` and `planar` joints are rejected. Limits,
-//!   dynamics, visuals and collisions are not needed and not read; a `<mimic>` joint is read as
-//!   an independent joint, with a warning.
+//!   order), so parents precede children. `floating` and `planar` joints are rejected. A
+//!   joint's `<limit lower upper velocity effort>` gives its [`JointLimits`]: each attribute
+//!   is optional (an absent one is no limit; a velocity or effort of 0, URDF's "unset", too,
+//!   with a warning), and a `continuous` joint has no range. Dynamics, visuals and collisions
+//!   are not read; a `<mimic>` joint is read as an independent joint, with a warning.
 //! - A joint's `<origin xyz rpy>` is the child link frame's pose in the parent link frame,
 //!   rotation `Rz(yaw) Ry(pitch) Rx(roll)`; its `<axis xyz>` (default `1 0 0`) is in the child
 //!   frame, exactly the [`Joint`] convention (joint frame = child frame at zero joint variable).
@@ -28,7 +30,7 @@ use crate::error::{Error, Result};
 use crate::model::file::build::{prefixed, validate_named};
 use crate::model::file::checks::unit_axis;
 use crate::model::validate::check_inertia;
-use crate::model::{Body, Frame, Joint, JointKind, Link, Model, Warning};
+use crate::model::{Body, Frame, Joint, JointKind, JointLimits, Link, Model, Warning};
 use crate::spatial::{Mat3, Transform, Vec3};
 use composite::{Part, combine};
 use roxmltree::{Document, Node};
@@ -142,6 +144,7 @@ struct UrdfJoint<'a> {
     /// `child_X_parent` of the link frames.
     origin: Transform<f64>,
     axis: Vec3<f64>,
+    limits: JointLimits,
 }
 
 struct UrdfLink<'a> {
@@ -304,6 +307,7 @@ fn arm_links(links: &[UrdfLink], joints: &[UrdfJoint], tree: &Tree) -> Vec<Link>
                     kind: *kind,
                     axis: joint.axis,
                     placement: *placement,
+                    limits: joint.limits,
                 },
                 body: Body {
                     name: links[joint.child].name.to_string(),
@@ -445,6 +449,11 @@ fn joint<'a>(
             unit_axis(&format!("{ctx}: axis xyz"), xyz, warnings)?
         }
     };
+    let continuous = node.attribute("type") == Some("continuous");
+    let limits = match (kind, xml::child(node, "limit")) {
+        (UrdfJointKind::Moving(_), Some(l)) => limits(&ctx, l, continuous, warnings)?,
+        _ => JointLimits::default(),
+    };
     if kind != UrdfJointKind::Fixed && xml::child(node, "mimic").is_some() {
         warnings.push(Warning {
             field: ctx.clone(),
@@ -459,6 +468,55 @@ fn joint<'a>(
         child,
         origin,
         axis,
+        limits,
+    })
+}
+
+/// A joint's `<limit>`: optional finite `lower ≤ upper` (ignored on a `continuous` joint),
+/// optional positive `velocity` and `effort` (0, URDF's "unset", is no limit, with a warning).
+fn limits(
+    ctx: &str,
+    node: Node<'_, '_>,
+    continuous: bool,
+    warnings: &mut Vec<Warning>,
+) -> Result<JointLimits> {
+    let get = |attr: &str| -> Result<Option<f64>> {
+        node.attribute(attr)
+            .map(|t| xml::number(ctx, &format!("limit {attr}"), t))
+            .transpose()
+    };
+    let (lower, upper) = if continuous {
+        (None, None)
+    } else {
+        (get("lower")?, get("upper")?)
+    };
+    if let (Some(l), Some(u)) = (lower, upper)
+        && l > u
+    {
+        return Err(Error::input_line(format!(
+            "{ctx}: limit: lower ({l}) is above upper ({u})"
+        )));
+    }
+    let mut positive = |attr: &str| -> Result<Option<f64>> {
+        match get(attr)? {
+            Some(v) if v < 0.0 => Err(Error::input_line(format!(
+                "{ctx}: limit {attr}: must be non-negative (got {v})"
+            ))),
+            Some(0.0) => {
+                warnings.push(Warning {
+                    field: ctx.to_string(),
+                    message: format!("limit {attr} = 0 is read as no {attr} limit"),
+                });
+                Ok(None)
+            }
+            v => Ok(v),
+        }
+    };
+    Ok(JointLimits {
+        lower,
+        upper,
+        velocity: positive("velocity")?,
+        effort: positive("effort")?,
     })
 }
 

@@ -115,13 +115,16 @@ impl Plant {
     }
 
     /// Lower and upper bounds of the actuator vector: thrusts within `[0, k_T w_max²]`, joint
-    /// torques unbounded.
+    /// torques within `±effort` where the joint has an effort limit, unbounded otherwise.
     pub fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
-        let (m, n) = (self.rotors.len(), self.model.n_joints());
+        let m = self.rotors.len();
         let mut lo = vec![0.0; m];
         let mut hi = vec![self.rotors.f_max(); m];
-        lo.extend(std::iter::repeat_n(f64::NEG_INFINITY, n));
-        hi.extend(std::iter::repeat_n(f64::INFINITY, n));
+        for link in &self.model.links {
+            let e = link.joint.limits.effort.unwrap_or(f64::INFINITY);
+            lo.push(-e);
+            hi.push(e);
+        }
         (lo, hi)
     }
 

@@ -10,6 +10,7 @@ use crate::dynamics::{
     velocities,
 };
 use crate::error::Result;
+use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
 use crate::spatial::{Mat3, Vec3, euler_zyx};
@@ -328,6 +329,7 @@ impl Plant {
             tau[3 + k] = force[k];
         }
         tau[6..].copy_from_slice(joint_torques);
+        saturate_joint_torques(m, &mut tau[6..]);
         let c = &obs.contact;
         if c.in_contact {
             for k in 0..3 {
@@ -425,6 +427,21 @@ impl Plant {
         let thrusts = RotorInput::Thrusts(&u[..m]);
         self.derivative(x, w, &obs, thrusts, &u[m..], ws, dx, dw)?;
         Ok(obs)
+    }
+}
+
+/// Holds each joint torque within `±effort` where the joint has an effort limit (a held
+/// torque is constant); joints without one pass unchanged.
+#[inline(always)]
+fn saturate_joint_torques<T: Scalar>(model: &Model, tau: &mut [T]) {
+    for (t, link) in tau.iter_mut().zip(&model.links) {
+        if let Some(e) = link.joint.limits.effort {
+            if t.val() > e {
+                *t = T::c(e);
+            } else if t.val() < -e {
+                *t = T::c(-e);
+            }
+        }
     }
 }
 

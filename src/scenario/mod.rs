@@ -8,6 +8,7 @@ mod builtin;
 mod definition;
 mod file;
 mod file_write;
+mod limits;
 mod metrics;
 mod optimize;
 mod optimize_output;
@@ -31,4 +32,4 @@ pub use outputs::{
 };
 pub use run::{RunResult, SampleSink, TimeSeries, simulate, simulate_with, timeseries_columns};
 pub use side_view::{SideViewExtras, side_view};
-pub use summary::{Collision, Summary};
+pub use summary::{Collision, LimitReached, Summary};

@@ -1,6 +1,7 @@
 //! Running a scenario: integration with contact events, fixed-rate sampling, summary.
 
 use super::Scenario;
+use super::limits::{LimitReached, LimitWatch};
 use super::metrics::Metrics;
 use super::summary::{Collision, Summary};
 use crate::cancel::Cancel;
@@ -177,6 +178,7 @@ pub fn simulate_with(
         x: &x,
         stats: solver.stats(),
         metrics: &watch.metrics,
+        limits_reached: watch.limits.as_ref().map_or(&[], |w| &w.reached[..]),
         initially_in_contact: depth0 > 0.0,
         n_contact_events,
         parts: &parts,
@@ -379,6 +381,8 @@ struct RunObserver<'a, 'b> {
     envelope: Envelope,
     /// What a divergence's message names as likely causes.
     causes: Causes<'a>,
+    /// The joint limits reached (when the arm has limits).
+    limits: Option<LimitWatch>,
     /// Why the run stopped early: cancelled, the sink failed, or the state left the envelope.
     stop: Option<Error>,
 }
@@ -404,6 +408,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             row: Vec::with_capacity(sys.output_columns().len()),
             envelope: Envelope::of(sys),
             causes: Causes::default(),
+            limits: LimitWatch::of(sys),
             stop: None,
         })
     }
@@ -428,6 +433,12 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             );
             let state = names.into_iter().zip(s.y_new.iter().copied()).collect();
             self.stop = Some(Error::diverged_at(reason, s.t_new, state));
+            return Control::Stop;
+        }
+        if let Some(w) = &mut self.limits
+            && let Err(e) = w.step(sys, s.t_new, s.y_new, self.held.as_ref())
+        {
+            self.stop = Some(e);
             return Control::Stop;
         }
         if let Err(e) = self.sample(s) {
@@ -476,6 +487,8 @@ struct EndOfRun<'a> {
     x: &'a [f64],
     stats: Stats,
     metrics: &'a Metrics,
+    /// The joint limits reached, first time each.
+    limits_reached: &'a [LimitReached],
     initially_in_contact: bool,
     /// How many of the events are contact onsets and exits (the rest: collisions of `parts`).
     n_contact_events: usize,
@@ -549,6 +562,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         tip_target_reachable: (sys.controller().options().joint_reference
             == JointReferenceMode::Clik)
             .then_some(sg.reachable),
+        limits_reached: end.limits_reached.to_vec(),
         pitch_expected: expected_pitch,
         pitch_rms_uncompensated: None,
         pitch_rms_compensated: None,

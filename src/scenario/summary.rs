@@ -1,5 +1,6 @@
 //! The run summary (`summary.json`).
 
+pub use super::limits::LimitReached;
 use serde::Serialize;
 
 /// What a simulation run measured. Angles in rad, forces in N, lengths in m.
@@ -48,6 +49,10 @@ pub struct Summary {
     /// `false` means the arm saturated short of its target and the force cannot reach F_d.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_target_reachable: Option<bool>,
+    /// The joint limits reached (joint, which limit, first time), in order; absent when none
+    /// was.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub limits_reached: Vec<LimitReached>,
     /// The steady pitch `atan(f / (m g))` for the final contact force, if a wall (0 with the
     /// wrench controller, which stays level).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -70,6 +75,21 @@ pub struct Collision {
 }
 
 impl Summary {
+    /// One warning line naming each joint limit reached and when, if any was.
+    pub fn limits_warning(&self) -> Option<String> {
+        let hits: Vec<String> = self
+            .limits_reached
+            .iter()
+            .map(|r| format!("{} {} at t = {:.4} s", r.joint, r.limit, r.t))
+            .collect();
+        (!hits.is_empty()).then(|| {
+            format!(
+                "warning: joint limits reached: {} (the reference stops at a range's end, the speed is capped, the torque saturates)",
+                hits.join(", ")
+            )
+        })
+    }
+
     /// One warning line naming each part that touched a surface and when, if any did.
     pub fn collision_warning(&self) -> Option<String> {
         let hits: Vec<String> = self

@@ -57,6 +57,7 @@ fn coordinate_axis_tree(rng: &mut Rng) -> Model {
                 kind,
                 axis,
                 placement,
+                limits: Default::default(),
             },
             body: Body {
                 name: format!("b{k}"),

@@ -16,7 +16,7 @@ use crate::closed_loop::ClosedLoopWorkspace;
 use crate::control::Pid;
 use crate::dynamics::{Workspace, crba, frame_in_base, frame_jacobian, joint_transforms};
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::model::{JointLimits, Model};
 use crate::plant::Plant;
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
@@ -36,6 +36,9 @@ pub(crate) struct ClikWorkspace<T: Scalar> {
     jac: Vec<T>,
     /// Joint-space scratch (null-space pull).
     z: Vec<T>,
+    /// The joints whose references approach an end of their range at the bounded rate,
+    /// with that end (their Jacobian columns zeroed).
+    blocked: Vec<Option<f64>>,
 }
 
 impl<T: Scalar> ClikWorkspace<T> {
@@ -46,6 +49,7 @@ impl<T: Scalar> ClikWorkspace<T> {
             q: vec![T::zero(); nv],
             jac: vec![T::zero(); 6 * nv],
             z: vec![T::zero(); nv - 6],
+            blocked: vec![None; nv - 6],
         }
     }
 }
@@ -106,12 +110,70 @@ impl Cascade {
             v[i] = target_rate[a] - v_base[a] + e[a] * k_ik;
             err2 += e[a].val() * e[a].val();
         }
-        let gram = |i: usize, j: usize| -> T {
-            (0..n).fold(T::zero(), |s, k| {
-                s + task_jacobian(&cw.jac, nv, &axes, i, k)
-                    * task_jacobian(&cw.jac, nv, &axes, j, k)
-            })
+        let ranged = m.links.iter().any(|l| has_range(&l.joint.limits));
+        cw.blocked.iter_mut().for_each(|b| *b = None);
+        // the limit-aware pseudo-inverse: a joint whose reference would approach an end of
+        // its range faster than K_ik × the distance left moves at that rate, taken out of J_S
+        // (its column zeroed, its motion's share of the tip rate subtracted), and the others
+        // are solved again, until no further joint is that fast
+        let mut v_free = v;
+        for _ in 0..=n {
+            self.clik_rates(plant, x, o, &v_free, ns, ws);
+            if !ranged || !block_fast_joints(m, x, o, k_ik, ws) {
+                break;
+            }
+            v_free = v;
+            for k in 0..n {
+                if let Some(end) = ws.clik.blocked[k] {
+                    let r = -(x[o + k] - end) * k_ik;
+                    for (i, vi) in v_free.iter_mut().enumerate().take(ns) {
+                        *vi -= task_jacobian(&ws.clik.jac, nv, &axes, i, k) * r;
+                    }
+                }
+            }
+        }
+        if ranged {
+            for k in 0..n {
+                if let Some(end) = ws.clik.blocked[k] {
+                    ws.q_d_dot[k] = -(x[o + k] - end) * k_ik;
+                }
+            }
+        }
+        cap_joint_speeds(m, &mut ws.q_d_dot);
+        for k in 0..n {
+            ws.q_d[k] = x[o + k];
+            dx[o + k] = ws.q_d_dot[k];
+            ws.nudot_ref[Model::joint_index(k)] = T::zero();
+        }
+        Ok(ArmReference {
+            reachable: err2.sqrt() < REACH_TOLERANCE,
+        })
+    }
+
+    /// The joint-reference rates `q_d' = J_S⁺ v + (I − J_S⁺ J_S) k_0 (q_0 − q_d)` into
+    /// `ws.q_d_dot`, with the columns of the joints in `ws.clik.blocked` zeroed (their rates
+    /// come out zero).
+    fn clik_rates<T: Scalar>(
+        &self,
+        plant: &Plant,
+        x: &[T],
+        o: usize,
+        v: &[T; 3],
+        ns: usize,
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) {
+        let (nv, n) = (plant.model().nv(), plant.model().n_joints());
+        let (axes, _) = self.task_axes();
+        let cw = &ws.clik;
+        let jt = |i: usize, k: usize| -> T {
+            if cw.blocked[k].is_some() {
+                T::zero()
+            } else {
+                task_jacobian(&cw.jac, nv, &axes, i, k)
+            }
         };
+        let gram =
+            |i: usize, j: usize| -> T { (0..n).fold(T::zero(), |s, k| s + jt(i, k) * jt(j, k)) };
         let mut a = [[T::zero(); 3]; 3];
         for (i, row) in a.iter_mut().enumerate().take(ns) {
             for (j, entry) in row.iter_mut().enumerate().take(ns) {
@@ -122,26 +184,18 @@ impl Cascade {
         for (i, row) in a.iter_mut().enumerate().take(ns) {
             row[i] += damping;
         }
-        let y = solve_small(&a, &v, ns);
+        let y = solve_small(&a, v, ns);
         // q_d' = J_Sᵀ y, plus the null-space pull when the arm has spare joints
         for k in 0..n {
             let mut r = T::zero();
             for (i, yi) in y.iter().enumerate().take(ns) {
-                r += task_jacobian(&cw.jac, nv, &axes, i, k) * *yi;
+                r += jt(i, k) * *yi;
             }
             ws.q_d_dot[k] = r;
         }
         if n > ns {
             self.null_space_pull(plant, x, o, &a, ns, ws);
         }
-        for k in 0..n {
-            ws.q_d[k] = x[o + k];
-            dx[o + k] = ws.q_d_dot[k];
-            ws.nudot_ref[Model::joint_index(k)] = T::zero();
-        }
-        Ok(ArmReference {
-            reachable: err2.sqrt() < REACH_TOLERANCE,
-        })
     }
 
     /// The task axes as indices (first `ns` entries) and their number.
@@ -185,19 +239,28 @@ impl Cascade {
         let k0 = self.options.clik.k_0;
         let cw = &mut ws.clik;
         for k in 0..n {
-            cw.z[k] = -(x[o + k] - self.posture[k]) * k0;
+            cw.z[k] = if cw.blocked[k].is_some() {
+                T::zero()
+            } else {
+                -(x[o + k] - self.posture[k]) * k0
+            };
         }
+        let jt = |i: usize, k: usize| -> T {
+            if cw.blocked[k].is_some() {
+                T::zero()
+            } else {
+                task_jacobian(&cw.jac, nv, &axes, i, k)
+            }
+        };
         let mut jz = [T::zero(); 3];
         for (i, v) in jz.iter_mut().enumerate().take(ns) {
-            *v = (0..n).fold(T::zero(), |s, k| {
-                s + task_jacobian(&cw.jac, nv, &axes, i, k) * cw.z[k]
-            });
+            *v = (0..n).fold(T::zero(), |s, k| s + jt(i, k) * cw.z[k]);
         }
         let y = solve_small(a, &jz, ns);
         for k in 0..n {
             let mut r = cw.z[k];
             for (i, yi) in y.iter().enumerate().take(ns) {
-                r -= task_jacobian(&cw.jac, nv, &axes, i, k) * *yi;
+                r -= jt(i, k) * *yi;
             }
             ws.q_d_dot[k] += r;
         }
@@ -239,7 +302,8 @@ impl Cascade {
     }
 
     /// The inverse kinematics of the final tip reference (damped Newton iterations from the
-    /// zero posture, the vehicle level at the final position reference).
+    /// zero posture, each projected onto the joints' ranges, the vehicle level at the final
+    /// position reference).
     fn nominal_posture(&self, plant: &Plant) -> Vec<f64> {
         let m = plant.model();
         let (nv, n) = (m.nv(), m.n_joints());
@@ -273,15 +337,78 @@ impl Cascade {
             }
             let y = solve_small(&a, &v, ns);
             for k in 0..n {
-                q[Model::joint_index(k)] += (0..ns)
+                let j = Model::joint_index(k);
+                q[j] += (0..ns)
                     .map(|i| task_jacobian(&jac, nv, &axes, i, k) * y[i])
                     .sum::<f64>();
+                // projected onto the joint's range
+                q[j] = m.links[k].joint.limits.clamp_position(q[j]);
             }
             if e.norm() < 1e-12 {
                 break;
             }
         }
         q[6..].to_vec()
+    }
+}
+
+/// Whether the joint has a lower or upper end of its range.
+fn has_range(l: &JointLimits) -> bool {
+    l.lower.is_some() || l.upper.is_some()
+}
+
+/// Marks in `ws.clik.blocked` (with the end it heads for) every joint whose reference rate
+/// `ws.q_d_dot` would bring its reference `q_d` (at `x[o..]`) toward an end of its range
+/// faster than `K_ik (end − q_d)`, so the reference approaches the end exponentially and
+/// never passes it; whether any joint was newly marked.
+fn block_fast_joints<T: Scalar>(
+    m: &Model,
+    x: &[T],
+    o: usize,
+    k_ik: f64,
+    ws: &mut ClosedLoopWorkspace<T>,
+) -> bool {
+    let mut changed = false;
+    for (k, link) in m.links.iter().enumerate() {
+        let (q, rate) = (x[o + k].val(), ws.q_d_dot[k].val());
+        let l = &link.joint.limits;
+        let end = match (l.upper, l.lower) {
+            (Some(u), _) if rate > 0.0 && rate >= k_ik * (u - q) => Some(u),
+            (_, Some(lo)) if rate < 0.0 && rate <= k_ik * (lo - q) => Some(lo),
+            _ => None,
+        };
+        if end.is_some() && ws.clik.blocked[k].is_none() {
+            ws.clik.blocked[k] = end;
+            changed = true;
+        }
+    }
+    changed
+}
+
+/// Scales all joint-reference rates by one factor so that none exceeds its joint's velocity
+/// limit (the tip's direction of motion is kept); unchanged when none does.
+fn cap_joint_speeds<T: Scalar>(m: &Model, rates: &mut [T]) {
+    let mut worst: Option<(usize, f64)> = None;
+    for (k, link) in m.links.iter().enumerate() {
+        if let Some(v) = link.joint.limits.velocity {
+            let excess = rates[k].val().abs() / v;
+            if excess > 1.0 && worst.is_none_or(|(_, e)| excess > e) {
+                worst = Some((k, excess));
+            }
+        }
+    }
+    let Some((k, _)) = worst else {
+        return;
+    };
+    let v = m.links[k].joint.limits.velocity.unwrap_or(f64::INFINITY);
+    let r = rates[k];
+    let scale = if r.val() > 0.0 {
+        T::c(v) / r
+    } else {
+        T::c(-v) / r
+    };
+    for rate in rates.iter_mut() {
+        *rate *= scale;
     }
 }
 

@@ -313,6 +313,7 @@ fn link_from_spec(
             },
             axis: unit_axis(&field("axis"), l.axis, warnings)?,
             placement: Transform::from_pose(orientation, Vec3::from(l.origin)),
+            limits: Default::default(),
         },
         body: Body {
             name: l.name.clone(),

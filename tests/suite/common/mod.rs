@@ -75,6 +75,7 @@ pub fn random_tree(rng: &mut Rng, n: usize) -> Model {
                 kind,
                 axis: rng.unit(),
                 placement: Transform::from_pose(rot, rng.vec3(0.2)),
+                limits: Default::default(),
             },
             body: Body {
                 name: format!("b{k}"),

@@ -112,6 +112,7 @@ fn build_link((k, (parent, prismatic, axis, placement, body)): (usize, LinkDraw)
             },
             axis,
             placement,
+            limits: Default::default(),
         },
         body: Body {
             name: format!("b{k}"),
