@@ -62,7 +62,9 @@ fn default_file_comments_every_field() {
 
 #[test]
 fn paper_model_through_a_toml_file_naming_a_urdf() {
-    let (model, warnings, _) = load_model_file(&fixture("paper_arm.toml")).unwrap();
+    let (mut model, warnings, _) = load_model_file(&fixture("paper_arm.toml")).unwrap();
+    // the URDF adds the joint's limits to the paper's model
+    assert!(std::mem::take(&mut model.links[0].joint.limits).any());
     assert_eq!(model, Model::paper());
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert!(

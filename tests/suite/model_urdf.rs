@@ -54,9 +54,15 @@ fn paper_arm_urdf_on_the_paper_base_is_exactly_the_paper_model() {
     assert_eq!(arm.root, "vehicle");
     assert!(arm.root_body.is_none());
     let paper = Model::paper();
-    let (model, warnings) = arm
+    let (mut model, warnings) = arm
         .attach(&paper.base, paper.gravity, "paper_arm.urdf")
         .unwrap();
+    // the URDF's <limit> is read; otherwise the model is the paper's
+    let limits = std::mem::take(&mut model.links[0].joint.limits);
+    assert_eq!(
+        (limits.lower, limits.upper, limits.velocity, limits.effort),
+        (Some(-1.5708), Some(1.5708), Some(10.0), Some(1.0))
+    );
     assert_eq!(model, paper);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert_eq!(
