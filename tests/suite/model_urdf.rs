@@ -59,9 +59,10 @@ fn paper_arm_urdf_on_the_paper_base_is_exactly_the_paper_model() {
         .unwrap();
     // the URDF's <limit> is read; otherwise the model is the paper's
     let limits = std::mem::take(&mut model.links[0].joint.limits);
+    let range: f64 = "1.5708".parse().unwrap();
     assert_eq!(
         (limits.lower, limits.upper, limits.velocity, limits.effort),
-        (Some(-1.5708), Some(1.5708), Some(10.0), Some(1.0))
+        (Some(-range), Some(range), Some(10.0), Some(1.0))
     );
     assert_eq!(model, paper);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
