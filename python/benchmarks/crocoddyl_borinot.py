@@ -101,31 +101,52 @@ def crocoddyl_problem():
     return problem, tip, u_hover
 
 
-def crocoddyl_side(repeats):
-    import crocoddyl
+class CrocoddylSide:
+    """Crocoddyl's Box-FDDP on the problem from the hover guess, one timed solve per call."""
 
-    problem, tip, u_hover = crocoddyl_problem()
-    problem.nthreads = 1  # both sides on one core (muav evaluates the knots serially)
-    times, solver = [], None
-    for _ in range(repeats):
+    def __init__(self):
+        self.problem, self.tip, self.u_hover = crocoddyl_problem()
+        self.problem.nthreads = 1  # both sides on one core (muav evaluates the knots serially)
+        self.times, self.solver = [], None
+
+    def solve(self):
+        import crocoddyl
+
+        problem = self.problem
         solver = crocoddyl.SolverBoxFDDP(problem)
         xs = [problem.x0] * (problem.T + 1)
-        us = [u_hover] * problem.T
+        us = [self.u_hover] * problem.T
         t0 = time.perf_counter()
         solver.solve(xs, us, 200, False)
-        times.append(time.perf_counter() - t0)
+        self.times.append(time.perf_counter() - t0)
+        self.solver = solver
+
+    def result(self):
+        solver = self.solver
+        data = self.problem.terminalData.differential.multibody.pinocchio
+        err = np.linalg.norm(data.oMf[self.tip].translation - TARGET)
+        total = statistics.median(self.times)
+        return {
+            "iterations": solver.iter,
+            "cost": solver.cost,
+            "tip_error_mm": 1e3 * err,
+            "total_ms": 1e3 * total,
+            "per_iteration_ms": 1e3 * total / max(solver.iter, 1),
+            "xs": [np.array(x) for x in solver.xs],
+            "us": [np.array(u) for u in solver.us],
+        }
+
+
+def crocoddyl_evaluate(xs, us):
+    """Crocoddyl's cost of the trajectory (xs, us) as given, and of the rollout of us with its
+    terminal tip error (mm)."""
+    problem, tip, _ = crocoddyl_problem()
+    given = problem.calc(xs, us)
+    rolled = problem.rollout(us)
+    cost = problem.calc(rolled, us)
     data = problem.terminalData.differential.multibody.pinocchio
     err = np.linalg.norm(data.oMf[tip].translation - TARGET)
-    total = statistics.median(times)
-    return {
-        "iterations": solver.iter,
-        "cost": solver.cost,
-        "tip_error_mm": 1e3 * err,
-        "total_ms": 1e3 * total,
-        "per_iteration_ms": 1e3 * total / max(solver.iter, 1),
-        "xs": [np.array(x) for x in solver.xs],
-        "us": [np.array(u) for u in solver.us],
-    }
+    return given, cost, 1e3 * err
 
 
 def crocoddyl_warm(xs, us):
@@ -180,7 +201,7 @@ def from_muav_csv(text):
     return xs, us
 
 
-def muav_scenario(model_file):
+def muav_scenario(model_file, integrator):
     costs = [
         f'  {{ kind = "state", weight = 1e-3, weights = [{", ".join(map(str, STATE_WEIGHTS))}] }},',
         '  { kind = "control", weight = 1e-3, reference = "zero" },',
@@ -200,8 +221,9 @@ def muav_scenario(model_file):
             "[optimal_control]",
             f"knots = {KNOTS}",
             f"dt = {DT}",
-            'integrator = "euler"',
+            f'integrator = "{integrator}"',
             "max_iterations = 200",
+            "tolerance = 5e-5  # Crocoddyl's Box-FDDP stopping threshold",
             "costs = [",
             *costs,
             "]",
@@ -210,56 +232,69 @@ def muav_scenario(model_file):
     )
 
 
-def muav_side(urdf, repeats, guess=None):
-    """muav's solve (median time of `repeats`); with `guess`, a trajectory.csv text to warm
-    start from."""
-    muav = os.environ.get("MUAV", str(ROOT / "target" / "release" / "muav"))
-    model = (ROOT / "examples" / "models" / "borinot.toml").read_text()
-    model = model.replace('urdf = "borinot_flying_arm_2.urdf"', f'urdf = "{urdf}"')
-    runs = []
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = pathlib.Path(tmp)
+class MuavSide:
+    """`muav optimize` on the problem with `integrator`, one solve per call; with `guess`, a
+    trajectory.csv text to warm start from."""
+
+    def __init__(self, urdf, integrator, guess=None):
+        self.muav = os.environ.get("MUAV", str(ROOT / "target" / "release" / "muav"))
+        model = (ROOT / "examples" / "models" / "borinot.toml").read_text()
+        model = model.replace('urdf = "borinot_flying_arm_2.urdf"', f'urdf = "{urdf}"')
+        self.tmp = tempfile.TemporaryDirectory()
+        tmp = pathlib.Path(self.tmp.name)
         (tmp / "borinot.toml").write_text(model)
-        (tmp / "reach.toml").write_text(muav_scenario("borinot.toml"))
-        extra = []
+        (tmp / "reach.toml").write_text(muav_scenario("borinot.toml", integrator))
+        self.args = [self.muav, "optimize", "--config", str(tmp / "reach.toml")]
+        self.args += ["--out", str(tmp / "out")]
         if guess is not None:
             (tmp / "guess.csv").write_text(guess)
-            extra = ["--guess", str(tmp / "guess.csv")]
-        for _ in range(repeats):
-            out = subprocess.run(
-                [muav, "optimize", "--config", str(tmp / "reach.toml"), "--out", str(tmp / "out")]
-                + extra,
-                capture_output=True,
-                text=True,
-            )
-            if out.returncode != 0:
-                sys.exit(f"muav optimize failed: {out.stderr.strip()}")
-            runs.append(json.loads((tmp / "out" / "solution.json").read_text()))
-        trajectory = (tmp / "out" / "trajectory.csv").read_text()
-    s = runs[0]
-    total = statistics.median(r["solve_time_s"] for r in runs)
-    err = np.linalg.norm(np.array(s["tip_final"]) - TARGET)
-    return {
-        "iterations": s["iterations"],
-        "cost": s["cost"],
-        "tip_error_mm": 1e3 * err,
-        "total_ms": 1e3 * total,
-        "per_iteration_ms": 1e3 * total / max(s["iterations"], 1),
-        "stop_reason": s["stop_reason"],
-        "trajectory": trajectory,
-    }
+            self.args += ["--guess", str(tmp / "guess.csv")]
+        self.out = tmp / "out"
+        self.runs = []
+
+    def solve(self):
+        out = subprocess.run(self.args, capture_output=True, text=True)
+        if out.returncode != 0:
+            sys.exit(f"muav optimize failed: {out.stderr.strip()}")
+        self.runs.append(json.loads((self.out / "solution.json").read_text()))
+
+    def result(self):
+        s = self.runs[0]
+        total = statistics.median(r["solve_time_s"] for r in self.runs)
+        err = np.linalg.norm(np.array(s["tip_final"]) - TARGET)
+        return {
+            "iterations": s["iterations"],
+            "cost": s["cost"],
+            "tip_error_mm": 1e3 * err,
+            "total_ms": 1e3 * total,
+            "per_iteration_ms": 1e3 * total / max(s["iterations"], 1),
+            "stop_reason": s["stop_reason"],
+            "trajectory": (self.out / "trajectory.csv").read_text(),
+        }
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=5, help="solves per side (median time)")
+    ap.add_argument("--repeats", type=int, default=7, help="solves per side (median time)")
+    ap.add_argument(
+        "--integrator",
+        default="euler_se3",
+        help="muav's discretisation: euler_se3 (the base on SE(3), as Crocoddyl) or euler",
+    )
     ap.add_argument(
         "--cross", action="store_true", help="also warm-start each solver from the other's plan"
     )
     a = ap.parse_args()
     urdf = find_urdf()
-    rows = {"crocoddyl": crocoddyl_side(a.repeats), "muav": muav_side(urdf, a.repeats)}
-    print(f"Borinot reach, {KNOTS} knots x {DT * 1e3:.0f} ms, median of {a.repeats} solves")
+    croc, muav = CrocoddylSide(), MuavSide(urdf, a.integrator)
+    for _ in range(a.repeats):  # alternately, so that both see the same machine
+        croc.solve()
+        muav.solve()
+    rows = {"crocoddyl": croc.result(), "muav": muav.result()}
+    print(
+        f"Borinot reach, {KNOTS} knots x {DT * 1e3:.0f} ms, muav integrator {a.integrator}, "
+        f"median of {a.repeats} solves each, alternately"
+    )
     print(f"{'':10} {'iterations':>10} {'cost':>10} {'tip error':>10} {'per iter':>10} {'total':>10}")
     for name, r in rows.items():
         print(
@@ -271,11 +306,19 @@ def main():
         f"muav / crocoddyl: cost {m['cost'] / c['cost']:.4f}, time per iteration "
         f"{m['per_iteration_ms'] / c['per_iteration_ms']:.2f}, total {m['total_ms'] / c['total_ms']:.2f}"
     )
+    xs, us = from_muav_csv(m["trajectory"])
+    given, rolled, err = crocoddyl_evaluate(xs, us)
+    print(
+        f"muav's plan in crocoddyl: cost {given:.6f} (muav {m['cost']:.6f}); its controls rolled "
+        f"out in crocoddyl: cost {rolled:.6f}, tip error {err:.3f} mm"
+    )
     if a.cross:
-        it, cost = crocoddyl_warm(*from_muav_csv(m["trajectory"]))
+        it, cost = crocoddyl_warm(xs, us)
         print(f"crocoddyl from muav's plan: {it} iterations, cost {cost:.4f}")
         header = m["trajectory"].splitlines()[0].split(",")
-        w = muav_side(urdf, 1, to_muav_csv(c["xs"], c["us"], header))
+        w = MuavSide(urdf, a.integrator, to_muav_csv(c["xs"], c["us"], header))
+        w.solve()
+        w = w.result()
         print(f"muav from crocoddyl's plan: {w['iterations']} iterations, cost {w['cost']:.4f}")
 
 

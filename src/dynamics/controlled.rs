@@ -46,6 +46,38 @@ pub trait ControlledDynamics: Send + Sync {
         qdot: &mut [T],
         ws: &mut Self::Workspace<T>,
     );
+    /// Writes `q ⊕ h ν`, the configuration `q` moved along the velocities `nu` for a time `h`
+    /// on the configuration's manifold, into `qnext`; used by the Lie-group Euler step. The
+    /// default is the flat step `q + h V(q) ν`; a floating base overrides it with the
+    /// exponential of its body twist.
+    fn integrate_configuration<T: Scalar>(
+        &self,
+        q: &[T],
+        nu: &[T],
+        h: f64,
+        qnext: &mut [T],
+        ws: &mut Self::Workspace<T>,
+    ) {
+        self.configuration_rate(q, nu, qnext, ws);
+        for (qn, &qi) in qnext.iter_mut().zip(q) {
+            *qn = qi + T::c(h) * *qn;
+        }
+    }
+    /// `x ⊕ δ`: the state `x` moved by the tangent vector `dx` (of length [`Self::nx`]), the
+    /// configuration on its manifold and the other states plainly. A solver working in the
+    /// tangent space seeds its dual numbers through it. The default is `x + δ`.
+    fn integrate_state<T: Scalar>(&self, x: &[f64], dx: &[T], out: &mut [T]) {
+        for ((o, &xi), &d) in out.iter_mut().zip(x).zip(dx) {
+            *o = d + xi;
+        }
+    }
+    /// `x₁ ⊖ x₀`: the tangent vector at `x0` that [`Self::integrate_state`] takes to `x1`.
+    /// The default is `x₁ − x₀`.
+    fn state_difference<T: Scalar>(&self, x0: &[f64], x1: &[T], out: &mut [T]) {
+        for ((o, &a), &b) in out.iter_mut().zip(x0).zip(x1) {
+            *o = b - a;
+        }
+    }
     /// Lower and upper control bounds (each of length [`Self::nu`]; infinite where unbounded).
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>);
 }

@@ -26,6 +26,9 @@ pub struct ActionModel<D: ControlledDynamics> {
     dt: f64,
     t: f64,
     terminal: bool,
+    /// Whether the derivatives are taken in the state's tangent space (`x ⊕ δ`, the next
+    /// state's as `x⁺(δ) ⊖ x⁺`), as with the Lie-group step.
+    tangent: bool,
     /// (term index, offset in the stacked residual) of the terms weighted at this knot.
     active: Vec<(usize, usize)>,
     /// `√(dt · weight · wᵢ)` (running) or `√(terminal_weight · wᵢ)` per stacked component.
@@ -68,6 +71,8 @@ pub struct ActionData<D: ControlledDynamics> {
     zd: Vec<Dual>,
     xnd: Vec<Dual>,
     rd: Vec<Dual>,
+    /// The seeded tangent vector and the next state's difference (tangent space only).
+    dxd: Vec<Dual>,
 }
 
 /// The `k`-th derivative component of a dual number (zero for a constant).
@@ -122,6 +127,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             dt,
             t,
             terminal,
+            tangent: integrator == Integrator::EulerSe3,
             active,
             sqrt_w,
         }
@@ -138,6 +144,15 @@ impl<D: ControlledDynamics> ActionModel<D> {
     /// Whether this is the terminal knot.
     pub fn is_terminal(&self) -> bool {
         self.terminal
+    }
+    /// Whether the derivatives are taken in the state's tangent space (`F_x`, `F_u`, `ℓ_x`, …
+    /// with respect to `δ` in `x ⊕ δ`, `F` as `x⁺ ⊖ F(x, u)`); true for the Lie-group Euler step.
+    pub fn in_tangent_space(&self) -> bool {
+        self.tangent
+    }
+    /// Sets [`Self::in_tangent_space`] (the terminal knot takes its problem's).
+    pub(crate) fn set_tangent_space(&mut self, on: bool) {
+        self.tangent = on;
     }
     /// Time at the start of the knot.
     pub fn time(&self) -> f64 {
@@ -192,6 +207,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             zd: vec![z; nz],
             xnd: vec![z; nx],
             rd: vec![z; m],
+            dxd: vec![z; nx],
         }
     }
 
@@ -276,6 +292,17 @@ impl<D: ControlledDynamics> ActionModel<D> {
                     *zd = zd.derivative(j - c0);
                 }
             }
+            if self.tangent {
+                // x ⊕ δ with δ the seeds of the state's directions
+                for (dx, zd) in d.dxd.iter_mut().zip(&d.zd) {
+                    *dx = *zd - zd.re;
+                }
+                dyn_.integrate_state(x, &d.dxd, &mut d.zd[..nx]);
+                // the value parts exactly x (x ⊕ 0 = x up to rounding)
+                for (zd, &v) in d.zd.iter_mut().zip(x) {
+                    zd.re = v;
+                }
+            }
             let (xd, ud) = d.zd.split_at(nx);
             if !self.terminal {
                 step(
@@ -301,7 +328,17 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 res.eval_dual(dyn_, &p, &mut d.rd[off..off + res.dim()], &mut d.wsd)?;
             }
             if !self.terminal {
-                for (i, xn) in d.xnd.iter().enumerate() {
+                let xn = if self.tangent {
+                    let xnext = d.xnext.as_mut_slice();
+                    for (v, xn) in xnext.iter_mut().zip(&d.xnd) {
+                        *v = xn.re;
+                    }
+                    dyn_.state_difference(xnext, &d.xnd, &mut d.dxd);
+                    &d.dxd
+                } else {
+                    &d.xnd
+                };
+                for (i, xn) in xn.iter().enumerate() {
                     for k in 0..width {
                         d.f[(i, c0 + k)] = eps(xn, k);
                     }

@@ -326,11 +326,24 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             self.gap = 0.0;
             return Ok(());
         }
-        self.fs[0].copy_from(self.problem.x0());
-        self.fs[0] -= &self.xs[0];
-        for (k, d) in self.data.running.iter().enumerate() {
-            self.fs[k + 1].copy_from(d.xnext());
-            self.fs[k + 1] -= &self.xs[k + 1];
+        if self.problem.in_tangent_space() {
+            let p = &self.problem;
+            p.difference(
+                self.xs[0].as_slice(),
+                p.x0().as_slice(),
+                self.fs[0].as_mut_slice(),
+            );
+            for (k, d) in self.data.running.iter().enumerate() {
+                let (x, f) = (self.xs[k + 1].as_slice(), self.fs[k + 1].as_mut_slice());
+                p.difference(x, d.xnext().as_slice(), f);
+            }
+        } else {
+            self.fs[0].copy_from(self.problem.x0());
+            self.fs[0] -= &self.xs[0];
+            for (k, d) in self.data.running.iter().enumerate() {
+                self.fs[k + 1].copy_from(d.xnext());
+                self.fs[k + 1] -= &self.xs[k + 1];
+            }
         }
         self.gap = self.fs.iter().map(|f| f.amax()).fold(0.0, f64::max);
         if !self.gap.is_finite() {
@@ -349,6 +362,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         let (nx, nu) = (self.problem.nx(), self.problem.nu());
         let feasible = self.feasible;
         let use_box = feasible && self.problem.has_control_bounds();
+        let tangent = self.problem.in_tangent_space();
         let (u_lb, u_ub) = self.problem.control_bounds();
         let term = &self.data.terminal;
         self.vxx[n].copy_from(&term.lxx());
@@ -426,24 +440,44 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 }
             }
             self.quuk.gemv(1.0, &quu, k, 0.0);
-            dg -= qu.dot(k);
-            dq -= k.dot(&self.quuk);
-            // value function (Tassa et al. 2012, eq. 11, with the unregularised Q_uu):
-            // V_x = Q_x + Kᵀ (Q_u + Q_uu k) + Q_uxᵀ k,
-            // V_xx = Q_xx + Kᵀ (Q_uu K + Q_ux) + Q_uxᵀ K
             let qux = qzz.view((nx, 0), (nu, nx));
             let vx = &mut self.vx[t];
-            vx.copy_from(&qz.rows(0, nx));
-            self.tmp_u.copy_from(&qu);
-            self.tmp_u += &self.quuk;
-            vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
-            vx.gemv_tr(1.0, &qux, k, 1.0);
-            self.tmp_ux.copy_from(&qux);
-            self.tmp_ux.gemm_tr(1.0, &quu, gains, 1.0);
             let vxx = &mut self.vxx[t];
+            vx.copy_from(&qz.rows(0, nx));
             vxx.copy_from(&qzz.view((0, 0), (nx, nx)));
-            vxx.gemm_tr(1.0, gains, &self.tmp_ux, 1.0);
-            vxx.gemm_tr(1.0, &qux, gains, 1.0);
+            if tangent {
+                // as Crocoddyl's Box-FDDP: Q_u without its clamped components,
+                // V_x = Q_x + Kᵀ Q_u,f, V_xx = Q_xx + Q_xu K (+ μ I)
+                self.tmp_u.copy_from(&qu);
+                if use_box {
+                    for i in 0..nu {
+                        if !self.qp.is_free(i) {
+                            self.tmp_u[i] = 0.0;
+                        }
+                    }
+                }
+                dg -= self.tmp_u.dot(k);
+                dq -= k.dot(&self.quuk);
+                vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
+                vxx.gemm_tr(1.0, &qux, gains, 1.0);
+                for i in 0..nx {
+                    vxx[(i, i)] += reg;
+                }
+            } else {
+                dg -= qu.dot(k);
+                dq -= k.dot(&self.quuk);
+                // value function (Tassa et al. 2012, eq. 11, with the unregularised Q_uu):
+                // V_x = Q_x + Kᵀ (Q_u + Q_uu k) + Q_uxᵀ k,
+                // V_xx = Q_xx + Kᵀ (Q_uu K + Q_ux) + Q_uxᵀ K
+                self.tmp_u.copy_from(&qu);
+                self.tmp_u += &self.quuk;
+                vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
+                vx.gemv_tr(1.0, &qux, k, 1.0);
+                self.tmp_ux.copy_from(&qux);
+                self.tmp_ux.gemm_tr(1.0, &quu, gains, 1.0);
+                vxx.gemm_tr(1.0, gains, &self.tmp_ux, 1.0);
+                vxx.gemm_tr(1.0, &qux, gains, 1.0);
+            }
             for i in 0..nx {
                 for j in 0..i {
                     let s = 0.5 * (vxx[(i, j)] + vxx[(j, i)]);
@@ -479,21 +513,40 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         let nu = self.problem.nu();
         let close = self.feasible || alpha == 1.0;
         let (u_lb, u_ub) = self.problem.control_bounds();
+        let tangent = self.problem.in_tangent_space();
         let mut cost = 0.0;
         let mut dv = 0.0;
         for t in 0..=n {
             let xt = &mut self.xs_try[t];
-            if t == 0 {
-                xt.copy_from(self.problem.x0());
+            let xnext = if t == 0 {
+                self.problem.x0()
             } else {
-                xt.copy_from(self.data.running[t - 1].xnext());
+                self.data.running[t - 1].xnext()
+            };
+            if tangent {
+                // x̂ = F ⊕ (α − 1) f, dx = x̂ ⊖ x
+                if close {
+                    xt.copy_from(xnext);
+                } else {
+                    self.vdx.copy_from(&self.fs[t]);
+                    self.vdx *= alpha - 1.0;
+                    self.problem.integrate(
+                        xnext.as_slice(),
+                        self.vdx.as_slice(),
+                        xt.as_mut_slice(),
+                    );
+                }
+                let (x, dx) = (self.xs[t].as_slice(), self.dx.as_mut_slice());
+                self.problem.difference(x, xt.as_slice(), dx);
+            } else {
+                xt.copy_from(xnext);
+                if !close {
+                    xt.axpy(alpha - 1.0, &self.fs[t], 1.0);
+                }
+                // dx = x̂ − x
+                self.dx.copy_from(xt);
+                self.dx -= &self.xs[t];
             }
-            if !close {
-                xt.axpy(alpha - 1.0, &self.fs[t], 1.0);
-            }
-            // dx = x̂ − x
-            self.dx.copy_from(xt);
-            self.dx -= &self.xs[t];
             if !self.feasible {
                 self.vdx.gemv(1.0, &self.vxx[t], &self.dx, 0.0);
                 dv += self.fs[t].dot(&self.vdx);

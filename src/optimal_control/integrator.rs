@@ -1,5 +1,6 @@
-//! Discretisation of the continuous dynamics over one knot: semi-implicit Euler (as
-//! Crocoddyl's `IntegratedActionModelEuler`) and classical RK4, written once for any scalar so
+//! Discretisation of the continuous dynamics over one knot: semi-implicit Euler on the
+//! coordinates or on the configuration's Lie group (as Crocoddyl's
+//! `IntegratedActionModelEuler`) and classical RK4, written once for any scalar so
 //! that the step's Jacobians come exactly from dual numbers.
 
 use crate::dynamics::ControlledDynamics;
@@ -13,19 +14,25 @@ pub enum Integrator {
     /// states explicit `z⁺ = z + dt ż`.
     #[default]
     Euler,
+    /// Semi-implicit Euler on the configuration's Lie group, as Crocoddyl's
+    /// `IntegratedActionModelEuler` over Pinocchio: `ν⁺ = ν + dt ν̇`, `q⁺ = q ⊕ dt ν⁺` (for the
+    /// plant the base pose times the SE(3) exponential of the body twist `dt ν⁺`), further
+    /// states explicit.
+    EulerSe3,
     /// Classical fourth-order Runge–Kutta on the whole state, the control held over the knot.
     Rk4,
 }
 
 impl Integrator {
-    /// Parses `"euler"` or `"rk4"`.
+    /// Parses `"euler"`, `"euler_se3"` or `"rk4"`.
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "euler" => Ok(Integrator::Euler),
+            "euler_se3" => Ok(Integrator::EulerSe3),
             "rk4" => Ok(Integrator::Rk4),
             other => Err(Error::input(
                 "integrator",
-                format!("expected \"euler\" or \"rk4\", got {other:?}"),
+                format!("expected \"euler\", \"euler_se3\" or \"rk4\", got {other:?}"),
             )),
         }
     }
@@ -78,6 +85,13 @@ pub(crate) fn step<D: ControlledDynamics, T: Scalar>(
             for i in 0..nq {
                 qn[i] = x[i] + h * s.k[i];
             }
+        }
+        Integrator::EulerSe3 => {
+            for i in nq..x.len() {
+                xnext[i] = x[i] + h * s.xdot[i];
+            }
+            let (qn, rest) = xnext.split_at_mut(nq);
+            dynamics.integrate_configuration(&x[..nq], &rest[..nv], dt, qn, ws);
         }
         Integrator::Rk4 => {
             let half = T::c(0.5 * dt);

@@ -71,7 +71,7 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
     pub fn from_models(
         x0: Vec<f64>,
         running: Vec<ActionModel<D>>,
-        terminal: ActionModel<D>,
+        mut terminal: ActionModel<D>,
     ) -> Result<Self> {
         let nx = terminal.nx();
         if running.is_empty() {
@@ -86,6 +86,14 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
         if !terminal.is_terminal() {
             return Err(Error::input("terminal", "the last knot must be terminal"));
         }
+        let tangent = running[0].in_tangent_space();
+        if running.iter().any(|m| m.in_tangent_space() != tangent) {
+            return Err(Error::input(
+                "integrator",
+                "the Lie-group step cannot be mixed with the others in one problem",
+            ));
+        }
+        terminal.set_tangent_space(tangent);
         if let Some(v) = x0.iter().find(|v| !v.is_finite()) {
             return Err(Error::input("x0", format!("must be finite, got {v}")));
         }
@@ -157,6 +165,32 @@ impl<D: ControlledDynamics> ShootingProblem<D> {
             .iter()
             .chain(self.u_ub.iter())
             .any(|b| b.is_finite())
+    }
+
+    /// Whether the solver works in the state's tangent space (the Lie-group Euler step):
+    /// gaps, steps and feedback `u = u_k + K_k (x ⊖ x_k)` then use [`Self::difference`].
+    pub fn in_tangent_space(&self) -> bool {
+        self.terminal.in_tangent_space()
+    }
+    /// `x₁ ⊖ x₀` into `out`: on the state's manifold in the tangent space, else `x₁ − x₀`.
+    pub fn difference(&self, x0: &[f64], x1: &[f64], out: &mut [f64]) {
+        if self.in_tangent_space() {
+            self.terminal.dynamics().state_difference(x0, x1, out);
+        } else {
+            for ((o, &a), &b) in out.iter_mut().zip(x0).zip(x1) {
+                *o = b - a;
+            }
+        }
+    }
+    /// `x ⊕ δ` into `out`: on the state's manifold in the tangent space, else `x + δ`.
+    pub fn integrate(&self, x: &[f64], dx: &[f64], out: &mut [f64]) {
+        if self.in_tangent_space() {
+            self.terminal.dynamics().integrate_state(x, dx, out);
+        } else {
+            for ((o, &xi), &d) in out.iter_mut().zip(x).zip(dx) {
+                *o = xi + d;
+            }
+        }
     }
 
     /// Fresh data for every knot.

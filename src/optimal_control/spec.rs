@@ -20,7 +20,8 @@ pub struct OptimalControlSpec {
     pub knots: usize,
     /// Knot length (s).
     pub dt: f64,
-    /// `"euler"` (semi-implicit, the default) or `"rk4"`.
+    /// `"euler"` (semi-implicit on the coordinates, the default), `"euler_se3"` (semi-implicit
+    /// with the base stepped on SE(3)) or `"rk4"`.
     pub integrator: Option<String>,
     /// Largest number of solver iterations, default 200.
     pub max_iterations: Option<usize>,

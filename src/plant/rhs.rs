@@ -11,8 +11,8 @@ use crate::dynamics::{
 };
 use crate::error::Result;
 use crate::scalar::Scalar;
-use crate::spatial::products::{cross, mat_tr_vec, mat_vec};
-use crate::spatial::{Mat3, Vec3, euler_zyx};
+use crate::spatial::products::{cross, mat_mul, mat_tr_vec, mat_vec, scale};
+use crate::spatial::{Mat3, Vec3, euler_zyx, euler_zyx_angles, se3_exp_step, se3_log};
 use crate::vehicle::MAX_ROTORS;
 
 /// The vehicle's and the tip's motion at the evaluated state.
@@ -381,10 +381,12 @@ impl Plant {
                 let f_max = r.f_max();
                 let mut f = [T::zero(); MAX_ROTORS];
                 for (fi, &ti) in f.iter_mut().zip(thrusts).take(n) {
-                    // within the bounds the command passes unchanged; a clamped thrust is constant
-                    *fi = if ti.val() <= 0.0 {
+                    // within the bounds (and on them, so that the derivative from inside the
+                    // box survives at an active bound) the command passes unchanged; a thrust
+                    // clamped from outside is constant
+                    *fi = if ti.val() < 0.0 {
                         T::zero()
-                    } else if ti.val() >= f_max {
+                    } else if ti.val() > f_max {
                         T::c(f_max)
                     } else {
                         ti
@@ -477,6 +479,61 @@ impl ControlledDynamics for Plant {
             qdot[3 + k] = v_world[k];
         }
         qdot[6..].copy_from_slice(&nu[6..]);
+    }
+    /// The base's pose moved by the exponential of its body twist, `(R, p) · Exp(h ω, h v)`
+    /// (as Pinocchio integrates a free flyer), back in Euler angles on the branch of `q`'s;
+    /// the joints `q_j + h q̇_j`.
+    fn integrate_configuration<T: Scalar>(
+        &self,
+        q: &[T],
+        nu: &[T],
+        h: f64,
+        qnext: &mut [T],
+        _: &mut PlantWorkspace<T>,
+    ) {
+        let rot = euler_zyx(q[0], q[1], q[2]);
+        let (omega, v) = (scale(&v3(&nu[..3]), h), scale(&v3(&nu[3..6]), h));
+        let (rot_next, pos_next) = se3_exp_step(&rot, &v3(&q[3..6]), &omega, &v);
+        let eta = euler_zyx_angles(&rot_next, [0, 1, 2].map(|k| q[k].val()));
+        for k in 0..3 {
+            qnext[k] = eta[k];
+            qnext[3 + k] = pos_next[k];
+        }
+        for ((qn, &qi), &vi) in qnext[6..].iter_mut().zip(&q[6..]).zip(&nu[6..]) {
+            *qn = qi + T::c(h) * vi;
+        }
+    }
+    /// The base pose times the SE(3) exponential of the tangent's body twist
+    /// `(δ[..3], δ[3..6])` (rotation, then translation, body axes), back in Euler angles on
+    /// the branch of `x`'s; the other states plainly.
+    fn integrate_state<T: Scalar>(&self, x: &[f64], dx: &[T], out: &mut [T]) {
+        let rot = euler_zyx(x[0], x[1], x[2]).map(T::c);
+        let pos = Vec3::new(x[3], x[4], x[5]).map(T::c);
+        let (rot1, pos1) = se3_exp_step(&rot, &pos, &v3(&dx[..3]), &v3(&dx[3..6]));
+        let eta = euler_zyx_angles(&rot1, [x[0], x[1], x[2]]);
+        for k in 0..3 {
+            out[k] = eta[k];
+            out[3 + k] = pos1[k];
+        }
+        for ((o, &xi), &d) in out[6..].iter_mut().zip(&x[6..]).zip(&dx[6..]) {
+            *o = d + xi;
+        }
+    }
+    /// The body twist `log(M₀⁻¹ M₁)` between the base poses (as Pinocchio's `difference` of a
+    /// free flyer), the other states plainly.
+    fn state_difference<T: Scalar>(&self, x0: &[f64], x1: &[T], out: &mut [T]) {
+        let rot0 = euler_zyx(x0[0], x0[1], x0[2]).map(T::c);
+        let rot1 = euler_zyx(x1[0], x1[1], x1[2]);
+        let dp = v3(&x1[3..6]) - Vec3::new(x0[3], x0[4], x0[5]).map(T::c);
+        let rel = mat_mul(&rot0.transpose(), &rot1);
+        let (omega, v) = se3_log(&rel, &mat_tr_vec(&rot0, &dp));
+        for k in 0..3 {
+            out[k] = omega[k];
+            out[3 + k] = v[k];
+        }
+        for ((o, &a), &b) in out[6..].iter_mut().zip(&x0[6..]).zip(&x1[6..]) {
+            *o = b - a;
+        }
     }
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         Plant::control_bounds(self)

@@ -151,7 +151,7 @@ pub fn optimize_from(sc: &Scenario, guess: Option<&Guess>) -> Result<Plan> {
         max_deviation: 0.0,
         max_tip_deviation: 0.0,
     };
-    fly(sc, &plant, &mut plan)?;
+    fly(sc, &plant, solver.problem().in_tangent_space(), &mut plan)?;
     Ok(plan)
 }
 
@@ -190,9 +190,9 @@ fn cost_terms(spec: &OptimalControlSpec, solver: &BoxFddp<Plant>) -> Result<Vec<
 }
 
 /// Flies the plan in the continuous plant: over knot k the control is
-/// `u_k + K_k (x(t) − x_k)` (the plant holds thrusts within their bounds); fills `flown`
-/// and the deviations.
-fn fly(sc: &Scenario, plant: &Plant, plan: &mut Plan) -> Result<()> {
+/// `u_k + K_k (x(t) − x_k)` (`x(t) ⊖ x_k` for a plan in the tangent space; the plant holds
+/// thrusts within their bounds); fills `flown` and the deviations.
+fn fly(sc: &Scenario, plant: &Plant, tangent: bool, plan: &mut Plan) -> Result<()> {
     let n = plant.n_state();
     let options = Options {
         rtol: Tolerance::Scalar(sc.solver.rtol),
@@ -204,12 +204,20 @@ fn fly(sc: &Scenario, plant: &Plant, plan: &mut Plan) -> Result<()> {
     let mut ws = PlantWorkspace::<f64>::new(plant);
     let mut y = plan.xs[0].as_slice().to_vec();
     let mut u = vec![0.0; plant.n_controls()];
+    let mut delta = vec![0.0; n];
     plan.flown = vec![plan.xs[0].clone()];
     for k in 0..plan.us.len() {
         let (xk, uk, gain) = (&plan.xs[k], &plan.us[k], &plan.gains[k]);
         let mut rhs = |t: f64, x: &[f64], dx: &mut [f64]| -> std::result::Result<(), String> {
-            for (i, ui) in u.iter_mut().enumerate() {
-                *ui = uk[i] + (0..n).map(|j| gain[(i, j)] * (x[j] - xk[j])).sum::<f64>();
+            if tangent {
+                plant.state_difference(xk.as_slice(), x, &mut delta);
+                for (i, ui) in u.iter_mut().enumerate() {
+                    *ui = uk[i] + (0..n).map(|j| gain[(i, j)] * delta[j]).sum::<f64>();
+                }
+            } else {
+                for (i, ui) in u.iter_mut().enumerate() {
+                    *ui = uk[i] + (0..n).map(|j| gain[(i, j)] * (x[j] - xk[j])).sum::<f64>();
+                }
             }
             plant
                 .rhs(t, x, &u, dx, &mut ws)

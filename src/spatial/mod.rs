@@ -7,6 +7,7 @@
 //! inertia about a frame origin. Conventions follow Featherstone, *Rigid Body Dynamics
 //! Algorithms* (2008), ch. 2.
 
+mod exponential;
 mod force;
 mod inertia;
 mod motion;
@@ -15,6 +16,7 @@ mod rotation;
 mod transform;
 pub mod trig;
 
+pub use exponential::{euler_zyx_angles, se3_exp_step, se3_log};
 pub use force::Force;
 pub use inertia::SpatialInertia;
 pub use motion::Motion;

@@ -62,7 +62,7 @@ fn plant_step_and_task_cost_derivatives_equal_central_differences() {
     // 5 mm deeper (the vehicle closer to the wall along its normal, mostly +x)
     x_touch[3] += 0.005;
     let mut rng = Rng(0x0c9_11a7);
-    for integrator in ["euler", "rk4"] {
+    for integrator in ["euler", "euler_se3", "rk4"] {
         let spec = all_costs(integrator, plant.n_state());
         let problem = spec.problem(&plant, &x_touch).unwrap();
         for _ in 0..3 {
@@ -115,5 +115,62 @@ costs = [
         for i in 0..u.len() {
             assert!(u[i] >= lo[i] && u[i] <= hi[i]);
         }
+    }
+}
+
+#[test]
+fn lie_group_step_derivatives_at_large_rates_equal_central_differences() {
+    // the closed forms of the SE(3) exponential and logarithm (not their series) at a tumbling
+    // state: 2 rad/s body rates over 20 ms, tilted, out of contact
+    let sc = builtin("arm3-slide").unwrap();
+    let plant = sc.closed_loop(None).unwrap().plant().clone();
+    let mut x = sc.initial_plant_state();
+    x[3] -= 0.3;
+    x[..3].copy_from_slice(&[0.3, -0.4, 2.9]);
+    x[9..15].copy_from_slice(&[1.5, -2.0, 1.0, 0.8, -0.6, 0.4]);
+    let spec = all_costs("euler_se3", plant.n_state());
+    let problem = spec.problem(&plant, &x).unwrap();
+    let mut rng = Rng(0x0005_e31e);
+    for _ in 0..3 {
+        let (x, u) = sliding_point(&plant, &x, &mut rng);
+        let e = check_model(&problem.running()[0], &x, &u);
+        assert!(e < 1e-6, "euler_se3 running: {e:e}");
+        let e = check_model(problem.terminal(), &x, &[]);
+        assert!(e < 1e-6, "euler_se3 terminal: {e:e}");
+    }
+}
+
+#[test]
+fn se3_step_of_a_constant_twist_is_the_circular_arc_and_the_log_inverts_it() {
+    use muav::spatial::{Mat3, Vec3, euler_zyx, euler_zyx_angles, se3_exp_step, se3_log};
+    // yaw rate Ω with forward speed V from the identity: a circle of radius V/Ω
+    let (omega, speed, h): (f64, f64, f64) = (1.3, 0.7, 0.4);
+    let (r, p) = se3_exp_step(
+        &Mat3::identity(),
+        &Vec3::zeros(),
+        &Vec3::new(0.0, 0.0, omega * h),
+        &Vec3::new(speed * h, 0.0, 0.0),
+    );
+    let a = omega * h;
+    let arc = Vec3::new(a.sin(), 1.0 - a.cos(), 0.0) * (speed / omega);
+    assert!((p - arc).amax() < 1e-15, "{p} vs {arc}");
+    assert!((r - euler_zyx(0.0, 0.0, a)).amax() < 1e-15);
+    // log ∘ exp = id on twists of every size (both branches of the series), Euler round trip
+    let mut rng = Rng(0x0010_6e6e);
+    for scale in [1e-9, 1e-3, 0.1, 1.0, 2.5] {
+        let w = Vec3::from_fn(|_, _| rng.range(-1.0, 1.0)).normalize() * scale;
+        let v = Vec3::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let (r, p) = se3_exp_step(&Mat3::identity(), &Vec3::zeros(), &w, &v);
+        let (w2, v2) = se3_log(&r, &p);
+        assert!(
+            (w2 - w).amax() < 1e-14 && (v2 - v).amax() < 1e-13,
+            "scale {scale}"
+        );
+        let eta = [0.4 * rng.range(-1.0, 1.0), 1.2 * rng.range(-1.0, 1.0), 3.0];
+        let back = euler_zyx_angles(&euler_zyx(eta[0], eta[1], eta[2]), eta);
+        assert!(
+            (0..3).all(|k| (back[k] - eta[k]).abs() < 1e-14),
+            "{back} vs {eta:?}"
+        );
     }
 }

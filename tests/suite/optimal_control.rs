@@ -41,7 +41,8 @@ fn quad_costs(sys: &PlanarQuadrotor, rng: &mut Rng) -> CostModel<PlanarQuadrotor
     .unwrap()
 }
 
-/// Central differences of `z ↦ (x⁺, √W r)` at `z = (x, u)`, step `1e-6 · max(1, |z_j|)`.
+/// Central differences of `z ↦ (x⁺, √W r)` at `z = (x, u)`, step `1e-6 · max(1, |z_j|)`; for
+/// a model in the tangent space, of `δ ↦ (F(x ⊕ δ, u) ⊖ F(x, u), √W r)` at `δ = 0`.
 fn central_differences<D: ControlledDynamics>(
     model: &ActionModel<D>,
     x: &[f64],
@@ -54,13 +55,32 @@ fn central_differences<D: ControlledDynamics>(
     let mut jf = DMatrix::zeros(nx, nx + nu);
     let mut jr = DMatrix::zeros(m, nx + nu);
     let z: Vec<f64> = x.iter().chain(u).copied().collect();
+    let tangent = model.in_tangent_space();
+    let xnext0 = data.xnext().as_slice().to_vec();
     for j in 0..nx + nu {
-        let h = 1e-6 * z[j].abs().max(1.0);
+        let h = 1e-6
+            * if tangent && j < nx {
+                1.0
+            } else {
+                z[j].abs().max(1.0)
+            };
         let mut eval = |delta: f64| {
             let mut zp = z.clone();
             zp[j] += delta;
+            if tangent && j < nx {
+                let mut d = vec![0.0; nx];
+                d[j] = delta;
+                model.dynamics().integrate_state(x, &d, &mut zp[..nx]);
+            }
             model.calc(&mut data, &zp[..nx], &zp[nx..]).unwrap();
-            (data.xnext().clone(), data.weighted_residual().to_vec())
+            let mut xn = data.xnext().clone();
+            if tangent {
+                let at = xn.as_slice().to_vec();
+                model
+                    .dynamics()
+                    .state_difference(&xnext0, &at, xn.as_mut_slice());
+            }
+            (xn, data.weighted_residual().to_vec())
         };
         let (fp, rp) = eval(h);
         let (fm, rm) = eval(-h);
