@@ -5,14 +5,16 @@ two-joint arm, thrusts within 0-10 N), 33 knots of 30 ms, semi-implicit Euler; r
 state 1e-3 (weights 0.1 base position, 10 orientation, 10 joints, 10 velocities; reference the
 level hover state at the origin), control 1e-3 (u), acceleration 0.5; terminal tip
 (flying_arm_2__ee) position (1, 0, 1) with weight 1e4; from the hover guess. Crocoddyl solves
-it with Box-FDDP, muav with `muav optimize` on the same URDF and examples/models/borinot.toml.
+it with Box-FDDP, muav with `muav optimize` on the same URDF and examples/models/borinot.toml
+(integrator "euler_se3", the base stepped on SE(3) as Crocoddyl does, or --integrator euler),
+stopping at Crocoddyl's Box-FDDP threshold. The solves alternate between the two sides.
 
 Needs Crocoddyl in the running Python (pip install crocoddyl==3.2.1 pin==4.0.0
 libpinocchio==4.0.0 example-robot-data) and a built muav (MUAV=path, default
 target/release/muav). Prints both sides' iterations, cost, terminal tip error, time per
-iteration and total time.
+iteration and total time, and the cost of muav's plan evaluated by Crocoddyl.
 
-    python python/benchmarks/crocoddyl_borinot.py [--repeats 5]
+    python python/benchmarks/crocoddyl_borinot.py [--repeats 7] [--integrator euler] [--cross]
 """
 
 import argparse
