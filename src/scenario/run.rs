@@ -483,6 +483,24 @@ struct EndOfRun<'a> {
     wall_time_s: f64,
 }
 
+/// The pitch at which thrust along body z balances the weight `m g` and the contact force
+/// `force` (world) at rest: `T b₃ = m g e₃ − F`, so b₃ is that vector's direction; with the
+/// yaw ψ undone, `tan θ = d_x / d_z` (the paper's `tan θ = f / (m g)` for a wall facing −x).
+fn balance_pitch(force: [f64; 3], weight: f64, yaw: f64) -> f64 {
+    let d = [-force[0], -force[1], weight - force[2]];
+    let (s, c) = (yaw.sin(), yaw.cos());
+    let dx = if yaw == 0.0 {
+        d[0]
+    } else {
+        c * d[0] + s * d[1]
+    };
+    if d[2] > 0.0 {
+        (dx / d[2]).atan()
+    } else {
+        dx.atan2(d[2])
+    }
+}
+
 /// The summary of a finished run: measured values beside the force law's predictions.
 fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary> {
     let (x, outcome, metrics) = (end.x, end.outcome, end.metrics);
@@ -515,17 +533,23 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         .map(|k| (p_ref[k] - x[3 + k]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let mass = sys.model().total_mass();
     let expected_f = sys.force_law_prediction(sc.t_end).map(|p| p.force);
     // the cascade tilts to push; the wrench controller stays level
     let level = sys.controller().options().vehicle == crate::closed_loop::VehicleControl::Wrench;
-    let expected_pitch = expected_f.map(|_| {
-        if level {
-            0.0
-        } else {
-            (sg.contact_force / (mass * sys.model().gravity)).atan()
+    let touchable = sys.plant().wall().is_some() || !sys.plant().surfaces().is_empty();
+    let expected_pitch = match touchable {
+        true if !level => {
+            let obs = sys
+                .plant()
+                .observe(&x[..sys.layout().n_plant], &mut ws.plant)?;
+            let weight = sys.model().total_mass() * sys.model().gravity;
+            let yaw = sys.controller().references().yaw;
+            let force = obs.contact.force;
+            Some(balance_pitch([force[0], force[1], force[2]], weight, yaw))
         }
-    });
+        true => Some(0.0),
+        false => None,
+    };
     Ok(Summary {
         scenario: sc.name.clone(),
         t_end: outcome.t,

@@ -249,6 +249,34 @@ fn a_tip_that_starts_in_contact_has_its_onset_at_zero() {
     assert_eq!(s.contact_onset_s, None, "no contact within 0.2 s");
 }
 
+/// `pitch_expected` balances the weight against the whole contact force (friction and a
+/// tilted normal included): on arm3-slide and the pipe it is the settled pitch, on the paper's wall it
+/// is `atan(f / (m g))`.
+#[test]
+fn the_expected_pitch_is_the_static_balance_with_the_contact_force() {
+    let (s, _) = run("arm3-slide", |_| {});
+    let expected = s.pitch_expected.unwrap();
+    assert!(
+        (expected - s.pitch_final).abs() < 0.01 * s.pitch_final.abs(),
+        "{expected} vs {}",
+        s.pitch_final
+    );
+    // on the pipe, whose normal turned 60° during the slide
+    let (s, _) = run("pipe-slide", |_| {});
+    let expected = s.pitch_expected.unwrap();
+    assert!(
+        (expected - s.pitch_final).abs() < 0.01 * s.pitch_final.abs(),
+        "pipe: {expected} vs {}",
+        s.pitch_final
+    );
+    let (s, _) = run("trajectory-tracking", |_| {});
+    assert_eq!(
+        s.pitch_expected,
+        Some(steady_pitch(s.contact_force_final)),
+        "the paper's wall"
+    );
+}
+
 /// `max_joint_angle` is the largest |q| of every revolute joint, not of the first only: on
 /// arm3-slide it is the sampled columns' largest (to 0.1 %: it is taken at other instants).
 #[test]
