@@ -1,6 +1,8 @@
 //! Any arm, robustly: joint limits honoured (range, speed, effort), checked on arms written
 //! here as URDF text. Each check is a physical bound or an equation, not a snapshot.
 
+use muav::analysis::linearize;
+use muav::lyapunov::AdSystem;
 use muav::model::{Model, UrdfOptions, load_urdf_arm};
 use muav::plant::Plant;
 use muav::scenario::{RunResult, Scenario, TimeSeries, builtin, simulate, timeseries_columns};
@@ -222,4 +224,40 @@ fn joint_torques_saturate_at_their_effort() {
         at_limit,
         "within the limit the torque acts"
     );
+}
+
+/// A wrist roll with the tool on its axis does not move the tip: its tip-rule gains come from
+/// its own inertia instead of zero, and the settled contact equilibrium is stable (every
+/// eigenvalue of the closed-loop Jacobian in the left half-plane).
+#[test]
+fn a_wrist_roll_on_the_tool_axis_has_gains_and_a_stable_equilibrium() {
+    let urdf = chain_urdf(&[
+        Seg {
+            kind: "revolute",
+            axis: "0 -1 0",
+            length: 0.12,
+            limit: "",
+        },
+        Seg {
+            kind: "revolute",
+            axis: "0 -1 0",
+            length: 0.08,
+            limit: "",
+        },
+        Seg {
+            kind: "continuous",
+            axis: "0 0 1",
+            length: 0.04,
+            limit: "",
+        },
+    ]);
+    let sc = pushing(model_of(&urdf), vec![0.0; 3]);
+    let sys = sc.closed_loop(None).unwrap();
+    let g = sys.controller().joint_gains().of(2);
+    assert!(g.kp > 0.0 && g.ki > 0.0 && g.kd > 0.0, "{g:?}");
+    let (r, _) = run(&sc);
+    assert!((r.summary.contact_force_final - 2.0).abs() < 0.02);
+    let lin = linearize(&mut AdSystem::new(sys), r.summary.t_end, &r.final_state).unwrap();
+    let re = lin.eigenvalues[0][0];
+    assert!(re < 0.0, "max Re λ = {re}");
 }

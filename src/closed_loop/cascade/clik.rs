@@ -412,10 +412,20 @@ fn cap_joint_speeds<T: Scalar>(m: &Model, rates: &mut [T]) {
     }
 }
 
+/// ω₀² of the joint-inertia rule (1/s²): the paper arm's `Kp / M_jj` (2.14 / 3.43e-3) at
+/// its posture.
+pub const JOINT_INERTIA_RULE: f64 = 624.0;
+
+/// `|J_j|²` (m²) below which a joint's tip-Jacobian column counts as vanishing (the joint
+/// does not move the tip, as a wrist roll with the tool on its axis).
+const VANISHING_COLUMN: f64 = 1e-10;
+
 /// The tip-rule joint gains at the posture `q`: `Kp_j = 53.5 N/m · |J_j|²` (J_j the tip's
 /// linear-Jacobian column of joint j), `Ki_j = 2.34 Kp_j`, `Kd_j = 2 · 0.899 · sqrt(Kp_j M_jj)`
 /// (M_jj the joint's mass-matrix entry): the paper's joint gains (2.14, 5.0, 0.154) for its
-/// arm, scaled to the lever each joint moves the tip with.
+/// arm, scaled to the lever each joint moves the tip with. A joint whose column vanishes gets
+/// `Kp_j = ω₀² M_jj` from its own inertia ([`JOINT_INERTIA_RULE`]) instead of zero, so it
+/// does not float.
 pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> Vec<Pid> {
     let nv = model.nv();
     let mut ws = Workspace::<f64>::new(model);
@@ -429,8 +439,12 @@ pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> Vec<Pid> {
             let col2: f64 = (3..6)
                 .map(|r| jac[r * nv + Model::joint_index(k)].powi(2))
                 .sum();
-            let kp = 53.5 * col2;
             let m_jj = ws.mass_entry(Model::joint_index(k), Model::joint_index(k));
+            let kp = if col2 < VANISHING_COLUMN {
+                JOINT_INERTIA_RULE * m_jj
+            } else {
+                53.5 * col2
+            };
             Pid::new(kp, 2.34 * kp, 2.0 * 0.899 * (kp * m_jj).sqrt())
         })
         .collect()
