@@ -424,7 +424,7 @@ const VANISHING_COLUMN: f64 = 1e-10;
 /// linear-Jacobian column of joint j), `Ki_j = 2.34 Kp_j`, `Kd_j = 2 · 0.899 · sqrt(Kp_j M_jj)`
 /// (M_jj the joint's mass-matrix entry): the paper's joint gains (2.14, 5.0, 0.154) for its
 /// arm, scaled to the lever each joint moves the tip with. A joint whose column vanishes gets
-/// `Kp_j = ω₀² M_jj` from its own inertia ([`JOINT_INERTIA_RULE`]) instead of zero, so it
+/// `Kp_j = ω₀² M_jj` from its own inertia (`JOINT_INERTIA_RULE`) instead of zero, so it
 /// does not float.
 pub fn tip_rule_gains(model: &Model, tip_frame: usize, q: &[f64]) -> Vec<Pid> {
     let nv = model.nv();
