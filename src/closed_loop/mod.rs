@@ -24,7 +24,8 @@ mod wrench;
 
 pub use cascade::{
     Cascade, ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ForceLawPrediction,
-    ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References, VehicleControl, tip_rule_gains,
+    FrictionFeedforward, ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References,
+    SLIDING_FADE_SPEED, VehicleControl, tip_rule_gains,
 };
 pub use config::{ClosedLoop, ClosedLoopBuilder};
 pub use controller::{Controller, RotorCommand};

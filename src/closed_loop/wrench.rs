@@ -76,7 +76,9 @@ impl Controller for Wrench {
         let refs = c.references_stage(t);
         let corr = c.impedance_stage(x, contact, dx);
         let arm = c.joint_reference_stage(plant, x, kin, &refs, &corr, ws, dx)?;
-        c.joint_loop_stage(plant, x, kin, contact, ws, dx);
+        let rot = &ws.plant.dynamics.rot;
+        let ff = c.friction_feedforward_stage(kin, rot, contact, &refs, &corr);
+        c.joint_loop_stage(plant, x, kin, contact, &ff.friction, ws, dx);
         c.force_integral_stage(x, contact, arm.reachable, dx);
         let accel = self.position_stage(x, kin, &refs, dx);
         let level = PositionCommand {

@@ -16,8 +16,8 @@
 use super::file_write::scenario_file;
 use super::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ControllerOptions, EnvelopeLimits, ImpedanceMode, JointReferenceMode, MpcConfig, References,
-    VehicleControl,
+    ControllerOptions, EnvelopeLimits, FrictionFeedforward, ImpedanceMode, JointReferenceMode,
+    MpcConfig, References, VehicleControl,
 };
 use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::{ContactLaw, DEFAULT_FRICTION_VELOCITY, Shape, Surface, Wall};
@@ -120,6 +120,10 @@ pub struct ControllerSpec {
     pub force_integral: Option<f64>,
     /// The joint feed-forwards (gravity, desired force, friction); default on with CLIK.
     pub joint_feedforward: Option<bool>,
+    /// What the feed-forwards cancel of the friction: `"auto"` (default), `"measured"`,
+    /// `"sliding"` or `"off"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_feedforward: Option<String>,
     /// CLIK gains.
     pub clik: Option<ClikSpec>,
     /// Sampled-data rate (Hz); 0 or absent: continuous control.
@@ -662,8 +666,18 @@ fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOpt
             ));
         }
     };
+    let friction_feedforward = match c.friction_feedforward.as_deref() {
+        None => d.friction_feedforward,
+        Some(name) => FrictionFeedforward::from_name(name).ok_or_else(|| {
+            Error::input(
+                "controller.friction_feedforward",
+                format!("\"{name}\" is not \"auto\", \"measured\", \"sliding\" or \"off\""),
+            )
+        })?,
+    };
     Ok(ControllerOptions {
         vehicle,
+        friction_feedforward,
         coupling_compensation: c.coupling_compensation.unwrap_or(d.coupling_compensation),
         contact_feedforward: c.contact_feedforward.unwrap_or(d.contact_feedforward),
         force_integral: c.force_integral.unwrap_or(d.force_integral),

@@ -7,7 +7,9 @@ use super::file::{
     JointReferenceSpec, ReferencesSpec, ScenarioSpec, SignalSpec, SolverSpec, SurfaceSpec,
     WallSpec,
 };
-use crate::closed_loop::{ControllerOptions, ImpedanceMode, JointReferenceMode, VehicleControl};
+use crate::closed_loop::{
+    ControllerOptions, FrictionFeedforward, ImpedanceMode, JointReferenceMode, VehicleControl,
+};
 use crate::control::Signal;
 use crate::environment::{DEFAULT_FRICTION_VELOCITY, Surface, Wall};
 use crate::model::{
@@ -91,6 +93,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
     FieldDoc::new(
         "controller.joint_feedforward",
         "gravity torque, desired force and friction mapped to the joints",
+    ),
+    FieldDoc::new(
+        "controller.friction_feedforward",
+        "friction cancelled by the feed-forwards: \"measured\", \"sliding\" (along a commanded slide only), \"off\"; default \"auto\": sliding for a redundant arm, else measured",
     ),
     FieldDoc::new(
         "controller.rate",
@@ -324,6 +330,8 @@ impl ControllerSpec {
             },
             force_integral: Some(o.force_integral),
             joint_feedforward: Some(o.joint_feedforward),
+            friction_feedforward: (o.friction_feedforward != FrictionFeedforward::Auto)
+                .then(|| o.friction_feedforward.name().to_string()),
             clik: clik.then_some(ClikSpec {
                 k_ik: Some(o.clik.k_ik),
                 lambda_max: Some(o.clik.lambda_max),

@@ -16,6 +16,7 @@ mod dynamics_first_order;
 mod dynamics_physics;
 mod dynamics_properties;
 mod environment_wall;
+mod friction_contact;
 mod fuzz_corpus;
 mod layers;
 mod lyapunov_benchmark;

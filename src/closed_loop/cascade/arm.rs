@@ -81,7 +81,9 @@ impl Cascade {
 
     /// Joint-loop stage, paper eq. (22) per joint with its own gains,
     /// `T = Kp (q_d − q) + Ki ∫(q_d − q) + Kd (q̇_d − q̇)`, plus the joint feed-forwards when
-    /// on; writes the joint torques into `ws.tau[6..]` and the error integrals' derivatives.
+    /// on (`friction`: the friction force to cancel, from the friction feed-forward stage);
+    /// writes the joint torques into `ws.tau[6..]` and the error integrals' derivatives.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn joint_loop_stage<T: Scalar>(
         &self,
@@ -89,6 +91,7 @@ impl Cascade {
         x: &[T],
         kin: &Kinematics<T>,
         contact: &ContactState<T>,
+        friction: &Vec3<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) {
@@ -107,20 +110,22 @@ impl Cascade {
             torques[k] = joint_torque(&g, e, integral[k], e_dot);
         }
         if self.options.joint_feedforward {
-            self.joint_feedforward(plant, x, kin, contact, ws, dx);
+            self.joint_feedforward(plant, x, kin, contact, friction, ws, dx);
         }
     }
 
     /// The joint feed-forwards: the arm's gravity torque at the measured configuration, the
-    /// desired contact force `− w_c J_qᵀ (F_d n)` (force tracking) and the measured friction
-    /// `− J_qᵀ F_t` (in contact); writes the contact-presence filter's derivative
-    /// `w_c' = ([f > 0] − w_c) / 0.1 s`.
+    /// desired contact force `− w_c J_qᵀ (F_d n)` (force tracking) and the friction
+    /// `− J_qᵀ F̂_t` (in contact; F̂_t from the friction feed-forward stage); writes the
+    /// contact-presence filter's derivative `w_c' = ([f > 0] − w_c) / 0.1 s`.
+    #[allow(clippy::too_many_arguments)]
     fn joint_feedforward<T: Scalar>(
         &self,
         plant: &Plant,
         x: &[T],
         kin: &Kinematics<T>,
         contact: &ContactState<T>,
+        friction: &Vec3<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
     ) {
@@ -137,8 +142,7 @@ impl Cascade {
             f_joint += along(x[i] * f_d);
         }
         if contact.in_contact {
-            // the tangential (friction) part of the measured contact force
-            f_joint += contact.force - along(contact.f);
+            f_joint += *friction;
         }
         // −J_qᵀ F: the point force −F at the tip, in vehicle axes
         let f_b = -mat_tr_vec(&ws.plant.dynamics.rot, &f_joint);
@@ -184,15 +188,15 @@ mod tests {
         assert!(c.in_contact);
         let mut dx = vec![0.0; sys.dim()];
         ws.tau.iter_mut().for_each(|t| *t = 0.0);
+        let n = c.normal;
+        let f_t = c.force - Vec3::new(c.f * n[0], c.f * n[1], c.f * n[2]);
         sys.controller
-            .joint_feedforward(&sys.plant, &x, &kin, &c, &mut ws, &mut dx);
+            .joint_feedforward(&sys.plant, &x, &kin, &c, &f_t, &mut ws, &mut dx);
         let nv = sys.model().nv();
         let mut g = vec![0.0; nv];
         add_gravity_torque(sys.model(), &ws.plant.dynamics, &mut g);
         let mut jac = vec![0.0; 6 * nv];
         frame_jacobian(sys.model(), &ws.plant.dynamics, sys.tip_frame(), &mut jac);
-        let n = c.normal;
-        let f_t = c.force - Vec3::new(c.f * n[0], c.f * n[1], c.f * n[2]);
         assert!(f_t.norm() > 0.05, "friction {}", f_t.norm());
         let push = Vec3::new(n[0], n[1], n[2]) * (0.7 * 1.0) + f_t;
         for k in 0..3 {

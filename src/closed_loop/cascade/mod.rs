@@ -16,8 +16,8 @@ mod stages;
 pub(crate) use clik::ClikWorkspace;
 pub use clik::{REACH_TOLERANCE, tip_rule_gains};
 pub use options::{
-    ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ImpedanceMode, JointReferenceMode,
-    References, VehicleControl,
+    ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, FrictionFeedforward, ImpedanceMode,
+    JointReferenceMode, References, SLIDING_FADE_SPEED, VehicleControl,
 };
 
 use super::controller::{Controller, RotorCommand};
@@ -47,6 +47,8 @@ pub struct Cascade {
     /// The nominal posture q_nom (CLIK: the inverse kinematics of the final tip reference;
     /// empty otherwise).
     posture: Vec<f64>,
+    /// The friction feed-forward in force (`Auto` resolved).
+    friction: FrictionFeedforward,
 }
 
 impl Cascade {
@@ -75,6 +77,12 @@ impl Cascade {
         };
         check_force_options(&options)?;
         let clik = matches!(options.joint_reference, JointReferenceMode::Clik);
+        let n_task = options.clik.task_axes.iter().filter(|&&on| on).count();
+        let friction = match options.friction_feedforward {
+            FrictionFeedforward::Auto if clik && n_joints > n_task => FrictionFeedforward::Sliding,
+            FrictionFeedforward::Auto => FrictionFeedforward::Measured,
+            law => law,
+        };
         let force_mode = matches!(options.impedance, ImpedanceMode::Force { .. });
         let extra = OptionalStates {
             force_integral: options.force_integral > 0.0,
@@ -90,6 +98,7 @@ impl Cascade {
             layout,
             arm_length,
             posture: Vec::new(),
+            friction,
         };
         c.prepare_arm_control(plant)?;
         Ok(c)
@@ -118,6 +127,11 @@ impl Cascade {
     /// The nominal joint posture (CLIK; empty otherwise).
     pub fn posture(&self) -> &[f64] {
         &self.posture
+    }
+    /// The friction feed-forward in force: the option, `Auto` resolved to `Sliding` for a
+    /// redundant arm under CLIK (more joints than task axes) and to `Measured` otherwise.
+    pub fn friction_feedforward(&self) -> FrictionFeedforward {
+        self.friction
     }
 
     /// Replaces the tip reference x_r(t) (finite signals; errors name the field).
@@ -175,7 +189,9 @@ impl Controller for Cascade {
         let refs = self.references_stage(t);
         let corr = self.impedance_stage(x, contact, dx);
         let arm = self.joint_reference_stage(plant, x, kin, &refs, &corr, ws, dx)?;
-        self.joint_loop_stage(plant, x, kin, contact, ws, dx);
+        let rot = &ws.plant.dynamics.rot;
+        let ff = self.friction_feedforward_stage(kin, rot, contact, &refs, &corr);
+        self.joint_loop_stage(plant, x, kin, contact, &ff.friction, ws, dx);
         self.force_integral_stage(x, contact, arm.reachable, dx);
         let tilt = ws.plant.dynamics.tilt();
         let cmd = self.position_stage(plant, x, kin, contact, &refs, tilt, dx);
@@ -188,6 +204,7 @@ impl Controller for Cascade {
             &ws.nudot_ref,
             &cmd,
             contact,
+            &ff,
             tau_b,
             s,
         );

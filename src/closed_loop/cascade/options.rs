@@ -68,6 +68,52 @@ impl ClikSettings {
     }
 }
 
+/// How the feed-forwards treat the friction F_t, the tangential part of the contact force: at
+/// the joints (`− J_qᵀ F_t`, with `joint_feedforward`) and in the contact torque at the vehicle
+/// (with `contact_feedforward`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FrictionFeedforward {
+    /// `Sliding` for a redundant arm under CLIK (more joints than task axes), `Measured`
+    /// otherwise: the measured friction fed forward destabilises the held contact of a
+    /// redundant arm (docs/arm-control.md, "Friction contact").
+    #[default]
+    Auto,
+    /// The measured friction, cancelled as it is. Near sticking it is a steep function of the
+    /// tip velocity (`μ f / ε_v` per m/s), so cancelling it feeds that velocity back: the
+    /// joints lose friction's damping while the vehicle keeps its force.
+    Measured,
+    /// The measured friction's part along the desired sliding direction, faded in with the
+    /// desired tangential tip speed: `F̂_t = (F_t·w) w`, `w = v̂_t / sqrt(|v̂_t|² + ε_v²)` with
+    /// `v̂_t` the desired tip rate's tangential part and ε_v = [`SLIDING_FADE_SPEED`]. It
+    /// cancels the friction of a commanded slide and nothing at a held contact.
+    Sliding,
+    /// None: the friction acts on the arm and the vehicle as it is.
+    Off,
+}
+
+impl FrictionFeedforward {
+    /// The scenario file's name: `"auto"`, `"measured"`, `"sliding"` or `"off"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Measured => "measured",
+            Self::Sliding => "sliding",
+            Self::Off => "off",
+        }
+    }
+
+    /// The law of a scenario file's name (`None` for an unknown name).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Self::Auto, Self::Measured, Self::Sliding, Self::Off]
+            .into_iter()
+            .find(|f| f.name() == name)
+    }
+}
+
+/// The speed scale ε_v (m/s) of the `Sliding` friction feed-forward's fade-in: at this desired
+/// tangential tip speed `|w| = 1/√2` (the plant's default regularisation speed of friction).
+pub const SLIDING_FADE_SPEED: f64 = crate::environment::DEFAULT_FRICTION_VELOCITY;
+
 /// Which law flies the vehicle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum VehicleControl {
@@ -97,6 +143,9 @@ pub struct ControllerOptions {
     /// The joint feed-forwards: the arm's gravity torque, the desired contact force and the
     /// measured friction mapped to the joints (on with CLIK, off for the paper's controller).
     pub joint_feedforward: bool,
+    /// How the joint and vehicle feed-forwards treat the friction (the tangential part of the
+    /// contact force); `Auto` by default.
+    pub friction_feedforward: FrictionFeedforward,
     /// Settings of the closed-loop inverse kinematics.
     pub clik: ClikSettings,
     /// Sampled-data rate (Hz): the command is computed at `t_k = k / rate` from the state
@@ -134,6 +183,7 @@ impl ControllerOptions {
                 0.0
             },
             joint_feedforward: clik,
+            friction_feedforward: FrictionFeedforward::Auto,
             clik: ClikSettings::for_joints(n_joints),
             rate: 0.0,
             mpc: None,

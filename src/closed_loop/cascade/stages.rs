@@ -6,6 +6,7 @@
 
 use super::Cascade;
 use super::ImpedanceMode;
+use super::options::{FrictionFeedforward, SLIDING_FADE_SPEED};
 use crate::closed_loop::Signals;
 use crate::closed_loop::controller::RotorCommand;
 use crate::control::attitude::attitude_torque;
@@ -16,8 +17,9 @@ use crate::plant::Plant;
 pub(crate) use crate::plant::v3;
 use crate::plant::{ContactState, Kinematics};
 use crate::scalar::Scalar;
-use crate::spatial::Vec3;
+use crate::spatial::products::{cross, mat_tr_vec};
 use crate::spatial::trig::sin_cos_f64;
+use crate::spatial::{Mat3, Vec3};
 
 /// The references at time t.
 #[derive(Clone, Copy, Debug)]
@@ -32,6 +34,15 @@ pub(crate) struct ReferencePoint {
     pub yaw: f64,
     /// Tip reference per world axis: `[x_r, x_r', x_r'']`.
     pub tip: [[f64; 3]; 3],
+}
+
+/// What the feed-forwards cancel of the contact (zero out of contact).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactFeedforward<T: Scalar> {
+    /// The friction F̂_t (world) the joint feed-forward cancels.
+    pub friction: Vec3<T>,
+    /// The contact torque (vehicle axes) the vehicle's feed-forward cancels.
+    pub moment: Vec3<T>,
 }
 
 /// The impedance filter's state and input.
@@ -189,9 +200,60 @@ impl Cascade {
         )
     }
 
+    /// Friction feed-forward stage: the friction F̂_t (world) that the joint feed-forward
+    /// cancels and the contact torque the vehicle's feed-forward cancels. F̂_t is the measured
+    /// friction `F_t = F − f n` ([`FrictionFeedforward::Measured`]), its part `(F_t·w) w`
+    /// along the desired sliding direction with `w = v̂_t / sqrt(|v̂_t|² + ε_v²)`, v̂_t the
+    /// tangential part of the desired tip rate ([`FrictionFeedforward::Sliding`]), or zero;
+    /// the torque is the measured `r_tip × F` (`Measured`), else that of `f n + F̂_t`. Both
+    /// zero out of contact.
+    #[inline(always)]
+    pub(crate) fn friction_feedforward_stage<T: Scalar>(
+        &self,
+        kin: &Kinematics<T>,
+        rot: &Mat3<T>,
+        contact: &ContactState<T>,
+        refs: &ReferencePoint,
+        corr: &Correction<T>,
+    ) -> ContactFeedforward<T> {
+        if !contact.in_contact {
+            return ContactFeedforward {
+                friction: Vec3::zeros(),
+                moment: Vec3::zeros(),
+            };
+        }
+        let n = contact.normal;
+        let along = |s: T| Vec3::new(s * n[0], s * n[1], s * n[2]);
+        let f_t = contact.force - along(contact.f);
+        let friction = match self.friction {
+            FrictionFeedforward::Measured | FrictionFeedforward::Auto => {
+                return ContactFeedforward {
+                    friction: f_t,
+                    moment: contact.moment,
+                };
+            }
+            FrictionFeedforward::Off => Vec3::zeros(),
+            FrictionFeedforward::Sliding => {
+                // the desired tip rate X_T' = ċ (−n) + v_ref + x_r', and its tangential part
+                let rate =
+                    Vec3::from_fn(|k, _| corr.c_dot * (-n[k]) + (refs.v_ref[k] + refs.tip[k][1]));
+                let v_t = rate - along(rate[0] * n[0] + rate[1] * n[1] + rate[2] * n[2]);
+                let eps2 = SLIDING_FADE_SPEED * SLIDING_FADE_SPEED;
+                let w = v_t / (v_t.dot(&v_t) + eps2).sqrt();
+                w * f_t.dot(&w)
+            }
+        };
+        let push = along(contact.f) + friction;
+        ContactFeedforward {
+            friction,
+            moment: cross(&kin.r_tip, &mat_tr_vec(rot, &push)),
+        }
+    }
+
     /// Vehicle feed-forward stage: the Newton–Euler coupling compensation (paper Fig. 7:
     /// subtract the coupling torque, carry the arm through the coupling force) and the
-    /// contact torque `τ_b −= r_tip × F`. Returns the thrust U1 and the body torque.
+    /// contact torque from the friction feed-forward stage (`τ_b −= r_tip × F`). Returns the
+    /// thrust U1 and the body torque.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(crate) fn vehicle_feedforward_stage<T: Scalar>(
@@ -202,6 +264,7 @@ impl Cascade {
         nudot_ref: &[T],
         cmd: &PositionCommand<T>,
         contact: &ContactState<T>,
+        ff: &ContactFeedforward<T>,
         mut tau_b: Vec3<T>,
         s: &mut Signals,
     ) -> (T, Vec3<T>) {
@@ -220,7 +283,7 @@ impl Cascade {
             cmd.thrust
         };
         if self.options.contact_feedforward && contact.in_contact {
-            tau_b -= contact.moment;
+            tau_b -= ff.moment;
         }
         (u1, tau_b)
     }
