@@ -416,9 +416,9 @@ fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
     at.as_f64().ok_or(format!("{key} is not a number: {at}"))
 }
 
-/// The largest difference `max |a_i − b_i|` between the arrays at the dotted path `path` of
-/// the JSON file `v` and of the JSON file `other` in `dir` (`maxdiff(exponents, other.json)`):
-/// how far two runs' spectra lie apart.
+/// The largest difference `max |a_i − b_i|` between the arrays (or numbers) at the dotted path
+/// `path` of the JSON file `v` and of the JSON file `other` in `dir`
+/// (`maxdiff(exponents, other.json)`): how far two runs' spectra or summaries lie apart.
 fn json_max_difference(
     v: &serde_json::Value,
     path: &str,
@@ -436,7 +436,10 @@ fn json_max_difference(
             }
             .ok_or(format!("no '{part}' in {path}"))?;
         }
-        let a = at.as_array().ok_or(format!("{path} is not an array"))?;
+        let a = match at {
+            serde_json::Value::Number(_) => std::slice::from_ref(at),
+            _ => at.as_array().ok_or(format!("{path} is not an array"))?,
+        };
         a.iter()
             .map(|x| x.as_f64().ok_or(format!("{path} holds a non-number: {x}")))
             .collect()
@@ -840,14 +843,19 @@ A key the file lacks: 1 <!-- check: out/trajectory-tracking/summary.json no_such
 #[test]
 fn cross_file_differences() {
     let d = workdir("maxdiff-self-test");
-    std::fs::write(d.join("a.json"), r#"{"e": [1.0, -2.0], "s": {"x": [0.5]}}"#).unwrap();
+    std::fs::write(
+        d.join("a.json"),
+        r#"{"e": [1.0, -2.0], "s": {"x": [0.5]}, "f": 2.0}"#,
+    )
+    .unwrap();
     std::fs::write(
         d.join("b.json"),
-        r#"{"e": [1.25, -2.5], "s": {"x": [0.5, 1]}}"#,
+        r#"{"e": [1.25, -2.5], "s": {"x": [0.5, 1]}, "f": 1.75}"#,
     )
     .unwrap();
     let value = |spec: &str| checked_value(&d, &marker(spec, 1, "0".into(), 0.0, 0.5).unwrap());
     assert_eq!(value("a.json maxdiff(e, b.json)"), Ok(0.5));
+    assert_eq!(value("a.json maxdiff(f, b.json)"), Ok(0.25), "numbers too");
     assert!(
         value("a.json maxdiff(s.x, b.json)").is_err(),
         "lengths differ"

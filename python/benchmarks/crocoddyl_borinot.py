@@ -127,16 +127,25 @@ class CrocoddylSide:
         solver = self.solver
         data = self.problem.terminalData.differential.multibody.pinocchio
         err = np.linalg.norm(data.oMf[self.tip].translation - TARGET)
-        total = statistics.median(self.times)
         return {
             "iterations": solver.iter,
             "cost": solver.cost,
             "tip_error_mm": 1e3 * err,
-            "total_ms": 1e3 * total,
-            "per_iteration_ms": 1e3 * total / max(solver.iter, 1),
+            **timings(self.times, solver.iter),
             "xs": [np.array(x) for x in solver.xs],
             "us": [np.array(u) for u in solver.us],
         }
+
+
+def timings(times, iterations):
+    """The median, fastest and slowest of the solves' times (s), whole and per iteration (ms)."""
+    n = max(iterations, 1)
+    return {
+        "total_ms": 1e3 * statistics.median(times),
+        "per_iteration_ms": 1e3 * statistics.median(times) / n,
+        "total_ms_range": [1e3 * min(times), 1e3 * max(times)],
+        "per_iteration_ms_range": [1e3 * min(times) / n, 1e3 * max(times) / n],
+    }
 
 
 def crocoddyl_evaluate(xs, us):
@@ -262,14 +271,12 @@ class MuavSide:
 
     def result(self):
         s = self.runs[0]
-        total = statistics.median(r["solve_time_s"] for r in self.runs)
         err = np.linalg.norm(np.array(s["tip_final"]) - TARGET)
         return {
             "iterations": s["iterations"],
             "cost": s["cost"],
             "tip_error_mm": 1e3 * err,
-            "total_ms": 1e3 * total,
-            "per_iteration_ms": 1e3 * total / max(s["iterations"], 1),
+            **timings([r["solve_time_s"] for r in self.runs], s["iterations"]),
             "stop_reason": s["stop_reason"],
             "trajectory": (self.out / "trajectory.csv").read_text(),
         }
@@ -286,6 +293,7 @@ def main():
     ap.add_argument(
         "--cross", action="store_true", help="also warm-start each solver from the other's plan"
     )
+    ap.add_argument("--out", help="also write the figures to this JSON file")
     a = ap.parse_args()
     urdf = find_urdf()
     croc, muav = CrocoddylSide(), MuavSide(urdf, a.integrator)
@@ -314,6 +322,17 @@ def main():
         f"muav's plan in crocoddyl: cost {given:.6f} (muav {m['cost']:.6f}); its controls rolled "
         f"out in crocoddyl: cost {rolled:.6f}, tip error {err:.3f} mm"
     )
+    record = {
+        "integrator": a.integrator,
+        "repeats": a.repeats,
+        "load_average": os.getloadavg()[0],
+        "sides": {n: {k: v for k, v in r.items() if k not in ("xs", "us", "trajectory")}
+                  for n, r in rows.items()},
+        "ratio_per_iteration": m["per_iteration_ms"] / c["per_iteration_ms"],
+        "ratio_total": m["total_ms"] / c["total_ms"],
+        "muav_plan_in_crocoddyl": {"cost": given, "rolled_out_cost": rolled,
+                                   "rolled_out_tip_error_mm": err},
+    }
     if a.cross:
         it, cost = crocoddyl_warm(xs, us)
         print(f"crocoddyl from muav's plan: {it} iterations, cost {cost:.4f}")
@@ -322,6 +341,11 @@ def main():
         w.solve()
         w = w.result()
         print(f"muav from crocoddyl's plan: {w['iterations']} iterations, cost {w['cost']:.4f}")
+        record["cross"] = {"crocoddyl_iterations": it, "crocoddyl_cost": cost,
+                           "muav_iterations": w["iterations"], "muav_cost": w["cost"]}
+    if a.out:
+        pathlib.Path(a.out).write_text(json.dumps(record, indent=1) + "\n")
+        print(f"wrote {a.out}")
 
 
 if __name__ == "__main__":
