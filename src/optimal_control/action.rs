@@ -64,6 +64,8 @@ pub struct ActionData<D: ControlledDynamics> {
     swr: DVector<f64>,
     /// `√W ∂r/∂z`, m × (nx + nu).
     jr: DMatrix<f64>,
+    /// Scratch of [`gauss_newton_hessian`]: one row's nonzero columns.
+    row_nonzeros: Vec<usize>,
     s64: StepScratch<f64>,
     ws64: D::Workspace<f64>,
     sd: StepScratch<Dual>,
@@ -204,6 +206,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             r: vec![0.0; m],
             swr: DVector::zeros(m),
             jr: DMatrix::zeros(m, nz),
+            row_nonzeros: Vec::with_capacity(nz),
             s64: StepScratch::new(nx),
             ws64: self.dynamics.workspace(),
             sd: StepScratch::new(nx),
@@ -375,8 +378,31 @@ impl<D: ControlledDynamics> ActionModel<D> {
             )));
         }
         d.lz.gemv_tr(1.0, &d.jr, &d.swr, 0.0);
-        d.lzz.gemm_tr(1.0, &d.jr, &d.jr, 0.0);
+        gauss_newton_hessian(&d.jr, &mut d.lzz, &mut d.row_nonzeros);
         Ok(())
+    }
+}
+
+/// `ℓ_zz = Jᵀ J` (Gauss–Newton) summed row by row over each row's nonzero entries only:
+/// most residual rows (state, control) depend on one or a few of the nx + nu directions, so
+/// this costs a fraction of the dense product. The lower triangle is formed, then mirrored.
+fn gauss_newton_hessian(jr: &DMatrix<f64>, lzz: &mut DMatrix<f64>, cols: &mut Vec<usize>) {
+    let nz = jr.ncols();
+    lzz.fill(0.0);
+    for r in 0..jr.nrows() {
+        cols.clear();
+        cols.extend((0..nz).filter(|&c| jr[(r, c)] != 0.0));
+        for (a, &ca) in cols.iter().enumerate() {
+            let va = jr[(r, ca)];
+            for &cb in &cols[..=a] {
+                lzz[(ca, cb)] += va * jr[(r, cb)];
+            }
+        }
+    }
+    for j in 0..nz {
+        for i in 0..j {
+            lzz[(i, j)] = lzz[(j, i)];
+        }
     }
 }
 

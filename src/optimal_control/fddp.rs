@@ -35,6 +35,23 @@ fn gap_terms(
     *dq += f.dot(scratch);
 }
 
+/// `c += aᵀ b` for a symmetric sum (`b = V a` with `V` symmetric, `c` symmetric): the lower
+/// triangle from dot products of columns, then mirrored, half the work of the full product.
+fn add_symmetric_tn(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let n = c.ncols();
+    for j in 0..n {
+        let bj = b.column(j);
+        for i in j..n {
+            c[(i, j)] += a.column(i).dot(&bj);
+        }
+    }
+    for j in 0..n {
+        for i in 0..j {
+            c[(i, j)] = c[(j, i)];
+        }
+    }
+}
+
 /// `μ` raised by the factor (from at least `1e-9`, so that a zero `μ` can grow).
 fn increase(reg: f64, opts: &FddpOptions) -> f64 {
     (reg * opts.regularization_factor)
@@ -419,12 +436,11 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             let d = &self.data.running[t];
             let f = d.fz();
             let (vxx_next, vx_next) = (&self.vxx[t + 1], &self.vx[t + 1]);
-            // Q_zz = ℓ_zz + Fᵀ V'_xx F as two transposed products (V'_xx is symmetric), which
-            // nalgebra evaluates without allocating
+            // Q_zz = ℓ_zz + Fᵀ V'_xx F (V'_xx symmetric), without allocating
             self.vf.gemm_tr(1.0, vxx_next, f, 0.0);
             let qzz = &mut self.qzz[t];
             qzz.copy_from(d.lzz());
-            qzz.gemm_tr(1.0, f, &self.vf, 1.0);
+            add_symmetric_tn(qzz, f, &self.vf);
             let qz = &mut self.qz[t];
             qz.copy_from(d.lz());
             qz.gemv_tr(1.0, f, vx_next, 1.0);
