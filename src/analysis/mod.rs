@@ -17,12 +17,16 @@
 //! # Ok::<(), muav::error::Error>(())
 //! ```
 mod linearize;
+mod period_map;
+mod period_spectrum;
 mod report;
 pub mod sweep;
 mod target;
 mod vehicle;
 
-pub use linearize::{Linearization, linearize};
+pub use linearize::{Floquet, Linearization, floquet, linearize};
+pub use period_map::{MAX_SUBSTEP, PeriodMap};
+pub use period_spectrum::period_map_spectrum;
 pub use report::{SpectrumReport, exponent_index_of_state, write_spectrum};
 pub use target::{OptionOverrides, Target};
 pub use vehicle::{OpenLoop, OpenLoopWorkspace, default_vehicle_options};

@@ -1,7 +1,10 @@
 //! What `muav lyapunov` analyses: a scenario's closed loop or open-loop plant, a built-in
 //! reference system, or a user's equation file — with sensible default settings for each.
 
-use super::{Linearization, OpenLoop, default_vehicle_options, linearize};
+use super::{
+    Linearization, OpenLoop, PeriodMap, default_vehicle_options, floquet, linearize,
+    period_map_spectrum,
+};
 use crate::closed_loop::JointReferenceMode;
 use crate::error::{Error, Result};
 use crate::lyapunov::{
@@ -57,6 +60,7 @@ impl Target {
     /// Dimension of the system's state (the most exponents it has).
     pub fn dim(&self) -> Result<usize> {
         Ok(match self {
+            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => period_map(sc)?.dim(),
             Target::ClosedLoop(sc) => sc.continuous_closed_loop(ANALYSIS)?.dim(),
             Target::Plant(sc) => sc.initial_plant_state().len() + sc.model.n_joints(),
             Target::Lorenz | Target::Rossler => 3,
@@ -127,6 +131,12 @@ impl Target {
             lyapunov_spectrum_with_progress(&mut s, x0, o, p)
         }
         match self {
+            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => {
+                sc.validate()?;
+                let mut map = period_map(sc)?;
+                let x0 = map.closed_loop().initial_state(&sc.initial_plant_state());
+                period_map_spectrum(&mut map, &x0, options, progress)
+            }
             Target::ClosedLoop(sc) => {
                 sc.validate()?;
                 let sys = sc.continuous_closed_loop(ANALYSIS)?;
@@ -175,6 +185,11 @@ impl Target {
     /// open-loop plant is not offered.
     pub fn linearize(&self) -> Result<Linearization> {
         match self {
+            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => {
+                let mut map = period_map(sc)?;
+                let x0 = map.closed_loop().initial_state(&sc.initial_plant_state());
+                floquet(&mut map, 0, &x0)
+            }
             Target::ClosedLoop(sc) => {
                 let sys = sc.continuous_closed_loop(ANALYSIS)?;
                 let x0 = sys.initial_state(&sc.initial_plant_state());
@@ -199,9 +214,20 @@ impl Target {
     }
 
     /// The closed loop's linearization at the state `x` at time `t` (one entry per closed-loop
-    /// state, [`dim`](Self::dim)); only a closed-loop target has such states.
+    /// state, [`dim`](Self::dim)); only a closed-loop target has such states. A sampled-data
+    /// loop's `x` holds its period map's states (the others zero), `t` the nearest sample.
     pub fn linearize_at(&self, t: f64, x: &[f64]) -> Result<Linearization> {
         let sc = self.closed_loop_scenario()?;
+        if sc.options.rate > 0.0 {
+            let map = period_map(sc)?;
+            let mut full = vec![0.0; map.closed_loop().dim()];
+            for (&i, &v) in map.states().iter().zip(x) {
+                full[i] = v;
+            }
+            let mut map = PeriodMap::new(map.closed_loop().clone(), &full)?;
+            let k = (t / map.period()).round().max(0.0) as u64;
+            return floquet(&mut map, k, &full);
+        }
         linearize(
             &mut AdSystem::new(sc.continuous_closed_loop(ANALYSIS)?),
             t,
@@ -212,7 +238,13 @@ impl Target {
     /// The time and closed-loop state at the end of the scenario's run (the settled state,
     /// e.g. the contact equilibrium), to linearize at.
     pub fn end_state(&self) -> Result<(f64, Vec<f64>)> {
-        let run = crate::scenario::simulate(self.closed_loop_scenario()?, None, None)?;
+        let sc = self.closed_loop_scenario()?;
+        let run = crate::scenario::simulate(sc, None, None)?;
+        if sc.options.rate > 0.0 {
+            let map = period_map(sc)?;
+            let x = map.states().iter().map(|&i| run.final_state[i]).collect();
+            return Ok((run.summary.t_end, x));
+        }
         Ok((run.summary.t_end, run.final_state))
     }
 
@@ -226,6 +258,14 @@ impl Target {
             )),
         }
     }
+}
+
+/// The period map of a sampled-data scenario's closed loop, its controller memory started at
+/// the initial state.
+fn period_map(sc: &Scenario) -> Result<PeriodMap> {
+    let sys = sc.closed_loop(None)?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    PeriodMap::new(sys, &x0)
 }
 
 /// Settings that replace a [`Target`]'s defaults, as `muav lyapunov`'s flags and the Python

@@ -33,6 +33,6 @@ pub use envelope::{
 };
 pub use layout::{OptionalStates, StateLayout};
 pub use mpc::{ControllerMemory, Feedback, Mpc, MpcConfig, MpcMemory, MpcStats};
-pub use rhs::{ClosedLoopWorkspace, HeldCommand};
+pub use rhs::{ClosedLoopWorkspace, HeldCommand, SampleStep};
 pub use signals::Signals;
 pub use wrench::Wrench;

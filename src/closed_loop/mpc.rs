@@ -163,16 +163,47 @@ impl Mpc {
         layout: &StateLayout,
         mem: &mut MpcMemory,
     ) -> Result<()> {
+        let shift = mem.started;
+        self.solve_step(t, x, layout, mem, self.spec.iterations(), shift)
+    }
+
+    /// The control step at `t` from `x` run to convergence (at most
+    /// [`Self::CONVERGED_ITERATIONS`] iterations) without shifting the warm start: the
+    /// converged step whose gain `K_0` is the control's derivative in the period map.
+    pub fn converged_step<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        layout: &StateLayout,
+        mem: &mut MpcMemory,
+    ) -> Result<()> {
+        self.solve_step(t, x, layout, mem, Self::CONVERGED_ITERATIONS, false)
+    }
+
+    /// Most iterations of [`Self::converged_step`].
+    pub const CONVERGED_ITERATIONS: usize = 200;
+
+    /// One control step of at most `iterations` iterations, the warm start shifted first
+    /// when `shift`; see [`Self::step`].
+    fn solve_step<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        layout: &StateLayout,
+        mem: &mut MpcMemory,
+        iterations: usize,
+        shift: bool,
+    ) -> Result<()> {
         let started = Instant::now();
         gather_plant_state(layout, x, &mut mem.x);
-        if mem.started {
+        if shift {
             mem.solver.shift_trajectory(self.shift());
         }
         mem.started = true;
         let problem = mem.solver.problem_mut();
         problem.set_x0(&mem.x)?;
         problem.set_start_time(t);
-        let (reason, iterations) = mem.solver.iterate(self.spec.iterations())?;
+        let (reason, iterations) = mem.solver.iterate(iterations)?;
         let fb = &mut mem.feedback;
         fb.u0.copy_from_slice(mem.solver.us()[0].as_slice());
         fb.x0.copy_from_slice(mem.solver.xs()[0].as_slice());

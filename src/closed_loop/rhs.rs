@@ -12,6 +12,18 @@ use crate::plant::{Observation, Plant, PlantWorkspace, RotorInput};
 use crate::scalar::Scalar;
 use crate::spatial::Vec3;
 
+/// Which control step the MPC takes at a sample instant ([`ClosedLoop::sample_command_with`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleStep {
+    /// The run's step: warm start shifted, the configured iterations.
+    Receding,
+    /// The step run to convergence from the current warm start, unshifted (a linearization's).
+    Converged,
+    /// No new step: the feedback law of the last one, held from `x` (for a second pass of
+    /// the same sample in another scalar type).
+    Replay,
+}
+
 /// Per-evaluation buffers of [`ClosedLoop::rhs`] for one scalar type.
 #[derive(Clone, Debug)]
 pub struct ClosedLoopWorkspace<T: Scalar> {
@@ -156,11 +168,25 @@ impl ClosedLoop {
         held: &mut HeldCommand<T>,
         memory: &mut ControllerMemory,
     ) -> Result<()> {
+        self.sample_command_with(t, x, ws, held, memory, SampleStep::Receding)
+    }
+
+    /// [`sample_command`](Self::sample_command) with the MPC's control step chosen by `step`
+    /// (the other controllers compute their command from `x` whatever `step` says).
+    pub fn sample_command_with<T: Scalar>(
+        &self,
+        t: f64,
+        x: &[T],
+        ws: &mut ClosedLoopWorkspace<T>,
+        held: &mut HeldCommand<T>,
+        memory: &mut ControllerMemory,
+        step: SampleStep,
+    ) -> Result<()> {
         let obs = self
             .plant
             .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
         if let LoopController::Mpc(mpc) = &self.controller {
-            return self.sample_mpc(mpc, t, x, &obs, ws, held, memory);
+            return self.sample_mpc(mpc, t, x, &obs, ws, held, memory, step);
         }
         held.command = self.controller_command(t, x, &obs, ws, &mut held.rates)?;
         held.joint_torques
@@ -181,11 +207,16 @@ impl ClosedLoop {
         ws: &mut ClosedLoopWorkspace<T>,
         held: &mut HeldCommand<T>,
         memory: &mut ControllerMemory,
+        step: SampleStep,
     ) -> Result<()> {
         let mem = memory.mpc.as_mut().ok_or_else(|| {
             crate::error::Error::input("controller.kind", "the MPC's run memory is missing")
         })?;
-        mpc.step(t, x, self.layout(), mem)?;
+        match step {
+            SampleStep::Receding => mpc.step(t, x, self.layout(), mem)?,
+            SampleStep::Converged => mpc.converged_step(t, x, self.layout(), mem)?,
+            SampleStep::Replay => {}
+        }
         let fb = held.feedback.get_or_insert_with(Feedback::default);
         fb.clone_from(&mem.feedback);
         let s = &mut held.signals;

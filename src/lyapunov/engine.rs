@@ -507,7 +507,7 @@ fn run_legs<M: Method>(
 /// start matters: from the unit vectors, a system whose eigenvectors are the axes (a diagonal
 /// one) would keep the Gram–Schmidt columns in state order rather than in exponent order,
 /// and the covariant-vector iteration (which needs that order) would fail.
-fn random_orthonormal(n: usize, k: usize, y: &mut [f64]) {
+pub fn random_orthonormal(n: usize, k: usize, y: &mut [f64]) {
     let mut rng = SplitMix(0x5eed_1a9a_0b0e_2007);
     let mut r = vec![0.0; k * k];
     for _attempt in 0..8 {

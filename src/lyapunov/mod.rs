@@ -53,7 +53,7 @@ mod tracker;
 mod variational;
 
 pub use ad::{AdStrategy, AdSystem, CHUNK, COLUMNS_UP_TO};
-pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress};
+pub use engine::{lyapunov_spectrum, lyapunov_spectrum_with_progress, random_orthonormal};
 pub use equations::{EquationSystem, SyntaxError};
 pub use finite_difference::{FiniteDifference, jacobian_discrepancy};
 pub use options::{Integrator, JacobianMethod, LyapunovOptions, TangentScheme};

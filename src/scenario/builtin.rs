@@ -18,7 +18,7 @@ use crate::spatial::Vec3;
 use crate::vehicle::{DEFAULT_W_MAX, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 11] = [
+pub const BUILTIN: [(&str, &str); 12] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -62,6 +62,10 @@ pub const BUILTIN: [(&str, &str); 11] = [
     (
         "mpc-force",
         "MPC (30 knots x 10 ms, 1 Box-FDDP iteration per step at 100 Hz): the paper's vehicle and arm hold F_d = 2 N on a stiff wall (k_e = 2000 N/m) where the paper's force law settles elsewhere, 20 s",
+    ),
+    (
+        "mpc-hover",
+        "lyapunov-hold's hover at (1,1,1) under mpc-force's MPC without the tip and force terms, with terminal weights on the state and the vehicle position: a stable fixed point of the sampled-data loop (muav linearize gives its Floquet multipliers), 10 s",
     ),
 ];
 
@@ -149,6 +153,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "optimize-reach" => Ok(optimize_reach()),
         "hexa-push" => hexa_push(contact(name, ImpedanceMode::Force { f_d: 5.0 })?),
         "mpc-force" => mpc_force(contact(name, ImpedanceMode::Force { f_d: 2.0 })?),
+        "mpc-hover" => Ok(mpc_hover(hover(name, Signal::constant(0.0)))),
         "lyapunov-sine" => Ok(hover(
             name,
             Signal::Sine {
@@ -434,6 +439,27 @@ fn mpc_config(n: usize, tip_weights: [f64; 3]) -> MpcConfig {
         },
         model: None,
     }
+}
+
+/// `mpc-hover`: the hover of `lyapunov-hold` under the MPC of the built-ins, its costs the
+/// state, control and vehicle-position terms (the hanging tip has no reference to hold, so
+/// the hover is a fixed point of the sampled-data loop) with terminal weights; 10 s.
+fn mpc_hover(mut s: Scenario) -> Scenario {
+    let mut config = mpc_config(1, [0.0; 3]);
+    let costs = &mut config.spec.costs;
+    costs.retain(|c| c.kind != "tip_position" && c.kind != "contact_force");
+    // terminal weights: without them this short horizon lets the hover drift (|μ| ≈ 1.004)
+    for c in costs.iter_mut() {
+        c.terminal_weight = match c.kind.as_str() {
+            "state" => Some(100.0),
+            "vehicle_position" => Some(1000.0),
+            _ => None,
+        };
+    }
+    s.options.mpc = Some(config);
+    s.options.rate = 100.0;
+    s.t_end = 10.0;
+    s
 }
 
 /// `mpc-force`: force tracking's vehicle, arm and tip reference against a stiffer wall

@@ -40,6 +40,7 @@ mod optimal_control;
 mod output_json;
 mod output_plots;
 mod output_timeseries;
+mod period_map;
 mod plant;
 mod sampled_data;
 mod scenario_physics;
