@@ -82,18 +82,16 @@ fn the_held_command_is_constant_between_samples_and_changes_at_them() {
 }
 
 #[test]
-fn a_negative_rate_and_an_analysis_of_a_sampled_loop_are_refused_naming_the_rate() {
+fn a_negative_rate_is_refused_naming_it_and_a_sampled_loop_linearizes_over_its_period() {
     let sc = at_rate("trajectory-tracking", -1.0);
     match sc.closed_loop(None) {
         Err(Error::Input { field, .. }) => assert_eq!(field, "controller.rate"),
         other => panic!("expected an input error, got {other:?}"),
     }
+    // a sampled loop is linearized over its period map: the Floquet multipliers
     let target = Target::ClosedLoop(Box::new(at_rate("lyapunov-hold", 100.0)));
-    match target.linearize() {
-        Err(Error::Input { field, message, .. }) => {
-            assert_eq!(field, "controller.rate");
-            assert!(message.contains("continuous"), "{message}");
-        }
-        other => panic!("expected an input error, got {other:?}"),
-    }
+    let lin = target.linearize().unwrap();
+    let f = lin.floquet.expect("a sampled loop has Floquet multipliers");
+    assert_eq!((f.period, lin.eigenvalues.len()), (0.01, 0));
+    assert_eq!(f.moduli.len(), lin.jacobian.len());
 }
