@@ -132,6 +132,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     if let Some(w) = sc.initial_contact_warning()? {
         eprintln!("{w}");
     }
+    let pre_run = sc.static_balance_warnings()?;
+    for w in &pre_run {
+        eprintln!("{w}");
+    }
     let pb = fraction_bar(&format!("simulate {}", sc.name));
     let w = run_to_dir_with(
         &sc,
@@ -163,6 +167,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             "  pitch RMS {u:.5} rad without compensation, {c:.5} rad with ({:.0}%)",
             100.0 * c / u
         );
+    }
+    for w in s.warnings.iter().filter(|w| !pre_run.contains(w)) {
+        eprintln!("{w}");
     }
     if let Some(w) = s.collision_warning() {
         eprintln!("{w}");

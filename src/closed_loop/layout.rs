@@ -11,13 +11,15 @@ pub struct OptionalStates {
     pub joint_references: bool,
     /// The contact-presence filter w_c (the desired-force feed-forward at the joints).
     pub contact_presence: bool,
+    /// The approach offset s_a of force tracking's approach mode.
+    pub approach: bool,
 }
 
 /// Offsets of the blocks of the closed-loop state. In order: the plant state of paper eq. (8);
 /// the integrals of the position errors (x, y, z), of the attitude errors (φ, θ, ψ) and of the
 /// joint errors (one per joint); the impedance filter (c, ċ); then, when present, the force
 /// integral z_f, the CLIK joint references q_d (one per joint), the contact-presence filter
-/// w_c, and the rotor speeds (motor lag on). The paper's arm has 23 states.
+/// w_c, the approach offset s_a, and the rotor speeds (motor lag on). The paper's arm has 23 states.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct StateLayout {
     /// Number of joints n.
@@ -38,6 +40,8 @@ pub struct StateLayout {
     pub joint_references: Option<usize>,
     /// Offset of the contact-presence filter w_c, if any.
     pub contact_presence: Option<usize>,
+    /// Offset of the approach offset s_a, if any.
+    pub approach: Option<usize>,
     /// Offset of the rotor speeds (motor lag on), `n_rotor_states` entries.
     pub rotor_speeds: usize,
     /// Number of rotor-speed states (0 without motor lag).
@@ -63,6 +67,7 @@ impl StateLayout {
         let force_integral = block(extra.force_integral, 1);
         let joint_references = block(extra.joint_references, n_joints);
         let contact_presence = block(extra.contact_presence, 1);
+        let approach = block(extra.approach, 1);
         Self {
             n_joints,
             n_plant,
@@ -73,6 +78,7 @@ impl StateLayout {
             force_integral,
             joint_references,
             contact_presence,
+            approach,
             rotor_speeds: next,
             n_rotor_states,
             len: next + n_rotor_states,
@@ -97,6 +103,9 @@ impl StateLayout {
         if self.contact_presence.is_some() {
             v.push("w_c".into());
         }
+        if self.approach.is_some() {
+            v.push("s_approach".into());
+        }
         for k in 0..self.n_rotor_states {
             v.push(format!("w_{}", k + 1));
         }
@@ -119,6 +128,7 @@ mod tests {
             force_integral: true,
             joint_references: true,
             contact_presence: true,
+            approach: false,
         };
         let l = StateLayout::new(1, all, 4);
         assert_eq!(l.force_integral, Some(23));

@@ -23,8 +23,9 @@ mod signals;
 mod wrench;
 
 pub use cascade::{
-    Cascade, ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, ForceLawPrediction,
-    ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References, VehicleControl, tip_rule_gains,
+    Cascade, ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, FORCE_INTEGRAL_BLEED_TIME,
+    ForceLawPrediction, ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References,
+    VehicleControl, tip_rule_gains,
 };
 pub use config::{ClosedLoop, ClosedLoopBuilder};
 pub use controller::{Controller, RotorCommand};

@@ -78,6 +78,7 @@ impl Controller for Wrench {
         let arm = c.joint_reference_stage(plant, x, kin, &refs, &corr, ws, dx)?;
         c.joint_loop_stage(plant, x, kin, contact, ws, dx);
         c.force_integral_stage(x, contact, arm.reachable, dx);
+        c.approach_stage(contact, arm.reachable, dx);
         let accel = self.position_stage(x, kin, &refs, dx);
         let level = PositionCommand {
             accel,

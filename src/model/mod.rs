@@ -22,6 +22,7 @@ pub use paper::PaperParameters;
 pub use urdf::{RootMass, UrdfArm, UrdfOptions, load_urdf_arm};
 pub use validate::Warning;
 
+use crate::error::{Error, Result};
 use crate::spatial::Vec3;
 
 /// A rigid-body tree on a floating base.
@@ -88,6 +89,49 @@ impl Model {
     /// Index of the frame called `name`.
     pub fn frame_index(&self, name: &str) -> Option<usize> {
         self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// The end effector (the tip, the contact point of force control): the frame named
+    /// "tip"; otherwise the one frame at the end of a chain of movable joints (on an arm
+    /// body that carries no further joint). A frame fixed to the vehicle is never the tip.
+    /// Several such frames: an error naming them and how to choose one.
+    pub fn end_effector(&self) -> Result<usize> {
+        if self.frames.is_empty() {
+            return Err(Error::input(
+                "frames",
+                "needs a frame named \"tip\" (the end effector)",
+            ));
+        }
+        if let Some(i) = self.frame_index("tip") {
+            return Ok(i);
+        }
+        if self.links.is_empty() {
+            return Ok(0);
+        }
+        let leaf = |body: usize| body != 0 && !self.links.iter().any(|l| l.parent == body);
+        let ends: Vec<usize> = (0..self.frames.len())
+            .filter(|&i| leaf(self.frames[i].body))
+            .collect();
+        match ends.as_slice() {
+            [i] => Ok(*i),
+            [] => self.frames.iter().position(|f| f.body != 0).ok_or_else(|| {
+                Error::input(
+                    "frames",
+                    "every frame is fixed to the vehicle: the end effector must be on the arm (name it \"tip\")",
+                )
+            }),
+            many => {
+                let names: Vec<&str> = many.iter().map(|&i| self.frames[i].name.as_str()).collect();
+                Err(Error::input(
+                    "frames",
+                    format!(
+                        "several frames end chains of movable joints ({}): name the end effector \"tip\" ([[frame]] name), or keep only it with [arm] frames = [\"{}\"]",
+                        names.join(", "),
+                        names[0]
+                    ),
+                ))
+            }
+        }
     }
 
     /// The names of the state entries, in the order of paper eq. (8); joint entries are named

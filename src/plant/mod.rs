@@ -23,7 +23,7 @@ pub(crate) use rhs::v3;
 pub use rhs::{ContactState, Kinematics, Observation, PlantWorkspace, RotorInput};
 
 use crate::environment::{Surface, Wall};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::Model;
 use crate::vehicle::RotorSet;
 
@@ -42,16 +42,11 @@ pub struct Plant {
 }
 
 impl Plant {
-    /// A plant of `model` flown by `rotors`, touching `wall` (if any) with the frame named
-    /// `tip` (the first frame when none is so named). Fails when the model has no frame.
+    /// A plant of `model` flown by `rotors`, touching `wall` (if any) with its end effector
+    /// ([`Model::end_effector`]: the frame named `tip`, else the one frame ending the arm's
+    /// chain of joints). Fails when the model has no frame or several candidate tips.
     pub fn new(model: Model, rotors: RotorSet, wall: Option<Wall>) -> Result<Self> {
-        if model.frames.is_empty() {
-            return Err(Error::input(
-                "model.frames",
-                "needs a frame named \"tip\" (the end effector)",
-            ));
-        }
-        let tip_frame = model.frame_index("tip").unwrap_or(0);
+        let tip_frame = model.end_effector()?;
         Ok(Self {
             model,
             rotors,

@@ -224,7 +224,7 @@ fn tip_offset(model: &Model, joints: &[f64]) -> [f64; 3] {
     let mut q = vec![0.0; model.nv()];
     q[6..].copy_from_slice(joints);
     joint_transforms(model, &mut ws, &q);
-    let tip = model.frame_index("tip").unwrap_or(0);
+    let tip = model.end_effector().unwrap_or(0);
     let p = frame_position(model, &ws, &Vec3::zeros(), tip);
     [p[0], p[1], p[2]]
 }

@@ -118,6 +118,9 @@ pub struct ControllerSpec {
     pub force_reference: Option<f64>,
     /// Gain K_fi of the force integral (1/s); default 30 with CLIK force tracking, else 0.
     pub force_integral: Option<f64>,
+    /// Approach speed (m/s) of force tracking out of contact; default 0 (off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approach_speed: Option<f64>,
     /// The joint feed-forwards (gravity, desired force, friction); default on with CLIK.
     pub joint_feedforward: Option<bool>,
     /// CLIK gains.
@@ -667,6 +670,7 @@ fn controller_options(c: &ControllerSpec, model: &Model) -> Result<ControllerOpt
         coupling_compensation: c.coupling_compensation.unwrap_or(d.coupling_compensation),
         contact_feedforward: c.contact_feedforward.unwrap_or(d.contact_feedforward),
         force_integral: c.force_integral.unwrap_or(d.force_integral),
+        approach_speed: c.approach_speed.unwrap_or(d.approach_speed),
         joint_feedforward: c.joint_feedforward.unwrap_or(d.joint_feedforward),
         clik,
         rate: c.rate.unwrap_or(d.rate),

@@ -89,6 +89,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "K_fi (1/s): integral action on F_d - f while in contact; 0 = the paper's eq. 25",
     ),
     FieldDoc::new(
+        "controller.approach_speed",
+        "approach speed (m/s): with F_d > 0 and no contact the desired tip advances along -n at this speed until it touches; 0 = off",
+    ),
+    FieldDoc::new(
         "controller.joint_feedforward",
         "gravity torque, desired force and friction mapped to the joints",
     ),
@@ -323,6 +327,7 @@ impl ControllerSpec {
                 ImpedanceMode::Trajectory => None,
             },
             force_integral: Some(o.force_integral),
+            approach_speed: (o.approach_speed > 0.0).then_some(o.approach_speed),
             joint_feedforward: Some(o.joint_feedforward),
             clik: clik.then_some(ClikSpec {
                 k_ik: Some(o.clik.k_ik),

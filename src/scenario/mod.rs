@@ -4,6 +4,7 @@
 //! wall contact onset and exit as events, sampling the dense output at a fixed rate and
 //! computing the summary (`summary.json`).
 
+mod balance;
 mod builtin;
 mod definition;
 mod file;
@@ -30,6 +31,9 @@ pub use outputs::{
     CurveSpec, DirOptions, FigureSpec, MemoryRun, PanelSpec, Written, figure_specs,
     output_estimate, run_to_dir, run_to_dir_with, simulate_in_memory, write_figures, write_run,
 };
-pub use run::{RunResult, SampleSink, TimeSeries, simulate, simulate_with, timeseries_columns};
+pub use run::{
+    INITIAL_PENETRATION_TOLERANCE, RunResult, SampleSink, Stopped, TimeSeries, simulate,
+    simulate_diagnosed, simulate_with, timeseries_columns,
+};
 pub use side_view::{SideViewExtras, side_view};
-pub use summary::{Collision, LimitReached, MpcSummary, Summary};
+pub use summary::{Collision, Divergence, LimitReached, MpcSummary, SaturationOnset, Summary};

@@ -1,8 +1,8 @@
 //! Writing a scenario's results: `timeseries.csv`, `summary.json`, the paper's figures and
 //! the interactive report.
 
-use super::simulate_with;
-use super::{Scenario, Summary, TimeSeries, run::SampleSink, simulate};
+use super::{Scenario, Summary, TimeSeries, run::SampleSink};
+use super::{simulate_diagnosed, simulate_with};
 use crate::cancel::Cancel;
 use crate::closed_loop::ImpedanceMode;
 use crate::error::{Error, Result};
@@ -133,9 +133,18 @@ fn run_one(
         done,
         runs,
     };
-    let r = simulate(sc, compensation, Some(&mut tee));
+    let r = simulate_diagnosed(sc, compensation, Some(&mut tee), &Cancel::new());
     let flushed = tee.csv.finish();
-    let summary = r?.summary;
+    let summary = match r {
+        Ok(r) => r.summary,
+        Err(stopped) => {
+            // a diverged run still leaves its summary, with the divergence and its cause
+            if let (Some(summary), Some(dir)) = (&stopped.summary, csv.parent()) {
+                write_json(dir.join("summary.json"), summary)?;
+            }
+            return Err(stopped.error);
+        }
+    };
     flushed?;
     let rows = tee
         .plot

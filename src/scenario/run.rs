@@ -3,10 +3,11 @@
 use super::Scenario;
 use super::limits::{LimitReached, LimitWatch};
 use super::metrics::Metrics;
-use super::summary::{Collision, MpcSummary, Summary};
+use super::summary::{Collision, Divergence, MpcSummary, SaturationOnset, Summary};
 use crate::cancel::Cancel;
 use crate::closed_loop::{
-    ClosedLoop, ClosedLoopWorkspace, ControllerMemory, Envelope, HeldCommand, JointReferenceMode,
+    ClosedLoop, ClosedLoopWorkspace, ControllerMemory, Envelope, HeldCommand, ImpedanceMode,
+    JointReferenceMode,
 };
 use crate::error::{Error, Result};
 use crate::ode::{
@@ -14,7 +15,7 @@ use crate::ode::{
     StepView, StopReason, Tolerance,
 };
 use crate::plant::{Part, PlantWorkspace};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
 /// Receives the sampled rows of a run (see [`timeseries_columns`]).
@@ -126,10 +127,41 @@ pub fn simulate_with(
     sink: Option<&mut dyn SampleSink>,
     cancel: &Cancel,
 ) -> Result<RunResult> {
+    simulate_diagnosed(sc, compensation, sink, cancel).map_err(|s| s.error)
+}
+
+/// A run that stopped early: its error and, when it left the flight envelope, the summary up
+/// to there with the divergence and its likely cause ([`Summary::diverged`]).
+#[derive(Debug)]
+pub struct Stopped {
+    /// Why the run stopped.
+    pub error: Error,
+    /// The summary up to the divergence (divergences only).
+    pub summary: Option<Box<Summary>>,
+}
+
+impl From<Error> for Box<Stopped> {
+    fn from(error: Error) -> Self {
+        Box::new(Stopped {
+            error,
+            summary: None,
+        })
+    }
+}
+
+/// [`simulate_with`], returning with a divergence the summary up to it.
+pub fn simulate_diagnosed(
+    sc: &Scenario,
+    compensation: Option<bool>,
+    sink: Option<&mut dyn SampleSink>,
+    cancel: &Cancel,
+) -> std::result::Result<RunResult, Box<Stopped>> {
     sc.validate()?;
     let sys = sc.closed_loop(compensation)?;
     let started = Instant::now();
     let names = sys.state_names();
+    check_initial_penetration(&sys, &sc.initial_plant_state())?;
+    let pre_run = super::balance::static_balance_warning(sc, &sys)?;
     let mut x = sys.initial_state(&sc.initial_plant_state());
     let mut solver = Dopri5::new(sys.dim(), solver_options(sc));
     let mut depth = contact_depth(&sys);
@@ -147,6 +179,7 @@ pub fn simulate_with(
     let parts = sys.plant().collision_parts();
     events.extend(collision_events(&sys, &parts));
     let saturation = SaturationWatch::default();
+    let f_max = sys.plant().rotors().f_max();
     let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
     watch.causes = Causes {
         saturation: Some(&saturation),
@@ -164,16 +197,45 @@ pub fn simulate_with(
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
         let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
             let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
-            saturation.note(t, ws.signals.saturated);
+            saturation.note_signals(t, &ws.signals, f_max);
             r
         };
         let mut observer = |s: &StepView| watch.observe(s);
         solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer)
     };
     drop(events);
-    watch.stopped()?;
-    let outcome = outcome
-        .map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?;
+    let stop = watch.stopped().err();
+    let outcome = match (stop, outcome) {
+        (Some(error), Ok(outcome)) => {
+            let divergence = watch.divergence.take();
+            return Err(Box::new(Stopped {
+                summary: divergence.and_then(|d| {
+                    let end = EndOfRun {
+                        outcome: &outcome,
+                        x: &x,
+                        stats: solver.stats(),
+                        metrics: &watch.metrics,
+                        limits_reached: watch.limits.as_ref().map_or(&[], |w| &w.reached[..]),
+                        initially_in_contact: depth0 > 0.0,
+                        n_contact_events,
+                        parts: &parts,
+                        saturation: &saturation,
+                        wall_time_s: started.elapsed().as_secs_f64(),
+                        held: watch.held.as_ref(),
+                        memory: &memory,
+                        pre_run: pre_run.clone(),
+                    };
+                    let mut s = summarize(sc, &sys, &end).ok()?;
+                    s.diverged = Some(d);
+                    Some(Box::new(s))
+                }),
+                error,
+            }));
+        }
+        (Some(error), Err(_)) => return Err(error.into()),
+        (None, outcome) => outcome
+            .map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?,
+    };
     let end = EndOfRun {
         outcome: &outcome,
         x: &x,
@@ -183,10 +245,11 @@ pub fn simulate_with(
         initially_in_contact: depth0 > 0.0,
         n_contact_events,
         parts: &parts,
-        saturated: saturation.any.get(),
+        saturation: &saturation,
         wall_time_s: started.elapsed().as_secs_f64(),
         held: watch.held.as_ref(),
         memory: &memory,
+        pre_run,
     };
     let summary = summarize(sc, &sys, &end)?;
     Ok(RunResult {
@@ -228,7 +291,7 @@ impl Segments<'_, '_, '_, '_> {
                     t: t_k,
                     message: e.to_string(),
                 })?;
-            saturation.note(t_k, ws.signals.saturated);
+            saturation.note_signals(t_k, &ws.signals, sys.plant().rotors().f_max());
             self.watch.hold(&held);
             let t_next = ((k + 1) as f64 / rate).min(t_end);
             let mut rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
@@ -324,6 +387,8 @@ struct SaturationWatch {
     now: Cell<bool>,
     /// The latest time of an evaluation without saturation.
     clear_until: Cell<f64>,
+    /// Per rotor: which bound it touched first and when, and its bound now.
+    rotors: RefCell<Vec<RotorBound>>,
 }
 
 impl SaturationWatch {
@@ -341,6 +406,79 @@ impl SaturationWatch {
     fn since(&self) -> Option<f64> {
         self.now.get().then(|| self.clear_until.get())
     }
+
+    /// Takes an evaluation at `t` with its signals `s` (rotor thrusts within `[0, f_max]`):
+    /// [`SaturationWatch::note`], and which rotor sits at which bound.
+    fn note_signals(&self, t: f64, s: &crate::closed_loop::Signals, f_max: f64) {
+        self.note(t, s.saturated);
+        let mut rotors = self.rotors.borrow_mut();
+        if rotors.len() < s.n_rotors {
+            rotors.resize(s.n_rotors, RotorBound::default());
+        }
+        for (r, &f) in rotors.iter_mut().zip(&s.rotor_forces[..s.n_rotors]) {
+            let bound = if !s.saturated {
+                None
+            } else if f <= 0.0 {
+                Some("zero")
+            } else if f >= f_max * (1.0 - 1e-9) {
+                Some("maximum")
+            } else {
+                None
+            };
+            match bound {
+                Some(b) if r.first.is_none() => r.first = Some((t, b)),
+                None => r.clear_until = r.clear_until.max(t),
+                _ => {}
+            }
+            r.now = bound;
+        }
+    }
+
+    /// Each rotor's first touch of a thrust bound, in time order.
+    fn onsets(&self) -> Vec<SaturationOnset> {
+        let mut v: Vec<SaturationOnset> = self
+            .rotors
+            .borrow()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| {
+                r.first.map(|(t, b)| SaturationOnset {
+                    rotor: i + 1,
+                    bound: b.to_string(),
+                    t,
+                })
+            })
+            .collect();
+        v.sort_by(|a, b| a.t.total_cmp(&b.t));
+        v
+    }
+
+    /// The rotors at a bound now: `"rotor 3 at zero thrust since t ≈ 3.500 s"`, comma-separated.
+    fn rotors_now(&self) -> String {
+        let rotors = self.rotors.borrow();
+        let now: Vec<String> = rotors
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| {
+                r.now.map(|b| {
+                    format!(
+                        "rotor {} at {b} thrust since t ≈ {:.3} s",
+                        i + 1,
+                        r.clear_until
+                    )
+                })
+            })
+            .collect();
+        now.join(", ")
+    }
+}
+
+/// One rotor's saturation: its first bound reached, the bound now, the last time clear.
+#[derive(Clone, Debug, Default)]
+struct RotorBound {
+    first: Option<(f64, &'static str)>,
+    now: Option<&'static str>,
+    clear_until: f64,
 }
 
 /// What a divergence's message names as its likely causes.
@@ -355,8 +493,14 @@ impl Causes<'_> {
     /// The likely causes at a divergence, `"; "`-separated, each with `"; "` in front.
     fn describe(&self) -> String {
         let mut out = String::new();
-        if let Some(t) = self.saturation.and_then(SaturationWatch::since) {
+        if let Some(w) = self.saturation
+            && let Some(t) = w.since()
+        {
             out += &format!("; the rotors have been saturated since t ≈ {t:.3} s");
+            let which = w.rotors_now();
+            if !which.is_empty() {
+                out += &format!(" ({which})");
+            }
         }
         if self.initial_depth > 0.0 {
             out += &format!(
@@ -389,6 +533,8 @@ struct RunObserver<'a, 'b> {
     limits: Option<LimitWatch>,
     /// Why the run stopped early: cancelled, the sink failed, or the state left the envelope.
     stop: Option<Error>,
+    /// Where and why the state left the envelope, for the summary.
+    divergence: Option<Divergence>,
 }
 
 impl<'a, 'b> RunObserver<'a, 'b> {
@@ -414,6 +560,7 @@ impl<'a, 'b> RunObserver<'a, 'b> {
             causes: Causes::default(),
             limits: LimitWatch::of(sys),
             stop: None,
+            divergence: None,
         })
     }
 
@@ -428,12 +575,17 @@ impl<'a, 'b> RunObserver<'a, 'b> {
         self.metrics.step(s.t_old, s.t_new, eval, refs);
         if let Some(why) = self.envelope.violation(s.t_new, s.y_new) {
             let names = sys.state_names();
+            let causes = self.causes.describe();
             let reason = format!(
-                "simulation diverged at t = {:.6} s ({why}{}); state: {}",
+                "simulation diverged at t = {:.6} s ({why}{causes}); state: {}",
                 s.t_new,
-                self.causes.describe(),
                 describe_state(&names, s.y_new)
             );
+            self.divergence = Some(Divergence {
+                t: s.t_new,
+                reason: why,
+                likely_cause: causes.strip_prefix("; ").map(str::to_string),
+            });
             let state = names.into_iter().zip(s.y_new.iter().copied()).collect();
             self.stop = Some(Error::diverged_at(reason, s.t_new, state));
             return Control::Stop;
@@ -496,12 +648,15 @@ struct EndOfRun<'a> {
     /// How many of the events are contact onsets and exits (the rest: collisions of `parts`).
     n_contact_events: usize,
     parts: &'a [Part],
-    saturated: bool,
+    /// The rotors' saturation over the run.
+    saturation: &'a SaturationWatch,
     wall_time_s: f64,
     /// The command held at the end of a sampled-data run.
     held: Option<&'a HeldCommand<f64>>,
     /// The controller's run memory (the MPC's step statistics).
     memory: &'a ControllerMemory,
+    /// The warnings found before the run (an infeasible static balance).
+    pre_run: Vec<String>,
 }
 
 /// The pitch at which thrust along body z balances the weight `m g` and the contact force
@@ -576,6 +731,20 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         true => Some(0.0),
         false => None,
     };
+    let mut warnings = end.pre_run.clone();
+    let in_contact_now = sys
+        .plant()
+        .observe(&x[..sys.layout().n_plant], &mut ws.plant)?
+        .contact
+        .in_contact;
+    warnings.extend(contact_warning(
+        sys,
+        touchable,
+        onset,
+        &fired,
+        in_contact_now,
+    ));
+    warnings.extend(saturation_warning(&end.saturation.onsets()));
     Ok(Summary {
         scenario: sc.name.clone(),
         t_end: outcome.t,
@@ -593,7 +762,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         max_joint_angle: metrics.max_joint_angle,
         pitch_rms: (metrics.pitch_sq_integral / outcome.t).sqrt(),
         max_abs_pitch: metrics.max_abs_pitch,
-        saturated: end.saturated,
+        saturated: end.saturation.any.get(),
         contact_force_expected: expected_f,
         tip_target_reachable: (sys.controller().options().joint_reference
             == JointReferenceMode::Clik)
@@ -603,6 +772,87 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
         pitch_rms_uncompensated: None,
         pitch_rms_compensated: None,
         mpc: end.memory.mpc_stats().map(MpcSummary::of),
+        saturation_onsets: end.saturation.onsets(),
+        diverged: None,
+        warnings,
+    })
+}
+
+/// How deep (m) the tip may start inside a surface or the wall: deeper is refused.
+pub const INITIAL_PENETRATION_TOLERANCE: f64 = 1e-3;
+
+/// Refuses a tip that starts more than [`INITIAL_PENETRATION_TOLERANCE`] inside the wall or a
+/// surface (the contact would kick it out at once): an input error naming it.
+fn check_initial_penetration(sys: &ClosedLoop, x0: &[f64]) -> Result<()> {
+    let plant = sys.plant();
+    let mut ws = PlantWorkspace::new(plant);
+    let tip = plant.tip_frame();
+    let mut depths: Vec<(String, f64)> = Vec::new();
+    if plant.wall().is_some() {
+        depths.push(("wall".into(), plant.point_depth(x0, &mut ws, tip, None)));
+    }
+    for i in 0..plant.surfaces().len() {
+        let d = plant.point_depth(x0, &mut ws, tip, Some(i));
+        depths.push((format!("surfaces[{i}]"), d));
+    }
+    match depths
+        .into_iter()
+        .find(|(_, d)| *d > INITIAL_PENETRATION_TOLERANCE)
+    {
+        Some((field, d)) => Err(Error::input(
+            &field,
+            format!(
+                "the tip starts {:.1} mm inside it at t = 0 (at most {} mm is allowed): move the surface, initial.position or initial.joints",
+                1e3 * d,
+                1e3 * INITIAL_PENETRATION_TOLERANCE
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// With F_d > 0 against a wall or surface: "contact never established" when the tip never
+/// touched, "contact lost at t = …" when the run ends out of contact after touching.
+fn contact_warning(
+    sys: &ClosedLoop,
+    touchable: bool,
+    onset: Option<f64>,
+    events: &[f64],
+    in_contact_now: bool,
+) -> Option<String> {
+    let ImpedanceMode::Force { f_d } = sys.controller().options().impedance else {
+        return None;
+    };
+    if !(touchable && f_d > 0.0) || in_contact_now {
+        return None;
+    }
+    Some(match (onset, events.last()) {
+        (None, _) => format!(
+            "warning: contact never established: force tracking (F_d = {f_d} N) ended at 0 N; the surface lies beyond where the tip was sent (set controller.approach_speed to reach it, or move the tip reference)"
+        ),
+        (Some(_), last) => format!(
+            "warning: contact lost at t = {:.4} s: force tracking (F_d = {f_d} N) ended out of contact, at 0 N",
+            last.copied().unwrap_or(0.0)
+        ),
+    })
+}
+
+/// One warning line naming when each rotor first reached a thrust bound, if any did.
+fn saturation_warning(onsets: &[SaturationOnset]) -> Option<String> {
+    let hits: Vec<String> = onsets
+        .iter()
+        .map(|o| {
+            format!(
+                "rotor {} at {} thrust from t = {:.4} s",
+                o.rotor, o.bound, o.t
+            )
+        })
+        .collect();
+    (!hits.is_empty()).then(|| {
+        format!(
+            "warning: rotor saturation: {} (the vehicle cannot produce the commanded wrench there)",
+            hits.join(", ")
+        )
     })
 }
 

@@ -66,6 +66,40 @@ pub struct Summary {
     /// MPC only (`controller.kind = "mpc"`): its control steps.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mpc: Option<MpcSummary>,
+    /// The first time each rotor reached a thrust bound, in order; absent when none did.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub saturation_onsets: Vec<SaturationOnset>,
+    /// Why a run that left its flight envelope stopped; absent for a run that finished.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diverged: Option<Divergence>,
+    /// The run's warnings, one line each (as the command line prints them); absent when
+    /// there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// A rotor's first touch of a thrust bound.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SaturationOnset {
+    /// The rotor, 1-based.
+    pub rotor: usize,
+    /// Which bound: "zero" (no thrust) or "maximum".
+    pub bound: String,
+    /// The first time (s).
+    pub t: f64,
+}
+
+/// Where and why a run left its flight envelope.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Divergence {
+    /// The time (s).
+    pub t: f64,
+    /// What left the envelope (e.g. "tilt 1.46 rad beyond 1.45 rad").
+    pub reason: String,
+    /// The likely cause: the rotors saturated then (which, since when), a tip started
+    /// inside the wall; absent when none is known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub likely_cause: Option<String>,
 }
 
 /// The MPC's control steps of a run: wall time and Box-FDDP iterations per step.

@@ -4,6 +4,7 @@
 
 mod arm_control;
 mod arm_robust;
+mod arm_tip;
 mod cli;
 mod cli_limits;
 mod cli_optimize;

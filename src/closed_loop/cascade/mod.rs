@@ -31,6 +31,7 @@ use crate::scalar::Scalar;
 use arm::ArmReference;
 use options::{analytic_arm_length, check_direct_references, check_force_options};
 use stages::Correction;
+pub use stages::FORCE_INTEGRAL_BLEED_TIME;
 pub(crate) use stages::{ReferencePoint, minus_offset};
 
 /// The cascade: gains, switches and references, with what they fix once the plant is known
@@ -80,6 +81,7 @@ impl Cascade {
             force_integral: options.force_integral > 0.0,
             joint_references: clik,
             contact_presence: options.joint_feedforward && force_mode,
+            approach: options.approach_speed > 0.0 && force_mode,
         };
         let layout = StateLayout::new(n_joints, extra, plant.rotors().n_states());
         let mut c = Self {
@@ -177,6 +179,7 @@ impl Controller for Cascade {
         let arm = self.joint_reference_stage(plant, x, kin, &refs, &corr, ws, dx)?;
         self.joint_loop_stage(plant, x, kin, contact, ws, dx);
         self.force_integral_stage(x, contact, arm.reachable, dx);
+        self.approach_stage(contact, arm.reachable, dx);
         let tilt = ws.plant.dynamics.tilt();
         let cmd = self.position_stage(plant, x, kin, contact, &refs, tilt, dx);
         let tau_b = self.attitude_stage(plant, x, kin, &cmd, refs.yaw, dx);

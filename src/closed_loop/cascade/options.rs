@@ -94,6 +94,10 @@ pub struct ControllerOptions {
     pub impedance: ImpedanceMode,
     /// Gain K_fi of the force integral (1/s); 0 is the paper's law (eq. 25).
     pub force_integral: f64,
+    /// Approach speed (m/s) of force tracking: while F_d > 0 and the tip touches nothing,
+    /// the desired tip advances along −n (towards the surface nearest the tip) at this speed;
+    /// 0 (the default) is off, the paper's law.
+    pub approach_speed: f64,
     /// The joint feed-forwards: the arm's gravity torque, the desired contact force and the
     /// measured friction mapped to the joints (on with CLIK, off for the paper's controller).
     pub joint_feedforward: bool,
@@ -133,6 +137,7 @@ impl ControllerOptions {
             } else {
                 0.0
             },
+            approach_speed: 0.0,
             joint_feedforward: clik,
             clik: ClikSettings::for_joints(n_joints),
             rate: 0.0,
@@ -236,6 +241,13 @@ pub(super) fn check_force_options(o: &ControllerOptions) -> Result<()> {
         return Err(Error::input("controller.force_reference", "must be finite"));
     }
     crate::error::check_non_negative("controller.force_integral", o.force_integral)?;
+    crate::error::check_non_negative("controller.approach_speed", o.approach_speed)?;
+    if o.approach_speed > 0.0 && !matches!(o.impedance, ImpedanceMode::Force { .. }) {
+        return Err(Error::input(
+            "controller.approach_speed",
+            "needs force tracking (controller.force_reference)",
+        ));
+    }
     crate::error::check_non_negative("controller.rate", o.rate)?;
     let c = &o.clik;
     for (name, v) in [

@@ -45,6 +45,23 @@ pub(crate) struct Correction<T: Scalar> {
     pub normal: [f64; 3],
 }
 
+/// Time constant (s) with which the force integral bleeds off out of contact.
+pub const FORCE_INTEGRAL_BLEED_TIME: f64 = 0.5;
+
+/// How far (m) the tip must be off the surface for the force integral to bleed off: a
+/// contact that flickers at the surface (a step's stage evaluated just outside) keeps its
+/// integral.
+pub const BLEED_CLEARANCE: f64 = 1e-3;
+
+/// The force integral's rate out of contact, `z_f' = −z_f / τ_b` ([`FORCE_INTEGRAL_BLEED_TIME`]):
+/// a value wound up before the contact was lost decays instead of freezing, so it cannot hold
+/// the tip off the surface for good (zero while the integral is zero, as before the first
+/// contact).
+#[inline(always)]
+fn bleed_off<T: Scalar>(z: T) -> T {
+    -(z * (1.0 / FORCE_INTEGRAL_BLEED_TIME))
+}
+
 /// `[sin ψ, cos ψ]`, exact and free for the usual ψ = 0.
 fn yaw_sin_cos(psi: f64) -> [f64; 2] {
     if psi == 0.0 {
@@ -97,6 +114,7 @@ impl Cascade {
         };
         dx[o] = c_dot;
         dx[o + 1] = correction_acceleration(&self.gains.impedance, c, c_dot, e);
+        let (c, c_dot) = self.with_approach(x, contact, c, c_dot);
         Correction {
             c,
             c_dot,
@@ -104,8 +122,58 @@ impl Cascade {
         }
     }
 
+    /// The correction with the approach offset added, `c + s_a` and its rate (approach mode
+    /// only; otherwise `c` and `ċ` unchanged).
+    #[inline(always)]
+    fn with_approach<T: Scalar>(
+        &self,
+        x: &[T],
+        contact: &ContactState<T>,
+        c: T,
+        c_dot: T,
+    ) -> (T, T) {
+        let Some(a) = self.layout.approach else {
+            return (c, c_dot);
+        };
+        let rate = if self.approaching(contact) {
+            self.options.approach_speed
+        } else {
+            0.0
+        };
+        (c + x[a], c_dot + rate)
+    }
+
+    /// Whether the approach mode advances the desired tip: F_d > 0 and no contact.
+    fn approaching<T: Scalar>(&self, contact: &ContactState<T>) -> bool {
+        matches!(self.options.impedance, ImpedanceMode::Force { f_d } if f_d > 0.0)
+            && !contact.in_contact
+    }
+
+    /// Approach stage (`controller.approach_speed`): while F_d > 0, the tip touches nothing
+    /// and the target is `reachable`, the approach offset grows at the approach speed,
+    /// `s_a' = v_a`, moving the desired tip along −n towards the nearest surface; in contact
+    /// it holds and the force law takes over.
+    #[inline(always)]
+    pub(crate) fn approach_stage<T: Scalar>(
+        &self,
+        contact: &ContactState<T>,
+        reachable: bool,
+        dx: &mut [T],
+    ) {
+        if let Some(a) = self.layout.approach {
+            let advancing = self.approaching(contact) && reachable;
+            dx[a] = T::c(if advancing {
+                self.options.approach_speed
+            } else {
+                0.0
+            });
+        }
+    }
+
     /// Force-integral stage: `z_f' = F_d − f` while the tip pushes, the target is `reachable`
-    /// and `|K_fi z_f|` stays below a tenth of K_d (anti-windup); zero otherwise.
+    /// and `|K_fi z_f|` stays below a tenth of K_d (anti-windup); with the tip off the
+    /// surface by more than [`BLEED_CLEARANCE`] the integral bleeds off ([`bleed_off`]);
+    /// zero otherwise.
     #[inline(always)]
     pub(crate) fn force_integral_stage<T: Scalar>(
         &self,
@@ -123,6 +191,8 @@ impl Cascade {
             (x[i].val() * self.options.force_integral).abs() < 0.1 * self.gains.impedance.k_d;
         dx[i] = if contact.in_contact && reachable && bounded {
             -(contact.f - f_d)
+        } else if !contact.in_contact && contact.depth < -BLEED_CLEARANCE {
+            bleed_off(x[i])
         } else {
             T::zero()
         };
@@ -305,5 +375,25 @@ mod tests {
         // |K_fi z_f| at a tenth of K_d: held
         x[z] = 0.1 * 625.0 / 30.0;
         assert_eq!(rate(&x, 1.5, true), 0.0);
+    }
+
+    /// Off the surface by more than the clearance, a wound-up integral decays with
+    /// `z_f' = −z_f / τ_b`; at the surface it holds.
+    #[test]
+    fn force_integral_bleeds_off_away_from_the_surface() {
+        let sys = builtin("arm2-force").unwrap().closed_loop(None).unwrap();
+        let z = sys.layout().force_integral.unwrap();
+        let mut x = vec![0.0; sys.dim()];
+        x[z] = -0.05;
+        let mut dx = vec![0.0; sys.dim()];
+        let mut away = contact_with(0.0);
+        away.depth = -2.0 * BLEED_CLEARANCE;
+        sys.controller
+            .force_integral_stage(&x, &away, true, &mut dx);
+        assert_eq!(dx[z], 0.05 / FORCE_INTEGRAL_BLEED_TIME);
+        away.depth = -0.5 * BLEED_CLEARANCE;
+        sys.controller
+            .force_integral_stage(&x, &away, true, &mut dx);
+        assert_eq!(dx[z], 0.0);
     }
 }
