@@ -24,8 +24,8 @@ mod wrench;
 
 pub use cascade::{
     Cascade, ClikSettings, ControllerOptions, DEFAULT_FORCE_INTEGRAL, FORCE_INTEGRAL_BLEED_TIME,
-    ForceLawPrediction, ImpedanceMode, JointReferenceMode, REACH_TOLERANCE, References,
-    VehicleControl, tip_rule_gains,
+    ForceLawPrediction, FrictionFeedforward, ImpedanceMode, JointReferenceMode, REACH_TOLERANCE,
+    References, SLIDING_FADE_SPEED, VehicleControl, tip_rule_gains,
 };
 pub use config::{ClosedLoop, ClosedLoopBuilder};
 pub use controller::{Controller, RotorCommand};

@@ -779,7 +779,7 @@ fn summarize(sc: &Scenario, sys: &ClosedLoop, end: &EndOfRun) -> Result<Summary>
 }
 
 /// How deep (m) the tip may start inside a surface or the wall: deeper is refused.
-pub const INITIAL_PENETRATION_TOLERANCE: f64 = 1e-3;
+pub const INITIAL_PENETRATION_TOLERANCE: f64 = 2e-3;
 
 /// Refuses a tip that starts more than [`INITIAL_PENETRATION_TOLERANCE`] inside the wall or a
 /// surface (the contact would kick it out at once): an input error naming it.
