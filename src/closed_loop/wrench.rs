@@ -80,6 +80,7 @@ impl Controller for Wrench {
         let ff = c.friction_feedforward_stage(kin, rot, contact, &refs, &corr);
         c.joint_loop_stage(plant, x, kin, contact, &ff.friction, ws, dx);
         c.force_integral_stage(x, contact, arm.reachable, dx);
+        c.approach_stage(contact, arm.reachable, dx);
         let accel = self.position_stage(x, kin, &refs, dx);
         let level = PositionCommand {
             accel,
