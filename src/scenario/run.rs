@@ -164,20 +164,9 @@ pub fn simulate_diagnosed(
     let pre_run = super::balance::static_balance_warning(sc, &sys)?;
     let mut x = sys.initial_state(&sc.initial_plant_state());
     let mut solver = Dopri5::new(sys.dim(), solver_options(sc));
-    let mut depth = contact_depth(&sys);
-    let depth0 = depth(&x);
-    let mut events = Vec::new();
-    if sys.plant().wall().is_some() {
-        events.push(Event::new(
-            move |_t, y| depth(y),
-            Direction::Either,
-            EventAction::Restart,
-        ));
-    }
-    events.extend(surface_contact_events(&sys));
-    let n_contact_events = events.len();
+    let depth0 = contact_depth(&sys)(&x);
     let parts = sys.plant().collision_parts();
-    events.extend(collision_events(&sys, &parts));
+    let (mut events, n_contact_events) = run_events(&sys, &parts);
     let saturation = SaturationWatch::default();
     let f_max = sys.plant().rotors().f_max();
     let mut watch = RunObserver::new(sc, &sys, sink, cancel)?;
@@ -204,54 +193,39 @@ pub fn simulate_diagnosed(
         solver.integrate(&mut rhs, 0.0, &mut x, sc.t_end, &mut events, &mut observer)
     };
     drop(events);
-    let stop = watch.stopped().err();
-    let outcome = match (stop, outcome) {
+    let summary_at_end = |outcome: &Outcome, watch: &RunObserver| {
+        let end = EndOfRun {
+            outcome,
+            x: &x,
+            stats: solver.stats(),
+            metrics: &watch.metrics,
+            limits_reached: watch.limits.as_ref().map_or(&[], |w| &w.reached[..]),
+            initially_in_contact: depth0 > 0.0,
+            n_contact_events,
+            parts: &parts,
+            saturation: &saturation,
+            wall_time_s: started.elapsed().as_secs_f64(),
+            held: watch.held.as_ref(),
+            memory: &memory,
+            pre_run: pre_run.clone(),
+        };
+        summarize(sc, &sys, &end)
+    };
+    let divergence = watch.divergence.take();
+    let outcome = match (watch.stopped().err(), outcome) {
         (Some(error), Ok(outcome)) => {
-            let divergence = watch.divergence.take();
-            return Err(Box::new(Stopped {
-                summary: divergence.and_then(|d| {
-                    let end = EndOfRun {
-                        outcome: &outcome,
-                        x: &x,
-                        stats: solver.stats(),
-                        metrics: &watch.metrics,
-                        limits_reached: watch.limits.as_ref().map_or(&[], |w| &w.reached[..]),
-                        initially_in_contact: depth0 > 0.0,
-                        n_contact_events,
-                        parts: &parts,
-                        saturation: &saturation,
-                        wall_time_s: started.elapsed().as_secs_f64(),
-                        held: watch.held.as_ref(),
-                        memory: &memory,
-                        pre_run: pre_run.clone(),
-                    };
-                    let mut s = summarize(sc, &sys, &end).ok()?;
-                    s.diverged = Some(d);
-                    Some(Box::new(s))
-                }),
-                error,
-            }));
+            let summary = divergence.and_then(|d| {
+                let mut s = summary_at_end(&outcome, &watch).ok()?;
+                s.diverged = Some(d);
+                Some(Box::new(s))
+            });
+            return Err(Box::new(Stopped { summary, error }));
         }
         (Some(error), Err(_)) => return Err(error.into()),
         (None, outcome) => outcome
             .map_err(|e| e.into_error("simulation", &names, |y| describe_state(&names, y), &x))?,
     };
-    let end = EndOfRun {
-        outcome: &outcome,
-        x: &x,
-        stats: solver.stats(),
-        metrics: &watch.metrics,
-        limits_reached: watch.limits.as_ref().map_or(&[], |w| &w.reached[..]),
-        initially_in_contact: depth0 > 0.0,
-        n_contact_events,
-        parts: &parts,
-        saturation: &saturation,
-        wall_time_s: started.elapsed().as_secs_f64(),
-        held: watch.held.as_ref(),
-        memory: &memory,
-        pre_run,
-    };
-    let summary = summarize(sc, &sys, &end)?;
+    let summary = summary_at_end(&outcome, &watch)?;
     Ok(RunResult {
         summary,
         final_state: x,
@@ -327,6 +301,24 @@ fn solver_options(sc: &Scenario) -> Options {
         max_steps: sc.solver.max_steps,
         ..Options::default()
     }
+}
+
+/// The run's events: the paper's wall's contact onsets and exits, those of every surface, then
+/// the first touch of each vehicle part in `parts`; with how many are contact events.
+fn run_events<'a>(sys: &'a ClosedLoop, parts: &[Part]) -> (Vec<Event<'a>>, usize) {
+    let mut events = Vec::new();
+    if sys.plant().wall().is_some() {
+        let mut depth = contact_depth(sys);
+        events.push(Event::new(
+            move |_t, y| depth(y),
+            Direction::Either,
+            EventAction::Restart,
+        ));
+    }
+    events.extend(surface_contact_events(sys));
+    let n_contact_events = events.len();
+    events.extend(collision_events(sys, parts));
+    (events, n_contact_events)
 }
 
 /// The contact onset and exit events of the surfaces (`[[surfaces]]`) at the tip and of the
