@@ -351,7 +351,7 @@ impl ClosedLoop {
         }
         s.contact_force = c.f.val();
         s.friction_force = if c.in_contact {
-            let n = c.normal;
+            let n = c.normal.map(|v| v.val());
             let f = c.f.val();
             let t = [0, 1, 2].map(|k| c.force[k].val() - f * n[k]);
             (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt()

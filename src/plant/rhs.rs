@@ -47,8 +47,9 @@ pub struct ContactState<T: Scalar> {
     /// Its moment about the body origin, `r_tip × F` (vehicle axes; zero out of contact).
     pub moment: Vec3<T>,
     /// The outward normal n at the contact: of the surface nearest the tip (the deepest in
-    /// contact), evaluated at the tip; zero without a wall or surface.
-    pub normal: [f64; 3],
+    /// contact), evaluated at the tip, so that on a curved surface it carries its derivative
+    /// with the tip's motion; zero without a wall or surface.
+    pub normal: Vec3<T>,
     /// Penetration depth into that surface (0 without a wall or surface).
     pub depth: f64,
     /// Whether any surface pushes the tip.
@@ -201,9 +202,11 @@ impl Plant {
         let (mut force, mut f, mut normal, mut depth) = match &self.wall {
             Some(w) => {
                 let c = w.contact_by(&kin.tip, tip_velocity);
-                (c.force, c.normal_force, w.normal(), c.depth.val())
+                let n = w.normal();
+                let normal = Vec3::new(T::c(n[0]), T::c(n[1]), T::c(n[2]));
+                (c.force, c.normal_force, normal, c.depth.val())
             }
-            None => (Vec3::zeros(), T::zero(), [0.0; 3], 0.0),
+            None => (Vec3::zeros(), T::zero(), Vec3::zeros(), 0.0),
         };
         let mut pushing = f.val() > 0.0;
         if !self.environment.surfaces.is_empty() {
@@ -221,7 +224,7 @@ impl Plant {
                 if distance < nearest {
                     nearest = distance;
                     f = sc.contact.normal_force;
-                    normal = [0, 1, 2].map(|k| sc.normal[k].val());
+                    normal = sc.normal;
                     depth = -distance;
                 }
             }

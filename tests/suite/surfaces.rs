@@ -361,3 +361,25 @@ fn surfaces_round_trip_through_the_scenario_file() {
     let e = load_scenario(&bad, path).unwrap_err().to_string();
     assert!(e.contains("surfaces[0].radius"), "{e}");
 }
+
+/// On a curved surface the contact normal moves with the tip, and the impedance and force
+/// laws act along it: `pipe-slide`'s closed loop, held on the pipe (t = 4 s) and sliding
+/// around it (t = 7 s), has a dual-number Jacobian equal to central differences, the
+/// normal's derivative included (1.2e-6 at t = 4 s; 0.32 with the normal held constant).
+#[test]
+fn the_pipe_contacts_jacobian_carries_the_normals_derivative() {
+    use muav::lyapunov::{AdSystem, jacobian_discrepancy};
+    for t in [4.0, 7.0] {
+        let mut sc = builtin("pipe-slide").unwrap();
+        sc.t_end = t;
+        let x = simulate(&sc, None, None).unwrap().final_state;
+        let sys = sc.closed_loop(None).unwrap();
+        let mut ws = muav::closed_loop::ClosedLoopWorkspace::<f64>::new(&sys);
+        let mut f = vec![0.0; x.len()];
+        sys.rhs(t, &x, &mut f, &mut ws).unwrap();
+        assert!(ws.signals.contact_force > 0.5, "t = {t}: not in contact");
+        let mut ad = AdSystem::new(sys);
+        let d = jacobian_discrepancy(&mut ad, t, &x).unwrap();
+        assert!(d < 1e-5, "t = {t}: discrepancy {d}");
+    }
+}

@@ -253,7 +253,7 @@ impl Cascade {
         for k in 0..3 {
             s.tip_ref[k] = refs.tip[k][0];
             // the correction acts along the inward normal −n (along +x for the paper's wall)
-            s.tip_desired[k] = refs.tip[k][0] - corr * c.normal[k];
+            s.tip_desired[k] = refs.tip[k][0] - corr * c.normal[k].val();
             s.tip[k] = kin.tip[k].val() - p_ref[k];
         }
         s.force_integral = self.layout.force_integral.map_or(0.0, |i| x[i].val());

@@ -53,7 +53,7 @@ pub(crate) struct Correction<T: Scalar> {
     /// Its rate ċ.
     pub c_dot: T,
     /// The outward normal n at the contact (zero without a surface).
-    pub normal: [f64; 3],
+    pub normal: Vec3<T>,
 }
 
 /// Time constant (s) with which the force integral bleeds off out of contact.
@@ -394,7 +394,7 @@ mod tests {
             f,
             force_body: Vec3::zeros(),
             moment: Vec3::zeros(),
-            normal: [-1.0, 0.0, 0.0],
+            normal: Vec3::new(-1.0, 0.0, 0.0),
             depth: f / 100.0,
             in_contact: f > 0.0,
         }
