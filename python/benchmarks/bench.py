@@ -1,13 +1,18 @@
 """Speed of the Python package: single-environment step(), the vector environment, and
-muav.simulate against the command-line program. Prints one line per figure and a JSON
-object at the end (the figures quoted in docs/performance.md).
+muav.simulate against the command-line program, as ranges over rounds.
 
-    python python/benchmarks/bench.py [--cli target/release/muav] [--envs 256]
+Each round times every figure once (each the best of three runs). Writes
+python/benchmarks/results/python_figures.json (--out), the figures of docs/performance.md's
+Python section: the machine, its load average before and after, and each figure's range over
+the rounds with the rounds' values.
+
+    python python/benchmarks/bench.py [--cli target/release/muav] [--envs 256] [--rounds 5]
 """
 
 import argparse
 import json
 import os
+import pathlib
 import subprocess
 import tempfile
 import time
@@ -16,6 +21,8 @@ import numpy as np
 
 import muav
 from muav.envs import WallContactEnv, WallContactVectorEnv
+
+from cli_figures import significant, write_rounds
 
 
 def best_of(repeats, f):
@@ -110,42 +117,49 @@ def simulate_vs_cli(cli):
     return py, c, inner, min(cli_inner)
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__)
-    here = os.path.dirname(os.path.abspath(__file__))
-    p.add_argument("--cli", default=os.path.join(here, "..", "..", "target", "release", "muav"))
-    p.add_argument("--envs", type=int, default=256)
-    p.add_argument("--steps", type=int, default=20000)
-    p.add_argument("--only-vector", action="store_true", help="the vector figures alone")
-    a = p.parse_args()
+def one_round(a):
+    """Every figure once: a dict of this round's values."""
     fig = {}
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     figures = [
-        ("single_setpoint", "single env, setpoint, 0.01 s", lambda: single_env(a.steps, "setpoint")),
-        ("single_actuators", "single env, actuators", lambda: single_env(a.steps, "actuators")),
-        ("vector_setpoint", f"vector env, {a.envs} envs, setpoint", lambda: vector_env(a.envs, 200, "setpoint")),
-        ("vector_actuators", f"vector env, {a.envs} envs, actuators", lambda: vector_env(a.envs, 200, "actuators")),
-        ("vector_realism", f"vector env, {a.envs} envs, all realism", lambda: vector_env_realism(a.envs, 200)),
+        ("single_setpoint", lambda: single_env(a.steps, "setpoint")),
+        ("single_actuators", lambda: single_env(a.steps, "actuators")),
+        ("vector_setpoint", lambda: vector_env(a.envs, 200, "setpoint")),
+        ("vector_actuators", lambda: vector_env(a.envs, 200, "actuators")),
+        ("vector_realism", lambda: vector_env_realism(a.envs, 200)),
+        ("vector_realism_64", lambda: vector_env_realism(64, 200)),
     ]
-    if a.only_vector:
-        figures = [f for f in figures if f[0].startswith("vector")]
-    for key, label, f in figures:
+    for key, f in figures:
         wall, cpu = f()
         fig[key + "_steps_per_s"] = wall
         fig[key + "_steps_per_cpu_s"] = cpu
-        print(f"{label:<34} {wall:>10,.0f} steps/s wall-clock, {cpu:>10,.0f} per CPU-second")
-    if a.only_vector:
-        print(json.dumps(fig))
-        return
+        # the CPU time of one step, in µs: what the code costs per step
+        fig[key + "_cpu_us_per_step"] = 1e6 / cpu
     py, cli, inner, cli_inner = simulate_vs_cli(a.cli)
-    fig["simulate_force_tracking_s"] = py
-    fig["cli_force_tracking_s"] = cli
-    fig["simulate_wall_time_s"] = inner
-    fig["cli_wall_time_s"] = cli_inner
-    print(f"force-tracking 20 s: muav.simulate {py * 1e3:.1f} ms, CLI (--no-plots --no-report, whole process) "
-          f"{cli * 1e3:.1f} ms ({py / cli:.2f}x); the runs alone (summary wall_time_s, the CLI's "
-          f"streaming 1 kHz CSV) {inner * 1e3:.1f} ms and {cli_inner * 1e3:.1f} ms ({inner / cli_inner:.2f}x)")
-    print(json.dumps(fig))
+    fig["simulate_force_tracking_ms"] = py * 1e3
+    fig["cli_force_tracking_ms"] = cli * 1e3
+    fig["simulate_wall_time_ms"] = inner * 1e3
+    fig["cli_wall_time_ms"] = cli_inner * 1e3
+    fig["simulate_over_cli"] = py / cli
+    return fig
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    here = pathlib.Path(__file__).resolve().parent
+    p.add_argument("--cli", default=str(here.parents[1] / "target" / "release" / "muav"))
+    p.add_argument("--envs", type=int, default=256)
+    p.add_argument("--steps", type=int, default=20000)
+    p.add_argument("--rounds", type=int, default=5)
+    p.add_argument("--out", default=str(here / "results" / "python_figures.json"))
+    a = p.parse_args()
+    load_before = os.getloadavg()[0]
+    print(f"load average {load_before:.1f} on {os.cpu_count()} CPUs")
+    rounds = []
+    for k in range(a.rounds):
+        rounds.append(one_round(a))
+        print(f"round {k + 1}/{a.rounds}:",
+              json.dumps({n: significant(x) for n, x in rounds[-1].items()}), flush=True)
+    write_rounds(rounds, a.out, load_before)
 
 
 if __name__ == "__main__":

@@ -83,6 +83,30 @@ def significant(x):
     return float(f"{x:.3g}")
 
 
+def write_rounds(rounds, path, load_before):
+    """Each figure's range over the rounds, with the rounds' values, the machine and its load
+    average before and after, as JSON at `path`; prints the ranges."""
+    figures = {
+        n: {
+            "min": significant(min(r[n] for r in rounds)),
+            "max": significant(max(r[n] for r in rounds)),
+            "runs": [r[n] for r in rounds],
+        }
+        for n in rounds[0]
+    }
+    out = {
+        "rounds": len(rounds),
+        "machine": machine() | {"load_average_before": load_before,
+                                "load_average_after": os.getloadavg()[0]},
+        "figures": figures,
+    }
+    pathlib.Path(path).write_text(json.dumps(out, indent=1) + "\n")
+    print(f"\n{'figure':<36} {'min':>10} {'max':>10}")
+    for n, r in figures.items():
+        print(f"{n:<36} {r['min']:>10} {r['max']:>10}")
+    print(f"wrote {path}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--muav", default=str(ROOT / "target" / "release" / "muav"))
@@ -97,25 +121,7 @@ def main():
         rounds.append(one_round(a.muav, work))
         print(f"round {k + 1}/{a.rounds}:",
               json.dumps({n: significant(x) for n, x in rounds[-1].items()}), flush=True)
-    figures = {
-        n: {
-            "min": significant(min(r[n] for r in rounds)),
-            "max": significant(max(r[n] for r in rounds)),
-            "runs": [r[n] for r in rounds],
-        }
-        for n in rounds[0]
-    }
-    out = {
-        "rounds": a.rounds,
-        "machine": machine() | {"load_average_before": load_before,
-                                "load_average_after": os.getloadavg()[0]},
-        "figures": figures,
-    }
-    pathlib.Path(a.out).write_text(json.dumps(out, indent=1) + "\n")
-    print(f"\n{'figure':<36} {'min':>10} {'max':>10}")
-    for n, r in figures.items():
-        print(f"{n:<36} {r['min']:>10} {r['max']:>10}")
-    print(f"wrote {a.out}")
+    write_rounds(rounds, a.out, load_before)
     shutil.rmtree(work)
 
 
