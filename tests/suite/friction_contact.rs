@@ -62,7 +62,7 @@ pub fn surface(kind: &str) -> ([f64; 3], [f64; 3]) {
 }
 
 /// The tip's offset from the vehicle (level, at rest) at the joint angles `q`.
-fn tip_offset(model: &Model, q: &[f64]) -> [f64; 3] {
+pub fn tip_offset(model: &Model, q: &[f64]) -> [f64; 3] {
     let mut ws = Workspace::<f64>::new(model);
     let mut full = vec![0.0; model.nv()];
     full[6..].copy_from_slice(q);
@@ -82,12 +82,30 @@ fn tip_offset(model: &Model, q: &[f64]) -> [f64; 3] {
 pub fn friction_case(n: usize, kind: &str, mu: f64, f_d: f64, yaw0: f64, t_end: f64) -> Scenario {
     let (model, q0) = arm(n);
     let (normal, tip) = surface(kind);
+    let mut sc = contact_case(model, q0, normal, tip, mu, f_d, t_end);
+    sc.name = format!("{n}-joint {kind}");
+    sc.initial.attitude[2] = yaw0;
+    sc
+}
+
+/// Force tracking with CLIK and the defaults for the arm `model` started at the joint angles
+/// `q0`, hovering at (1, 1, 1), the tip reference ramping (1 s) to `tip` (offset from the
+/// position reference), 1 cm inside the plane of outward normal `normal` with friction `mu`,
+/// F_d = `f_d`.
+pub fn contact_case(
+    model: Model,
+    q0: Vec<f64>,
+    normal: [f64; 3],
+    tip: [f64; 3],
+    mu: f64,
+    f_d: f64,
+    t_end: f64,
+) -> Scenario {
+    let n = model.n_joints();
     let mut sc = builtin("arm3-slide").unwrap();
     let start = tip_offset(&model, &q0);
-    sc.name = format!("{n}-joint {kind}");
     sc.model = model;
     sc.initial.joints = q0;
-    sc.initial.attitude[2] = yaw0;
     sc.options =
         ControllerOptions::defaults_for(JointReferenceMode::Clik, ImpedanceMode::Force { f_d }, n);
     sc.gains = Gains::defaults_for(true);

@@ -3,6 +3,7 @@
 //! tests stay separate binaries because they install a global allocator.
 
 mod arm_control;
+mod arm_property;
 mod arm_robust;
 mod arm_tip;
 mod cli;

@@ -257,7 +257,9 @@ impl Cascade {
             s.tip[k] = kin.tip[k].val() - p_ref[k];
         }
         s.force_integral = self.layout.force_integral.map_or(0.0, |i| x[i].val());
-        s.reachable = ev.arm.reachable;
+        // a target reached only by drawing the desired tip back beyond the force integral's
+        // bound is a tip reference out of reach
+        s.reachable = ev.arm.reachable && !self.drawn_back(x);
     }
 
     /// The contact force at which the controller settles against the wall of `plant` with

@@ -182,9 +182,12 @@ impl Cascade {
     }
 
     /// Force-integral stage: `z_f' = F_d − f` while the tip pushes, the target is `reachable`
-    /// and `|K_fi z_f|` stays below a tenth of K_d (anti-windup); with the tip off the
-    /// surface by more than [`BLEED_CLEARANCE`] the integral bleeds off ([`bleed_off`]);
-    /// zero otherwise.
+    /// and `|K_fi z_f|` stays below a tenth of K_d (anti-windup); while the target is out of
+    /// reach it runs only to draw the desired tip back out of the surface (the push above
+    /// F_d), without that bound, so an arm stretched toward a target behind the surface
+    /// cannot push the vehicle away, and once drawn back beyond the bound it runs on until
+    /// the force is F_d; with the tip off the surface by more than [`BLEED_CLEARANCE`] the
+    /// integral bleeds off ([`bleed_off`]); zero otherwise.
     #[inline(always)]
     pub(crate) fn force_integral_stage<T: Scalar>(
         &self,
@@ -200,13 +203,28 @@ impl Cascade {
         };
         let bounded =
             (x[i].val() * self.options.force_integral).abs() < 0.1 * self.gains.impedance.k_d;
-        dx[i] = if contact.in_contact && reachable && bounded {
+        let unwinding = contact.f.val() > f_d;
+        let runs = if reachable {
+            bounded || self.drawn_back(x)
+        } else {
+            unwinding
+        };
+        dx[i] = if contact.in_contact && runs {
             -(contact.f - f_d)
         } else if !contact.in_contact && contact.depth < -BLEED_CLEARANCE {
             bleed_off(x[i])
         } else {
             T::zero()
         };
+    }
+
+    /// Whether the force integral holds the desired tip drawn back out of the surface by
+    /// more than its anti-windup bound, `K_fi z_f ≤ −K_d / 10`: the tip reference lies out
+    /// of the arm's reach behind the surface.
+    pub(crate) fn drawn_back<T: Scalar>(&self, x: &[T]) -> bool {
+        self.layout.force_integral.is_some_and(|i| {
+            x[i].val() * self.options.force_integral <= -0.1 * self.gains.impedance.k_d
+        })
     }
 
     /// Position-loop stage (outer loop with the reference attitude, paper eq. 24 mended),
@@ -419,7 +437,8 @@ mod tests {
         assert_eq!(dx[o], -0.02);
     }
 
-    /// The force integral runs only in contact, with the target in reach and below its bound.
+    /// The force integral runs only in contact, with the target in reach and below its bound,
+    /// out of reach while the push exceeds F_d, and without the bound once drawn back beyond it.
     #[test]
     fn force_integral_anti_windup() {
         let sys = builtin("arm2-force").unwrap().closed_loop(None).unwrap();
@@ -434,6 +453,14 @@ mod tests {
         };
         assert_eq!(rate(&x, 1.5, true), 0.5);
         assert_eq!(rate(&x, 0.0, true), 0.0);
+        assert_eq!(rate(&x, 1.5, false), 0.0);
+        // out of reach, a push above F_d unwinds it
+        assert_eq!(rate(&x, 2.5, false), -0.5);
+        // drawn back beyond the bound it runs on, either way
+        x[z] = -0.2 * 625.0 / 30.0;
+        assert_eq!(rate(&x, 2.5, false), -0.5);
+        assert_eq!(rate(&x, 2.5, true), -0.5);
+        assert_eq!(rate(&x, 1.5, true), 0.5);
         assert_eq!(rate(&x, 1.5, false), 0.0);
         // |K_fi z_f| at a tenth of K_d: held
         x[z] = 0.1 * 625.0 / 30.0;
