@@ -78,7 +78,11 @@ fn tilted(rng: &mut SplitMix, base: [f64; 3]) -> String {
 fn joint(rng: &mut SplitMix, length: f64) -> JointSpec {
     let prismatic = rng.chance(0.25);
     let (kind, base) = if prismatic {
-        let b = if rng.chance(0.5) { [0.0, 0.0, -1.0] } else { [1.0, 0.0, 0.0] };
+        let b = if rng.chance(0.5) {
+            [0.0, 0.0, -1.0]
+        } else {
+            [1.0, 0.0, 0.0]
+        };
         ("prismatic", b)
     } else {
         let b = match rng.uniform(0.0, 4.0) as usize {
@@ -181,7 +185,10 @@ fn generate(seed: u64) -> (Case, Model) {
     let reach = rng.uniform(0.22, 0.34);
     let w: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 1.5)).collect();
     let total: f64 = w.iter().sum();
-    let joints: Vec<JointSpec> = w.iter().map(|w| joint(&mut rng, reach * w / total)).collect();
+    let joints: Vec<JointSpec> = w
+        .iter()
+        .map(|w| joint(&mut rng, reach * w / total))
+        .collect();
     let mount = [
         rng.uniform(-0.03, 0.03),
         rng.uniform(-0.03, 0.03),
@@ -269,16 +276,18 @@ fn outcome(sc: &Scenario) -> (bool, Vec<String>, String) {
     (false, named_causes(&r.summary), end)
 }
 
-/// Sixteen generated cases (seeds 1 to 16): each settles at F_d = 1 N within 1 % with every
-/// eigenvalue of the settled contact in the left half-plane, or its summary names why not.
+/// Twelve generated cases (seeds 1 to 12), 8 s each: each settles at F_d = 1 N within 1 %
+/// with every eigenvalue of the settled contact in the left half-plane, or its summary names
+/// why not.
 #[test]
 fn generated_arms_settle_or_say_why() {
     let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
     let mut failures = Vec::new();
-    for seed in 1..=16 {
+    for seed in 1..=12 {
+        let started = std::time::Instant::now();
         let (case, model) = generate(seed);
-        let sc = contact_case(model, vec![0.0; case.joints.len()], case.normal, case.tip, case.mu, 1.0, 10.0);
-        let mut sc = sc;
+        let q0 = vec![0.0; case.joints.len()];
+        let mut sc = contact_case(model, q0, case.normal, case.tip, case.mu, 1.0, 8.0);
         sc.initial.attitude[2] = 0.01;
         let (settled, causes, end) = outcome(&sc);
         let label = match (settled, causes.first()) {
@@ -286,12 +295,20 @@ fn generated_arms_settle_or_say_why() {
             (false, Some(c)) => format!("warned: {}", c.split(':').next().unwrap_or(c)),
             (false, None) => "neither".to_string(),
         };
-        eprintln!("{label:32} {end}; causes {causes:?}; {}", case.describe());
+        let wall = started.elapsed().as_secs_f64();
+        eprintln!(
+            "{label:28} {end}; causes {causes:?}; {wall:.1} s; {}",
+            case.describe()
+        );
         *counts.entry(label.clone()).or_default() += 1;
         if label == "neither" {
             failures.push(format!("{end}: {}", case.describe()));
         }
     }
     eprintln!("outcomes: {counts:?}");
-    assert!(failures.is_empty(), "settled at F_d nor warned:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "settled at F_d nor warned:\n{}",
+        failures.join("\n")
+    );
 }

@@ -216,3 +216,22 @@ fn an_off_centre_mount_is_named_infeasible() {
         }
     }
 }
+
+/// `arm2-force` with its tip reference at x_r = 0.30 m, beyond the arm's 0.24 m reach and
+/// 16 cm behind the wall: the stretched arm would push ever harder and drag the vehicle
+/// back; the force integral draws the desired tip back instead, so the force settles at F_d,
+/// the vehicle holds its reference within 1 cm and the summary still reports the target out
+/// of reach.
+#[test]
+fn a_target_beyond_reach_behind_the_wall_does_not_drag_the_vehicle() {
+    let mut sc = builtin("arm2-force").unwrap();
+    if let Signal::QuinticRamp { to, .. } = &mut sc.references.tip[0] {
+        *to = 0.30;
+    }
+    sc.t_end = 12.0;
+    let s = simulate(&sc, None, None).unwrap().summary;
+    assert_eq!(s.tip_target_reachable, Some(false));
+    assert!(s.position_error_final < 0.01, "{}", s.position_error_final);
+    let f = s.contact_force_final;
+    assert!((f - 2.0).abs() < 0.02, "settled at {f} N");
+}
