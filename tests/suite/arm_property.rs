@@ -281,7 +281,8 @@ fn outcome(sc: &Scenario) -> (bool, Vec<String>, String) {
 const SEEDS: [u64; 12] = [1, 2, 3, 5, 6, 7, 9, 10, 11, 12, 13, 14];
 
 /// Twelve generated cases, 10 s each: each settles at F_d = 1 N within 1 % with every
-/// eigenvalue of the settled contact in the left half-plane, or its summary names why not.
+/// eigenvalue of the settled contact in the left half-plane, or its summary names why not
+/// (`PROPERTY_CONFIGS=DIR` writes each case's scenario file there, to rerun it).
 #[test]
 fn generated_arms_settle_or_say_why() {
     let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
@@ -292,6 +293,10 @@ fn generated_arms_settle_or_say_why() {
         let q0 = vec![0.0; case.joints.len()];
         let mut sc = contact_case(model, q0, case.normal, case.tip, case.mu, 1.0, 10.0);
         sc.initial.attitude[2] = 0.01;
+        if let Ok(dir) = std::env::var("PROPERTY_CONFIGS") {
+            let file = format!("{dir}/seed-{seed}.toml");
+            std::fs::write(file, muav::scenario::scenario_file(&sc)).unwrap();
+        }
         let (settled, causes, end) = outcome(&sc);
         let label = match (settled, causes.first()) {
             (true, _) => "settled".to_string(),
