@@ -46,7 +46,8 @@ pub struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_force_expected: Option<f64>,
     /// Whether the tip target was within the arm's reach at t_end (closed-loop inverse kinematics only):
-    /// `false` means the arm saturated short of its target and the force cannot reach F_d.
+    /// `false` means the arm saturated short of its target and the force cannot reach F_d, or,
+    /// behind a surface, that the force integral holds the desired tip drawn back beyond its bound.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_target_reachable: Option<bool>,
     /// The joint limits reached (joint, which limit, first time), in order; absent when none
