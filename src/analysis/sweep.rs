@@ -7,6 +7,7 @@
 //! The default map is the paper's question made quantitative: arm-motion amplitude A (rad)
 //! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
 
+use super::Target;
 use crate::cancel::Cancel;
 use crate::closed_loop::JointReferenceMode;
 use crate::control::Signal;
@@ -15,9 +16,6 @@ use crate::lyapunov::{AdSystem, LyapunovOptions, TangentScheme, lyapunov_spectru
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// What a sweep is called in the message refusing a sampled-data loop.
-const SWEEP: &str = "a stability map";
 
 mod check;
 mod map;
@@ -448,15 +446,11 @@ impl Sweep {
         let mut sc = self.base.clone();
         apply_parameter(&mut sc, &self.x.name, xv)?;
         apply_parameter(&mut sc, &self.y.name, yv)?;
-        let sys = sc.continuous_closed_loop(SWEEP)?;
-        let x0 = sys.initial_state(&sc.initial_plant_state());
-        let mut ad = AdSystem::new(sys);
-        let (exponents, lost_control, failure) =
-            match lyapunov_spectrum(&mut ad, &x0, &self.options) {
-                Ok(s) => (s.exponents, s.lost_control.map(|l| l.t), None),
-                Err(e @ Error::Input { .. }) => return Err(e),
-                Err(e) => (Vec::new(), None, Some(e.to_string())),
-            };
+        let (exponents, lost_control, failure) = match cell_spectrum(sc, &self.options) {
+            Ok(s) => (s.exponents, s.lost_control.map(|l| l.t), None),
+            Err(e @ Error::Input { .. }) => return Err(e),
+            Err(e) => (Vec::new(), None, Some(e.to_string())),
+        };
         Ok(Cell {
             i,
             j,
@@ -499,7 +493,7 @@ impl Sweep {
         apply_parameter(&mut probe, &self.x.name, self.x.min)?;
         apply_parameter(&mut probe, &self.y.name, self.y.min)?;
         self.options
-            .check(probe.continuous_closed_loop(SWEEP)?.dim())?;
+            .check(Target::ClosedLoop(Box::new(probe)).dim()?)?;
         let cells = self.shard_cells(shard, shards);
         let total = cells.len();
         let done = AtomicUsize::new(0);
@@ -515,6 +509,17 @@ impl Sweep {
         out.sort_by_key(|c| (c.j, c.i));
         Ok(out)
     }
+}
+
+/// The spectrum of one cell's closed loop `sc`: of the continuous loop, or, for a
+/// sampled-data loop (`controller.rate`, MPC), of the product of its period maps.
+fn cell_spectrum(sc: Scenario, options: &LyapunovOptions) -> Result<crate::lyapunov::Spectrum> {
+    if sc.options.rate > 0.0 {
+        return Target::ClosedLoop(Box::new(sc)).spectrum(options, &mut |_| Ok(()));
+    }
+    let sys = sc.continuous_closed_loop("a stability map")?;
+    let x0 = sys.initial_state(&sc.initial_plant_state());
+    lyapunov_spectrum(&mut AdSystem::new(sys), &x0, options)
 }
 
 /// One row of a sweep table, a value per column (`None`: an empty field).

@@ -10,7 +10,7 @@
 
 use super::cascade::Cascade;
 use super::controller::{Controller, RotorCommand};
-use super::{ClosedLoopWorkspace, ImpedanceMode, StateLayout};
+use super::{ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode, StateLayout};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::optimal_control::{BoxFddp, MpcSpec, StopReason, Target, TargetDefaults};
@@ -46,11 +46,14 @@ impl Mpc {
     /// and its cost terms once (errors name `controller.mpc.<key>`), and that the MPC's own
     /// model, if any, has the flown plant's states and actuators.
     pub fn new(plant: &Plant, cascade: Cascade, config: MpcConfig) -> Result<Self> {
-        let own = match config.model {
-            None => None,
-            Some((model, rotors)) => {
-                let p = Plant::new(model, rotors, plant.wall().copied())?
-                    .with_environment(plant.environment().clone())?;
+        let regularised = config.spec.friction_velocity;
+        let own = match (config.model, regularised) {
+            (None, None) => None,
+            (model, _) => {
+                let (model, rotors) =
+                    model.unwrap_or_else(|| (plant.model().clone(), plant.rotors().clone()));
+                let (wall, environment) = contact_of(plant, regularised)?;
+                let p = Plant::new(model, rotors, wall)?.with_environment(environment)?;
                 if (p.n_state(), p.n_controls()) != (plant.n_state(), plant.n_controls()) {
                     return Err(Error::input(
                         "controller.mpc.model_file",
@@ -128,7 +131,27 @@ impl Mpc {
             tip: Some(Target::Moving(Arc::new(tip_fn))),
             position: Some(Target::Moving(Arc::new(position_fn))),
             force,
+            state: self.joint_state_reference(),
         }
+    }
+
+    /// With a direct joint reference, the state term's moving components: each joint's
+    /// angle and rate (`a_d`, `ȧ_d`) at the knot's time; `None` with inverse kinematics or
+    /// CLIK, whose joint references come from the tip.
+    fn joint_state_reference(&self) -> Option<Target> {
+        let JointReferenceMode::Direct(signals) = &self.cascade.options().joint_reference else {
+            return None;
+        };
+        let signals = Arc::new(signals.clone());
+        let n = signals.len();
+        let nq = 6 + n;
+        Some(Target::Moving(Arc::new(move |t: f64, r: &mut [f64]| {
+            for (k, s) in signals.iter().enumerate() {
+                let [a, da, _] = s.eval(t);
+                r[6 + k] = a;
+                r[nq + 6 + k] = da;
+            }
+        })))
     }
 
     /// A run's memory: the solver of the horizon from the plant state `x` (the state
@@ -240,6 +263,33 @@ impl Controller for Mpc {
             "\"mpc\" is sampled-data control: it runs only at the sample instants of controller.mpc.rate",
         ))
     }
+}
+
+/// The wall and environment of `plant`, their friction regularised at `friction_velocity`
+/// when given (the MPC's model); errors name `controller.mpc.friction_velocity`.
+fn contact_of(
+    plant: &Plant,
+    friction_velocity: Option<f64>,
+) -> Result<(Option<crate::environment::Wall>, crate::plant::Environment)> {
+    let (mut wall, mut environment) = (plant.wall().copied(), plant.environment().clone());
+    let Some(v) = friction_velocity else {
+        return Ok((wall, environment));
+    };
+    let field = |e: Error| match e {
+        Error::Input { message, .. } => Error::input("controller.mpc.friction_velocity", message),
+        e => e,
+    };
+    if let Some(w) = wall {
+        wall = Some(w.with_friction(w.friction(), v).map_err(field)?);
+    }
+    for s in &mut environment.surfaces {
+        let law = s
+            .law()
+            .with_friction(s.law().friction(), v)
+            .map_err(field)?;
+        *s = s.clone().with_law(law);
+    }
+    Ok((wall, environment))
 }
 
 /// The plant state (model state, then rotor speeds with the motor lag) of the closed-loop

@@ -6,7 +6,7 @@
 //! [`AccelerationResidual`]; any other (tip position, contact force, …) implements
 //! [`Residual`] for its dynamics type.
 
-use super::{Dual, ResidualWorkspace};
+use super::{Dual, ResidualWorkspace, TargetFn};
 use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
@@ -107,17 +107,47 @@ pub(crate) fn check_len(field: &str, v: &[f64], n: usize) -> Result<()> {
     Ok(())
 }
 
-/// `x − x_ref`: all state components.
-#[derive(Debug, Clone)]
+/// `x − x_ref`: all state components, the reference fixed or moving with the knot's time.
+#[derive(Clone)]
 pub struct StateResidual {
     reference: Vec<f64>,
+    /// Writes the reference at the knot's time over `reference` (a joint reference followed
+    /// along a receding horizon); `None`: `reference` at every knot.
+    moving: Option<TargetFn>,
 }
+
+impl std::fmt::Debug for StateResidual {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StateResidual")
+            .field("reference", &self.reference)
+            .field("moving", &self.moving.is_some())
+            .finish()
+    }
+}
+
+/// Most states whose moving reference is written on the stack.
+const STACK_STATES: usize = 64;
 
 impl StateResidual {
     /// The residual against `reference` (length `nx`).
     pub fn new<D: ControlledDynamics>(dynamics: &D, reference: Vec<f64>) -> Result<Self> {
         check_len("state.reference", &reference, dynamics.nx())?;
-        Ok(StateResidual { reference })
+        Ok(StateResidual {
+            reference,
+            moving: None,
+        })
+    }
+
+    /// The residual against the reference that `moving(t, r)` writes at the knot's time `t`
+    /// into `r`, which holds `base` (length `nx`) on entry.
+    pub fn moving<D: ControlledDynamics>(
+        dynamics: &D,
+        base: Vec<f64>,
+        moving: TargetFn,
+    ) -> Result<Self> {
+        let mut r = Self::new(dynamics, base)?;
+        r.moving = Some(moving);
+        Ok(r)
     }
 }
 
@@ -138,8 +168,24 @@ impl<D: ControlledDynamics> Residual<D> for StateResidual {
         r: &mut [T],
         _: &mut D::Workspace<T>,
     ) -> Result<()> {
-        for ((ri, &xi), &ri_ref) in r.iter_mut().zip(p.x).zip(&self.reference) {
-            *ri = xi - T::c(ri_ref);
+        let Some(moving) = &self.moving else {
+            for ((ri, &xi), &x_ref) in r.iter_mut().zip(p.x).zip(&self.reference) {
+                *ri = xi - T::c(x_ref);
+            }
+            return Ok(());
+        };
+        let n = self.reference.len();
+        let (mut stack, mut heap) = ([0.0; STACK_STATES], Vec::new());
+        let at: &mut [f64] = if n <= STACK_STATES {
+            &mut stack[..n]
+        } else {
+            heap.resize(n, 0.0);
+            &mut heap
+        };
+        at.copy_from_slice(&self.reference);
+        moving(p.t, at);
+        for ((ri, &xi), &x_ref) in r.iter_mut().zip(p.x).zip(at.iter()) {
+            *ri = xi - T::c(x_ref);
         }
         Ok(())
     }

@@ -48,6 +48,12 @@ pub struct MpcSpec {
     pub integrator: Option<String>,
     /// The cost terms.
     pub costs: Vec<CostSpec>,
+    /// Regularisation speed (m/s) of the friction in the MPC's model; absent: the
+    /// surfaces' own. Near sticking the friction acts as a damper of `μ f / v_eps`, which an
+    /// explicit knot step longer than about twice the tip's time constant `m v_eps / (μ f)`
+    /// turns unstable.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_velocity: Option<f64>,
     /// The MPC's own model file (model mismatch), relative to the scenario file; absent: the
     /// flown model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -64,6 +70,9 @@ pub struct TargetDefaults {
     pub position: Option<Target>,
     /// Of `contact_force` (N).
     pub force: Option<Target>,
+    /// Of `state`: writes the components that follow a reference (the joint angles and
+    /// rates of a direct joint reference) at the knot's time over the initial state.
+    pub state: Option<Target>,
 }
 
 impl MpcSpec {
@@ -89,6 +98,9 @@ impl MpcSpec {
         }
         if let Some(r) = self.rate {
             crate::error::check_positive("controller.mpc.rate", r)?;
+        }
+        if let Some(v) = self.friction_velocity {
+            crate::error::check_positive("controller.mpc.friction_velocity", v)?;
         }
         Integrator::parse(self.integrator.as_deref().unwrap_or("euler"))
             .map_err(|e| field_error(e, "controller.mpc."))?;
@@ -277,7 +289,7 @@ fn cost_term(
     };
     let zero = Target::Fixed(vec![0.0; 3]);
     let mut term = match c.kind.as_str() {
-        "state" => CostTerm::new(StateResidual::new(plant, state_reference(c, x0)?)?, 1.0),
+        "state" => CostTerm::new(state_residual(plant, c, x0, defaults)?, 1.0),
         "control" => CostTerm::new(
             ControlResidual::new(plant, control_reference(plant, c)?)?,
             1.0,
@@ -330,6 +342,21 @@ fn cost_term(
         e => e,
     })?;
     Ok(term)
+}
+
+/// The state term's residual: against its `reference`, or the initial state with the
+/// components that `defaults.state` writes at each knot's time, or the initial state.
+fn state_residual(
+    plant: &Plant,
+    c: &CostSpec,
+    x0: &[f64],
+    defaults: &TargetDefaults,
+) -> Result<StateResidual> {
+    match (&defaults.state, &c.reference) {
+        (Some(Target::Moving(f)), None) => StateResidual::moving(plant, x0.to_vec(), f.clone()),
+        (Some(Target::Fixed(v)), None) => StateResidual::new(plant, v.clone()),
+        _ => StateResidual::new(plant, state_reference(c, x0)?),
+    }
 }
 
 fn state_reference(c: &CostSpec, x0: &[f64]) -> Result<Vec<f64>> {

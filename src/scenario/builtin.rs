@@ -18,7 +18,7 @@ use crate::spatial::Vec3;
 use crate::vehicle::{DEFAULT_W_MAX, PAPER_ARM_LENGTH, PAPER_K_Q, PAPER_K_T, RotorSet};
 
 /// Names and one-line descriptions of the built-in scenarios.
-pub const BUILTIN: [(&str, &str); 12] = [
+pub const BUILTIN: [(&str, &str); 13] = [
     (
         "trajectory-tracking",
         "paper 5.1: hover at (1,1,1), tip ramps to x_r = 0.1 m against a wall at 0.09 m (k_e = 100 N/m), impedance control, 20 s",
@@ -66,6 +66,10 @@ pub const BUILTIN: [(&str, &str); 12] = [
     (
         "mpc-hover",
         "lyapunov-hold's hover at (1,1,1) under mpc-force's MPC without the tip and force terms, with terminal weights on the state and the vehicle position: a stable fixed point of the sampled-data loop (muav linearize gives its Floquet multipliers), 10 s",
+    ),
+    (
+        "mpc-slide",
+        "arm3-slide under mpc-force's MPC (30 knots x 10 ms at 100 Hz), the tip held on its reference in all three axes, the force weighted 1000, and its model's friction regularised at 0.03 m/s (at the wall's 0.01 m/s the sticking arm's 10-ms knot step diverges): holds F_d = 1 N, slides 0.1 m along the wall from t = 6 s, 10 s",
     ),
 ];
 
@@ -154,6 +158,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
         "hexa-push" => hexa_push(contact(name, ImpedanceMode::Force { f_d: 5.0 })?),
         "mpc-force" => mpc_force(contact(name, ImpedanceMode::Force { f_d: 2.0 })?),
         "mpc-hover" => Ok(mpc_hover(hover(name, Signal::constant(0.0)))),
+        "mpc-slide" => mpc_slide(),
         "lyapunov-sine" => Ok(hover(
             name,
             Signal::Sine {
@@ -252,8 +257,13 @@ fn arm2_force() -> Result<Scenario> {
 /// (−1, −0.3, 0) normalised) with friction μ = 0.3, 1 cm short of the tip target; holds
 /// F_d = 1 N, then from t = 6 s slides 0.1 m along the wall's horizontal tangent in 2 s.
 fn arm3_slide() -> Result<Scenario> {
+    arm3_slide_named("arm3-slide")
+}
+
+/// [`arm3_slide`] under the name `name`.
+fn arm3_slide_named(name: &str) -> Result<Scenario> {
     let tip = [0.12, 0.05, -0.15];
-    let mut s = clik_force_scenario("arm3-slide", arm3_model()?, vec![0.0, 0.2, 0.4], tip, 1.0)?;
+    let mut s = clik_force_scenario(name, arm3_model()?, vec![0.0, 0.2, 0.4], tip, 1.0)?;
     let k = (1.0f64 + 0.09).sqrt();
     let n = [-1.0 / k, -0.3 / k, 0.0];
     let point = std::array::from_fn(|i| 1.0 + tip[i] + 0.01 * n[i]);
@@ -435,6 +445,7 @@ fn mpc_config(n: usize, tip_weights: [f64; 3]) -> MpcConfig {
                 cost("tip_position", 100.0, Some(tip_weights.to_vec())),
                 cost("contact_force", 10.0, None),
             ],
+            friction_velocity: None,
             model_file: None,
         },
         model: None,
@@ -467,6 +478,28 @@ fn mpc_hover(mut s: Scenario) -> Scenario {
 fn mpc_force(mut s: Scenario) -> Result<Scenario> {
     s.wall = Some(Wall::paper(1.09)?.with_stiffness(MPC_FORCE_STIFFNESS)?);
     s.options.mpc = Some(mpc_config(1, [1.0, 0.0, 0.0]));
+    s.options.rate = 100.0;
+    Ok(s)
+}
+
+/// Friction regularisation speed of `mpc-slide`'s MPC model (m/s).
+pub const MPC_SLIDE_FRICTION_VELOCITY: f64 = 0.03;
+
+/// `mpc-slide`: `arm3-slide` under the MPC of the built-ins, the tip target (1 cm inside the
+/// wall, where k_e · 1 cm = F_d) held in all three axes and the force weighted 1000; the
+/// MPC's model regularises the friction at [`MPC_SLIDE_FRICTION_VELOCITY`]: with the wall's
+/// 0.01 m/s the light arm's sticking friction is a damper so stiff that the explicit 10-ms
+/// knot step multiplies its mode by about −21 and the loop diverges.
+fn mpc_slide() -> Result<Scenario> {
+    let mut s = arm3_slide_named("mpc-slide")?;
+    let mut config = mpc_config(3, [1.0; 3]);
+    for c in &mut config.spec.costs {
+        if c.kind == "contact_force" {
+            c.weight = Some(1000.0);
+        }
+    }
+    config.spec.friction_velocity = Some(MPC_SLIDE_FRICTION_VELOCITY);
+    s.options.mpc = Some(config);
     s.options.rate = 100.0;
     Ok(s)
 }

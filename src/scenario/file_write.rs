@@ -133,6 +133,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "as optimal_control.costs; absent targets follow references.tip, references.position, force_reference",
     ),
     FieldDoc::new(
+        "controller.mpc.friction_velocity",
+        "friction regularisation speed (m/s) of the MPC's model; absent: the surfaces'",
+    ),
+    FieldDoc::new(
         "controller.mpc.model_file",
         "the MPC's own model (model mismatch); absent: the flown model",
     ),

@@ -19,7 +19,9 @@ mod run;
 mod side_view;
 mod summary;
 
-pub use builtin::{BUILTIN, arm2_model, arm3_model, builtin, builtin_names};
+pub use builtin::{
+    BUILTIN, MPC_SLIDE_FRICTION_VELOCITY, arm2_model, arm3_model, builtin, builtin_names,
+};
 pub use definition::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 pub use file::{ScenarioSpec, SignalSpec, get_field, load_model_file, load_scenario, set_field};
 pub use file_write::{SCENARIO_DOCS, default_model_file, scenario_file};

@@ -1,8 +1,10 @@
 //! The period map of sampled-data loops (`controller.rate`, `controller.kind = "mpc"`): its
 //! dual-number Jacobian against central differences of the map, against `exp(A T_s)` of the
-//! continuous linearization at a high rate, the Floquet multipliers of the MPC's hover, and
-//! the Lyapunov exponents of the product of period maps there.
+//! continuous linearization at a high rate, the Floquet multipliers of the MPC's hover, the
+//! Lyapunov exponents of the product of period maps there, and the stability map of the MPC
+//! loop under a sinusoidal arm motion.
 
+use muav::analysis::sweep::{Axis, Sweep, SweepSettings};
 use muav::analysis::{PeriodMap, Target, floquet, linearize};
 use muav::closed_loop::SampleStep;
 use muav::lyapunov::{AdSystem, LyapunovOptions};
@@ -213,4 +215,44 @@ fn at_the_hover_the_exponents_of_the_period_maps_are_the_floquet_rates() {
     println!("sum {:.9} vs {total:.9}: {gap:.1e}", s.sum);
     assert!(gap < 1e-9 * total.abs(), "{gap}");
     assert!((s.trace_average.unwrap() - total).abs() < 1e-9 * total.abs());
+}
+
+/// The stability map of the MPC loop under the paper's sinusoidal arm motion
+/// `a_d = A sin(Ω t)`, each cell's exponents those of the product of its period maps: at
+/// A = 0 the arm stays at the hover fixed point whatever Ω, and the sum of the exponents
+/// is Σ log|μ| / T_s of its Floquet multipliers at once; a swinging arm changes the sum.
+#[test]
+fn the_mpc_stability_map_at_zero_amplitude_is_the_hover_floquet_sum() {
+    let base = builtin("mpc-hover").unwrap();
+    let lin = Target::ClosedLoop(Box::new(base.clone()))
+        .linearize()
+        .unwrap();
+    let total: f64 = lin.floquet.unwrap().rates.iter().sum();
+    let settings = SweepSettings {
+        t_end: 0.5,
+        k: 14,
+        ..SweepSettings::default()
+    };
+    let sweep = Sweep {
+        base,
+        x: Axis::parse("amplitude:0:0.5:2", "--x").unwrap(),
+        y: Axis::parse("angular_frequency:2:6:2", "--y").unwrap(),
+        options: settings.options(),
+    };
+    let cells = sweep.run(0, 1, &|_, _| {}).unwrap();
+    let sum = |i: usize, j: usize| -> f64 {
+        let c = cells.iter().find(|c| (c.i, c.j) == (i, j)).unwrap();
+        assert!(c.failure.is_none() && c.lost_control.is_none(), "{c:?}");
+        c.exponents.iter().sum()
+    };
+    for j in 0..2 {
+        let gap = (sum(0, j) - total).abs();
+        println!(
+            "A = 0, row {j}: sum {:.9} vs {total:.9}; A = 0.5: {:.9}",
+            sum(0, j),
+            sum(1, j)
+        );
+        assert!(gap < 1e-9 * total.abs(), "{gap}");
+        assert!((sum(1, j) - total).abs() > 1e-6 * total.abs());
+    }
 }
