@@ -6,6 +6,8 @@
 //!
 //! The default map is the paper's question made quantitative: arm-motion amplitude A (rad)
 //! × angular frequency Ω (rad/s) of the joint reference `a_d = A sin(Ω t)` on `lyapunov-sine`.
+//! A sampled-data loop (`controller.rate`, MPC) is mapped by the exponents of the product of
+//! its period maps, the continuous loop's settings of the cells other than the times unused.
 
 use super::Target;
 use crate::cancel::Cancel;
