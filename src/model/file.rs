@@ -43,7 +43,9 @@ mod toml_error;
 mod write;
 
 pub use commented::{DocTables, FieldDoc, commented_toml};
-pub use spec::{ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, ModelSpec};
+pub use spec::{
+    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LimitsSpec, LinkSpec, ModelSpec,
+};
 pub use toml_error::{describe_toml_error, parse_toml};
 pub use write::{DEFAULT_MODEL_HEADER, MODEL_DOCS, default_model_toml};
 

@@ -15,7 +15,7 @@ mod validate;
 pub use body::{Body, Frame, Joint, JointKind, JointLimits, Link};
 pub use file::{
     ArmSpec, BaseSpec, DEFAULT_MODEL_HEADER, DocTables, FieldDoc, FrameSpec, InertiaSpec,
-    JointKindSpec, LinkSpec, MODEL_DOCS, ModelSpec, commented_toml, default_model_toml,
+    JointKindSpec, LimitsSpec, LinkSpec, MODEL_DOCS, ModelSpec, commented_toml, default_model_toml,
     describe_toml_error, load_model_file, load_model_toml, load_model_toml_in, parse_toml,
 };
 pub use paper::PaperParameters;

@@ -282,8 +282,7 @@ const SEEDS: [u64; 12] = [1, 2, 3, 5, 6, 7, 9, 10, 11, 12, 13, 14];
 
 /// Twelve generated cases, 10 s each: each settles at F_d = 1 N within 1 % with every
 /// eigenvalue of the settled contact in the left half-plane, or its summary names why not
-/// (`PROPERTY_CONFIGS=DIR` writes each case's scenario file there, to rerun it; the file
-/// holds no joint limits, which a `[[model.link]]` table cannot express).
+/// (`PROPERTY_CONFIGS=DIR` writes each case's scenario file there, to rerun it).
 #[test]
 fn generated_arms_settle_or_say_why() {
     let mut counts: std::collections::BTreeMap<String, usize> = Default::default();

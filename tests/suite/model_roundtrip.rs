@@ -2,8 +2,8 @@
 
 use crate::common::strategies::{psd, tree, vec3};
 use muav::model::{
-    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, Model, ModelSpec, RootMass,
-    load_model_toml,
+    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LimitsSpec, LinkSpec, Model,
+    ModelSpec, RootMass, load_model_toml,
 };
 use muav::spatial::{Mat3, Transform, euler_zyx};
 use proptest::prelude::*;
@@ -49,6 +49,7 @@ fn link() -> impl Strategy<Value = LinkSpec> {
             prop::option::of([triple(), triple(), triple()]),
         ),
         (float(), prop::option::of(triple()), inertia()),
+        prop::option::of(limits()),
     )
         .prop_map(
             |(
@@ -56,6 +57,7 @@ fn link() -> impl Strategy<Value = LinkSpec> {
                 (joint_name, axis, origin),
                 (rpy, rotation),
                 (mass, com, inertia),
+                limits,
             )| LinkSpec {
                 name,
                 parent,
@@ -65,11 +67,22 @@ fn link() -> impl Strategy<Value = LinkSpec> {
                 origin,
                 rpy,
                 rotation,
+                limits,
                 mass,
                 com,
                 inertia,
             },
         )
+}
+
+fn limits() -> impl Strategy<Value = LimitsSpec> {
+    let opt = || prop::option::of(float());
+    (opt(), opt(), opt(), opt()).prop_map(|(lower, upper, velocity, effort)| LimitsSpec {
+        lower,
+        upper,
+        velocity,
+        effort,
+    })
 }
 
 fn spec() -> impl Strategy<Value = ModelSpec> {
@@ -162,4 +175,41 @@ proptest! {
         let (back, _, _) = load_model_toml(&text, "p.toml").unwrap();
         prop_assert_eq!(back, m);
     }
+}
+
+/// A URDF arm's joint limits survive a model file and a scenario file: written out and read
+/// back, the model is the same, limits included; a range upside down is one line naming the key.
+#[test]
+fn joint_limits_round_trip_through_model_and_scenario_files() {
+    use crate::arm_robust::{Seg, chain_urdf, model_of, pushing};
+    let urdf = chain_urdf(&[
+        Seg {
+            kind: "revolute",
+            axis: "0 1 0",
+            length: 0.12,
+            limit: r#"lower="-0.4" upper="0.4" velocity="3" effort="2""#,
+        },
+        Seg {
+            kind: "prismatic",
+            axis: "0 0 -1",
+            length: 0.1,
+            limit: r#"lower="0" upper="0.02""#,
+        },
+    ]);
+    let m = model_of(&urdf);
+    assert!(m.links.iter().all(|l| l.joint.limits.any()));
+    let text = ModelSpec::from_model(&m).to_toml_commented();
+    let (back, _, _) = load_model_toml(&text, "p.toml").unwrap();
+    assert_eq!(back, m, "{text}");
+    let sc = pushing(m.clone(), vec![0.0, 0.0]);
+    let file = muav::scenario::scenario_file(&sc);
+    let (again, _) = muav::scenario::load_scenario(&file, std::path::Path::new("s.toml")).unwrap();
+    assert_eq!(again.model, m);
+    let bad = text.replace("upper = 0.4", "upper = -0.5");
+    let e = load_model_toml(&bad, "p.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("link[0].limits") && e.contains("above upper"),
+        "{e}"
+    );
+    assert_eq!(e.lines().count(), 1, "{e}");
 }

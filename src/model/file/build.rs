@@ -1,10 +1,12 @@
 //! From a [`ModelSpec`] to a validated [`Model`] and back.
 
 use super::checks::{rotation_matrix, rpy_rotation, unit_axis};
-use super::spec::{ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LinkSpec, ModelSpec};
+use super::spec::{
+    ArmSpec, BaseSpec, FrameSpec, InertiaSpec, JointKindSpec, LimitsSpec, LinkSpec, ModelSpec,
+};
 use crate::error::{Error, Result};
 use crate::model::urdf::{UrdfOptions, load_urdf_arm};
-use crate::model::{Body, Frame, Joint, JointKind, Link, Model, Warning};
+use crate::model::{Body, Frame, Joint, JointKind, JointLimits, Link, Model, Warning};
 use crate::spatial::{Mat3, Transform, Vec3};
 use std::path::Path;
 
@@ -72,6 +74,12 @@ impl ModelSpec {
                     rpy: identity.then_some([0.0; 3]),
                     rotation: (!identity)
                         .then(|| std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)]))),
+                    limits: l.joint.limits.any().then_some(LimitsSpec {
+                        lower: l.joint.limits.lower,
+                        upper: l.joint.limits.upper,
+                        velocity: l.joint.limits.velocity,
+                        effort: l.joint.limits.effort,
+                    }),
                     mass: l.body.mass,
                     com: Some(a3(&l.body.com)),
                     inertia: InertiaSpec::from_matrix(&l.body.inertia),
@@ -313,7 +321,7 @@ fn link_from_spec(
             },
             axis: unit_axis(&field("axis"), l.axis, warnings)?,
             placement: Transform::from_pose(orientation, Vec3::from(l.origin)),
-            limits: Default::default(),
+            limits: joint_limits(&field("limits"), l.limits)?,
         },
         body: Body {
             name: l.name.clone(),
@@ -321,6 +329,47 @@ fn link_from_spec(
             com: Vec3::from(l.com.unwrap_or([0.0; 3])),
             inertia: l.inertia.matrix(),
         },
+    })
+}
+
+/// A link's limits: finite numbers, `lower ≤ upper`, a positive speed and effort.
+fn joint_limits(field: &str, spec: Option<LimitsSpec>) -> Result<JointLimits> {
+    let Some(s) = spec else {
+        return Ok(JointLimits::default());
+    };
+    let keys = [
+        ("lower", s.lower),
+        ("upper", s.upper),
+        ("velocity", s.velocity),
+        ("effort", s.effort),
+    ];
+    for (key, v) in keys {
+        match v {
+            Some(v) if !v.is_finite() => {
+                return Err(Error::input(&format!("{field}.{key}"), "must be finite"));
+            }
+            Some(v) if key != "lower" && key != "upper" && v <= 0.0 => {
+                return Err(Error::input(
+                    &format!("{field}.{key}"),
+                    format!("must be positive (got {v})"),
+                ));
+            }
+            _ => {}
+        }
+    }
+    if let (Some(l), Some(u)) = (s.lower, s.upper)
+        && l > u
+    {
+        return Err(Error::input(
+            field,
+            format!("lower ({l}) is above upper ({u})"),
+        ));
+    }
+    Ok(JointLimits {
+        lower: s.lower,
+        upper: s.upper,
+        velocity: s.velocity,
+        effort: s.effort,
     })
 }
 

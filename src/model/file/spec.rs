@@ -80,6 +80,9 @@ pub struct LinkSpec {
     /// Joint-frame orientation as a rotation matrix (joint to parent, rows), instead of `rpy`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rotation: Option<[[f64; 3]; 3]>,
+    /// The joint's range, speed and effort limits; default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsSpec>,
     /// Mass (kg), non-negative.
     pub mass: f64,
     /// Centre of mass in the link frame (m); default zero.
@@ -87,6 +90,24 @@ pub struct LinkSpec {
     pub com: Option<[f64; 3]>,
     /// Inertia about the centre of mass, link axes (kg·m²).
     pub inertia: InertiaSpec,
+}
+
+/// A link's `limits` table, each key optional (as a URDF joint's `<limit>`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSpec {
+    /// Lower end of the range (rad or m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower: Option<f64>,
+    /// Upper end of the range (rad or m), not below `lower`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub upper: Option<f64>,
+    /// Largest speed |q̇| (rad/s or m/s), positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<f64>,
+    /// Largest effort |τ| (N·m or N), positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort: Option<f64>,
 }
 
 /// The `[arm]` table: the arm read from a URDF file.

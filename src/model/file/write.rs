@@ -47,6 +47,10 @@ pub const MODEL_DOCS: &[FieldDoc] = &[
         "link.rotation",
         "joint-to-parent rotation matrix by rows (instead of rpy)",
     ),
+    FieldDoc::new(
+        "link.limits",
+        "joint limits, each optional: lower <= upper (rad or m), velocity and effort > 0",
+    ),
     FieldDoc::new("link.mass", "kg, non-negative"),
     FieldDoc::new(
         "link.com",
