@@ -83,7 +83,7 @@ pub fn parameter_label(name: &str) -> String {
 
 /// The first joint's sine reference (made a sine if it is another signal).
 fn joint_sine<'a>(sc: &'a mut Scenario, name: &str) -> Result<&'a mut Signal> {
-    match &mut sc.options.joint_reference {
+    match &mut sc.system.options.joint_reference {
         JointReferenceMode::Direct(v) if !v.is_empty() => {
             if !matches!(v[0], Signal::Sine { .. }) {
                 v[0] = Signal::Sine {
@@ -124,26 +124,37 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
         }
         "arm_mass" => {
             let l = sc
+                .system
                 .model
                 .links
                 .first_mut()
                 .ok_or_else(|| Error::input(name, "the model has no arm"))?;
             l.body.mass = value;
         }
-        "attitude_kp" => sc.gains.attitude.iter_mut().for_each(|p| p.kp = value),
-        "attitude_kd" => sc.gains.attitude.iter_mut().for_each(|p| p.kd = value),
+        "attitude_kp" => sc
+            .system
+            .gains
+            .attitude
+            .iter_mut()
+            .for_each(|p| p.kp = value),
+        "attitude_kd" => sc
+            .system
+            .gains
+            .attitude
+            .iter_mut()
+            .for_each(|p| p.kd = value),
         "joint_kp" => joint_gains(sc)?.iter_mut().for_each(|p| p.kp = value),
         "joint_kd" => joint_gains(sc)?.iter_mut().for_each(|p| p.kd = value),
-        "position_kp" => sc.gains.position_xy.kp = value,
+        "position_kp" => sc.system.gains.position_xy.kp = value,
         "wall_stiffness" => {
             // the wall's and every surface's stiffness; damping and friction stay
-            if sc.wall.is_none() && sc.environment.surfaces.is_empty() {
+            if sc.system.wall.is_none() && sc.system.environment.surfaces.is_empty() {
                 return Err(Error::input(name, "the scenario has no wall or surface"));
             }
-            if let Some(w) = sc.wall {
-                sc.wall = Some(w.with_stiffness(value)?);
+            if let Some(w) = sc.system.wall {
+                sc.system.wall = Some(w.with_stiffness(value)?);
             }
-            for s in &mut sc.environment.surfaces {
+            for s in &mut sc.system.environment.surfaces {
                 *s = s.clone().with_law(s.law().with_stiffness(value)?);
             }
         }
@@ -168,11 +179,11 @@ pub fn apply_parameter(sc: &mut Scenario, name: &str, value: f64) -> Result<()> 
 /// resolved first), to set one of them.
 fn joint_gains(sc: &mut Scenario) -> Result<&mut Vec<crate::control::Pid>> {
     use crate::control::JointGains;
-    if !matches!(sc.gains.joint, JointGains::Each(_)) {
+    if !matches!(sc.system.gains.joint, JointGains::Each(_)) {
         let resolved = sc.closed_loop(None)?.joint_gains().clone();
-        sc.gains.joint = JointGains::Each(resolved.as_slice().to_vec());
+        sc.system.gains.joint = JointGains::Each(resolved.as_slice().to_vec());
     }
-    match &mut sc.gains.joint {
+    match &mut sc.system.gains.joint {
         JointGains::Each(v) => Ok(v),
         _ => unreachable!("resolved above"),
     }
@@ -187,8 +198,15 @@ fn apply_joint_parameter(
     joint: &str,
     value: f64,
 ) -> Result<()> {
-    let Some(k) = sc.model.links.iter().position(|l| l.joint.name == joint) else {
+    let Some(k) = sc
+        .system
+        .model
+        .links
+        .iter()
+        .position(|l| l.joint.name == joint)
+    else {
         let known: Vec<&str> = sc
+            .system
             .model
             .links
             .iter()
@@ -205,7 +223,7 @@ fn apply_joint_parameter(
     match base {
         "joint_kp" => joint_gains(sc)?[k].kp = value,
         "joint_kd" => joint_gains(sc)?[k].kd = value,
-        "arm_mass" => sc.model.links[k].body.mass = value,
+        "arm_mass" => sc.system.model.links[k].body.mass = value,
         _ => {
             return Err(Error::input(
                 name,
@@ -516,7 +534,7 @@ impl Sweep {
 /// The spectrum of one cell's closed loop `sc`: of the continuous loop, or, for a
 /// sampled-data loop (`controller.rate`, MPC), of the product of its period maps.
 fn cell_spectrum(sc: Scenario, options: &LyapunovOptions) -> Result<crate::lyapunov::Spectrum> {
-    if sc.options.rate > 0.0 {
+    if sc.system.options.rate > 0.0 {
         return Target::ClosedLoop(Box::new(sc)).spectrum(options, &mut |_| Ok(()));
     }
     let sys = sc.continuous_closed_loop("a stability map")?;

@@ -60,9 +60,9 @@ impl Target {
     /// Dimension of the system's state (the most exponents it has).
     pub fn dim(&self) -> Result<usize> {
         Ok(match self {
-            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => period_map(sc)?.dim(),
+            Target::ClosedLoop(sc) if sc.system.options.rate > 0.0 => period_map(sc)?.dim(),
             Target::ClosedLoop(sc) => sc.continuous_closed_loop(ANALYSIS)?.dim(),
-            Target::Plant(sc) => sc.initial_plant_state().len() + sc.model.n_joints(),
+            Target::Plant(sc) => sc.initial_plant_state().len() + sc.system.model.n_joints(),
             Target::Lorenz | Target::Rossler => 3,
             Target::Equations(e, _) => GenericRhs::dim(e.as_ref()),
         })
@@ -131,7 +131,7 @@ impl Target {
             lyapunov_spectrum_with_progress(&mut s, x0, o, p)
         }
         match self {
-            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => {
+            Target::ClosedLoop(sc) if sc.system.options.rate > 0.0 => {
                 sc.validate()?;
                 let mut map = period_map(sc)?;
                 let x0 = map.closed_loop().initial_state(&sc.initial_plant_state());
@@ -145,7 +145,7 @@ impl Target {
             }
             Target::Plant(sc) => {
                 sc.validate()?;
-                let joint_reference = match &sc.options.joint_reference {
+                let joint_reference = match &sc.system.options.joint_reference {
                     JointReferenceMode::Direct(v) => v.clone(),
                     JointReferenceMode::InverseKinematics | JointReferenceMode::Clik => {
                         return Err(Error::input(
@@ -161,7 +161,7 @@ impl Target {
                     joint_reference,
                 };
                 let mut x0 = sc.initial_plant_state();
-                x0.extend(vec![0.0; sc.model.n_joints()]);
+                x0.extend(vec![0.0; sc.system.model.n_joints()]);
                 go(AdSystem::new(plant), &x0, options, progress)
             }
             Target::Lorenz => {
@@ -185,7 +185,7 @@ impl Target {
     /// open-loop plant is not offered.
     pub fn linearize(&self) -> Result<Linearization> {
         match self {
-            Target::ClosedLoop(sc) if sc.options.rate > 0.0 => {
+            Target::ClosedLoop(sc) if sc.system.options.rate > 0.0 => {
                 let mut map = period_map(sc)?;
                 let x0 = map.closed_loop().initial_state(&sc.initial_plant_state());
                 floquet(&mut map, 0, &x0)
@@ -218,7 +218,7 @@ impl Target {
     /// loop's `x` holds its period map's states (the others zero), `t` the nearest sample.
     pub fn linearize_at(&self, t: f64, x: &[f64]) -> Result<Linearization> {
         let sc = self.closed_loop_scenario()?;
-        if sc.options.rate > 0.0 {
+        if sc.system.options.rate > 0.0 {
             let map = period_map(sc)?;
             let mut full = vec![0.0; map.closed_loop().dim()];
             for (&i, &v) in map.states().iter().zip(x) {
@@ -240,7 +240,7 @@ impl Target {
     pub fn end_state(&self) -> Result<(f64, Vec<f64>)> {
         let sc = self.closed_loop_scenario()?;
         let run = crate::scenario::simulate(sc, None, None)?;
-        if sc.options.rate > 0.0 {
+        if sc.system.options.rate > 0.0 {
             let map = period_map(sc)?;
             let x = map.states().iter().map(|&i| run.final_state[i]).collect();
             return Ok((run.summary.t_end, x));

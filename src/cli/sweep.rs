@@ -146,7 +146,7 @@ fn axes<'a>(
     let y = match y {
         Some(y) => y,
         None if signal => "angular_frequency:0.5:30:40",
-        None if base.wall.is_some() => "wall_stiffness:50:500:20",
+        None if base.system.wall.is_some() => "wall_stiffness:50:500:20",
         None => {
             return Err(Error::input(
                 "--y",

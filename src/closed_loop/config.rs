@@ -81,17 +81,28 @@ impl super::Controller for LoopController {
 
 /// The parts of a [`ClosedLoop`], named: `ClosedLoop::builder(model, rotors)`, then the
 /// optional wall, gains, options and references, then [`ClosedLoopBuilder::build`], which
-/// checks them all.
-#[derive(Clone, Debug)]
+/// checks them all. A scenario keeps its closed loop in this form, so sweeps and files set
+/// the parts and every run builds (and checks) the loop from them.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ClosedLoopBuilder {
-    model: Model,
-    rotors: RotorSet,
-    wall: Option<Wall>,
-    environment: Environment,
-    gains: Gains,
-    options: ControllerOptions,
-    references: References,
-    envelope: EnvelopeLimits,
+    /// The multibody model.
+    pub model: Model,
+    /// The rotors.
+    pub rotors: RotorSet,
+    /// The wall, if any (`[wall]`: a plane touched by the tip only).
+    pub wall: Option<Wall>,
+    /// Surfaces of any shape (`[[surfaces]]`), further contact points (`contact.points`) and
+    /// the vehicle's collision geometry.
+    pub environment: Environment,
+    /// The controller's gains.
+    pub gains: Gains,
+    /// The controller's switches.
+    pub options: ControllerOptions,
+    /// The reference signals.
+    pub references: References,
+    /// Where the flight envelope ends: a run stops there (exit code 1), and a Lyapunov run
+    /// counts the vehicle as having lost control.
+    pub envelope: EnvelopeLimits,
 }
 
 impl ClosedLoopBuilder {
@@ -126,13 +137,19 @@ impl ClosedLoopBuilder {
         self.envelope = envelope;
         self
     }
+    /// The plant of these parts: the model flown by the rotors in the wall's and the
+    /// surfaces' environment, checked.
+    pub fn plant(&self) -> Result<Plant> {
+        Plant::new(self.model.clone(), self.rotors.clone(), self.wall)?
+            .with_environment(self.environment.clone())
+    }
+
     /// Assembles and checks the closed loop: the plant, then the cascade for it (analytic
     /// inverse kinematics requires the paper's arm shape; closed-loop inverse kinematics or
     /// direct joint references work for any arm), then the envelope. Errors name the field.
     pub fn build(self) -> Result<ClosedLoop> {
         self.envelope.validate()?;
-        let plant =
-            Plant::new(self.model, self.rotors, self.wall)?.with_environment(self.environment)?;
+        let plant = self.plant()?;
         let mut options = self.options;
         if let Some(m) = &options.mpc {
             options.rate = mpc_rate(m.spec.rate, options.rate)?;

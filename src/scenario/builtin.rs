@@ -2,8 +2,8 @@
 
 use super::{InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ControllerOptions, DEFAULT_FORCE_INTEGRAL, EnvelopeLimits, ImpedanceMode, JointReferenceMode,
-    MpcConfig, References, VehicleControl,
+    ClosedLoopBuilder, ControllerOptions, DEFAULT_FORCE_INTEGRAL, EnvelopeLimits, ImpedanceMode,
+    JointReferenceMode, MpcConfig, References, VehicleControl,
 };
 use crate::control::{Gains, Signal};
 use crate::dynamics::{Workspace, frame_position, joint_transforms};
@@ -87,22 +87,25 @@ fn hover(name: &str, joint: Signal) -> Scenario {
     Scenario {
         name: name.to_string(),
         description,
-        model: Model::paper(),
-        rotors: RotorSet::paper_default(),
-        wall: None,
-        environment: Default::default(),
-        gains: Gains::default(),
-        options: ControllerOptions {
-            coupling_compensation: false,
-            contact_feedforward: true,
-            joint_reference: JointReferenceMode::Direct(vec![joint]),
-            impedance: ImpedanceMode::Trajectory,
-            ..ControllerOptions::default()
-        },
-        references: References {
-            position: std::array::from_fn(|_| Signal::constant(1.0)),
-            yaw: 0.0,
-            tip: std::array::from_fn(|_| Signal::constant(0.0)),
+        system: ClosedLoopBuilder {
+            model: Model::paper(),
+            rotors: RotorSet::paper_default(),
+            wall: None,
+            environment: Default::default(),
+            gains: Gains::default(),
+            options: ControllerOptions {
+                coupling_compensation: false,
+                contact_feedforward: true,
+                joint_reference: JointReferenceMode::Direct(vec![joint]),
+                impedance: ImpedanceMode::Trajectory,
+                ..ControllerOptions::default()
+            },
+            references: References {
+                position: std::array::from_fn(|_| Signal::constant(1.0)),
+                yaw: 0.0,
+                tip: std::array::from_fn(|_| Signal::constant(0.0)),
+            },
+            envelope: EnvelopeLimits::default(),
         },
         initial: InitialState {
             position: [1.0, 1.0, 1.0],
@@ -113,7 +116,6 @@ fn hover(name: &str, joint: Signal) -> Scenario {
         solver: SolverSettings::default(),
         output_rate: super::DEFAULT_OUTPUT_RATE,
         compare_compensation: false,
-        envelope: EnvelopeLimits::default(),
         optimal_control: None,
     }
 }
@@ -122,10 +124,10 @@ fn hover(name: &str, joint: Signal) -> Scenario {
 pub fn builtin(name: &str) -> Result<Scenario> {
     let contact = |name: &str, mode: ImpedanceMode| -> Result<Scenario> {
         let mut s = hover(name, Signal::constant(0.0));
-        s.wall = Some(Wall::paper(1.09)?);
-        s.options.joint_reference = JointReferenceMode::InverseKinematics;
-        s.options.impedance = mode;
-        s.references.tip[0] = Signal::QuinticRamp {
+        s.system.wall = Some(Wall::paper(1.09)?);
+        s.system.options.joint_reference = JointReferenceMode::InverseKinematics;
+        s.system.options.impedance = mode;
+        s.system.references.tip[0] = Signal::QuinticRamp {
             from: 0.0,
             to: 0.1,
             start: 0.0,
@@ -147,7 +149,7 @@ pub fn builtin(name: &str) -> Result<Scenario> {
                 },
             );
             s.compare_compensation = true;
-            s.options.coupling_compensation = true;
+            s.system.options.coupling_compensation = true;
             Ok(s)
         }
         "lyapunov-hold" => Ok(hover(name, Signal::constant(0.0))),
@@ -213,12 +215,12 @@ fn clik_force_scenario(
     let mut s = hover(name, Signal::constant(0.0));
     let n = model.n_joints();
     let start = tip_offset(&model, &joints);
-    s.model = model;
+    s.system.model = model;
     s.initial.joints = joints;
-    s.options =
+    s.system.options =
         ControllerOptions::defaults_for(JointReferenceMode::Clik, ImpedanceMode::Force { f_d }, n);
-    s.gains = Gains::defaults_for(true);
-    s.references.tip = std::array::from_fn(|k| Signal::QuinticRamp {
+    s.system.gains = Gains::defaults_for(true);
+    s.system.references.tip = std::array::from_fn(|k| Signal::QuinticRamp {
         from: start[k],
         to: tip[k],
         start: 0.0,
@@ -249,7 +251,7 @@ fn arm2_force() -> Result<Scenario> {
         [0.15, 0.0, -0.15],
         2.0,
     )?;
-    s.wall = Some(Wall::paper(1.14)?);
+    s.system.wall = Some(Wall::paper(1.14)?);
     Ok(s)
 }
 
@@ -267,12 +269,12 @@ fn arm3_slide_named(name: &str) -> Result<Scenario> {
     let k = (1.0f64 + 0.09).sqrt();
     let n = [-1.0 / k, -0.3 / k, 0.0];
     let point = std::array::from_fn(|i| 1.0 + tip[i] + 0.01 * n[i]);
-    s.wall = Some(
+    s.system.wall = Some(
         Wall::new(point, n, PAPER_WALL_STIFFNESS)?.with_friction(0.3, DEFAULT_FRICTION_VELOCITY)?,
     );
     // the horizontal tangent z × n
     let tangent = [-n[1], n[0], 0.0];
-    for (i, r) in s.references.tip.iter_mut().enumerate() {
+    for (i, r) in s.system.references.tip.iter_mut().enumerate() {
         let slide = Signal::QuinticRamp {
             from: 0.0,
             to: 0.1 * tangent[i],
@@ -301,7 +303,8 @@ fn pipe_slide() -> Result<Scenario> {
     let law =
         ContactLaw::new(PAPER_WALL_STIFFNESS)?.with_friction(0.3, DEFAULT_FRICTION_VELOCITY)?;
     let pipe = Cylinder::new(centre, [0.0, 1.0, 0.0], PIPE_RADIUS)?;
-    s.environment.surfaces = vec![Surface::new(Shape::Cylinder(pipe), law)?.with_tip_only(true)];
+    s.system.environment.surfaces =
+        vec![Surface::new(Shape::Cylinder(pipe), law)?.with_tip_only(true)];
     // the target on the circle of radius `inset`: x = c_x − a cos α, z = c_z + a sin α
     let arc = |phase: f64, offset: f64| Signal::Arc {
         amplitude: inset,
@@ -316,7 +319,7 @@ fn pipe_slide() -> Result<Scenario> {
         Signal::constant(0.0),
         arc(0.0, 0.0),
     ];
-    for (r, slide) in s.references.tip.iter_mut().zip(slide) {
+    for (r, slide) in s.system.references.tip.iter_mut().zip(slide) {
         *r = Signal::Sum {
             terms: vec![r.clone(), slide],
         };
@@ -332,21 +335,21 @@ fn pipe_slide() -> Result<Scenario> {
 fn hexa_push(mut s: Scenario) -> Result<Scenario> {
     let paper = PaperParameters::default();
     let m1 = 2.5;
-    s.model = PaperParameters {
+    s.system.model = PaperParameters {
         m1,
         inertia: paper.inertia.map(|i| i * m1 / paper.m1),
         ..paper
     }
     .model();
-    s.rotors = RotorSet::hexa_tilted(
+    s.system.rotors = RotorSet::hexa_tilted(
         PAPER_ARM_LENGTH,
         30f64.to_radians(),
         PAPER_K_T,
         PAPER_K_Q,
         DEFAULT_W_MAX,
     )?;
-    s.options.vehicle = VehicleControl::Wrench;
-    s.options.force_integral = DEFAULT_FORCE_INTEGRAL;
+    s.system.options.vehicle = VehicleControl::Wrench;
+    s.system.options.force_integral = DEFAULT_FORCE_INTEGRAL;
     Ok(s)
 }
 
@@ -357,7 +360,7 @@ fn hexa_push(mut s: Scenario) -> Result<Scenario> {
 fn optimize_reach() -> Scenario {
     let mut s = hover("optimize-reach", Signal::constant(0.0));
     s.t_end = 5.0;
-    let off = tip_offset(&s.model, &s.initial.joints);
+    let off = tip_offset(&s.system.model, &s.initial.joints);
     let target: [f64; 3] =
         std::array::from_fn(|k| s.initial.position[k] + off[k] + [0.3, 0.0, 0.0][k]);
     // state order: angles, position, joint, then body rates, velocities, joint rate
@@ -467,8 +470,8 @@ fn mpc_hover(mut s: Scenario) -> Scenario {
             _ => None,
         };
     }
-    s.options.mpc = Some(config);
-    s.options.rate = 100.0;
+    s.system.options.mpc = Some(config);
+    s.system.options.rate = 100.0;
     s.t_end = 10.0;
     s
 }
@@ -476,9 +479,9 @@ fn mpc_hover(mut s: Scenario) -> Scenario {
 /// `mpc-force`: force tracking's vehicle, arm and tip reference against a stiffer wall
 /// (k_e = 2000 N/m), F_d = 2 N, under MPC at 100 Hz.
 fn mpc_force(mut s: Scenario) -> Result<Scenario> {
-    s.wall = Some(Wall::paper(1.09)?.with_stiffness(MPC_FORCE_STIFFNESS)?);
-    s.options.mpc = Some(mpc_config(1, [1.0, 0.0, 0.0]));
-    s.options.rate = 100.0;
+    s.system.wall = Some(Wall::paper(1.09)?.with_stiffness(MPC_FORCE_STIFFNESS)?);
+    s.system.options.mpc = Some(mpc_config(1, [1.0, 0.0, 0.0]));
+    s.system.options.rate = 100.0;
     Ok(s)
 }
 
@@ -499,7 +502,7 @@ fn mpc_slide() -> Result<Scenario> {
         }
     }
     config.spec.friction_velocity = Some(MPC_SLIDE_FRICTION_VELOCITY);
-    s.options.mpc = Some(config);
-    s.options.rate = 100.0;
+    s.system.options.mpc = Some(config);
+    s.system.options.rate = 100.0;
     Ok(s)
 }

@@ -1,14 +1,8 @@
 //! The scenario description.
 
-use crate::closed_loop::{
-    ClosedLoop, ControllerOptions, Envelope, EnvelopeLimits, References, TILT_LIMIT,
-};
-use crate::control::Gains;
-use crate::environment::Wall;
+use crate::closed_loop::{ClosedLoop, ClosedLoopBuilder, Envelope, TILT_LIMIT};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::plant::Environment;
-use crate::vehicle::RotorSet;
 
 /// The initial plant state: at rest, attitude and joint angles given.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,21 +46,9 @@ pub struct Scenario {
     pub name: String,
     /// One-line description.
     pub description: String,
-    /// The multibody model.
-    pub model: Model,
-    /// The rotors.
-    pub rotors: RotorSet,
-    /// The wall, if any (`[wall]`: a plane touched by the tip only).
-    pub wall: Option<Wall>,
-    /// Surfaces of any shape (`[[surfaces]]`), further contact points (`contact.points`) and
-    /// the vehicle's collision geometry.
-    pub environment: Environment,
-    /// Controller gains.
-    pub gains: Gains,
-    /// Controller switches.
-    pub options: ControllerOptions,
-    /// References.
-    pub references: References,
+    /// The closed loop's parts: model, rotors, wall, surfaces, gains, controller switches,
+    /// references and flight envelope.
+    pub system: ClosedLoopBuilder,
     /// Initial plant state.
     pub initial: InitialState,
     /// Duration (s).
@@ -77,9 +59,6 @@ pub struct Scenario {
     pub output_rate: f64,
     /// Run twice, without and with coupling compensation, and compare (paper Fig. 7).
     pub compare_compensation: bool,
-    /// Where the flight envelope ends: the simulator stops there (exit code 1), and a
-    /// Lyapunov run counts the vehicle as having lost control.
-    pub envelope: EnvelopeLimits,
     /// The optimal control problem that `muav optimize` solves (`[optimal_control]`).
     pub optimal_control: Option<crate::optimal_control::OptimalControlSpec>,
 }
@@ -114,12 +93,12 @@ impl Scenario {
                 format!("must be positive (got {})", self.output_rate),
             ));
         }
-        if self.initial.joints.len() != self.model.n_joints() {
+        if self.initial.joints.len() != self.system.model.n_joints() {
             return Err(Error::input(
                 "initial.joints",
                 format!(
                     "needs {} entries, one per joint (got {})",
-                    self.model.n_joints(),
+                    self.system.model.n_joints(),
                     self.initial.joints.len()
                 ),
             ));
@@ -141,8 +120,8 @@ impl Scenario {
                 ),
             ));
         }
-        self.model.validate()?;
-        self.envelope.validate()?;
+        self.system.model.validate()?;
+        self.system.envelope.validate()?;
         Ok(())
     }
 
@@ -163,19 +142,11 @@ impl Scenario {
     /// The closed-loop system of this scenario, with `compensation` overriding the option
     /// when given.
     pub fn closed_loop(&self, compensation: Option<bool>) -> Result<ClosedLoop> {
-        let mut options = self.options.clone();
+        let mut parts = self.system.clone();
         if let Some(c) = compensation {
-            options.coupling_compensation = c;
+            parts.options.coupling_compensation = c;
         }
-        self.envelope.validate()?;
-        let sys = ClosedLoop::builder(self.model.clone(), self.rotors.clone())
-            .wall(self.wall)
-            .environment(self.environment.clone())
-            .gains(self.gains.clone())
-            .options(options)
-            .references(self.references.clone())
-            .envelope(self.envelope)
-            .build()?;
+        let sys = parts.build()?;
         self.check_initial_in_envelope(&sys)?;
         Ok(sys)
     }
@@ -183,7 +154,7 @@ impl Scenario {
     /// The closed loop for an analysis of the continuous loop (`what`, for the message): a
     /// sampled-data controller (`controller.rate` > 0) is refused with a line saying so.
     pub fn continuous_closed_loop(&self, what: &str) -> Result<ClosedLoop> {
-        if self.options.rate > 0.0 {
+        if self.system.options.rate > 0.0 {
             return Err(Error::input(
                 "controller.rate",
                 format!("{what} needs continuous control: set controller.rate = 0"),
@@ -210,8 +181,8 @@ impl Scenario {
 
     /// The initial plant state of paper eq. (8) (at rest).
     pub fn initial_plant_state(&self) -> Vec<f64> {
-        let n = self.model.n_joints();
-        let mut x = vec![0.0; self.model.n_state()];
+        let n = self.system.model.n_joints();
+        let mut x = vec![0.0; self.system.model.n_state()];
         x[..3].copy_from_slice(&self.initial.attitude);
         x[3..6].copy_from_slice(&self.initial.position);
         x[Model::joint_index(0)..Model::joint_index(n)].copy_from_slice(&self.initial.joints);

@@ -16,8 +16,8 @@
 use super::file_write::scenario_file;
 use super::{DEFAULT_OUTPUT_RATE, InitialState, Scenario, SolverSettings};
 use crate::closed_loop::{
-    ControllerOptions, EnvelopeLimits, FrictionFeedforward, ImpedanceMode, JointReferenceMode,
-    MpcConfig, References, VehicleControl,
+    ClosedLoopBuilder, ControllerOptions, EnvelopeLimits, FrictionFeedforward, ImpedanceMode,
+    JointReferenceMode, MpcConfig, References, VehicleControl,
 };
 use crate::control::{Gains, ImpedanceGains, JointGains, Pid, Signal};
 use crate::environment::{ContactLaw, DEFAULT_FRICTION_VELOCITY, Shape, Surface, Wall};
@@ -298,8 +298,8 @@ pub fn load_scenario(text: &str, path: &Path) -> Result<(Scenario, Vec<Warning>)
     let (model, rotors, warnings) = model_of(&spec, path, &source)?;
     let wall = spec.wall.as_ref().map(wall_of).transpose().map_err(pre)?;
     let mut sc = scenario_of(&spec, model, rotors, wall).map_err(pre)?;
-    sc.options.mpc = mpc_of(&spec.controller, path).map_err(pre)?;
-    sc.environment = environment_of(&spec, path).map_err(pre)?;
+    sc.system.options.mpc = mpc_of(&spec.controller, path).map_err(pre)?;
+    sc.system.environment = environment_of(&spec, path).map_err(pre)?;
     sc.validate().map_err(pre)?;
     sc.closed_loop(None).map_err(pre)?;
     Ok((sc, warnings))
@@ -486,13 +486,23 @@ fn scenario_of(
     Ok(Scenario {
         name: spec.name.clone(),
         description: spec.description.clone().unwrap_or_default(),
-        model,
-        rotors,
-        wall,
-        environment: Environment::default(),
-        gains: gains_of(spec.gains.as_ref(), clik),
-        options,
-        references: references_of(&spec.references)?,
+        system: ClosedLoopBuilder {
+            model,
+            rotors,
+            wall,
+            environment: Environment::default(),
+            gains: gains_of(spec.gains.as_ref(), clik),
+            options,
+            references: references_of(&spec.references)?,
+            envelope: EnvelopeLimits {
+                max_tilt: envelope
+                    .and_then(|e| e.max_tilt)
+                    .unwrap_or(envelope_default.max_tilt),
+                max_position_error: envelope
+                    .and_then(|e| e.max_position_error)
+                    .unwrap_or(envelope_default.max_position_error),
+            },
+        },
         initial: InitialState {
             position: spec.initial.position,
             attitude: spec.initial.attitude.unwrap_or([0.0; 3]),
@@ -509,14 +519,6 @@ fn scenario_of(
         output_rate: spec.output_rate.unwrap_or(DEFAULT_OUTPUT_RATE),
         compare_compensation: spec.compare_compensation.unwrap_or(false),
         optimal_control: spec.optimal_control.clone(),
-        envelope: EnvelopeLimits {
-            max_tilt: envelope
-                .and_then(|e| e.max_tilt)
-                .unwrap_or(envelope_default.max_tilt),
-            max_position_error: envelope
-                .and_then(|e| e.max_position_error)
-                .unwrap_or(envelope_default.max_position_error),
-        },
     })
 }
 

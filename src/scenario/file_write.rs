@@ -256,9 +256,9 @@ impl From<&Signal> for SignalSpec {
 impl ScenarioSpec {
     /// The spec of `sc` with every key given: written out, it loads back to `sc`.
     pub fn from_scenario(sc: &Scenario) -> Self {
-        let r = &sc.references;
-        let g = &sc.gains;
-        let env = &sc.environment;
+        let r = &sc.system.references;
+        let g = &sc.system.gains;
+        let env = &sc.system.environment;
         Self {
             name: sc.name.clone(),
             description: Some(sc.description.clone()),
@@ -281,7 +281,7 @@ impl ScenarioSpec {
                 tip_x: None,
                 tip: Some(r.tip.each_ref().map(SignalSpec::from)),
             },
-            controller: ControllerSpec::from_options(&sc.options),
+            controller: ControllerSpec::from_options(&sc.system.options),
             gains: Some(GainsSpec {
                 position_xy: Some(g.position_xy),
                 position_z: Some(g.position_z),
@@ -289,19 +289,19 @@ impl ScenarioSpec {
                 joint: Some(g.joint.clone()),
                 impedance: Some(g.impedance),
             }),
-            wall: sc.wall.as_ref().map(WallSpec::from_wall),
+            wall: sc.system.wall.as_ref().map(WallSpec::from_wall),
             surfaces: (!env.surfaces.is_empty())
                 .then(|| env.surfaces.iter().map(SurfaceSpec::from_surface).collect()),
             contact: (!env.contact_points.is_empty()).then(|| ContactSpec {
                 points: Some(env.contact_points.clone()),
             }),
             envelope: Some(EnvelopeSpec {
-                max_tilt: Some(sc.envelope.max_tilt),
-                max_position_error: Some(sc.envelope.max_position_error),
+                max_tilt: Some(sc.system.envelope.max_tilt),
+                max_position_error: Some(sc.system.envelope.max_position_error),
             }),
             optimal_control: sc.optimal_control.clone(),
             model_file: None,
-            model: toml::Value::try_from(model_spec(&sc.model, &sc.rotors))
+            model: toml::Value::try_from(model_spec(&sc.system.model, &sc.system.rotors))
                 .ok()
                 .map(|m| with_geometry(m, &env.vehicle)),
         }

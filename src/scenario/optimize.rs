@@ -44,8 +44,7 @@ pub struct Plan {
 
 /// The plant of a scenario: its model, rotors and wall.
 pub fn plant_of(sc: &Scenario) -> Result<Plant> {
-    Plant::new(sc.model.clone(), sc.rotors.clone(), sc.wall)?
-        .with_environment(sc.environment.clone())
+    sc.system.plant()
 }
 
 /// The scenario's initial plant state; with the motor lag on, the rotors spin at hover.

@@ -232,7 +232,7 @@ fn write_summary_and_figures(
     let specs = figure_specs(sc, ts, uncompensated)?;
     if let Some(format) = outputs.figures {
         files.extend(write_figures(&specs, dir, format)?);
-        if !sc.environment.surfaces.is_empty() {
+        if !sc.system.environment.surfaces.is_empty() {
             let path = dir.join(format!("side_view.{}", format.extension()));
             save_side_view(&path, &final_side_view(sc, ts)?, (900, 700))?;
             files.push(path);
@@ -266,13 +266,13 @@ fn final_side_view(sc: &Scenario, ts: &TimeSeries) -> Result<SideView> {
     };
     let (tx, tz) = (world("x")?, world("z")?);
     let t = ts.column("t")?;
-    let f_d = match sc.options.impedance {
+    let f_d = match sc.system.options.impedance {
         crate::closed_loop::ImpedanceMode::Force { f_d } => f_d,
         crate::closed_loop::ImpedanceMode::Trajectory => 0.0,
     };
     let extras = super::SideViewExtras {
         time: t[rows - 1],
-        station: [0, 1, 2].map(|k| sc.references.position[k].eval(t[rows - 1])[0]),
+        station: [0, 1, 2].map(|k| sc.system.references.position[k].eval(t[rows - 1])[0]),
         contact_force: obs.contact.f,
         force_desired: f_d,
         force: [0, 1, 2].map(|k| obs.contact.force[k]),
@@ -427,7 +427,7 @@ pub fn figure_specs(
     uncompensated: Option<&TimeSeries>,
 ) -> Result<Vec<FigureSpec>> {
     let t = ts.column("t")?;
-    let touches = sc.wall.is_some() || !sc.environment.surfaces.is_empty();
+    let touches = sc.system.wall.is_some() || !sc.system.environment.surfaces.is_empty();
     let figures = [
         uncompensated.map(|off| compensation_figure(ts, off, t.len())),
         Some(position_figure(ts)),
@@ -638,7 +638,7 @@ fn tip_figure(ts: &TimeSeries) -> Result<Figure> {
 
 /// The joint angles against their references (paper Figs. 14/21).
 fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Result<Figure> {
-    let m = &sc.model;
+    let m = &sc.system.model;
     let panels = (0..m.n_joints())
         .map(|k| {
             let name = &m.links[k].joint.name;
@@ -663,7 +663,7 @@ fn joint_figure(sc: &Scenario, ts: &TimeSeries) -> Result<Figure> {
 /// The contact force, with F_d under force tracking (paper Figs. 15/22); `n` samples.
 fn contact_force_figure(sc: &Scenario, ts: &TimeSeries, n: usize) -> Result<Figure> {
     let mut curves = vec![curve(ts, "contact_force", "f", false)];
-    if let ImpedanceMode::Force { f_d } = sc.options.impedance {
+    if let ImpedanceMode::Force { f_d } = sc.system.options.impedance {
         curves.push(Ok(CurveSpec {
             label: "desired F_d".into(),
             column: "F_d".into(),
@@ -681,7 +681,7 @@ fn contact_force_figure(sc: &Scenario, ts: &TimeSeries, n: usize) -> Result<Figu
 
 /// The joint torques (paper Figs. 16/23).
 fn joint_torque_figure(sc: &Scenario, ts: &TimeSeries) -> Result<Figure> {
-    let m = &sc.model;
+    let m = &sc.system.model;
     let torques: Vec<Result<CurveSpec>> = (0..m.n_joints())
         .map(|k| {
             let label = format!("T {}", m.links[k].joint.name);

@@ -148,7 +148,7 @@ struct Skeleton {
 }
 
 fn skeleton(sc: &Scenario) -> Skeleton {
-    let model = &sc.model;
+    let model = &sc.system.model;
     let nb = model.n_bodies();
     let mut fixed = Vec::new();
     let mut segments: Vec<[usize; 2]> = (1..nb).map(|i| [model.parent(i), i]).collect();
@@ -188,7 +188,7 @@ fn quaternion(r: &Mat3<f64>) -> [f64; 4] {
 
 /// The animation's points and attitudes at the samples `idx` of `ts`.
 fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Result<Animation> {
-    let model = &sc.model;
+    let model = &sc.system.model;
     let sk = skeleton(sc);
     let nb = model.n_bodies();
     let n_points = nb + sk.fixed.len();
@@ -226,24 +226,30 @@ fn animation(sc: &Scenario, ts: &TimeSeries, idx: &[usize]) -> Result<Animation>
         base_quat.extend(quaternion(&rot).map(|v| v as f32));
         force.push(force_col.get(k).copied().unwrap_or(0.0) as f32);
     }
-    let hubs: Vec<[f64; 3]> = sc.rotors.rotors().iter().map(|r| r.position).collect();
+    let hubs: Vec<[f64; 3]> = sc
+        .system
+        .rotors
+        .rotors()
+        .iter()
+        .map(|r| r.position)
+        .collect();
     let arm = hubs
         .iter()
         .map(|h| (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt())
         .fold(0.0, f64::max);
     let body_radius = if arm > 0.0 { arm } else { 0.25 };
-    let wall = sc.wall.as_ref().map(|w| WallData {
+    let wall = sc.system.wall.as_ref().map(|w| WallData {
         point: w.point(),
         normal: w.normal(),
     });
-    let force_direction = sc.wall.as_ref().map_or([1.0, 0.0, 0.0], |w| {
+    let force_direction = sc.system.wall.as_ref().map_or([1.0, 0.0, 0.0], |w| {
         let (n, c) = (w.normal(), w.point());
         let p0 = sc.initial.position;
         let side: f64 = (0..3).map(|i| n[i] * (p0[i] - c[i])).sum();
         if side >= 0.0 { n } else { n.map(|v| -v) }
     });
     let t = ts.column("t")?;
-    let surfaces = &sc.environment.surfaces;
+    let surfaces = &sc.system.environment.surfaces;
     let mut force_directions = Vec::new();
     if !surfaces.is_empty() {
         for k in 0..idx.len() {

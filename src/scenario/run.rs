@@ -868,13 +868,13 @@ mod tests {
     #[test]
     fn a_run_that_falls_for_want_of_thrust_names_the_saturation() {
         let mut sc = super::super::builtin("trajectory-tracking").unwrap();
-        let r = sc.rotors.clone();
+        let r = sc.system.rotors.clone();
         let hover = r
-            .hover_speed(sc.model.total_mass(), sc.model.gravity)
+            .hover_speed(sc.system.model.total_mass(), sc.system.model.gravity)
             .unwrap();
         let l = r.rotors()[0].position[0];
-        sc.rotors = RotorSet::paper_quad_plus(l, r.k_t(), r.k_q(), 0.9 * hover).unwrap();
-        sc.envelope.max_position_error = 0.2;
+        sc.system.rotors = RotorSet::paper_quad_plus(l, r.k_t(), r.k_q(), 0.9 * hover).unwrap();
+        sc.system.envelope.max_position_error = 0.2;
         match simulate(&sc, None, None) {
             Err(Error::Diverged { reason, .. }) => {
                 assert!(reason.contains("position"), "{reason}");

@@ -30,7 +30,7 @@ impl WallContactTask {
     /// The default settings for `sc` in `mode` (ranges around the scenario's wall).
     pub fn default_config(sc: &Scenario, mode: ActionMode) -> Result<TaskConfig> {
         let wall = scenario_wall(sc)?;
-        let station = station_at(&sc.references.position, 0.0);
+        let station = station_at(&sc.system.references.position, 0.0);
         let distance = wall_distance(&wall, &station);
         if distance.is_nan() || distance <= 0.0 {
             return Err(Error::input(
@@ -54,31 +54,31 @@ impl WallContactTask {
         config.validate()?;
         let wall = scenario_wall(sc)?;
         let mut sc = sc.clone();
-        sc.envelope = EnvelopeLimits {
-            max_tilt: sc.envelope.max_tilt,
+        sc.system.envelope = EnvelopeLimits {
+            max_tilt: sc.system.envelope.max_tilt,
             max_position_error: config.max_position_error,
         };
         if config.action_mode == ActionMode::Setpoint {
-            if let JointReferenceMode::Direct(_) = sc.options.joint_reference {
+            if let JointReferenceMode::Direct(_) = sc.system.options.joint_reference {
                 return Err(Error::input(
                     "controller.joint_reference",
                     "setpoint mode commands the tip: it needs \"inverse-kinematics\" (or use action_mode = \"actuators\")",
                 ));
             }
             if config.realism.randomize.motor_time_constant != Range::ONE
-                && sc.rotors.motor_time_constant().is_none()
+                && sc.system.rotors.motor_time_constant().is_none()
             {
                 return Err(Error::input(
                     "randomize.motor_time_constant",
                     "needs the scenario's rotors.motor_time_constant in setpoint mode",
                 ));
             }
-            sc.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
-            sc.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
+            sc.system.options.impedance = ImpedanceMode::Force { f_d: 0.0 };
+            sc.system.references.tip = std::array::from_fn(|_| Signal::constant(0.0));
         }
         if config.action_mode == ActionMode::Actuators {
             // the agent commands the thrusts themselves
-            sc.rotors = sc.rotors.with_motor_lag(None)?;
+            sc.system.rotors = sc.system.rotors.with_motor_lag(None)?;
         }
         sc.validate()?;
         // the environment holds the agent's action over its own control period
@@ -215,7 +215,7 @@ impl WallContactTask {
 }
 
 fn scenario_wall(sc: &Scenario) -> Result<Wall> {
-    sc.wall.ok_or_else(|| {
+    sc.system.wall.ok_or_else(|| {
         Error::input(
             "wall",
             "the wall-contact task needs a scenario with a [wall] (e.g. force-tracking)",

@@ -24,8 +24,8 @@ fn run(sc: &Scenario) -> (RunResult, TimeSeries) {
 /// CLIK's first-order convergence (K_ik = 50 /s).
 fn paper_with_clik(name: &str) -> Scenario {
     let mut sc = builtin(name).unwrap();
-    sc.options.joint_reference = JointReferenceMode::Clik;
-    sc.options.clik = ClikSettings::for_joints(1);
+    sc.system.options.joint_reference = JointReferenceMode::Clik;
+    sc.system.options.clik = ClikSettings::for_joints(1);
     sc
 }
 
@@ -64,11 +64,11 @@ fn clik_reproduces_the_analytic_inverse_kinematics_on_the_paper_arm() {
 /// wall of stiffness `k_e`, with force-integral gain `k_fi`.
 fn paper_force_cell(f_d: f64, k_e: f64, k_fi: f64) -> Scenario {
     let mut sc = paper_with_clik("force-tracking");
-    sc.options.impedance = ImpedanceMode::Force { f_d };
-    sc.options.force_integral = k_fi;
-    sc.options.joint_feedforward = true;
-    let w = sc.wall.unwrap();
-    sc.wall = Some(Wall::new(w.point(), w.normal(), k_e).unwrap());
+    sc.system.options.impedance = ImpedanceMode::Force { f_d };
+    sc.system.options.force_integral = k_fi;
+    sc.system.options.joint_feedforward = true;
+    let w = sc.system.wall.unwrap();
+    sc.system.wall = Some(Wall::new(w.point(), w.normal(), k_e).unwrap());
     sc.output_rate = 10.0;
     sc
 }
@@ -102,7 +102,7 @@ fn integral_force_control_settles_at_any_desired_force() {
                 .force_law_prediction(20.0)
                 .unwrap();
             assert!(!law.integral);
-            let authority = sc.model.total_mass() * 9.8 * 0.5f64.tan();
+            let authority = sc.system.model.total_mass() * 9.8 * 0.5f64.tan();
             if law.force > authority {
                 return (!msgs.is_empty()).then(|| msgs.join("; "));
             }
@@ -158,7 +158,7 @@ fn two_joint_arm_from_a_singular_start_pushes_at_f_d_and_leans() {
         s.contact_force_final
     );
     // the tip reference pushes along −x only: the vehicle leans with tan θ = f / (m g)
-    let m = sc.model.total_mass();
+    let m = sc.system.model.total_mass();
     let lean = (s.contact_force_final / (m * 9.8)).atan();
     assert!(
         (s.pitch_final - lean).abs() < 1e-3 * lean,
@@ -188,7 +188,7 @@ fn two_joint_arm_from_a_singular_start_pushes_at_f_d_and_leans() {
 /// `sc` with a slide of 0.1 m along the wall direction `tangent` from t = 6 s (a quintic
 /// ramp over 2 s, 0.05 m/s on average) added to its tip reference.
 fn with_slide(mut sc: Scenario, tangent: [f64; 3]) -> Scenario {
-    for (r, d) in sc.references.tip.iter_mut().zip(tangent) {
+    for (r, d) in sc.system.references.tip.iter_mut().zip(tangent) {
         let slide = Signal::QuinticRamp {
             from: 0.0,
             to: 0.1 * d,
@@ -228,9 +228,9 @@ fn two_joint_arm_slides_up_a_wall_holding_the_force() {
     ];
     cases.par_iter().for_each(|&(mu, k_e, rms_ref, max_ref)| {
         let mut sc = builtin("arm2-force").unwrap();
-        sc.options.impedance = ImpedanceMode::Force { f_d: 1.0 };
+        sc.system.options.impedance = ImpedanceMode::Force { f_d: 1.0 };
         let wall = Wall::new([1.14, 0.0, 0.0], [-1.0, 0.0, 0.0], k_e).unwrap();
-        sc.wall = Some(wall.with_friction(mu, DEFAULT_FRICTION_VELOCITY).unwrap());
+        sc.system.wall = Some(wall.with_friction(mu, DEFAULT_FRICTION_VELOCITY).unwrap());
         let (r, ts) = run(&with_slide(sc, [0.0, 0.0, 1.0]));
         let (rms, max) = slide_force_error(&ts, 1.0);
         assert!(
@@ -298,8 +298,8 @@ fn an_unreachable_target_saturates_and_says_so() {
     // a soft wall and a large F_d: the force integral moves the target beyond the stretched
     // arm's reach, and stops there instead of winding up
     let mut sc = builtin("arm2-force").unwrap();
-    sc.wall = Some(Wall::new([1.14, 0.0, 0.0], [-1.0, 0.0, 0.0], 50.0).unwrap());
-    sc.options.impedance = ImpedanceMode::Force { f_d: 3.0 };
+    sc.system.wall = Some(Wall::new([1.14, 0.0, 0.0], [-1.0, 0.0, 0.0], 50.0).unwrap());
+    sc.system.options.impedance = ImpedanceMode::Force { f_d: 3.0 };
     sc.t_end = 20.0;
     sc.output_rate = 10.0;
     let (r, _) = run(&sc);
@@ -324,16 +324,16 @@ fn an_unreachable_target_saturates_and_says_so() {
 #[test]
 fn per_joint_gains_and_task_axes_are_checked() {
     let mut sc = builtin("arm2-force").unwrap();
-    sc.gains.joint = JointGains::Each(vec![muav::control::Pid::new(1.0, 1.0, 0.1)]);
+    sc.system.gains.joint = JointGains::Each(vec![muav::control::Pid::new(1.0, 1.0, 0.1)]);
     let e = sc.closed_loop(None).unwrap_err().to_string();
     assert!(e.contains("gains.joint") && e.contains("2 joints"), "{e}");
     let mut sc = builtin("arm2-force").unwrap();
-    sc.options.clik.task_axes = [true, true, true];
+    sc.system.options.clik.task_axes = [true, true, true];
     let e = sc.closed_loop(None).unwrap_err().to_string();
     assert!(e.contains("controller.task_axes"), "{e}");
     // the tip rule's gains for the two-joint arm at its nominal posture
     let mut sc = builtin("arm2-force").unwrap();
-    sc.gains.joint = JointGains::TipRule(GainRule::TipRule);
+    sc.system.gains.joint = JointGains::TipRule(GainRule::TipRule);
     let sys = sc.closed_loop(None).unwrap();
     let want = [(2.41, 5.62, 0.104), (0.770, 1.80, 0.0219)];
     for (k, (kp, ki, kd)) in want.into_iter().enumerate() {
@@ -412,11 +412,11 @@ fn example_scenario_files_are_the_built_ins() {
         let text = std::fs::read_to_string(&path).unwrap();
         let (sc, _) = muav::scenario::load_scenario(&text, &path).unwrap();
         let b = builtin(name).unwrap();
-        assert_eq!(sc.model, b.model, "{name}");
-        assert_eq!(sc.options, b.options, "{name}");
-        assert_eq!(sc.references, b.references, "{name}");
-        assert_eq!(sc.wall, b.wall, "{name}");
-        assert_eq!(sc.gains, b.gains, "{name}");
+        assert_eq!(sc.system.model, b.system.model, "{name}");
+        assert_eq!(sc.system.options, b.system.options, "{name}");
+        assert_eq!(sc.system.references, b.system.references, "{name}");
+        assert_eq!(sc.system.wall, b.system.wall, "{name}");
+        assert_eq!(sc.system.gains, b.system.gains, "{name}");
         assert_eq!(sc.initial, b.initial, "{name}");
     }
 }
@@ -433,7 +433,7 @@ fn sweep_parameters_per_joint() {
     assert_eq!(after.of(0), before.of(0));
     assert_eq!(after.of(1).kp, 3.0);
     assert_eq!(after.of(1).kd, before.of(1).kd);
-    assert_eq!(sc.model.links[1].body.mass, 0.05);
+    assert_eq!(sc.system.model.links[1].body.mass, 0.05);
     let e = apply_parameter(&mut sc, "joint_kp.wrist", 1.0)
         .unwrap_err()
         .to_string();

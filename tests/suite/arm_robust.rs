@@ -67,11 +67,11 @@ pub fn model_of(urdf: &str) -> Model {
 pub fn pushing(model: Model, joints: Vec<f64>) -> Scenario {
     let mut sc = builtin("arm2-force").unwrap();
     let n = model.n_joints();
-    sc.model = model;
+    sc.system.model = model;
     sc.initial.joints = joints;
-    sc.options.clik = muav::closed_loop::ClikSettings::for_joints(2);
-    sc.options.clik.task_axes = [true, false, true];
-    assert_eq!(sc.model.n_joints(), n);
+    sc.system.options.clik = muav::closed_loop::ClikSettings::for_joints(2);
+    sc.system.options.clik.task_axes = [true, false, true];
+    assert_eq!(sc.system.model.n_joints(), n);
     sc.output_rate = 100.0;
     sc
 }
@@ -199,9 +199,9 @@ fn joint_torques_saturate_at_their_effort() {
         (Some(0.0), Some(0.02), Some(4.0), None)
     );
     let sc = builtin("arm2-force").unwrap();
-    let plant = Plant::new(model, sc.rotors.clone(), None).unwrap();
+    let plant = Plant::new(model, sc.system.rotors.clone(), None).unwrap();
     let (lo, hi) = plant.control_bounds();
-    let m = sc.rotors.len();
+    let m = sc.system.rotors.len();
     assert_eq!((&lo[m..], &hi[m..]), (&[-0.3, -4.0][..], &[0.3, 4.0][..]));
     let mut x = vec![0.0; plant.n_state()];
     x[5] = 1.0;

@@ -84,7 +84,7 @@ use muav::scenario::{Scenario, builtin, run_to_dir, simulate};
 /// the arm's reach.
 fn wall_beyond_reference() -> Scenario {
     let mut sc = builtin("arm2-force").unwrap();
-    if let Signal::QuinticRamp { to, .. } = &mut sc.references.tip[0] {
+    if let Signal::QuinticRamp { to, .. } = &mut sc.system.references.tip[0] {
         *to = 0.09;
     } else {
         panic!("arm2-force ramps its tip reference");
@@ -109,7 +109,7 @@ fn the_approach_mode_reaches_a_surface_beyond_the_reference() {
         off.warnings
     );
     let mut sc = sc;
-    sc.options.approach_speed = 0.1;
+    sc.system.options.approach_speed = 0.1;
     let on = simulate(&sc, None, None).unwrap().summary;
     assert!(on.contact_onset_s.is_some());
     let f = on.contact_force_final;
@@ -160,8 +160,13 @@ fn a_lost_contact_does_not_freeze_the_integral() {
 fn a_tip_started_inside_the_wall_is_refused() {
     let mut sc = builtin("arm2-force").unwrap();
     // the tip hangs at x = 1.0 m: the wall 1 cm behind it
-    let wall = sc.wall.unwrap().with_point([0.99, 0.0, 0.0]).unwrap();
-    sc.wall = Some(wall);
+    let wall = sc
+        .system
+        .wall
+        .unwrap()
+        .with_point([0.99, 0.0, 0.0])
+        .unwrap();
+    sc.system.wall = Some(wall);
     let err = simulate(&sc, None, None).unwrap_err();
     let msg = err.to_string();
     assert!(
@@ -170,8 +175,13 @@ fn a_tip_started_inside_the_wall_is_refused() {
     );
     assert!(msg.contains("10.0 mm inside"), "{msg}");
     // within the tolerance it runs (the wall pushes at once)
-    let wall = sc.wall.unwrap().with_point([0.9995, 0.0, 0.0]).unwrap();
-    sc.wall = Some(wall);
+    let wall = sc
+        .system
+        .wall
+        .unwrap()
+        .with_point([0.9995, 0.0, 0.0])
+        .unwrap();
+    sc.system.wall = Some(wall);
     sc.t_end = 0.2;
     assert!(simulate(&sc, None, None).is_ok());
 }
@@ -225,7 +235,7 @@ fn an_off_centre_mount_is_named_infeasible() {
 #[test]
 fn a_target_beyond_reach_behind_the_wall_does_not_drag_the_vehicle() {
     let mut sc = builtin("arm2-force").unwrap();
-    if let Signal::QuinticRamp { to, .. } = &mut sc.references.tip[0] {
+    if let Signal::QuinticRamp { to, .. } = &mut sc.system.references.tip[0] {
         *to = 0.30;
     }
     sc.t_end = 12.0;

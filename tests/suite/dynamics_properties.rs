@@ -131,13 +131,14 @@ fn closed_loop_state() -> impl Strategy<Value = (muav::scenario::Scenario, Vec<f
     random_model().prop_flat_map(|m| {
         let mut sc = muav::scenario::builtin("lyapunov-hold").unwrap();
         let n = m.n_joints();
-        sc.model = m;
-        sc.options.joint_reference = JointReferenceMode::Direct(vec![Signal::constant(0.0); n]);
+        sc.system.model = m;
+        sc.system.options.joint_reference =
+            JointReferenceMode::Direct(vec![Signal::constant(0.0); n]);
         sc.initial.joints = vec![0.0; n];
         let dim = sc.closed_loop(None).unwrap().dim();
         let nv = 6 + n;
-        let tilt = sc.envelope.max_tilt;
-        let reach = sc.envelope.max_position_error / 3f64.sqrt();
+        let tilt = sc.system.envelope.max_tilt;
+        let reach = sc.system.envelope.max_position_error / 3f64.sqrt();
         let state = (
             [-tilt..tilt, -tilt..tilt, -PI..PI],
             [-reach..reach, -reach..reach, -reach..reach],

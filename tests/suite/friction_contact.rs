@@ -104,19 +104,19 @@ pub fn contact_case(
     let n = model.n_joints();
     let mut sc = builtin("arm3-slide").unwrap();
     let start = tip_offset(&model, &q0);
-    sc.model = model;
+    sc.system.model = model;
     sc.initial.joints = q0;
-    sc.options =
+    sc.system.options =
         ControllerOptions::defaults_for(JointReferenceMode::Clik, ImpedanceMode::Force { f_d }, n);
-    sc.gains = Gains::defaults_for(true);
-    sc.references.tip = std::array::from_fn(|k| Signal::QuinticRamp {
+    sc.system.gains = Gains::defaults_for(true);
+    sc.system.references.tip = std::array::from_fn(|k| Signal::QuinticRamp {
         from: start[k],
         to: tip[k],
         start: 0.0,
         duration: 1.0,
     });
     let point = std::array::from_fn(|i| 1.0 + tip[i] + 0.01 * normal[i]);
-    sc.wall = Some(
+    sc.system.wall = Some(
         Wall::new(point, normal, PAPER_WALL_STIFFNESS)
             .unwrap()
             .with_friction(mu, DEFAULT_FRICTION_VELOCITY)
@@ -203,7 +203,7 @@ fn friction_contact_equilibria_are_stable() {
             assert!(l[0] < 0.0, "{n} {kind}: max Re λ = {l:?}");
             if n == 5 && kind == "wall" {
                 let mut measured = sc.clone();
-                measured.options.friction_feedforward = FrictionFeedforward::Measured;
+                measured.system.options.friction_feedforward = FrictionFeedforward::Measured;
                 let l = re(&measured);
                 assert!(l[0] > 0.1 && l[1].abs() > 10.0, "measured: {l:?}");
             }
@@ -227,7 +227,7 @@ fn friction_sweep() {
         for n in [2, 3, 5] {
             for kind in ["wall", "ceiling", "slope"] {
                 let mut sc = friction_case(n, kind, 0.5, 1.0, 0.01, 12.0);
-                sc.options.friction_feedforward = law;
+                sc.system.options.friction_feedforward = law;
                 if let Ok(dir) = std::env::var("FRICTION_CONFIGS") {
                     let file = format!("{dir}/{}-{n}-{kind}.toml", law.name());
                     std::fs::write(file, muav::scenario::scenario_file(&sc)).unwrap();
@@ -256,7 +256,10 @@ fn friction_feedforward_key() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/arm5-wall.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let (sc, _) = muav::scenario::load_scenario(&text, &path).unwrap();
-    assert_eq!(sc.options.friction_feedforward, FrictionFeedforward::Auto);
+    assert_eq!(
+        sc.system.options.friction_feedforward,
+        FrictionFeedforward::Auto
+    );
     let sys = sc.closed_loop(None).unwrap();
     assert_eq!(
         sys.controller().friction_feedforward(),
@@ -267,7 +270,8 @@ fn friction_feedforward_key() {
             "# friction_feedforward = \"auto\"",
             &format!("friction_feedforward = \"{name}\""),
         );
-        muav::scenario::load_scenario(&t, &path).map(|(sc, _)| sc.options.friction_feedforward)
+        muav::scenario::load_scenario(&t, &path)
+            .map(|(sc, _)| sc.system.options.friction_feedforward)
     };
     assert_eq!(set("off").unwrap(), FrictionFeedforward::Off);
     let e = set("viscous").unwrap_err().to_string();

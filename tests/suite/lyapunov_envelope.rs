@@ -184,7 +184,7 @@ fn a_tighter_envelope_moves_the_loss_of_control_earlier_in_both_tools() {
     // on the step end where it does.
     let loss = |max_tilt: f64| {
         let mut base = muav::scenario::builtin("lyapunov-sine").unwrap();
-        base.envelope.max_tilt = max_tilt;
+        base.system.envelope.max_tilt = max_tilt;
         let lost = flipping_cell(&base, true)
             .lost_control
             .expect("loses control");
@@ -210,11 +210,11 @@ fn a_scenario_file_sets_the_envelope() {
         .replace("max_position_error = 100.0", "max_position_error = 5.0");
     let (loaded, _) =
         muav::scenario::load_scenario(&text, std::path::Path::new("sine.toml")).unwrap();
-    assert_eq!(loaded.envelope.max_tilt, 0.6);
-    assert_eq!(loaded.envelope.max_position_error, 5.0);
+    assert_eq!(loaded.system.envelope.max_tilt, 0.6);
+    assert_eq!(loaded.system.envelope.max_position_error, 5.0);
     assert_eq!(
         loaded.closed_loop(None).unwrap().envelope_limits,
-        loaded.envelope
+        loaded.system.envelope
     );
     // without the table: the defaults
     let start = text.find("[envelope]").unwrap();
@@ -223,7 +223,7 @@ fn a_scenario_file_sets_the_envelope() {
     let (loaded, _) =
         muav::scenario::load_scenario(&without, std::path::Path::new("sine.toml")).unwrap();
     assert_eq!(
-        loaded.envelope,
+        loaded.system.envelope,
         muav::closed_loop::EnvelopeLimits::default()
     );
 }

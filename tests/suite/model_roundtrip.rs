@@ -204,7 +204,7 @@ fn joint_limits_round_trip_through_model_and_scenario_files() {
     let sc = pushing(m.clone(), vec![0.0, 0.0]);
     let file = muav::scenario::scenario_file(&sc);
     let (again, _) = muav::scenario::load_scenario(&file, std::path::Path::new("s.toml")).unwrap();
-    assert_eq!(again.model, m);
+    assert_eq!(again.system.model, m);
     let bad = text.replace("upper = 0.4", "upper = -0.5");
     let e = load_model_toml(&bad, "p.toml").unwrap_err().to_string();
     assert!(

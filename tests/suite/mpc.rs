@@ -36,8 +36,8 @@ fn mpc_force_holds_f_d_within_one_percent_where_the_force_law_alone_misses_it() 
     assert!(0.0 < m.step_time_median_s && m.step_time_median_s <= m.step_time_max_s);
     // the cascade on the same wall, tip reference and F_d settles elsewhere
     let mut cascade = sc.clone();
-    cascade.options.mpc = None;
-    cascade.options.rate = 0.0;
+    cascade.system.options.mpc = None;
+    cascade.system.options.rate = 0.0;
     let p = cascade
         .closed_loop(None)
         .unwrap()
@@ -92,8 +92,8 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
     let run = simulate(&sc, None, None).unwrap();
     let most_negative = |v_eps: f64| -> f64 {
         let mut s = sc.clone();
-        let w = s.wall.unwrap();
-        s.wall = Some(w.with_friction(w.friction(), v_eps).unwrap());
+        let w = s.system.wall.unwrap();
+        s.system.wall = Some(w.with_friction(w.friction(), v_eps).unwrap());
         let plant = plant_of(&s).unwrap();
         let x = run.final_state[..plant.n_state()].to_vec();
         let u = plant.hover_controls().unwrap();

@@ -46,7 +46,7 @@ fn relative_gap(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn the_sampled_cascade_map_jacobian_equals_central_differences() {
     let mut sc = builtin("lyapunov-sine").unwrap();
-    sc.options.rate = 200.0;
+    sc.system.options.rate = 200.0;
     let sys = sc.closed_loop(None).unwrap();
     let mut x = sys.initial_state(&sc.initial_plant_state());
     // off the equilibrium: a tilted, moving vehicle and a swinging arm
@@ -115,7 +115,7 @@ fn at_a_high_rate_the_cascade_map_tends_to_the_exponential_of_the_linearization(
     let a = nalgebra::DMatrix::from_fn(n, n, |i, j| a.jacobian[i][j]);
     let gap = |rate: f64| {
         let mut s = sc.clone();
-        s.options.rate = rate;
+        s.system.options.rate = rate;
         let mut map = PeriodMap::new(s.closed_loop(None).unwrap(), &x).unwrap();
         let mut jac = vec![0.0; n * n];
         map.jacobian(0, &mut x.clone(), SampleStep::Receding, &mut jac)

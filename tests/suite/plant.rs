@@ -93,7 +93,7 @@ fn thrusts_saturate_at_their_bounds() {
 fn plant_spectrum_resolves_tip_rule_gains() {
     let spectrum = |joint: JointGains| {
         let mut sc = builtin("lyapunov-sine").unwrap();
-        sc.gains.joint = joint;
+        sc.system.gains.joint = joint;
         let target = Target::Plant(Box::new(sc));
         let mut o = target.default_options();
         o.t_end = 1.0;
@@ -102,7 +102,7 @@ fn plant_spectrum_resolves_tip_rule_gains() {
     let sc = builtin("lyapunov-sine").unwrap();
     let resolved = {
         let mut s = sc.clone();
-        s.gains.joint = JointGains::TipRule(GainRule::TipRule);
+        s.system.gains.joint = JointGains::TipRule(GainRule::TipRule);
         s.closed_loop(None).unwrap().joint_gains().clone()
     };
     assert!(resolved.of(0).kp > 0.0);
@@ -117,10 +117,10 @@ fn plant_spectrum_resolves_tip_rule_gains() {
 #[test]
 fn wall_stiffness_sweep_keeps_friction_and_damping() {
     let mut sc = builtin("arm3-slide").unwrap();
-    let w0 = sc.wall.unwrap().with_damping(2.0).unwrap();
-    sc.wall = Some(w0);
+    let w0 = sc.system.wall.unwrap().with_damping(2.0).unwrap();
+    sc.system.wall = Some(w0);
     apply_parameter(&mut sc, "wall_stiffness", 500.0).unwrap();
-    let w = sc.wall.unwrap();
+    let w = sc.system.wall.unwrap();
     assert_eq!(w.stiffness(), 500.0);
     assert_eq!(w.friction(), 0.3);
     assert_eq!(w.damping(), 2.0);

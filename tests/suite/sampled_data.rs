@@ -16,7 +16,7 @@ fn run(sc: &Scenario) -> (Summary, TimeSeries) {
 
 fn at_rate(name: &str, rate: f64) -> Scenario {
     let mut sc = builtin(name).unwrap();
-    sc.options.rate = rate;
+    sc.system.options.rate = rate;
     sc
 }
 

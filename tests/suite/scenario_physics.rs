@@ -58,7 +58,7 @@ fn force_tracking_reaches_the_desired_force_only_because_the_paper_numbers_match
     assert!(s.pitch_final > 0.09);
     // another F_d is not tracked by the paper's law: 0.5 N gives 0.931 N
     let (s, _) = run("force-tracking", |sc| {
-        sc.options.impedance = ImpedanceMode::Force { f_d: 0.5 }
+        sc.system.options.impedance = ImpedanceMode::Force { f_d: 0.5 }
     });
     assert!(
         rel(s.contact_force_final, 0.931_034_482_758_620_7) < 0.01,
@@ -70,7 +70,7 @@ fn force_tracking_reaches_the_desired_force_only_because_the_paper_numbers_match
 #[test]
 fn plain_paper_controller_without_contact_feedforward_settles_to_the_same_force() {
     let (s, _) = run("trajectory-tracking", |sc| {
-        sc.options.contact_feedforward = false
+        sc.system.options.contact_feedforward = false
     });
     assert!(
         rel(s.contact_force_final, 0.862_068_965_517_241_3) < 0.01,
@@ -84,8 +84,12 @@ fn plain_paper_controller_without_contact_feedforward_settles_to_the_same_force(
 
 #[test]
 fn coupling_compensation_halves_the_pitch_rms() {
-    let (off, _) = run("coupling", |sc| sc.options.coupling_compensation = false);
-    let (on, _) = run("coupling", |sc| sc.options.coupling_compensation = true);
+    let (off, _) = run("coupling", |sc| {
+        sc.system.options.coupling_compensation = false
+    });
+    let (on, _) = run("coupling", |sc| {
+        sc.system.options.coupling_compensation = true
+    });
     assert!(
         on.pitch_rms <= 0.5 * off.pitch_rms,
         "{} vs {}",
@@ -103,7 +107,7 @@ fn hover_hold_is_an_equilibrium() {
 #[test]
 fn saturating_climb_stays_bounded_and_settles() {
     let (s, ts) = run("trajectory-tracking", |sc| {
-        sc.references.position[2] = Signal::constant(6.0)
+        sc.system.references.position[2] = Signal::constant(6.0)
     });
     assert!(s.saturated);
     assert!(s.position_error_final < 0.01);
@@ -115,8 +119,8 @@ fn saturating_climb_stays_bounded_and_settles() {
 #[test]
 fn absurd_gains_diverge_with_time_and_state_and_keep_the_samples() {
     let mut sc = builtin("trajectory-tracking").unwrap();
-    sc.gains.attitude = [Pid::new(5.0, 0.0, 0.0); 3];
-    sc.gains.position_xy = Pid::new(100.0, 10.0, 1.0);
+    sc.system.gains.attitude = [Pid::new(5.0, 0.0, 0.0); 3];
+    sc.system.gains.position_xy = Pid::new(100.0, 10.0, 1.0);
     let mut ts = TimeSeries::new(vec![]);
     let e = simulate(&sc, None, Some(&mut ts)).unwrap_err();
     let msg = e.to_string();
@@ -203,7 +207,7 @@ fn samples_are_at_the_output_rate_with_the_spec_columns() {
 #[test]
 fn the_desired_tip_is_the_reference_moved_by_the_settled_correction() {
     let sc = builtin("trajectory-tracking").unwrap();
-    let k_d = sc.gains.impedance.k_d;
+    let k_d = sc.system.gains.impedance.k_d;
     let (s, ts) = run("trajectory-tracking", |_| {});
     let col = |name: &str| ts.column(name).unwrap();
     let (x_r, x_d) = (col("tip_x_ref"), col("tip_x_des"));
@@ -215,7 +219,7 @@ fn the_desired_tip_is_the_reference_moved_by_the_settled_correction() {
     // on arm3-slide's tilted wall the correction moves the desired tip along −n: one c for
     // every axis, and none along z (n_z = 0)
     let sc = builtin("arm3-slide").unwrap();
-    let n = sc.wall.as_ref().unwrap().normal();
+    let n = sc.system.wall.as_ref().unwrap().normal();
     assert!(n[0] != 0.0 && n[1] != 0.0 && n[2] == 0.0);
     let (_, ts) = run("arm3-slide", |_| {});
     let col = |name: &str| ts.column(name).unwrap();
@@ -241,7 +245,7 @@ fn a_tip_that_starts_in_contact_has_its_onset_at_zero() {
     let (s, _) = run("trajectory-tracking", |sc| {
         // the tip starts at the vehicle's x: the wall 1 mm behind it
         let x0 = sc.initial.position[0];
-        sc.wall = Some(muav::environment::Wall::paper(x0 - 0.001).unwrap());
+        sc.system.wall = Some(muav::environment::Wall::paper(x0 - 0.001).unwrap());
         sc.t_end = 0.2;
     });
     assert_eq!(s.contact_onset_s, Some(0.0));
@@ -313,7 +317,9 @@ fn other_rotor_layouts_and_motor_lag_reach_the_same_steady_contact() {
             .unwrap(),
     ] {
         let lag = rotors.motor_time_constant().is_some();
-        let (s, ts) = run("trajectory-tracking", |sc| sc.rotors = rotors.clone());
+        let (s, ts) = run("trajectory-tracking", |sc| {
+            sc.system.rotors = rotors.clone()
+        });
         assert!(
             rel(s.contact_force_final, expected) < 0.01,
             "{}",
@@ -342,7 +348,7 @@ fn a_tip_that_starts_inside_the_wall_is_warned_of_with_its_depth() {
         .plant()
         .contact_depth(&sc.initial_plant_state(), &mut ws);
     let tip_x = 1.09 + depth;
-    sc.wall = Some(muav::environment::Wall::paper(tip_x - 0.003).unwrap());
+    sc.system.wall = Some(muav::environment::Wall::paper(tip_x - 0.003).unwrap());
     let w = sc.initial_contact_warning().unwrap().unwrap();
     assert!(w.contains("3.0 mm inside the wall"), "{w}");
 }

@@ -170,30 +170,34 @@ fn resized<T: Clone>(d: &[T], n: usize, fill: T) -> Vec<T> {
 /// The built-in `d.builtin` with every drawn key set.
 fn scenario(d: Draw) -> Scenario {
     let mut sc = builtin(builtin_names()[d.builtin]).unwrap();
-    let n = sc.model.n_joints();
+    let n = sc.system.model.n_joints();
     let (t_end, output_rate, rtol, atol, max_steps) = d.run;
     (sc.t_end, sc.output_rate) = (t_end, output_rate);
     (sc.solver.rtol, sc.solver.atol, sc.solver.max_steps) = (rtol, atol, max_steps);
     sc.initial.position = d.initial.0;
     sc.initial.attitude = d.initial.1;
     sc.initial.joints = resized(&d.initial.2, n, 0.0);
-    sc.references.position = d.position;
-    sc.references.tip = d.tip;
-    sc.references.yaw = d.yaw;
-    if let JointReferenceMode::Direct(v) = &mut sc.options.joint_reference {
+    sc.system.references.position = d.position;
+    sc.system.references.tip = d.tip;
+    sc.system.references.yaw = d.yaw;
+    if let JointReferenceMode::Direct(v) = &mut sc.system.options.joint_reference {
         *v = resized(&d.joints, n, Signal::constant(0.0));
     }
     let (xy, z, attitude, joint, (m_d, b_d, k_d)) = d.gains;
-    (sc.gains.position_xy, sc.gains.position_z, sc.gains.attitude) = (xy, z, attitude);
-    sc.gains.joint = match joint.len() {
-        0 => sc.gains.joint,
+    (
+        sc.system.gains.position_xy,
+        sc.system.gains.position_z,
+        sc.system.gains.attitude,
+    ) = (xy, z, attitude);
+    sc.system.gains.joint = match joint.len() {
+        0 => sc.system.gains.joint,
         1 => JointGains::All(joint[0]),
         _ => JointGains::Each(resized(&joint, n, joint[0])),
     };
-    (sc.gains.impedance.m_d, sc.gains.impedance.b_d) = (m_d, b_d);
-    sc.gains.impedance.k_d = k_d;
+    (sc.system.gains.impedance.m_d, sc.system.gains.impedance.b_d) = (m_d, b_d);
+    sc.system.gains.impedance.k_d = k_d;
     let (cc, ff, jf, ki, rate) = d.switches;
-    let o = &mut sc.options;
+    let o = &mut sc.system.options;
     (
         o.coupling_compensation,
         o.contact_feedforward,
@@ -208,8 +212,11 @@ fn scenario(d: Draw) -> Scenario {
             None => ImpedanceMode::Trajectory,
         };
     }
-    sc.wall = d.wall;
-    (sc.envelope.max_tilt, sc.envelope.max_position_error) = d.envelope;
+    sc.system.wall = d.wall;
+    (
+        sc.system.envelope.max_tilt,
+        sc.system.envelope.max_position_error,
+    ) = d.envelope;
     sc
 }
 

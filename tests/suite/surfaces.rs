@@ -153,8 +153,8 @@ fn normals_are_the_gradients_of_the_distance() {
 fn a_plane_surface_gives_the_walls_result_bit_for_bit() {
     let sc = builtin("arm3-slide").unwrap();
     let mut plane = sc.clone();
-    plane.environment.surfaces = vec![Surface::of_wall(&sc.wall.unwrap())];
-    plane.wall = None;
+    plane.system.environment.surfaces = vec![Surface::of_wall(&sc.system.wall.unwrap())];
+    plane.system.wall = None;
     let (a, ta) = run(&sc);
     let (b, tb) = run(&plane);
     assert_eq!(ta.columns, tb.columns);
@@ -173,7 +173,7 @@ fn a_plane_surface_gives_the_walls_result_bit_for_bit() {
 fn stiffness_sweep_keeps_a_surfaces_friction() {
     let mut sc = builtin("pipe-slide").unwrap();
     apply_parameter(&mut sc, "wall_stiffness", 300.0).unwrap();
-    let law = *sc.environment.surfaces[0].law();
+    let law = *sc.system.environment.surfaces[0].law();
     assert_eq!((law.stiffness(), law.friction()), (300.0, 0.3));
 }
 
@@ -183,7 +183,7 @@ fn stiffness_sweep_keeps_a_surfaces_friction() {
 #[test]
 fn pipe_slide_holds_the_force_along_the_pipes_normal() {
     let sc = builtin("pipe-slide").unwrap();
-    let Shape::Cylinder(pipe) = sc.environment.surfaces[0].shape().clone() else {
+    let Shape::Cylinder(pipe) = sc.system.environment.surfaces[0].shape().clone() else {
         panic!("pipe-slide has a cylinder");
     };
     let (_, ts) = run(&sc);
@@ -231,7 +231,7 @@ fn pipe_slide_holds_the_force_along_the_pipes_normal() {
 fn a_rotor_disc_meeting_a_plane_is_a_collision_at_the_geometric_time() {
     let mut sc = builtin("lyapunov-hold").unwrap();
     sc.t_end = 3.0;
-    sc.references.position[0] = Signal::QuinticRamp {
+    sc.system.references.position[0] = Signal::QuinticRamp {
         from: 1.0,
         to: 1.2,
         start: 0.0,
@@ -240,16 +240,16 @@ fn a_rotor_disc_meeting_a_plane_is_a_collision_at_the_geometric_time() {
     let x_plane = 1.4;
     let plane = Plane::new([x_plane, 0.0, 0.0], [-1.0, 0.0, 0.0]).unwrap();
     let law = ContactLaw::new(100.0).unwrap();
-    sc.environment.surfaces = vec![Surface::new(Shape::Plane(plane), law).unwrap()];
+    sc.system.environment.surfaces = vec![Surface::new(Shape::Plane(plane), law).unwrap()];
     let (r, ts) = run(&sc);
     let hits = &r.summary.collisions;
-    let rotors = sc.rotors.rotors();
+    let rotors = sc.system.rotors.rotors();
     let front = (0..rotors.len())
         .max_by(|&a, &b| rotors[a].position[0].total_cmp(&rotors[b].position[0]))
         .unwrap();
     assert_eq!(hits[0].part, format!("rotor {}", front + 1), "{hits:?}");
     // the clearance of the front disc from the sampled states
-    let radius = sc.environment.vehicle.rotor_radius;
+    let radius = sc.system.environment.vehicle.rotor_radius;
     let width = ts.columns.len();
     let clearance = |k: usize| {
         let row = &ts.data[k * width..(k + 1) * width];
@@ -278,9 +278,9 @@ fn an_environment_terminates_on_a_collision() {
     let step = |with_plane: bool| {
         let mut sc = builtin("force-tracking").unwrap();
         if with_plane {
-            let w = sc.wall.unwrap();
+            let w = sc.system.wall.unwrap();
             let s = Surface::of_wall(&w).with_tip_only(false);
-            sc.environment.surfaces = vec![s];
+            sc.system.environment.surfaces = vec![s];
         }
         let config = WallContactTask::default_config(&sc, ActionMode::Setpoint).unwrap();
         let task = Arc::new(WallContactTask::new(&sc, config).unwrap());
@@ -305,13 +305,13 @@ fn an_environment_terminates_on_a_collision() {
 #[test]
 fn a_second_contact_point_adds_its_force_at_its_frame() {
     let mut sc = builtin("arm2-force").unwrap();
-    let tip = sc.model.frame_index("tip").unwrap();
-    let mut tip2 = sc.model.frames[tip].clone();
+    let tip = sc.system.model.frame_index("tip").unwrap();
+    let mut tip2 = sc.system.model.frames[tip].clone();
     tip2.name = "tip2".into();
-    sc.model.frames.push(tip2);
+    sc.system.model.frames.push(tip2);
     let mut doubled = sc.clone();
-    doubled.wall = Some(sc.wall.unwrap().with_stiffness(200.0).unwrap());
-    sc.environment.contact_points = vec!["tip".into(), "tip2".into()];
+    doubled.system.wall = Some(sc.system.wall.unwrap().with_stiffness(200.0).unwrap());
+    sc.system.environment.contact_points = vec!["tip".into(), "tip2".into()];
     let derivative = |sc: &Scenario| {
         let sys = sc.closed_loop(None).unwrap();
         let plant = sys.plant();
@@ -349,10 +349,13 @@ fn surfaces_round_trip_through_the_scenario_file() {
         Shape::Box(Cuboid::new([0.0, 3.0, 1.0], [0.1, 0.2, 0.3], Some([0.1, 0.2, 0.3])).unwrap()),
     ];
     for s in shapes {
-        sc.environment.surfaces.push(Surface::new(s, law).unwrap());
+        sc.system
+            .environment
+            .surfaces
+            .push(Surface::new(s, law).unwrap());
     }
-    sc.environment.contact_points = vec!["tip".into()];
-    sc.environment.vehicle.rotor_radius = 0.12;
+    sc.system.environment.contact_points = vec!["tip".into()];
+    sc.system.environment.vehicle.rotor_radius = 0.12;
     let path = std::path::Path::new("surfaces.toml");
     let text = scenario_file(&sc);
     let (back, _) = load_scenario(&text, path).unwrap();

@@ -135,7 +135,7 @@ fn wrench_allocation_reproduces_a_feasible_wrench_and_bounds_an_infeasible_one()
 #[test]
 fn hexa_push_reaches_five_newtons_level() {
     let sc = builtin("hexa-push").unwrap();
-    assert_eq!(sc.options.vehicle, VehicleControl::Wrench);
+    assert_eq!(sc.system.options.vehicle, VehicleControl::Wrench);
     let mut ts = TimeSeries::new(muav::scenario::timeseries_columns(
         &sc.closed_loop(None).unwrap(),
     ));
@@ -164,7 +164,7 @@ fn hexa_push_reaches_five_newtons_level() {
 #[test]
 fn wrench_controller_on_a_quadrotor_is_one_line_naming_the_field() {
     let mut sc = builtin("force-tracking").unwrap();
-    sc.options.vehicle = VehicleControl::Wrench;
+    sc.system.options.vehicle = VehicleControl::Wrench;
     let e = sc.closed_loop(None).unwrap_err().to_string();
     assert!(e.starts_with("controller.vehicle"), "{e}");
     assert!(e.contains("rank 4") && !e.contains('\n'), "{e}");
