@@ -389,8 +389,12 @@ fn marker(
 }
 
 /// The value `key` of the JSON file `v` (see also [`json_max_difference`]): a dotted path (`exponents.0`, `exponents.-1` for
-/// the last, `exponent_of_state.theta`, `exponents.len` for a length), `abs(A - B)` or `A / B` of two.
+/// the last, `exponent_of_state.theta`, `exponents.len` for a length), a number (`20`), or
+/// `abs(A - B)` or `A / B` of two (`20 / steps_accepted`: the mean step over 20 s).
 fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
+    if let Ok(x) = key.parse::<f64>() {
+        return Ok(x);
+    }
     if let Some((a, b)) = key
         .strip_prefix("abs(")
         .and_then(|k| k.strip_suffix(')'))
@@ -856,6 +860,7 @@ fn cross_file_differences() {
     let value = |spec: &str| checked_value(&d, &marker(spec, 1, "0".into(), 0.0, 0.5).unwrap());
     assert_eq!(value("a.json maxdiff(e, b.json)"), Ok(0.5));
     assert_eq!(value("a.json maxdiff(f, b.json)"), Ok(0.25), "numbers too");
+    assert_eq!(value("a.json 3 / f"), Ok(1.5), "a number over a key");
     assert!(
         value("a.json maxdiff(s.x, b.json)").is_err(),
         "lengths differ"

@@ -6,7 +6,12 @@ below once, timing its whole process (wall clock, and CPU time of the process an
 
 - `sweep_s`: the 40 × 40 stability map, `muav sweep --no-plots --no-report` (both cores);
 - `lorenz_augmented_ms`: the Lorenz spectrum by the augmented scheme, DOP853 at 1e-7;
-- `lyapunov_sine_ms`: the 23 exponents of `lyapunov-sine` over 20 s, Magnus scheme.
+- `lyapunov_sine_ms`: the 23 exponents of `lyapunov-sine` over 20 s, Magnus scheme;
+- `lyapunov_{hold,sine}_augmented_{1e3,1e6}_ms`: the same spectra by the augmented scheme
+  with the tangent vectors at 1e-3 and 1e-6 (docs/performance.md, "The Magnus scheme on the
+  vehicle");
+- `sweep_6x6_{augmented,magnus}_s`: a 6 × 6 map by the augmented and the Magnus scheme;
+- `sweep_through_lost_control_s`: the 40 × 40 map integrated on after a loss of control.
 
 Needs a release build (`cargo build --release`). Writes
 python/benchmarks/results/cli_figures.json (--out): the machine, its load average before and
@@ -38,6 +43,27 @@ COMMANDS = {
     "lyapunov_sine_ms": (
         ["lyapunov", "--scenario", "lyapunov-sine", "--no-plots", "--no-report"],
         1e3,
+    ),
+    **{
+        f"lyapunov_{s}_augmented_{tol.replace('-', '')}_ms": (
+            ["lyapunov", "--scenario", f"lyapunov-{s}", "--scheme", "augmented",
+             "--tangent-rtol", tol, "--no-plots", "--no-report"],
+            1e3,
+        )
+        for s in ("hold", "sine")
+        for tol in ("1e-3", "1e-6")
+    },
+    **{
+        f"sweep_6x6_{scheme}_s": (
+            ["sweep", "--x", "amplitude:0:3:6", "--y", "angular_frequency:0.5:30:6",
+             "--scheme", scheme, "--no-plots", "--no-report"],
+            1.0,
+        )
+        for scheme in ("augmented", "magnus")
+    },
+    "sweep_through_lost_control_s": (
+        ["sweep", "--through-lost-control", "--no-plots", "--no-report"],
+        1.0,
     ),
 }
 

@@ -84,10 +84,15 @@ fn tangent_error_control_pays_for_itself() {
         "|sum - trace|: tangent controlled {e_c:.2e} ({} evals), state only {e_s:.2e} ({} evals)",
         controlled.rhs_evals, state_only.rhs_evals
     );
-    assert!(e_c < 1e-5);
+    // The bounds docs/performance.md states ("Error control of the tangent vectors").
+    assert!(e_c < 2e-6, "controlled: {e_c:.2e}");
     assert!(
-        e_c < e_s,
-        "controlling the tangent error should not lose accuracy"
+        e_s > 10.0 * e_c,
+        "controlling the tangent error should pay: {e_c:.2e} against {e_s:.2e}"
+    );
+    assert!(
+        (controlled.rhs_evals as f64) < 1.5 * state_only.rhs_evals as f64,
+        "for less than 50 % more work"
     );
 }
 
