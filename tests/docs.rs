@@ -422,13 +422,18 @@ fn json_value(v: &serde_json::Value, key: &str) -> Result<f64, String> {
 
 /// The largest difference `max |a_i − b_i|` between the arrays (or numbers) at the dotted path
 /// `path` of the JSON file `v` and of the JSON file `other` in `dir`
-/// (`maxdiff(exponents, other.json)`): how far two runs' spectra or summaries lie apart.
+/// (`maxdiff(exponents, other.json)`): how far two runs' spectra or summaries lie apart;
+/// `exponents[..-1]` leaves the last entry out (every exponent but the fastest).
 fn json_max_difference(
     v: &serde_json::Value,
     path: &str,
     dir: &Path,
     other: &str,
 ) -> Result<f64, String> {
+    let (path, but_last) = match path.strip_suffix("[..-1]") {
+        Some(p) => (p, true),
+        None => (path, false),
+    };
     let text = std::fs::read_to_string(dir.join(other)).map_err(|e| format!("{other}: {e}"))?;
     let w: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{other}: {e}"))?;
     let array = |v: &serde_json::Value| -> Result<Vec<f64>, String> {
@@ -448,7 +453,11 @@ fn json_max_difference(
             .map(|x| x.as_f64().ok_or(format!("{path} holds a non-number: {x}")))
             .collect()
     };
-    let (a, b) = (array(v)?, array(&w)?);
+    let (mut a, mut b) = (array(v)?, array(&w)?);
+    if but_last {
+        a.pop();
+        b.pop();
+    }
     if a.len() != b.len() {
         return Err(format!(
             "{path}: {} against {} entries in {other}",
@@ -861,6 +870,11 @@ fn cross_file_differences() {
     assert_eq!(value("a.json maxdiff(e, b.json)"), Ok(0.5));
     assert_eq!(value("a.json maxdiff(f, b.json)"), Ok(0.25), "numbers too");
     assert_eq!(value("a.json 3 / f"), Ok(1.5), "a number over a key");
+    assert_eq!(
+        value("a.json maxdiff(e[..-1], b.json)"),
+        Ok(0.25),
+        "but the last"
+    );
     assert!(
         value("a.json maxdiff(s.x, b.json)").is_err(),
         "lengths differ"
