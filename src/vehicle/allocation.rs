@@ -110,6 +110,7 @@ impl RotorSet {
     /// full row rank), plus the lateral force `(D B⁺)_xy [u1, tau]` of tilted rotors (`D` the
     /// rotor axes; zero for upright ones). This equals [`Allocation`]'s wrench up to round-off
     /// and differentiates the same way; with a rotor at a limit it is [`RotorSet::allocate`]'s.
+    #[inline(always)]
     pub fn produced_wrench<T: Scalar>(&self, u1: T, tau: &Vector3<T>) -> ProducedWrench<T> {
         let n = self.len();
         let f_max = self.f_max();

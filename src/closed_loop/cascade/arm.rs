@@ -54,6 +54,7 @@ impl Cascade {
 
     /// The paper arm's analytic inverse kinematics of the desired tip `X_T = p_ref,x + x_r + c`
     /// along world x, with the measured position and pitch.
+    #[inline(always)]
     fn analytic_ik<T: Scalar>(
         &self,
         kin: &Kinematics<T>,

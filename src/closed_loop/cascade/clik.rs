@@ -34,6 +34,8 @@ pub(crate) struct ClikWorkspace<T: Scalar> {
     q: Vec<T>,
     /// The tip's 6 × nv Jacobian.
     jac: Vec<T>,
+    /// Its task rows on the joints, `3 × n` row by row, the blocked joints' columns zero.
+    js: Vec<T>,
     /// Joint-space scratch (null-space pull).
     z: Vec<T>,
     /// The joints whose references approach an end of their range at the bounded rate,
@@ -48,6 +50,7 @@ impl<T: Scalar> ClikWorkspace<T> {
             dynamics: Workspace::new(model),
             q: vec![T::zero(); nv],
             jac: vec![T::zero(); 6 * nv],
+            js: vec![T::zero(); 3 * (nv - 6)],
             z: vec![T::zero(); nv - 6],
             blocked: vec![None; nv - 6],
         }
@@ -164,16 +167,21 @@ impl Cascade {
     ) {
         let (nv, n) = (plant.model().nv(), plant.model().n_joints());
         let (axes, _) = self.task_axes();
-        let cw = &ws.clik;
-        let jt = |i: usize, k: usize| -> T {
-            if cw.blocked[k].is_some() {
-                T::zero()
-            } else {
-                task_jacobian(&cw.jac, nv, &axes, i, k)
+        let cw = &mut ws.clik;
+        for i in 0..ns {
+            for k in 0..n {
+                cw.js[i * n + k] = if cw.blocked[k].is_some() {
+                    T::zero()
+                } else {
+                    task_jacobian(&cw.jac, nv, &axes, i, k)
+                };
             }
+        }
+        let js = &cw.js;
+        let gram = |i: usize, j: usize| -> T {
+            let (ri, rj) = (&js[i * n..(i + 1) * n], &js[j * n..(j + 1) * n]);
+            ri.iter().zip(rj).fold(T::zero(), |s, (&a, &b)| s + a * b)
         };
-        let gram =
-            |i: usize, j: usize| -> T { (0..n).fold(T::zero(), |s, k| s + jt(i, k) * jt(j, k)) };
         let mut a = [[T::zero(); 3]; 3];
         for (i, row) in a.iter_mut().enumerate().take(ns) {
             for (j, entry) in row.iter_mut().enumerate().take(ns) {
@@ -189,7 +197,7 @@ impl Cascade {
         for k in 0..n {
             let mut r = T::zero();
             for (i, yi) in y.iter().enumerate().take(ns) {
-                r += jt(i, k) * *yi;
+                r += js[i * n + k] * *yi;
             }
             ws.q_d_dot[k] = r;
         }
@@ -234,8 +242,6 @@ impl Cascade {
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
         let n = plant.model().n_joints();
-        let nv = plant.model().nv();
-        let (axes, _) = self.task_axes();
         let k0 = self.options.clik.k_0;
         let cw = &mut ws.clik;
         for k in 0..n {
@@ -245,22 +251,20 @@ impl Cascade {
                 -(x[o + k] - self.posture[k]) * k0
             };
         }
-        let jt = |i: usize, k: usize| -> T {
-            if cw.blocked[k].is_some() {
-                T::zero()
-            } else {
-                task_jacobian(&cw.jac, nv, &axes, i, k)
-            }
-        };
+        let js = &cw.js;
         let mut jz = [T::zero(); 3];
         for (i, v) in jz.iter_mut().enumerate().take(ns) {
-            *v = (0..n).fold(T::zero(), |s, k| s + jt(i, k) * cw.z[k]);
+            let row = &js[i * n..(i + 1) * n];
+            *v = row
+                .iter()
+                .zip(&cw.z)
+                .fold(T::zero(), |s, (&j, &z)| s + j * z);
         }
         let y = solve_small(a, &jz, ns);
         for k in 0..n {
             let mut r = cw.z[k];
             for (i, yi) in y.iter().enumerate().take(ns) {
-                r -= jt(i, k) * *yi;
+                r -= js[i * n + k] * *yi;
             }
             ws.q_d_dot[k] += r;
         }

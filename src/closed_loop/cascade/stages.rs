@@ -90,15 +90,18 @@ pub(crate) fn minus_offset<T: Scalar>(v: &Vec3<T>, c: &Vec3<f64>) -> Vec3<T> {
 
 impl Cascade {
     /// References stage: position, yaw and tip references at time `t`.
+    #[inline(always)]
     pub(crate) fn references_stage(&self, t: f64) -> ReferencePoint {
         let r = &self.references;
-        let pr = r.position.each_ref().map(|s| s.eval(t));
+        // element by element: an array `map` is not always inlined
+        let (p, tip) = (&r.position, &r.tip);
+        let pr = [p[0].eval(t), p[1].eval(t), p[2].eval(t)];
         ReferencePoint {
             t,
             p_ref: Vec3::new(pr[0][0], pr[1][0], pr[2][0]),
             v_ref: Vec3::new(pr[0][1], pr[1][1], pr[2][1]),
             yaw: r.yaw,
-            tip: r.tip.each_ref().map(|s| s.eval(t)),
+            tip: [tip[0].eval(t), tip[1].eval(t), tip[2].eval(t)],
         }
     }
 
