@@ -110,28 +110,8 @@ impl Cascade {
             v[i] = target_rate[a] - v_base[a] + e[a] * k_ik;
             err2 += e[a].val() * e[a].val();
         }
+        self.limit_aware_rates(plant, x, o, &v, ns, ws);
         let ranged = m.links.iter().any(|l| has_range(&l.joint.limits));
-        cw.blocked.iter_mut().for_each(|b| *b = None);
-        // the limit-aware pseudo-inverse: a joint whose reference would approach an end of
-        // its range faster than K_ik × the distance left moves at that rate, taken out of J_S
-        // (its column zeroed, its motion's share of the tip rate subtracted), and the others
-        // are solved again, until no further joint is that fast
-        let mut v_free = v;
-        for _ in 0..=n {
-            self.clik_rates(plant, x, o, &v_free, ns, ws);
-            if !ranged || !block_fast_joints(m, x, o, k_ik, ws) {
-                break;
-            }
-            v_free = v;
-            for k in 0..n {
-                if let Some(end) = ws.clik.blocked[k] {
-                    let r = -(x[o + k] - end) * k_ik;
-                    for (i, vi) in v_free.iter_mut().enumerate().take(ns) {
-                        *vi -= task_jacobian(&ws.clik.jac, nv, &axes, i, k) * r;
-                    }
-                }
-            }
-        }
         if ranged {
             for k in 0..n {
                 if let Some(end) = ws.clik.blocked[k] {
@@ -148,6 +128,98 @@ impl Cascade {
         Ok(ArmReference {
             reachable: err2.sqrt() < REACH_TOLERANCE,
         })
+    }
+
+    /// The rates of the limit-aware pseudo-inverse into `ws.q_d_dot`: a joint whose reference
+    /// would approach an end of its range faster than `K_ik` × the distance left is held to
+    /// that rate, taken out of J_S (its column zeroed, its motion's share of the tip rate
+    /// subtracted), and the others are solved again, until no further joint is that fast; a
+    /// held joint that the solution with it free moves slower than that is freed again, so the
+    /// held set follows from the final rates alone and the rates do not jump where it changes.
+    fn limit_aware_rates<T: Scalar>(
+        &self,
+        plant: &Plant,
+        x: &[T],
+        o: usize,
+        v: &[T; 3],
+        ns: usize,
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) {
+        let m = plant.model();
+        ws.clik.blocked.iter_mut().for_each(|b| *b = None);
+        if !m.links.iter().any(|l| has_range(&l.joint.limits)) {
+            self.clik_rates(plant, x, o, v, ns, ws);
+            return;
+        }
+        let k_ik = self.options.clik.k_ik;
+        for _ in 0..=2 * m.n_joints() {
+            self.held_rates(plant, x, o, v, ns, ws);
+            if !block_fast_joints(m, x, o, k_ik, ws)
+                && !self.free_slow_joint(plant, x, o, v, ns, ws)
+            {
+                return;
+            }
+        }
+        self.held_rates(plant, x, o, v, ns, ws);
+    }
+
+    /// [`Self::clik_rates`] for the task rate `v` less the share of the held joints, each
+    /// moving at its bounded rate `K_ik (end − q_d)`.
+    fn held_rates<T: Scalar>(
+        &self,
+        plant: &Plant,
+        x: &[T],
+        o: usize,
+        v: &[T; 3],
+        ns: usize,
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) {
+        let (nv, n) = (plant.model().nv(), plant.model().n_joints());
+        let (axes, _) = self.task_axes();
+        let k_ik = self.options.clik.k_ik;
+        let mut v_free = *v;
+        for k in 0..n {
+            if let Some(end) = ws.clik.blocked[k] {
+                let r = -(x[o + k] - end) * k_ik;
+                for (i, vi) in v_free.iter_mut().enumerate().take(ns) {
+                    *vi -= task_jacobian(&ws.clik.jac, nv, &axes, i, k) * r;
+                }
+            }
+        }
+        self.clik_rates(plant, x, o, &v_free, ns, ws);
+    }
+
+    /// Frees the first held joint that, solved free, approaches its end no faster than the
+    /// bound; whether one was (if none, the held set's rates are solved again).
+    fn free_slow_joint<T: Scalar>(
+        &self,
+        plant: &Plant,
+        x: &[T],
+        o: usize,
+        v: &[T; 3],
+        ns: usize,
+        ws: &mut ClosedLoopWorkspace<T>,
+    ) -> bool {
+        let m = plant.model();
+        let k_ik = self.options.clik.k_ik;
+        let mut tried = false;
+        for (k, link) in m.links.iter().enumerate() {
+            let Some(end) = ws.clik.blocked[k] else {
+                continue;
+            };
+            ws.clik.blocked[k] = None;
+            self.held_rates(plant, x, o, v, ns, ws);
+            tried = true;
+            let (q, rate) = (x[o + k].val(), ws.q_d_dot[k].val());
+            if fast_end(&link.joint.limits, q, rate, k_ik).is_none() {
+                return true;
+            }
+            ws.clik.blocked[k] = Some(end);
+        }
+        if tried {
+            self.held_rates(plant, x, o, v, ns, ws);
+        }
+        false
     }
 
     /// The joint-reference rates `q_d' = J_S⁺ v + (I − J_S⁺ J_S) k_0 (q_0 − q_d)` into
@@ -357,6 +429,16 @@ fn has_range(l: &JointLimits) -> bool {
     l.lower.is_some() || l.upper.is_some()
 }
 
+/// The end of its range toward which a joint's reference `q` moves at `rate` faster than
+/// `K_ik (end − q)`, if any.
+fn fast_end(l: &JointLimits, q: f64, rate: f64, k_ik: f64) -> Option<f64> {
+    match (l.upper, l.lower) {
+        (Some(u), _) if rate > 0.0 && rate >= k_ik * (u - q) => Some(u),
+        (_, Some(lo)) if rate < 0.0 && rate <= k_ik * (lo - q) => Some(lo),
+        _ => None,
+    }
+}
+
 /// Marks in `ws.clik.blocked` (with the end it heads for) every joint whose reference rate
 /// `ws.q_d_dot` would bring its reference `q_d` (at `x[o..]`) toward an end of its range
 /// faster than `K_ik (end − q_d)`, so the reference approaches the end exponentially and
@@ -371,12 +453,7 @@ fn block_fast_joints<T: Scalar>(
     let mut changed = false;
     for (k, link) in m.links.iter().enumerate() {
         let (q, rate) = (x[o + k].val(), ws.q_d_dot[k].val());
-        let l = &link.joint.limits;
-        let end = match (l.upper, l.lower) {
-            (Some(u), _) if rate > 0.0 && rate >= k_ik * (u - q) => Some(u),
-            (_, Some(lo)) if rate < 0.0 && rate <= k_ik * (lo - q) => Some(lo),
-            _ => None,
-        };
+        let end = fast_end(&link.joint.limits, q, rate, k_ik);
         if end.is_some() && ws.clik.blocked[k].is_none() {
             ws.clik.blocked[k] = end;
             changed = true;
