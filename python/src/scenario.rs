@@ -83,7 +83,10 @@ impl Scenario {
     /// The scenario's model (multibody and rotors).
     #[getter]
     fn model(&self) -> crate::model::Model {
-        crate::model::Model::from_parts(self.inner.system.model.clone(), self.inner.system.rotors.clone())
+        crate::model::Model::from_parts(
+            self.inner.system.model.clone(),
+            self.inner.system.rotors.clone(),
+        )
     }
 
     /// A copy.

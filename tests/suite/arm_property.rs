@@ -236,6 +236,7 @@ fn state(r: &RunResult, name: &str) -> f64 {
 /// rate within 1 % of the velocity limit, or its commanded torque within 1 % of the effort.
 fn limit_holds(sc: &Scenario, r: &RunResult, end: &End, hit: &LimitReached) -> bool {
     let (k, link) = sc
+        .system
         .model
         .links
         .iter()
@@ -282,7 +283,7 @@ impl End {
         Self {
             saturated: ws.signals.saturated,
             joint_torque: ws.signals.joint_torque.clone(),
-            reference_rates: dx[o..o + sc.model.n_joints()].to_vec(),
+            reference_rates: dx[o..o + sc.system.model.n_joints()].to_vec(),
         }
     }
 }
