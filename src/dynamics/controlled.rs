@@ -78,6 +78,19 @@ pub trait ControlledDynamics: Send + Sync {
             *o = b - a;
         }
     }
+    /// Makes the knot's velocity increment `dv` (on entry the explicit `dt ν̇` at `(x, u)`,
+    /// with `ws` holding that evaluation) linearly implicit in the velocity dependence of the
+    /// contact forces: a stiff damping (sticking friction) then shrinks the step's mode instead
+    /// of overshooting it. The default (no contact) leaves `dv` explicit.
+    fn implicit_contact_increment<T: Scalar>(
+        &self,
+        _x: &[T],
+        _dt: f64,
+        _dv: &mut [T],
+        _ws: &mut Self::Workspace<T>,
+    ) -> Result<()> {
+        Ok(())
+    }
     /// Lower and upper control bounds (each of length [`Self::nu`]; infinite where unbounded).
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>);
 }

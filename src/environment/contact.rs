@@ -163,6 +163,53 @@ impl ContactLaw {
     }
 }
 
+impl ContactLaw {
+    /// `∂F/∂v`: the derivative of [`ContactLaw::force`] with respect to the point's velocity
+    /// `v` at penetration `depth` behind a surface of constant outward normal `n` (row-major
+    /// 3 × 3; zero outside or when the normal force is clamped): the normal damping
+    /// `−d n nᵀ` and the regularised friction's
+    /// `μ d (v_t / s) nᵀ − μ f (P − v_t v_tᵀ / s²) / s`, with `P = I − n nᵀ` and
+    /// `s = √(|v_t|² + v_eps²)`. A stiff damper while the point sticks (`μ f / v_eps`), which
+    /// a linearly implicit step needs.
+    pub fn velocity_derivative<T: Scalar>(
+        &self,
+        depth: T,
+        n: &[f64; 3],
+        v: &Vector3<T>,
+    ) -> [[T; 3]; 3] {
+        let mut out = [[T::zero(); 3]; 3];
+        if depth.val() <= 0.0 {
+            return out;
+        }
+        let v_n = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+        let f_n = depth * self.stiffness - v_n * self.damping;
+        if f_n.val() <= 0.0 {
+            return out;
+        }
+        let d = self.damping;
+        for (i, row) in out.iter_mut().enumerate() {
+            for (j, o) in row.iter_mut().enumerate() {
+                *o = T::c(-d * n[i] * n[j]);
+            }
+        }
+        if self.friction > 0.0 {
+            let mu = self.friction;
+            let v_t: [T; 3] = std::array::from_fn(|i| v[i] - v_n * n[i]);
+            let eps = self.friction_velocity;
+            let s2 = v_t[0] * v_t[0] + v_t[1] * v_t[1] + v_t[2] * v_t[2] + T::c(eps * eps);
+            let s = s2.sqrt();
+            let g = f_n * mu / s;
+            for (i, row) in out.iter_mut().enumerate() {
+                for (j, o) in row.iter_mut().enumerate() {
+                    let p = if i == j { 1.0 } else { 0.0 } - n[i] * n[j];
+                    *o += v_t[i] * (T::c(mu * d * n[j]) / s) - g * (T::c(p) - v_t[i] * v_t[j] / s2);
+                }
+            }
+        }
+        out
+    }
+}
+
 impl Wall {
     /// Contact force on a tip at world position `tip` moving with world velocity
     /// `tip_velocity`: [`ContactLaw::force`] at the wall's penetration, along its normal.

@@ -19,20 +19,28 @@ pub enum Integrator {
     /// plant the base pose times the SE(3) exponential of the body twist `dt ν⁺`), further
     /// states explicit.
     EulerSe3,
+    /// Semi-implicit Euler whose velocity increment is linearly implicit in the contact
+    /// forces' velocity dependence (friction and normal damping, by
+    /// [`ControlledDynamics::implicit_contact_increment`]): stable for the stiff damping of a
+    /// sticking friction at any knot length; otherwise as [`Integrator::Euler`].
+    EulerImplicitContact,
     /// Classical fourth-order Runge–Kutta on the whole state, the control held over the knot.
     Rk4,
 }
 
 impl Integrator {
-    /// Parses `"euler"`, `"euler_se3"` or `"rk4"`.
+    /// Parses `"euler"`, `"euler_se3"`, `"euler_implicit_contact"` or `"rk4"`.
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "euler" => Ok(Integrator::Euler),
             "euler_se3" => Ok(Integrator::EulerSe3),
+            "euler_implicit_contact" => Ok(Integrator::EulerImplicitContact),
             "rk4" => Ok(Integrator::Rk4),
             other => Err(Error::input(
                 "integrator",
-                format!("expected \"euler\", \"euler_se3\" or \"rk4\", got {other:?}"),
+                format!(
+                    "expected \"euler\", \"euler_se3\", \"euler_implicit_contact\" or \"rk4\", got {other:?}"
+                ),
             )),
         }
     }
@@ -79,6 +87,24 @@ pub(crate) fn step<D: ControlledDynamics, T: Scalar>(
         Integrator::Euler => {
             for i in nq..x.len() {
                 xnext[i] = x[i] + h * s.xdot[i];
+            }
+            let (qn, rest) = xnext.split_at_mut(nq);
+            dynamics.configuration_rate(&x[..nq], &rest[..nv], &mut s.k[..nq], ws);
+            for i in 0..nq {
+                qn[i] = x[i] + h * s.k[i];
+            }
+        }
+        Integrator::EulerImplicitContact => {
+            for i in nq + nv..x.len() {
+                xnext[i] = x[i] + h * s.xdot[i];
+            }
+            let dv = &mut s.acc[..nv];
+            for (d, &a) in dv.iter_mut().zip(&s.xdot[nq..nq + nv]) {
+                *d = h * a;
+            }
+            dynamics.implicit_contact_increment(x, dt, dv, ws)?;
+            for i in 0..nv {
+                xnext[nq + i] = x[nq + i] + s.acc[i];
             }
             let (qn, rest) = xnext.split_at_mut(nq);
             dynamics.configuration_rate(&x[..nq], &rest[..nv], &mut s.k[..nq], ws);

@@ -21,7 +21,8 @@ pub struct OptimalControlSpec {
     /// Knot length (s).
     pub dt: f64,
     /// `"euler"` (semi-implicit on the coordinates, the default), `"euler_se3"` (semi-implicit
-    /// with the base stepped on SE(3)) or `"rk4"`.
+    /// with the base stepped on SE(3)), `"euler_implicit_contact"` (semi-implicit with the
+    /// contact force linearly implicit in the tip velocity) or `"rk4"`.
     pub integrator: Option<String>,
     /// Largest number of solver iterations, default 200.
     pub max_iterations: Option<usize>,
@@ -44,7 +45,8 @@ pub struct MpcSpec {
     pub iterations: Option<usize>,
     /// Sampled-data rate (Hz); absent: `controller.rate`.
     pub rate: Option<f64>,
-    /// `"euler"` (semi-implicit, the default) or `"rk4"`.
+    /// `"euler"` (semi-implicit, the default), `"euler_se3"`, `"euler_implicit_contact"` or
+    /// `"rk4"` (as in `[optimal_control]`).
     pub integrator: Option<String>,
     /// The cost terms.
     pub costs: Vec<CostSpec>,

@@ -15,6 +15,7 @@
 
 mod collision;
 mod environment;
+mod implicit;
 mod rhs;
 
 pub use collision::Part;

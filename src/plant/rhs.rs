@@ -93,6 +93,10 @@ pub struct PlantWorkspace<T: Scalar> {
     tau: Vec<T>,
     /// The contact forces on the further contact frames at the last observation.
     points: Vec<PointForce<T>>,
+    /// The tip's 6 × nv frame Jacobian (the implicit contact step).
+    pub(super) jac: Vec<T>,
+    /// `M⁻¹ J_linᵀ`, its three columns one after another (the implicit contact step).
+    pub(super) mass_inv_jt: Vec<T>,
 }
 
 /// A contact force on a contact frame other than the tip.
@@ -114,6 +118,8 @@ impl<T: Scalar> PlantWorkspace<T> {
             dynamics: Workspace::new(&plant.model),
             tau: vec![T::zero(); plant.model.nv()],
             points: Vec::with_capacity(plant.contact_frames.len()),
+            jac: vec![T::zero(); 6 * plant.model.nv()],
+            mass_inv_jt: vec![T::zero(); 3 * plant.model.nv()],
         }
     }
 }
@@ -168,7 +174,11 @@ impl Plant {
     }
 
     #[inline(always)]
-    fn kinematics<T: Scalar>(&self, x: &[T], d: &mut Workspace<T>) -> Result<Kinematics<T>> {
+    pub(super) fn kinematics<T: Scalar>(
+        &self,
+        x: &[T],
+        d: &mut Workspace<T>,
+    ) -> Result<Kinematics<T>> {
         let m = &self.model;
         let nv = m.nv();
         let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
@@ -557,6 +567,17 @@ impl ControlledDynamics for Plant {
     }
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         Plant::control_bounds(self)
+    }
+    /// The wall's force on the tip taken linearly implicit in the tip velocity
+    /// ([`Plant::implicit_contact_increment`]).
+    fn implicit_contact_increment<T: Scalar>(
+        &self,
+        x: &[T],
+        dt: f64,
+        dv: &mut [T],
+        ws: &mut PlantWorkspace<T>,
+    ) -> Result<()> {
+        Plant::implicit_contact_increment(self, x, dt, dv, ws)
     }
 }
 

@@ -84,13 +84,14 @@ fn mpc_slide_holds_the_force_through_the_slide_within_half_a_percent() {
 /// μ f / v_eps, and the semi-implicit Euler knot step of the MPC's model multiplies that mode
 /// by 1 − dt μ f / (m v_eps): at the contact that `arm3-slide`'s cascade holds, the 10-ms
 /// step's most negative multiplier lies far beyond −1 with the wall's v_eps = 0.01 m/s, and
-/// its distance from 1 falls as 1 / v_eps.
+/// its distance from 1 falls as 1 / v_eps. The step with the contact force linearly implicit
+/// in the tip velocity keeps that multiplier within (−1, 1] at the wall's own v_eps.
 #[test]
 fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regularisation() {
     let mut sc = builtin("arm3-slide").unwrap();
     sc.t_end = 5.0; // holding F_d before the slide
     let run = simulate(&sc, None, None).unwrap();
-    let most_negative = |v_eps: f64| -> f64 {
+    let most_negative_by = |v_eps: f64, integrator: Integrator| -> f64 {
         let mut s = sc.clone();
         let w = s.system.wall.unwrap();
         s.system.wall = Some(w.with_friction(w.friction(), v_eps).unwrap());
@@ -102,8 +103,7 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
             1.0,
         )])
         .unwrap();
-        let problem =
-            ShootingProblem::new(plant, x.clone(), 1, 0.01, Integrator::Euler, costs).unwrap();
+        let problem = ShootingProblem::new(plant, x.clone(), 1, 0.01, integrator, costs).unwrap();
         let model = &problem.running()[0];
         let mut data = model.create_data();
         model.calc_diff(&mut data, &x, &u).unwrap();
@@ -112,9 +112,18 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
             .iter()
             .filter(|e| e.im.abs() < 1e-9)
             .fold(f64::INFINITY, |m, e| m.min(e.re));
-        println!("v_eps = {v_eps} m/s: most negative real multiplier {re:.4}");
+        let largest = eig.iter().fold(0.0f64, |m, e| m.max(e.norm()));
+        println!(
+            "{integrator:?}, v_eps = {v_eps} m/s: most negative real multiplier {re:.4}, largest |mu| {largest:.5}"
+        );
         re
     };
+    let most_negative = |v_eps: f64| most_negative_by(v_eps, Integrator::Euler);
+    let implicit = most_negative_by(
+        muav::environment::DEFAULT_FRICTION_VELOCITY,
+        Integrator::EulerImplicitContact,
+    );
+    assert!(implicit > -1.0 && implicit <= 1.0, "{implicit}");
     let wall = most_negative(muav::environment::DEFAULT_FRICTION_VELOCITY);
     assert!(wall < -20.0, "{wall}");
     let regularised = most_negative(muav::scenario::MPC_SLIDE_FRICTION_VELOCITY);

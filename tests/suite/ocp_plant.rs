@@ -62,7 +62,7 @@ fn plant_step_and_task_cost_derivatives_equal_central_differences() {
     // 5 mm deeper (the vehicle closer to the wall along its normal, mostly +x)
     x_touch[3] += 0.005;
     let mut rng = Rng(0x0c9_11a7);
-    for integrator in ["euler", "euler_se3", "rk4"] {
+    for integrator in ["euler", "euler_se3", "euler_implicit_contact", "rk4"] {
         let spec = all_costs(integrator, plant.n_state());
         let problem = spec.problem(&plant, &x_touch).unwrap();
         for _ in 0..3 {
