@@ -569,7 +569,7 @@ impl ControlledDynamics for Plant {
         Plant::control_bounds(self)
     }
     /// The wall's force on the tip taken linearly implicit in the tip velocity
-    /// ([`Plant::implicit_contact_increment`]).
+    /// (`src/plant/implicit.rs`).
     fn implicit_contact_increment<T: Scalar>(
         &self,
         x: &[T],
@@ -577,7 +577,7 @@ impl ControlledDynamics for Plant {
         dv: &mut [T],
         ws: &mut PlantWorkspace<T>,
     ) -> Result<()> {
-        Plant::implicit_contact_increment(self, x, dt, dv, ws)
+        super::implicit::implicit_contact_increment(self, x, dt, dv, ws)
     }
 }
 
