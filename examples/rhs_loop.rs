@@ -47,6 +47,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or(10_000);
     let (sys, x) = state(&case)?;
     let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
+    // as `muav bench` and a run's integrator evaluate it; a third argument `signals` records
+    // the output signals too
+    ws.output_signals = std::env::args().nth(3).is_some_and(|a| a == "signals");
     let mut dx = vec![0.0; x.len()];
     for _ in 0..n {
         sys.rhs(black_box(1.0), black_box(&x), &mut dx, &mut ws)?;

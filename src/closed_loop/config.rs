@@ -62,6 +62,7 @@ impl std::ops::DerefMut for LoopController {
 }
 
 impl super::Controller for LoopController {
+    #[inline(always)]
     fn command<T: crate::scalar::Scalar>(
         &self,
         plant: &Plant,

@@ -44,6 +44,10 @@ pub struct ClosedLoopWorkspace<T: Scalar> {
     pub(crate) clik: super::cascade::ClikWorkspace<T>,
     /// The signals of the last evaluation.
     pub signals: Signals,
+    /// Whether an evaluation records every output signal (on by default). Off, it records
+    /// only what a run watches at every evaluation (rotor forces and saturation), as an
+    /// integrator's evaluations between output samples need no more.
+    pub output_signals: bool,
 }
 
 impl<T: Scalar> ClosedLoopWorkspace<T> {
@@ -60,6 +64,7 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
             q_d_dot: vec![T::zero(); n],
             clik: super::cascade::ClikWorkspace::new(sys.model()),
             signals: Signals::new(n),
+            output_signals: true,
         }
     }
 }
@@ -105,9 +110,10 @@ impl ClosedLoop {
         dx: &mut [T],
         ws: &mut ClosedLoopWorkspace<T>,
     ) -> Result<()> {
-        let obs = self
-            .plant
-            .observe(&x[..self.layout().n_plant], &mut ws.plant)?;
+        let x_plant = &x[..self.layout().n_plant];
+        self.plant
+            .prepare_observation(x_plant, &mut ws.plant.dynamics)?;
+        let obs = self.plant.observation(x_plant, &mut ws.plant);
         let command = self.controller_command(t, x, &obs, ws, dx)?;
         self.apply(x, &obs, &command, dx, ws)
     }
@@ -317,17 +323,33 @@ impl ClosedLoop {
             dx_model,
             dw,
         )?;
-        self.record_plant_signals(obs, &wrench, w, &mut ws.signals);
+        self.record_rotor_forces(w, &mut ws.signals);
+        if ws.output_signals {
+            self.record_plant_signals(obs, &wrench, &mut ws.signals);
+        }
         Ok(())
     }
 
-    /// The plant's signals of the evaluation: the produced wrench (and, with the motor lag,
-    /// the rotor forces of the speed states `w`), the tip, the contact.
+    /// The rotor forces of the speed states `w` with the motor lag (without it the
+    /// allocation recorded the commanded ones).
+    #[inline(always)]
+    fn record_rotor_forces<T: Scalar>(&self, w: &[T], s: &mut Signals) {
+        let rotors = self.plant.rotors();
+        s.thrust_constant = rotors.k_t();
+        s.n_rotors = rotors.len();
+        if rotors.n_states() > 0 {
+            for (f, wi) in s.rotor_forces.iter_mut().zip(&w[..rotors.len()]) {
+                *f = rotors.k_t() * wi.val() * wi.val();
+            }
+        }
+    }
+
+    /// The plant's output signals of the evaluation: the produced wrench, the tip, the
+    /// contact.
     fn record_plant_signals<T: Scalar>(
         &self,
         obs: &Observation<T>,
         wrench: &(Vec3<T>, Vec3<T>),
-        w: &[T],
         s: &mut Signals,
     ) {
         let (force, torque) = wrench;
@@ -337,14 +359,6 @@ impl ClosedLoop {
             torque[1].val(),
             torque[2].val(),
         ];
-        let rotors = self.plant.rotors();
-        s.thrust_constant = rotors.k_t();
-        s.n_rotors = rotors.len();
-        if rotors.n_states() > 0 {
-            for (f, wi) in s.rotor_forces.iter_mut().zip(&w[..rotors.len()]) {
-                *f = rotors.k_t() * wi.val() * wi.val();
-            }
-        }
         let (kin, c) = (&obs.kin, &obs.contact);
         for k in 0..3 {
             s.tip_world[k] = kin.tip[k].val();

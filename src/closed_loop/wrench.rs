@@ -97,7 +97,9 @@ impl Controller for Wrench {
             arm: &arm,
             cmd: &level,
         };
-        c.record_signals(x, obs, &ev, ws);
+        if ws.output_signals {
+            c.record_signals(x, obs, &ev, ws);
+        }
         Ok(command)
     }
 }

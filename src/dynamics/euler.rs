@@ -24,18 +24,37 @@ pub(crate) fn rate_matrix_from_sin_cos<T: Scalar>(
     pitch: [T; 2],
     theta: f64,
 ) -> Result<Mat3<T>> {
+    check_gimbal_lock(pitch[1].val(), theta)?;
+    Ok(rate_matrix_of_sin_cos(phi, pitch))
+}
+
+/// The gimbal-lock error where |cos θ| is below [`GIMBAL_LOCK_COS`].
+#[inline(always)]
+pub(crate) fn check_gimbal_lock(cos_theta: f64, theta: f64) -> Result<()> {
+    if cos_theta.abs() < GIMBAL_LOCK_COS {
+        return Err(gimbal_lock(theta));
+    }
+    Ok(())
+}
+
+#[cold]
+fn gimbal_lock(theta: f64) -> Error {
+    Error::diverged(format!(
+        "Euler angles singular: pitch theta = {} rad is at ±90°",
+        theta
+    ))
+}
+
+/// `W(φ, θ)` from `[sin, cos]` of φ and θ, for a pitch away from gimbal lock
+/// ([`check_gimbal_lock`]).
+#[inline(always)]
+pub(crate) fn rate_matrix_of_sin_cos<T: Scalar>(phi: [T; 2], pitch: [T; 2]) -> Mat3<T> {
     let [sf, cf] = phi;
     let [st, ct] = pitch;
-    if ct.val().abs() < GIMBAL_LOCK_COS {
-        return Err(Error::diverged(format!(
-            "Euler angles singular: pitch theta = {} rad is at ±90°",
-            theta
-        )));
-    }
     let sec = ct.recip();
     let tt = st * sec;
     let z = T::zero();
-    Ok(Mat3::new(
+    Mat3::new(
         T::one(),
         sf * tt,
         cf * tt,
@@ -45,7 +64,7 @@ pub(crate) fn rate_matrix_from_sin_cos<T: Scalar>(
         z,
         sf * sec,
         cf * sec,
-    ))
+    )
 }
 
 /// The kinematic matrix `V(q)` with `q̇ = V(q) ν` (paper eq. 5), block-diagonal

@@ -1,6 +1,8 @@
 //! Per-evaluation buffers of the dynamics algorithms, allocated once per model.
 
-use super::euler::{GIMBAL_LOCK_COS, rate_matrix_from_sin_cos};
+use super::euler::{
+    GIMBAL_LOCK_COS, check_gimbal_lock, rate_matrix_from_sin_cos, rate_matrix_of_sin_cos,
+};
 use super::first_order::{RealParts, is_first_order};
 use super::mass_factor::MassFactor;
 use crate::model::{JointKind, Model};
@@ -257,6 +259,24 @@ impl<T: Scalar> Workspace<T> {
             0.0
         };
         rate_matrix_from_sin_cos(phi, pitch, theta)
+    }
+
+    /// The gimbal-lock error of [`Self::euler_rates`], alone.
+    #[inline(always)]
+    pub fn check_attitude(&self) -> crate::error::Result<()> {
+        let pitch = self.euler_sin_cos[1];
+        let (st, ct) = (pitch[0].val(), pitch[1].val());
+        if ct.abs() < GIMBAL_LOCK_COS {
+            return check_gimbal_lock(ct, st.atan2(ct));
+        }
+        Ok(())
+    }
+
+    /// [`Self::euler_rates`] for a pitch that [`Self::check_attitude`] accepted.
+    #[inline(always)]
+    pub fn euler_rates_checked(&self) -> Mat3<T> {
+        let [phi, pitch] = self.euler_sin_cos;
+        rate_matrix_of_sin_cos(phi, pitch)
     }
 
     /// `cos φ cos θ` of the last kinematics pass (the vehicle's tilt factor).

@@ -130,7 +130,17 @@ impl ContactLaw {
             return zero;
         }
         let mut f_n = depth * self.stiffness;
+        let along = |s: T| Vector3::new(s * n[0], s * n[1], s * n[2]);
         let uses_velocity = self.damping > 0.0 || self.friction > 0.0;
+        if !uses_velocity && f_n.val() > 0.0 {
+            // the paper's spring alone: f = k_e δ along the normal
+            return Contact {
+                force: along(f_n),
+                normal_force: f_n,
+                depth,
+                in_contact: true,
+            };
+        }
         let v = if uses_velocity {
             velocity()
         } else {
@@ -146,7 +156,6 @@ impl ContactLaw {
                 ..zero
             };
         }
-        let along = |s: T| Vector3::new(s * n[0], s * n[1], s * n[2]);
         let mut force = along(f_n);
         if self.friction > 0.0 {
             let v_t = v - along(v_n);

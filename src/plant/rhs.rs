@@ -153,12 +153,39 @@ impl Plant {
         x: &[T],
         ws: &mut PlantWorkspace<T>,
     ) -> Result<Observation<T>> {
-        let kin = self.kinematics(x, &mut ws.dynamics)?;
+        self.prepare_observation(x, &mut ws.dynamics)?;
+        Ok(self.observation(x, ws))
+    }
+
+    /// The kinematics passes of the model state `x` into `d` that [`Self::observation`]
+    /// reads; errors at gimbal lock.
+    #[inline(always)]
+    pub(crate) fn prepare_observation<T: Scalar>(
+        &self,
+        x: &[T],
+        d: &mut Workspace<T>,
+    ) -> Result<()> {
+        let (m, nv) = (&self.model, self.model.nv());
+        joint_transforms(m, d, &x[..nv]);
+        velocities(m, d, &x[nv..2 * nv]);
+        d.check_attitude()
+    }
+
+    /// [`Self::observe`] at the state `x` whose kinematics `ws` holds
+    /// ([`Self::prepare_observation`]): no error path, so that the observation is built
+    /// where it is used.
+    #[inline(always)]
+    pub(crate) fn observation<T: Scalar>(
+        &self,
+        x: &[T],
+        ws: &mut PlantWorkspace<T>,
+    ) -> Observation<T> {
+        let kin = self.kinematics_after(x, &ws.dynamics);
         let contact = self.contact(&kin, &ws.dynamics);
         if !self.contact_frames.is_empty() {
             self.point_contacts(&kin, &ws.dynamics, &mut ws.points);
         }
-        Ok(Observation { kin, contact })
+        Observation { kin, contact }
     }
 
     /// The tip's penetration depth into the wall at the model state `x` (m; negative: free;
@@ -173,26 +200,32 @@ impl Plant {
         w.depth(&[p[0], p[1], p[2]])
     }
 
-    #[inline(always)]
+    /// The vehicle's and the tip's motion at the model state `x` (joint transforms and body
+    /// velocities into `d`).
     pub(super) fn kinematics<T: Scalar>(
         &self,
         x: &[T],
         d: &mut Workspace<T>,
     ) -> Result<Kinematics<T>> {
+        self.prepare_observation(x, d)?;
+        Ok(self.kinematics_after(x, d))
+    }
+
+    /// [`Self::kinematics`] for the kinematics passes already in `d`.
+    #[inline(always)]
+    fn kinematics_after<T: Scalar>(&self, x: &[T], d: &Workspace<T>) -> Kinematics<T> {
         let m = &self.model;
         let nv = m.nv();
         let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
-        joint_transforms(m, d, q);
-        velocities(m, d, nu);
         let omega = v3(&nu[..3]);
         // by reference: a copy of a dual rotation is a large memcpy
         let rot = &d.rot;
         let v_world = mat_vec(rot, &v3(&nu[3..6]));
-        let eta_dot = euler_rates_of(&d.euler_rates()?, &omega);
+        let eta_dot = euler_rates_of(&d.euler_rates_checked(), &omega);
         let r_tip = frame_in_base(m, d, self.tip_frame);
         let pos = v3(&q[3..6]);
         let tip = pos + mat_vec(rot, &r_tip);
-        Ok(Kinematics {
+        Kinematics {
             eta: v3(&q[..3]),
             eta_dot,
             pos,
@@ -200,7 +233,7 @@ impl Plant {
             omega,
             r_tip,
             tip,
-        })
+        }
     }
 
     /// The tip's contact: the wall's and every surface's force summed; the normal, normal

@@ -184,6 +184,8 @@ pub fn simulate_diagnosed(
         run.integrate_sampled(&sys, &mut x, sc.t_end, &saturation, &mut memory)
     } else {
         let mut ws = ClosedLoopWorkspace::<f64>::new(&sys);
+        // the output rows come from the sampler's own evaluations
+        ws.output_signals = false;
         let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
             let r = sys.rhs(t, y, dy, &mut ws).map_err(|e| e.to_string());
             saturation.note_signals(t, &ws.signals, f_max);

@@ -147,9 +147,11 @@ pub fn closed_loop_figures() -> Result<Vec<(String, f64)>> {
     Ok(out)
 }
 
-/// Median time of one closed-loop right-hand side at `x` (ns).
+/// Median time of one closed-loop right-hand side at `x` (ns), as a run's integrator
+/// evaluates it (the output signals are recorded at output samples only).
 fn rhs_ns(sys: &ClosedLoop, x: &[f64]) -> f64 {
     let mut ws = ClosedLoopWorkspace::<f64>::new(sys);
+    ws.output_signals = false;
     let mut dx = vec![0.0; x.len()];
     median_ns(51, 20_000, || {
         sys.rhs(black_box(1.0), black_box(x), &mut dx, &mut ws)

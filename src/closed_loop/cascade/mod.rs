@@ -178,6 +178,7 @@ impl Controller for Cascade {
     /// direct), joint loops (eq. 22) with the joint feed-forwards, force integral, position
     /// loop with eq. (24), attitude loop, coupling and contact feed-forwards, rotor
     /// allocation with saturation; the joint torques go to `ws.tau`'s joint entries.
+    #[inline(always)]
     fn command<T: Scalar>(
         &self,
         plant: &Plant,
@@ -218,7 +219,9 @@ impl Controller for Cascade {
             arm: &arm,
             cmd: &cmd,
         };
-        self.record_signals(x, obs, &ev, ws);
+        if ws.output_signals {
+            self.record_signals(x, obs, &ev, ws);
+        }
         Ok(command)
     }
 }
