@@ -349,13 +349,10 @@ fn outcome(sc: &Scenario) -> (bool, Vec<String>, String) {
     (false, causes_at_end(sc, &r), end)
 }
 
-/// The seeds of the check: 2 to 14 (`PROPERTY_SEEDS=1,4` runs those alone). Seed 1 is left
-/// out: its joint-reference rates still jump back and forth between two held sets of the
-/// limit-aware pseudo-inverse near t = 0.29 s (q_d_j2's rate −1.08 ↔ 0.05), 374 000 steps
-/// with 357 000 rejected, 27 s.
-const SEEDS: [u64; 13] = [2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14];
+/// The seeds of the check: 1 to 14 (`PROPERTY_SEEDS=1,4` runs those alone).
+const SEEDS: [u64; 14] = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14];
 
-/// Thirteen generated cases, 10 s each: each settles at F_d = 1 N within 1 % with every
+/// Fourteen generated cases, 10 s each: each settles at F_d = 1 N within 1 % with every
 /// eigenvalue of the settled contact in the left half-plane, or its summary names a cause
 /// that still holds at the run's end (`PROPERTY_CONFIGS=DIR` writes each case's scenario
 /// file there, to rerun it).

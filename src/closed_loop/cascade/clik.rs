@@ -7,10 +7,13 @@
 //!
 //! with the tip Jacobian J = [J_base | J_q] in world axes at the measured vehicle pose and the
 //! joint references, and the adaptive damping `λ² = λ_max² (1 − (σ_min/ε)²)` while the
-//! smallest singular value σ_min of J_S is below ε (zero above).
+//! smallest singular value σ_min of J_S is below ε (zero above). An arm with joint ranges
+//! takes its rates from the bounded least-squares problem of `bounded.rs` instead, which keeps
+//! each reference's rate toward an end of its range at most `K_ik` × the distance left.
 
 use super::Cascade;
 use super::arm::ArmReference;
+use super::bounded::BoundedRates;
 use super::stages::{Correction, ReferencePoint, v3};
 use crate::closed_loop::ClosedLoopWorkspace;
 use crate::control::Pid;
@@ -34,13 +37,12 @@ pub(crate) struct ClikWorkspace<T: Scalar> {
     q: Vec<T>,
     /// The tip's 6 × nv Jacobian.
     jac: Vec<T>,
-    /// Its task rows on the joints, `3 × n` row by row, the blocked joints' columns zero.
+    /// Its task rows on the joints, `3 × n` row by row (the held joints' columns zero).
     js: Vec<T>,
-    /// Joint-space scratch (null-space pull).
+    /// The null-space pull `k_0 (q_0 − q_d)`.
     z: Vec<T>,
-    /// The joints whose references approach an end of their range at the bounded rate,
-    /// with that end (their Jacobian columns zeroed).
-    blocked: Vec<Option<f64>>,
+    /// The bounded least-squares problem of an arm with joint ranges.
+    bounded: BoundedRates<T>,
 }
 
 impl<T: Scalar> ClikWorkspace<T> {
@@ -52,7 +54,7 @@ impl<T: Scalar> ClikWorkspace<T> {
             jac: vec![T::zero(); 6 * nv],
             js: vec![T::zero(); 3 * (nv - 6)],
             z: vec![T::zero(); nv - 6],
-            blocked: vec![None; nv - 6],
+            bounded: BoundedRates::new(nv - 6),
         }
     }
 }
@@ -113,14 +115,10 @@ impl Cascade {
             v[i] = target_rate[a] - v_base[a] + e[a] * k_ik;
             err2 += e[a].val() * e[a].val();
         }
-        self.limit_aware_rates(plant, x, o, &v, ns, ws);
-        let ranged = m.links.iter().any(|l| has_range(&l.joint.limits));
-        if ranged {
-            for k in 0..n {
-                if let Some(end) = ws.clik.blocked[k] {
-                    ws.q_d_dot[k] = -(x[o + k] - end) * k_ik;
-                }
-            }
+        if m.links.iter().any(|l| has_range(&l.joint.limits)) {
+            self.bounded_rates(plant, x, o, &v, ns, ws);
+        } else {
+            self.clik_rates(plant, x, o, &v, ns, ws);
         }
         cap_joint_speeds(m, &mut ws.q_d_dot);
         for k in 0..n {
@@ -133,13 +131,11 @@ impl Cascade {
         })
     }
 
-    /// The rates of the limit-aware pseudo-inverse into `ws.q_d_dot`: a joint whose reference
-    /// would approach an end of its range faster than `K_ik` × the distance left is held to
-    /// that rate, taken out of J_S (its column zeroed, its motion's share of the tip rate
-    /// subtracted), and the others are solved again, until no further joint is that fast; a
-    /// held joint that the solution with it free moves slower than that is freed again, so the
-    /// held set follows from the final rates alone and the rates do not jump where it changes.
-    fn limit_aware_rates<T: Scalar>(
+    /// The rates of an arm with joint ranges into `ws.q_d_dot`: the bounded least squares
+    /// `min ‖J_S q̇ − v‖² + (λ² + w) ‖q̇ − z‖²` with each rate toward an end of its range at
+    /// most `K_ik` × the distance left (`bounded.rs`), λ² the adaptive damping of the whole
+    /// J_S and w = `PULL_WEIGHT` λ_max², z the null-space pull (zero without spare joints).
+    fn bounded_rates<T: Scalar>(
         &self,
         plant: &Plant,
         x: &[T],
@@ -149,85 +145,25 @@ impl Cascade {
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
         let m = plant.model();
-        ws.clik.blocked.iter_mut().for_each(|b| *b = None);
-        if !m.links.iter().any(|l| has_range(&l.joint.limits)) {
-            self.clik_rates(plant, x, o, v, ns, ws);
-            return;
-        }
-        let k_ik = self.options.clik.k_ik;
-        for _ in 0..=2 * m.n_joints() {
-            self.held_rates(plant, x, o, v, ns, ws);
-            if !block_fast_joints(m, x, o, k_ik, ws)
-                && !self.free_slow_joint(plant, x, o, v, ns, ws)
-            {
-                return;
-            }
-        }
-        self.held_rates(plant, x, o, v, ns, ws);
-    }
-
-    /// [`Self::clik_rates`] for the task rate `v` less the share of the held joints, each
-    /// moving at its bounded rate `K_ik (end − q_d)`.
-    fn held_rates<T: Scalar>(
-        &self,
-        plant: &Plant,
-        x: &[T],
-        o: usize,
-        v: &[T; 3],
-        ns: usize,
-        ws: &mut ClosedLoopWorkspace<T>,
-    ) {
-        let (nv, n) = (plant.model().nv(), plant.model().n_joints());
+        let (nv, n) = (m.nv(), m.n_joints());
         let (axes, _) = self.task_axes();
-        let k_ik = self.options.clik.k_ik;
-        let mut v_free = *v;
-        for k in 0..n {
-            if let Some(end) = ws.clik.blocked[k] {
-                let r = -(x[o + k] - end) * k_ik;
-                for (i, vi) in v_free.iter_mut().enumerate().take(ns) {
-                    *vi -= task_jacobian(&ws.clik.jac, nv, &axes, i, k) * r;
-                }
-            }
-        }
-        self.clik_rates(plant, x, o, &v_free, ns, ws);
-    }
-
-    /// Frees the first held joint that, solved free, approaches its end no faster than the
-    /// bound; whether one was (if none, the held set's rates are solved again).
-    fn free_slow_joint<T: Scalar>(
-        &self,
-        plant: &Plant,
-        x: &[T],
-        o: usize,
-        v: &[T; 3],
-        ns: usize,
-        ws: &mut ClosedLoopWorkspace<T>,
-    ) -> bool {
-        let m = plant.model();
-        let k_ik = self.options.clik.k_ik;
-        let mut tried = false;
+        let c = &self.options.clik;
+        let cw = &mut ws.clik;
+        fill_task_rows(&cw.jac, nv, &axes, n, ns, &mut cw.js);
+        let a = task_gram(&cw.js, n, ns);
+        let weight = self.dls_damping(&a, ns) + PULL_WEIGHT * c.lambda_max * c.lambda_max;
+        self.posture_pull(x, o, n > ns, &mut cw.z);
         for (k, link) in m.links.iter().enumerate() {
-            let Some(end) = ws.clik.blocked[k] else {
-                continue;
-            };
-            ws.clik.blocked[k] = None;
-            self.held_rates(plant, x, o, v, ns, ws);
-            tried = true;
-            let (q, rate) = (x[o + k].val(), ws.q_d_dot[k].val());
-            if fast_end(&link.joint.limits, q, rate, k_ik).is_none() {
-                return true;
-            }
-            ws.clik.blocked[k] = Some(end);
+            let (l, q) = (&link.joint.limits, x[o + k]);
+            cw.bounded.lower[k] = l.lower.map(|end| -(q - end) * c.k_ik);
+            cw.bounded.upper[k] = l.upper.map(|end| -(q - end) * c.k_ik);
         }
-        if tried {
-            self.held_rates(plant, x, o, v, ns, ws);
-        }
-        false
+        let (js, z) = (&mut cw.js, &mut cw.z);
+        cw.bounded.solve(js, n, ns, v, weight, z, &mut ws.q_d_dot);
     }
 
-    /// The joint-reference rates `q_d' = J_S⁺ v + (I − J_S⁺ J_S) k_0 (q_0 − q_d)` into
-    /// `ws.q_d_dot`, with the columns of the joints in `ws.clik.blocked` zeroed (their rates
-    /// come out zero).
+    /// The joint-reference rates `q_d' = J_S⁺ v + (I − J_S⁺ J_S) k_0 (q_0 − q_d)` of an arm
+    /// without joint ranges into `ws.q_d_dot` (the pull only when the arm has spare joints).
     fn clik_rates<T: Scalar>(
         &self,
         plant: &Plant,
@@ -240,41 +176,36 @@ impl Cascade {
         let (nv, n) = (plant.model().nv(), plant.model().n_joints());
         let (axes, _) = self.task_axes();
         let cw = &mut ws.clik;
-        for i in 0..ns {
-            for k in 0..n {
-                cw.js[i * n + k] = if cw.blocked[k].is_some() {
-                    T::zero()
-                } else {
-                    task_jacobian(&cw.jac, nv, &axes, i, k)
-                };
-            }
-        }
-        let js = &cw.js;
-        let gram = |i: usize, j: usize| -> T {
-            let (ri, rj) = (&js[i * n..(i + 1) * n], &js[j * n..(j + 1) * n]);
-            ri.iter().zip(rj).fold(T::zero(), |s, (&a, &b)| s + a * b)
-        };
-        let mut a = [[T::zero(); 3]; 3];
-        for (i, row) in a.iter_mut().enumerate().take(ns) {
-            for (j, entry) in row.iter_mut().enumerate().take(ns) {
-                *entry = gram(i, j);
-            }
-        }
+        fill_task_rows(&cw.jac, nv, &axes, n, ns, &mut cw.js);
+        let mut a = task_gram(&cw.js, n, ns);
         let damping = self.dls_damping(&a, ns);
         for (i, row) in a.iter_mut().enumerate().take(ns) {
             row[i] += damping;
         }
-        let y = solve_small(&a, v, ns);
-        // q_d' = J_Sᵀ y, plus the null-space pull when the arm has spare joints
-        for k in 0..n {
-            let mut r = T::zero();
-            for (i, yi) in y.iter().enumerate().take(ns) {
-                r += js[i * n + k] * *yi;
-            }
-            ws.q_d_dot[k] = r;
+        let pull = n > ns;
+        if pull {
+            self.posture_pull(x, o, true, &mut cw.z);
         }
-        if n > ns {
-            self.null_space_pull(plant, x, o, &a, ns, ws);
+        damped_rates(
+            &cw.js,
+            n,
+            ns,
+            &a,
+            v,
+            pull.then_some(&cw.z[..]),
+            &mut ws.q_d_dot,
+        );
+    }
+
+    /// The null-space pull `k_0 (q_0 − q_d)` into `z` (zero if not `on`).
+    fn posture_pull<T: Scalar>(&self, x: &[T], o: usize, on: bool, z: &mut [T]) {
+        let k0 = self.options.clik.k_0;
+        for (k, zk) in z.iter_mut().enumerate() {
+            *zk = if on {
+                -(x[o + k] - self.posture[k]) * k0
+            } else {
+                T::zero()
+            };
         }
     }
 
@@ -301,45 +232,6 @@ impl Cascade {
             return T::zero();
         }
         (T::one() - s2 * (1.0 / eps2)) * (c.lambda_max * c.lambda_max)
-    }
-
-    /// Adds `(I − J⁺ J_S) k_0 (q_0 − q_d)` to `ws.q_d_dot`, with `a = J_S J_Sᵀ + λ² I`.
-    fn null_space_pull<T: Scalar>(
-        &self,
-        plant: &Plant,
-        x: &[T],
-        o: usize,
-        a: &[[T; 3]; 3],
-        ns: usize,
-        ws: &mut ClosedLoopWorkspace<T>,
-    ) {
-        let n = plant.model().n_joints();
-        let k0 = self.options.clik.k_0;
-        let cw = &mut ws.clik;
-        for k in 0..n {
-            cw.z[k] = if cw.blocked[k].is_some() {
-                T::zero()
-            } else {
-                -(x[o + k] - self.posture[k]) * k0
-            };
-        }
-        let js = &cw.js;
-        let mut jz = [T::zero(); 3];
-        for (i, v) in jz.iter_mut().enumerate().take(ns) {
-            let row = &js[i * n..(i + 1) * n];
-            *v = row
-                .iter()
-                .zip(&cw.z)
-                .fold(T::zero(), |s, (&j, &z)| s + j * z);
-        }
-        let y = solve_small(a, &jz, ns);
-        for k in 0..n {
-            let mut r = cw.z[k];
-            for (i, yi) in y.iter().enumerate().take(ns) {
-                r -= js[i * n + k] * *yi;
-            }
-            ws.q_d_dot[k] += r;
-        }
     }
 
     /// Prepares the arm control before a run: with CLIK, the nominal posture (the inverse
@@ -433,37 +325,78 @@ fn has_range(l: &JointLimits) -> bool {
     l.lower.is_some() || l.upper.is_some()
 }
 
-/// The end of its range toward which a joint's reference `q` moves at `rate` faster than
-/// `K_ik (end − q)`, if any.
-fn fast_end(l: &JointLimits, q: f64, rate: f64, k_ik: f64) -> Option<f64> {
-    match (l.upper, l.lower) {
-        (Some(u), _) if rate > 0.0 && rate >= k_ik * (u - q) => Some(u),
-        (_, Some(lo)) if rate < 0.0 && rate <= k_ik * (lo - q) => Some(lo),
-        _ => None,
+/// Weight w of the pull in the bounded least squares as a fraction of λ_max²: it keeps the
+/// problem strictly convex where the adaptive damping is zero, and shifts the tip rate by a
+/// fraction of about `w / σ²` of the task (1e-4 at σ = 0.02 m with the default λ_max).
+const PULL_WEIGHT: f64 = 1e-2;
+
+/// The task rows of J_q into `js` (`ns × n`, row by row).
+fn fill_task_rows<T: Scalar>(
+    jac: &[T],
+    nv: usize,
+    axes: &[usize; 3],
+    n: usize,
+    ns: usize,
+    js: &mut [T],
+) {
+    for i in 0..ns {
+        for k in 0..n {
+            js[i * n + k] = task_jacobian(jac, nv, axes, i, k);
+        }
     }
 }
 
-/// Marks in `ws.clik.blocked` (with the end it heads for) every joint whose reference rate
-/// `ws.q_d_dot` would bring its reference `q_d` (at `x[o..]`) toward an end of its range
-/// faster than `K_ik (end − q_d)`, so the reference approaches the end exponentially and
-/// never passes it; whether any joint was newly marked.
-fn block_fast_joints<T: Scalar>(
-    m: &Model,
-    x: &[T],
-    o: usize,
-    k_ik: f64,
-    ws: &mut ClosedLoopWorkspace<T>,
-) -> bool {
-    let mut changed = false;
-    for (k, link) in m.links.iter().enumerate() {
-        let (q, rate) = (x[o + k].val(), ws.q_d_dot[k].val());
-        let end = fast_end(&link.joint.limits, q, rate, k_ik);
-        if end.is_some() && ws.clik.blocked[k].is_none() {
-            ws.clik.blocked[k] = end;
-            changed = true;
+/// The Gram matrix `J_S J_Sᵀ` (leading `ns × ns` block) of the task rows `js`.
+pub(super) fn task_gram<T: Scalar>(js: &[T], n: usize, ns: usize) -> [[T; 3]; 3] {
+    let gram = |i: usize, j: usize| -> T {
+        let (ri, rj) = (&js[i * n..(i + 1) * n], &js[j * n..(j + 1) * n]);
+        ri.iter().zip(rj).fold(T::zero(), |s, (&a, &b)| s + a * b)
+    };
+    let mut a = [[T::zero(); 3]; 3];
+    for (i, row) in a.iter_mut().enumerate().take(ns) {
+        for (j, entry) in row.iter_mut().enumerate().take(ns) {
+            *entry = gram(i, j);
         }
     }
-    changed
+    a
+}
+
+/// The damped least squares `q̇ = J_Sᵀ A⁻¹ v + (z − J_Sᵀ A⁻¹ J_S z)` into `rates`, with
+/// `A = J_S J_Sᵀ + c I` given as `a`: the minimiser of `‖J_S q̇ − v‖² + c ‖q̇ − z‖²` (no pull
+/// term without `z`).
+pub(super) fn damped_rates<T: Scalar>(
+    js: &[T],
+    n: usize,
+    ns: usize,
+    a: &[[T; 3]; 3],
+    v: &[T; 3],
+    z: Option<&[T]>,
+    rates: &mut [T],
+) {
+    let y = solve_small(a, v, ns);
+    for (k, rate) in rates.iter_mut().enumerate().take(n) {
+        let mut r = T::zero();
+        for (i, yi) in y.iter().enumerate().take(ns) {
+            r += js[i * n + k] * *yi;
+        }
+        *rate = r;
+    }
+    let Some(z) = z else {
+        return;
+    };
+    let mut jz = [T::zero(); 3];
+    for (i, v) in jz.iter_mut().enumerate().take(ns) {
+        let row = &js[i * n..(i + 1) * n];
+        *v = row.iter().zip(z).fold(T::zero(), |s, (&j, &z)| s + j * z);
+    }
+    let y = solve_small(a, &jz, ns);
+    for (k, rate) in rates.iter_mut().enumerate().take(n) {
+        let mut r = z[k];
+        for (i, yi) in y.iter().enumerate().take(ns) {
+            r -= js[i * n + k] * *yi;
+        }
+        *rate += r;
+    }
 }
 
 /// Scales all joint-reference rates by one factor so that none exceeds its joint's velocity

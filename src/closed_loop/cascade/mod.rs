@@ -9,6 +9,7 @@
 //! allocation (`stages.rs`).
 
 mod arm;
+mod bounded;
 mod clik;
 mod options;
 mod stages;
