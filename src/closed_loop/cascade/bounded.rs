@@ -432,4 +432,42 @@ mod tests {
         }
         assert!(crossings >= 2, "{crossings} held-set changes");
     }
+
+    /// The derivatives by dual numbers of the rates with respect to a parameter that moves
+    /// the task rate, the weight and every bound (as the state moves them) equal central
+    /// differences, at a point with at least two joints held.
+    #[test]
+    fn dual_derivatives_of_the_bounded_rates_equal_differences() {
+        use num_dual::Dual64;
+        let mut rng = Rng(0xd0a1_5eed_7777);
+        let n = 6;
+        let p = Problem::random(&mut rng, n);
+        let dv = [0.3, -0.2, 0.5];
+        let at = |s: Dual64| {
+            let shift = |b: Option<f64>| b.map(|b| s * 0.4 + b);
+            let mut b = BoundedRates::<Dual64>::new(n);
+            b.lower = p.lower.iter().map(|&l| shift(l)).collect();
+            b.upper = p.upper.iter().map(|&u| shift(u)).collect();
+            let mut js: Vec<Dual64> = p.js.iter().map(|&j| Dual64::from(j)).collect();
+            let mut z: Vec<Dual64> = p.z.iter().map(|&z| Dual64::from(z)).collect();
+            let v = [0, 1, 2].map(|i| s * dv[i] + p.v[i]);
+            let c = s * 1e-3 + 2e-3;
+            let mut rates = vec![Dual64::from(0.0); n];
+            b.solve(&mut js, n, 3, &v, c, &mut z, &mut rates);
+            (rates, (0..n).filter(|&k| b.is_held(k)).count())
+        };
+        let (rates, held) = at(Dual64::from(0.0).derivative());
+        assert!(held >= 2, "{held} held joints");
+        let h = 1e-6;
+        let (up, _) = at(Dual64::from(h));
+        let (down, _) = at(Dual64::from(-h));
+        for k in 0..n {
+            let fd = (up[k].re - down[k].re) / (2.0 * h);
+            assert!(
+                (rates[k].eps - fd).abs() < 1e-6,
+                "{k}: {} vs {fd}",
+                rates[k].eps
+            );
+        }
+    }
 }
