@@ -15,6 +15,7 @@ use super::{DUAL_WIDTH, Dual};
 use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DMatrixView, DVector, DVectorView};
+use std::cell::OnceCell;
 use std::sync::Arc;
 
 /// One knot: the dynamics, its discretisation and the cost terms with their weights at this
@@ -261,6 +262,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             x,
             u: (!self.terminal).then_some(u),
             xdot: (!self.terminal).then_some(&d.s64.xdot[..]),
+            task: &OnceCell::new(),
         };
         let terms = &self.costs.terms;
         for &(i, off) in &self.active {
@@ -329,6 +331,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 x: xd,
                 u: (!self.terminal).then_some(ud),
                 xdot: (!self.terminal).then_some(&d.sd.xdot[..]),
+                task: &OnceCell::new(),
             };
             for &(i, off) in &self.active {
                 let res = &terms[i].residual;

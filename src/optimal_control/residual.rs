@@ -7,12 +7,13 @@
 //! [`Residual`] for its dynamics type.
 
 use super::{Dual, ResidualWorkspace, TargetFn};
-use crate::dynamics::ControlledDynamics;
+use crate::dynamics::{ControlledDynamics, TaskPoint, TaskSpace};
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
+use std::cell::OnceCell;
 
 /// The point at which a residual is evaluated.
-pub struct Point<'a, T> {
+pub struct Point<'a, T: Scalar> {
     /// Time of the knot.
     pub t: f64,
     /// The state.
@@ -21,6 +22,25 @@ pub struct Point<'a, T> {
     pub u: Option<&'a [T]>,
     /// `ẋ = f(t, x, u)`, `None` at the terminal knot.
     pub xdot: Option<&'a [T]>,
+    /// The task-space quantities at `x`, computed by the first residual that reads them
+    /// ([`Self::task_point`]) and shared by the others, so that the kinematics run once.
+    pub task: &'a OnceCell<TaskPoint<T>>,
+}
+
+impl<T: Scalar> Point<'_, T> {
+    /// The task-space quantities at `x`: those of an earlier residual at this point, or
+    /// `dynamics.task_point(x)` kept for the later ones.
+    pub fn task_point<D: TaskSpace>(
+        &self,
+        dynamics: &D,
+        ws: &mut D::Workspace<T>,
+    ) -> Result<TaskPoint<T>> {
+        if let Some(tp) = self.task.get() {
+            return Ok(*tp);
+        }
+        let tp = dynamics.task_point(self.x, ws)?;
+        Ok(*self.task.get_or_init(|| tp))
+    }
 }
 
 /// A residual vector of fixed length over a dynamics type `D`.

@@ -125,7 +125,7 @@ impl<D: TaskSpace> Residual<D> for TaskResidual {
         r: &mut [T],
         ws: &mut D::Workspace<T>,
     ) -> Result<()> {
-        let value = self.quantity.of(&dynamics.task_point(p.x, ws)?);
+        let value = self.quantity.of(&p.task_point(dynamics, ws)?);
         let mut moving = [0.0; 3];
         let target = match &self.target {
             Target::Fixed(v) => &v[..],
