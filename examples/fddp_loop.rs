@@ -51,8 +51,9 @@ max_iterations = 200\ntolerance = 5e-5\ncosts = [\n\
     Ok(sc)
 }
 
-/// One solve of the scenario's problem from the hover guess, as `muav optimize` starts it.
-fn solve(sc: &muav::scenario::Scenario) -> Result<(), Box<dyn std::error::Error>> {
+/// One solve of the scenario's problem from the hover guess, as `muav optimize` starts it;
+/// returns its time per iteration (s).
+fn solve(sc: &muav::scenario::Scenario) -> Result<f64, Box<dyn std::error::Error>> {
     let spec = sc.optimal_control.clone().ok_or("no [optimal_control]")?;
     let plant = plant_of(sc)?;
     let x0 = initial_plant_state(sc, &plant)?;
@@ -64,6 +65,16 @@ fn solve(sc: &muav::scenario::Scenario) -> Result<(), Box<dyn std::error::Error>
         r.cost,
         r.cost.to_bits()
     );
+    Ok(r.solve_time_s / r.iterations.max(1) as f64)
+}
+
+/// `reps` solves of the scenario's problem; prints the shortest time per iteration.
+fn solves(sc: &muav::scenario::Scenario, reps: usize) -> Result<(), Box<dyn std::error::Error>> {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps {
+        best = best.min(solve(sc)?);
+    }
+    println!("shortest time per iteration {:.1} us", best * 1e6);
     Ok(())
 }
 
@@ -73,19 +84,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let reps: usize = arg.as_deref().and_then(|s| s.parse().ok()).unwrap_or(1);
     match case.as_str() {
         "borinot" => {
-            let sc = borinot()?;
-            for _ in 0..reps {
-                solve(&sc)?;
-            }
+            solves(&borinot()?, reps)?;
         }
         "reach" => {
             let mut sc = builtin("optimize-reach")?;
             if let Some(oc) = sc.optimal_control.as_mut() {
                 oc.knots = 30;
             }
-            for _ in 0..reps {
-                solve(&sc)?;
-            }
+            solves(&sc, reps)?;
         }
         "mpc" => {
             let mut sc = builtin("mpc-force")?;
