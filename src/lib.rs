@@ -43,6 +43,8 @@ pub mod scalar;
 pub mod scenario;
 pub mod spatial;
 pub mod task;
+#[cfg(test)]
+mod test_rng;
 pub mod vehicle;
 
 /// The example of docs/library.md, run as a doc test so that the page keeps compiling.

@@ -237,18 +237,8 @@ impl BoxQp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::Rng;
     use nalgebra::DMatrix;
-
-    /// A tiny deterministic generator.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
 
     /// On random convex QPs with random boxes the solution satisfies the KKT conditions:
     /// inside the box, free gradient zero, clamped gradient pointing out of the box.

@@ -274,18 +274,8 @@ impl BoxActiveSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::Rng;
     use nalgebra::{DMatrix, DVector};
-
-    /// A tiny deterministic generator of numbers in [−1, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        }
-    }
 
     /// A random problem: 3 task rows on `n` joints, task rate, pull and rate bounds (each
     /// side three times in four; some ranges exclude zero, as for a reference beyond an end).

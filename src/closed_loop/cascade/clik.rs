@@ -145,12 +145,10 @@ impl Cascade {
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
         let m = plant.model();
-        let (nv, n) = (m.nv(), m.n_joints());
-        let (axes, _) = self.task_axes();
+        let n = m.n_joints();
         let c = &self.options.clik;
         let cw = &mut ws.clik;
-        fill_task_rows(&cw.jac, nv, &axes, n, ns, &mut cw.js);
-        let a = task_gram(&cw.js, n, ns);
+        let a = self.task_rows(plant, ns, cw);
         let weight = self.dls_damping(&a, ns) + PULL_WEIGHT * c.lambda_max * c.lambda_max;
         self.posture_pull(x, o, n > ns, &mut cw.z);
         for (k, link) in m.links.iter().enumerate() {
@@ -173,11 +171,9 @@ impl Cascade {
         ns: usize,
         ws: &mut ClosedLoopWorkspace<T>,
     ) {
-        let (nv, n) = (plant.model().nv(), plant.model().n_joints());
-        let (axes, _) = self.task_axes();
+        let n = plant.model().n_joints();
         let cw = &mut ws.clik;
-        fill_task_rows(&cw.jac, nv, &axes, n, ns, &mut cw.js);
-        let mut a = task_gram(&cw.js, n, ns);
+        let mut a = self.task_rows(plant, ns, cw);
         let damping = self.dls_damping(&a, ns);
         for (i, row) in a.iter_mut().enumerate().take(ns) {
             row[i] += damping;
@@ -195,6 +191,20 @@ impl Cascade {
             pull.then_some(&cw.z[..]),
             &mut ws.q_d_dot,
         );
+    }
+
+    /// The task rows J_S of the tip Jacobian into `cw.js` (`ns` rows of one entry per joint)
+    /// and their Gram matrix `J_S J_Sᵀ`.
+    fn task_rows<T: Scalar>(
+        &self,
+        plant: &Plant,
+        ns: usize,
+        cw: &mut ClikWorkspace<T>,
+    ) -> [[T; 3]; 3] {
+        let (nv, n) = (plant.model().nv(), plant.model().n_joints());
+        let (axes, _) = self.task_axes();
+        fill_task_rows(&cw.jac, nv, &axes, n, ns, &mut cw.js);
+        task_gram(&cw.js, n, ns)
     }
 
     /// The null-space pull `k_0 (q_0 − q_d)` into `z` (zero if not `on`).
