@@ -71,7 +71,7 @@ impl super::Controller for LoopController {
         obs: &crate::plant::Observation<T>,
         ws: &mut super::ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<super::RotorCommand<T>> {
+    ) -> Result<()> {
         match self {
             Self::Cascade(c) => c.command(plant, t, x, obs, ws, dx),
             Self::Wrench(w) => w.command(plant, t, x, obs, ws, dx),

@@ -9,8 +9,9 @@ use crate::vehicle::MAX_ROTORS;
 
 /// A controller of the plant: given the time, the closed-loop state (the plant's states and
 /// the controller's own, at the offsets of the loop's layout) and what the plant's sensors
-/// observe, it writes its own states' derivatives into `dx`, leaves the joint torques it
-/// commands in the joint entries of `ws.tau`, and returns its rotor command.
+/// observe, it writes its own states' derivatives into `dx`, and leaves the joint torques it
+/// commands in the joint entries of `ws.tau` and its rotor command in `ws.command` (written in
+/// place: a command returned by value is copied at every evaluation).
 pub trait Controller {
     /// The command `u = C(t, x_plant, x_ctrl, observation)` and the controller states' rates.
     fn command<T: Scalar>(
@@ -21,7 +22,7 @@ pub trait Controller {
         obs: &Observation<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<RotorCommand<T>>;
+    ) -> Result<()>;
 }
 
 /// A controller's rotor command.

@@ -9,7 +9,7 @@
 //! trajectory and the step statistics live in the run's [`MpcMemory`].
 
 use super::cascade::Cascade;
-use super::controller::{Controller, RotorCommand};
+use super::controller::Controller;
 use super::{ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode, StateLayout};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -257,7 +257,7 @@ impl Controller for Mpc {
         _: &Observation<T>,
         _: &mut ClosedLoopWorkspace<T>,
         _: &mut [T],
-    ) -> Result<RotorCommand<T>> {
+    ) -> Result<()> {
         Err(Error::input(
             "controller.kind",
             "\"mpc\" is sampled-data control: it runs only at the sample instants of controller.mpc.rate",

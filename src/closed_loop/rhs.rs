@@ -42,6 +42,8 @@ pub struct ClosedLoopWorkspace<T: Scalar> {
     pub(crate) q_d_dot: Vec<T>,
     /// Scratch of the closed-loop inverse kinematics.
     pub(crate) clik: super::cascade::ClikWorkspace<T>,
+    /// The controller's rotor command of the last evaluation.
+    pub(crate) command: RotorCommand<T>,
     /// The signals of the last evaluation.
     pub signals: Signals,
     /// Whether an evaluation records every output signal (on by default). Off, it records
@@ -63,6 +65,7 @@ impl<T: Scalar> ClosedLoopWorkspace<T> {
             q_d: vec![T::zero(); n],
             q_d_dot: vec![T::zero(); n],
             clik: super::cascade::ClikWorkspace::new(sys.model()),
+            command: RotorCommand::Thrusts([T::zero(); crate::vehicle::MAX_ROTORS]),
             signals: Signals::new(n),
             output_signals: true,
         }
@@ -114,8 +117,8 @@ impl ClosedLoop {
         self.plant
             .prepare_observation(x_plant, &mut ws.plant.dynamics)?;
         let obs = self.plant.observation(x_plant, &mut ws.plant);
-        let command = self.controller_command(t, x, &obs, ws, dx)?;
-        self.apply(x, &obs, &command, dx, ws)
+        self.controller_command(t, x, &obs, ws, dx)?;
+        self.apply(x, &obs, dx, ws)
     }
 
     /// The closed-loop state derivative under the command held since the last sample
@@ -135,11 +138,12 @@ impl ClosedLoop {
         dx.copy_from_slice(&held.rates);
         ws.signals.clone_from(&held.signals);
         if let Some(fb) = &held.feedback {
-            let command = self.feedback_command(fb, x, ws);
-            return self.apply(x, &obs, &command, dx, ws);
+            ws.command = self.feedback_command(fb, x, ws);
+            return self.apply(x, &obs, dx, ws);
         }
         ws.tau[Model::joint_index(0)..].copy_from_slice(&held.joint_torques);
-        self.apply(x, &obs, &held.command, dx, ws)
+        ws.command = held.command;
+        self.apply(x, &obs, dx, ws)
     }
 
     /// The MPC's held feedback law at `x`: thrusts and joint torques (into `ws.tau`) clamped
@@ -194,7 +198,8 @@ impl ClosedLoop {
         if let LoopController::Mpc(mpc) = &self.controller {
             return self.sample_mpc(mpc, t, x, &obs, ws, held, memory, step);
         }
-        held.command = self.controller_command(t, x, &obs, ws, &mut held.rates)?;
+        self.controller_command(t, x, &obs, ws, &mut held.rates)?;
+        held.command = ws.command;
         held.joint_torques
             .copy_from_slice(&ws.tau[Model::joint_index(0)..]);
         held.signals.clone_from(&ws.signals);
@@ -244,8 +249,9 @@ impl ClosedLoop {
         Ok(())
     }
 
-    /// The controller's command and its states' rates at `(t, x)` observed as `obs`, with the
-    /// nominal plant's model when the flown plant differs ([`ClosedLoop::set_plant`]).
+    /// The controller's command (into `ws.command` and `ws.tau`) and its states' rates at
+    /// `(t, x)` observed as `obs`, with the nominal plant's model when the flown plant differs
+    /// ([`ClosedLoop::set_plant`]).
     #[inline(always)]
     fn controller_command<T: Scalar>(
         &self,
@@ -254,7 +260,7 @@ impl ClosedLoop {
         obs: &Observation<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<RotorCommand<T>> {
+    ) -> Result<()> {
         match &self.nominal {
             None => self.controller.command(&self.plant, t, x, obs, ws, dx),
             Some(nominal) => self.nominal_command(nominal, t, x, ws, dx),
@@ -273,7 +279,7 @@ impl ClosedLoop {
         x: &[T],
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<RotorCommand<T>> {
+    ) -> Result<()> {
         let n_model = self.controller.layout().n_plant;
         let mut own = ws
             .nominal
@@ -288,20 +294,19 @@ impl ClosedLoop {
         command
     }
 
-    /// The plant's right-hand side under the controller's command: the model's and the
-    /// rotor speeds' rates into `dx`, the plant's signals into `ws.signals`.
+    /// The plant's right-hand side under the controller's command `ws.command`: the model's
+    /// and the rotor speeds' rates into `dx`, the plant's signals into `ws.signals`.
     #[inline(always)]
     fn apply<T: Scalar>(
         &self,
         x: &[T],
         obs: &Observation<T>,
-        command: &RotorCommand<T>,
         dx: &mut [T],
         ws: &mut ClosedLoopWorkspace<T>,
     ) -> Result<()> {
         let lay = self.layout();
         let n_model = lay.n_plant;
-        let input = match command {
+        let input = match &ws.command {
             RotorCommand::Wrench(force, torque) => RotorInput::Wrench {
                 force: *force,
                 torque: *torque,

@@ -70,7 +70,7 @@ impl Controller for Wrench {
         obs: &Observation<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<RotorCommand<T>> {
+    ) -> Result<()> {
         let c = &self.cascade;
         let Observation { kin, contact } = obs;
         let refs = c.references_stage(t);
@@ -90,7 +90,7 @@ impl Controller for Wrench {
         };
         let tau_b = c.attitude_stage(plant, x, kin, &level, refs.yaw, dx);
         let (force_b, tau_b) = self.feedforward_stage(plant, x, ws, &accel, contact, tau_b);
-        let command = self.allocation_stage(plant, &force_b, &tau_b, &mut ws.signals);
+        ws.command = self.allocation_stage(plant, &force_b, &tau_b, &mut ws.signals);
         let ev = Evaluation {
             refs: &refs,
             corr: &corr,
@@ -100,7 +100,7 @@ impl Controller for Wrench {
         if ws.output_signals {
             c.record_signals(x, obs, &ev, ws);
         }
-        Ok(command)
+        Ok(())
     }
 }
 

@@ -180,12 +180,17 @@ impl Plant {
         x: &[T],
         ws: &mut PlantWorkspace<T>,
     ) -> Observation<T> {
-        let kin = self.kinematics_after(x, &ws.dynamics);
-        let contact = self.contact(&kin, &ws.dynamics);
+        let d = &ws.dynamics;
+        // the contact first, from the tip alone, so that the observation is built in place
+        let (r_tip, tip) = self.tip_after(x, d);
+        let contact = self.contact(&tip, &r_tip, d);
         if !self.contact_frames.is_empty() {
-            self.point_contacts(&kin, &ws.dynamics, &mut ws.points);
+            self.point_contacts(&v3(&x[3..6]), d, &mut ws.points);
         }
-        Observation { kin, contact }
+        Observation {
+            kin: self.kinematics_with_tip(x, d, r_tip, tip),
+            contact,
+        }
     }
 
     /// The tip's penetration depth into the wall at the model state `x` (m; negative: free;
@@ -214,22 +219,35 @@ impl Plant {
     /// [`Self::kinematics`] for the kinematics passes already in `d`.
     #[inline(always)]
     fn kinematics_after<T: Scalar>(&self, x: &[T], d: &Workspace<T>) -> Kinematics<T> {
-        let m = &self.model;
-        let nv = m.nv();
+        let (r_tip, tip) = self.tip_after(x, d);
+        self.kinematics_with_tip(x, d, r_tip, tip)
+    }
+
+    /// The tip in vehicle axes and in the world, for the kinematics passes in `d`.
+    #[inline(always)]
+    fn tip_after<T: Scalar>(&self, x: &[T], d: &Workspace<T>) -> (Vec3<T>, Vec3<T>) {
+        let r_tip = frame_in_base(&self.model, d, self.tip_frame);
+        // by reference: a copy of a dual rotation is a large memcpy
+        (r_tip, v3(&x[3..6]) + mat_vec(&d.rot, &r_tip))
+    }
+
+    /// [`Self::kinematics_after`] with the tip already at hand.
+    #[inline(always)]
+    fn kinematics_with_tip<T: Scalar>(
+        &self,
+        x: &[T],
+        d: &Workspace<T>,
+        r_tip: Vec3<T>,
+        tip: Vec3<T>,
+    ) -> Kinematics<T> {
+        let nv = self.model.nv();
         let (q, nu) = (&x[..nv], &x[nv..2 * nv]);
         let omega = v3(&nu[..3]);
-        // by reference: a copy of a dual rotation is a large memcpy
-        let rot = &d.rot;
-        let v_world = mat_vec(rot, &v3(&nu[3..6]));
-        let eta_dot = euler_rates_of(&d.euler_rates_checked(), &omega);
-        let r_tip = frame_in_base(m, d, self.tip_frame);
-        let pos = v3(&q[3..6]);
-        let tip = pos + mat_vec(rot, &r_tip);
         Kinematics {
             eta: v3(&q[..3]),
-            eta_dot,
-            pos,
-            v_world,
+            eta_dot: euler_rates_of(&d.euler_rates_checked(), &omega),
+            pos: v3(&q[3..6]),
+            v_world: mat_vec(&d.rot, &v3(&nu[3..6])),
             omega,
             r_tip,
             tip,
@@ -240,11 +258,16 @@ impl Plant {
     /// force and depth those of the nearest surface (the deepest in contact, else the closest:
     /// the one the force controller acts on).
     #[inline(always)]
-    fn contact<T: Scalar>(&self, kin: &Kinematics<T>, d: &Workspace<T>) -> ContactState<T> {
+    fn contact<T: Scalar>(
+        &self,
+        tip: &Vec3<T>,
+        r_tip: &Vec3<T>,
+        d: &Workspace<T>,
+    ) -> ContactState<T> {
         let tip_velocity = || frame_velocity(&self.model, d, self.tip_frame);
         let (mut force, mut f, mut normal, mut depth) = match &self.wall {
             Some(w) => {
-                let c = w.contact_by(&kin.tip, tip_velocity);
+                let c = w.contact_by(tip, tip_velocity);
                 let n = w.normal();
                 let normal = Vec3::new(T::c(n[0]), T::c(n[1]), T::c(n[2]));
                 (c.force, c.normal_force, normal, c.depth.val())
@@ -260,7 +283,7 @@ impl Plant {
             };
             let mut velocity = None;
             for s in &self.environment.surfaces {
-                let sc = s.contact_by(&kin.tip, || *velocity.get_or_insert_with(tip_velocity));
+                let sc = s.contact_by(tip, || *velocity.get_or_insert_with(tip_velocity));
                 force += sc.contact.force;
                 pushing |= sc.contact.normal_force.val() > 0.0;
                 let distance = -sc.contact.depth.val();
@@ -276,7 +299,7 @@ impl Plant {
         let in_contact = pushing;
         let (force_body, moment) = if in_contact {
             let f_body = mat_tr_vec(&d.rot, &force);
-            (f_body, cross(&kin.r_tip, &f_body))
+            (f_body, cross(r_tip, &f_body))
         } else {
             (Vec3::zeros(), Vec3::zeros())
         };
@@ -296,14 +319,14 @@ impl Plant {
     /// axes, force in vehicle axes) for the frames that touch.
     fn point_contacts<T: Scalar>(
         &self,
-        kin: &Kinematics<T>,
+        pos: &Vec3<T>,
         d: &Workspace<T>,
         out: &mut Vec<PointForce<T>>,
     ) {
         out.clear();
         for &frame in &self.contact_frames {
             let r = frame_in_base(&self.model, d, frame);
-            let p = kin.pos + mat_vec(&d.rot, &r);
+            let p = pos + mat_vec(&d.rot, &r);
             let mut velocity = None;
             let mut v = || *velocity.get_or_insert_with(|| frame_velocity(&self.model, d, frame));
             let mut force = Vec3::zeros();
@@ -374,8 +397,7 @@ impl Plant {
             tau[k] = torque[k];
             tau[3 + k] = force[k];
         }
-        tau[6..].copy_from_slice(joint_torques);
-        saturate_joint_torques(m, &mut tau[6..]);
+        saturated_joint_torques(m, joint_torques, &mut tau[6..]);
         let c = &obs.contact;
         if c.in_contact {
             for k in 0..3 {
@@ -478,18 +500,17 @@ impl Plant {
     }
 }
 
-/// Holds each joint torque within `±effort` where the joint has an effort limit (a held
-/// torque is constant); joints without one pass unchanged.
+/// The joint torques `commanded`, each held within `±effort` where the joint has an effort
+/// limit (a held torque is constant), into `tau`; joints without one pass unchanged. One pass
+/// instead of a copy and a clamp: a copy of a few entries is a library call.
 #[inline(always)]
-fn saturate_joint_torques<T: Scalar>(model: &Model, tau: &mut [T]) {
-    for (t, link) in tau.iter_mut().zip(&model.links) {
-        if let Some(e) = link.joint.limits.effort {
-            if t.val() > e {
-                *t = T::c(e);
-            } else if t.val() < -e {
-                *t = T::c(-e);
-            }
-        }
+fn saturated_joint_torques<T: Scalar>(model: &Model, commanded: &[T], tau: &mut [T]) {
+    for ((t, &c), link) in tau.iter_mut().zip(commanded).zip(&model.links) {
+        *t = match link.joint.limits.effort {
+            Some(e) if c.val() > e => T::c(e),
+            Some(e) if c.val() < -e => T::c(-e),
+            _ => c,
+        };
     }
 }
 

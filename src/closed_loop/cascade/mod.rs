@@ -21,7 +21,7 @@ pub use options::{
     JointReferenceMode, References, SLIDING_FADE_SPEED, VehicleControl,
 };
 
-use super::controller::{Controller, RotorCommand};
+use super::controller::Controller;
 use super::layout::OptionalStates;
 use super::{ClosedLoopWorkspace, Signals, StateLayout};
 use crate::control::{Gains, JointGains, JointPids, Pid, Signal};
@@ -188,7 +188,7 @@ impl Controller for Cascade {
         obs: &Observation<T>,
         ws: &mut ClosedLoopWorkspace<T>,
         dx: &mut [T],
-    ) -> Result<RotorCommand<T>> {
+    ) -> Result<()> {
         let Observation { kin, contact } = obs;
         let refs = self.references_stage(t);
         let corr = self.impedance_stage(x, contact, dx);
@@ -213,7 +213,7 @@ impl Controller for Cascade {
             tau_b,
             s,
         );
-        let command = self.allocation_stage(plant, u1, &tau_b, s);
+        ws.command = self.allocation_stage(plant, u1, &tau_b, s);
         let ev = Evaluation {
             refs: &refs,
             corr: &corr,
@@ -223,7 +223,7 @@ impl Controller for Cascade {
         if ws.output_signals {
             self.record_signals(x, obs, &ev, ws);
         }
-        Ok(command)
+        Ok(())
     }
 }
 

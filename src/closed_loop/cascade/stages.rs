@@ -74,6 +74,7 @@ fn bleed_off<T: Scalar>(z: T) -> T {
 }
 
 /// `[sin ψ, cos ψ]`, exact and free for the usual ψ = 0.
+#[inline(always)]
 fn yaw_sin_cos(psi: f64) -> [f64; 2] {
     if psi == 0.0 {
         return [psi, 1.0];
