@@ -14,10 +14,11 @@ use super::{ClosedLoopWorkspace, ImpedanceMode, JointReferenceMode, StateLayout}
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::optimal_control::{BoxFddp, MpcSpec, StopReason, Target, TargetDefaults};
-use crate::plant::{Observation, Plant};
+use crate::plant::{Observation, Plant, PlantWorkspace};
 use crate::scalar::Scalar;
 use crate::vehicle::{MAX_ROTORS, RotorSet};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// The MPC's settings: the `[controller.mpc]` table and, with `model_file`, the MPC's own
@@ -109,7 +110,7 @@ impl Mpc {
     /// The targets of the cost terms that give none: the tip at the position reference plus
     /// the tip reference, the vehicle at the position reference (both evaluated at each
     /// knot's time), and F_d (`force_reference`) for the contact force.
-    fn target_defaults(&self) -> TargetDefaults {
+    fn target_defaults(&self, force_target: Option<&Arc<AtomicU64>>) -> TargetDefaults {
         let refs = self.cascade.references();
         let (position, tip) = (Arc::new(refs.position.clone()), Arc::new(refs.tip.clone()));
         let p = position.clone();
@@ -123,9 +124,15 @@ impl Mpc {
                 *o = position[k].eval(t)[0] + tip[k].eval(t)[0];
             }
         };
-        let force = match self.cascade.options().impedance {
-            ImpedanceMode::Force { f_d } => Some(Target::Fixed(vec![f_d])),
-            ImpedanceMode::Trajectory => None,
+        let force = match (self.cascade.options().impedance, force_target) {
+            (ImpedanceMode::Force { .. }, Some(cell)) => {
+                let cell = cell.clone();
+                Some(Target::Moving(Arc::new(move |_: f64, out: &mut [f64]| {
+                    out[0] = f64::from_bits(cell.load(Ordering::Relaxed));
+                })))
+            }
+            (ImpedanceMode::Force { f_d }, None) => Some(Target::Fixed(vec![f_d])),
+            (ImpedanceMode::Trajectory, _) => None,
         };
         TargetDefaults {
             tip: Some(Target::Moving(Arc::new(tip_fn))),
@@ -154,14 +161,34 @@ impl Mpc {
         })))
     }
 
+    /// The offset-free force action of `controller.mpc.force_integral` in force tracking,
+    /// its integral at zero and the force target at F_d; `None` otherwise.
+    fn force_integral(&self, plant: &Plant) -> Option<ForceIntegral> {
+        let gain = self.spec.force_integral.filter(|&k| k > 0.0)?;
+        let ImpedanceMode::Force { f_d } = self.cascade.options().impedance else {
+            return None;
+        };
+        Some(ForceIntegral {
+            gain,
+            f_d,
+            period: 1.0 / self.cascade.options().rate,
+            integral: 0.0,
+            target: Arc::new(AtomicU64::new(f_d.to_bits())),
+            ws: crate::dynamics::ControlledDynamics::workspace(plant),
+        })
+    }
+
     /// A run's memory: the solver of the horizon from the plant state `x` (the state
     /// reference's default), over the MPC's model or `nominal`.
     pub fn memory(&self, nominal: &Plant, x: &[f64]) -> Result<MpcMemory> {
         let plant = self.model_plant(nominal);
-        let solver = self.spec.solver(plant, x, &self.target_defaults())?;
+        let force_integral = self.force_integral(plant);
+        let cell = force_integral.as_ref().map(|i| &i.target);
+        let solver = self.spec.solver(plant, x, &self.target_defaults(cell))?;
         let (lb, ub) = plant.control_bounds();
         Ok(MpcMemory {
             solver,
+            force_integral,
             started: false,
             x: vec![0.0; plant.n_state()],
             feedback: Feedback {
@@ -187,6 +214,11 @@ impl Mpc {
         mem: &mut MpcMemory,
     ) -> Result<()> {
         let shift = mem.started;
+        gather_plant_state(layout, x, &mut mem.x);
+        if let Some(fi) = &mut mem.force_integral {
+            let plant = mem.solver.problem().running()[0].dynamics();
+            fi.update(plant, &mem.x)?;
+        }
         self.solve_step(t, x, layout, mem, self.spec.iterations(), shift)
     }
 
@@ -363,6 +395,8 @@ impl Feedback {
 /// for the warm start, workspace), the feedback law to hold, and the step statistics.
 pub struct MpcMemory {
     solver: BoxFddp<Plant>,
+    /// The offset-free force action, when on.
+    force_integral: Option<ForceIntegral>,
     /// Whether a step ran (the next one shifts the warm start).
     started: bool,
     /// The measured plant state.
@@ -371,6 +405,37 @@ pub struct MpcMemory {
     pub(crate) feedback: Feedback,
     /// Step times and iterations so far.
     pub stats: MpcStats,
+}
+
+/// Offset-free force action: the integral z_f of F_d − f over the sample instants in contact
+/// (rectangle rule, one sample period each) and the force target F_d + K_fi z_f it sets.
+struct ForceIntegral {
+    /// K_fi (1/s).
+    gain: f64,
+    f_d: f64,
+    /// The sample period (s).
+    period: f64,
+    /// z_f (N·s).
+    integral: f64,
+    /// The contact-force term's target (N), as `f64` bits, read at each knot.
+    target: Arc<AtomicU64>,
+    ws: PlantWorkspace<f64>,
+}
+
+impl ForceIntegral {
+    /// Adds the force error at the measured plant state `x` (the normal force of the MPC's
+    /// model `plant`, whose contact geometry and stiffness are the flown plant's) and sets
+    /// the target; out of contact the integral holds.
+    fn update(&mut self, plant: &Plant, x: &[f64]) -> Result<()> {
+        let n = 2 * plant.model().nv();
+        let contact = plant.observe(&x[..n], &mut self.ws)?.contact;
+        if contact.in_contact {
+            self.integral += self.period * (self.f_d - contact.f);
+        }
+        let target = self.f_d + self.gain * self.integral;
+        self.target.store(target.to_bits(), Ordering::Relaxed);
+        Ok(())
+    }
 }
 
 impl std::fmt::Debug for MpcMemory {

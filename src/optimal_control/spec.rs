@@ -60,6 +60,11 @@ pub struct MpcSpec {
     /// flown model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model_file: Option<String>,
+    /// Integral gain K_fi (1/s) of offset-free force action: the contact-force term's target
+    /// is F_d + K_fi z_f, with z_f the integral of F_d − f over the sample instants in
+    /// contact, so that a model error that biases the force is integrated away; absent: F_d.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_integral: Option<f64>,
 }
 
 /// Targets of the task-space cost terms that give none: the tip, the vehicle position and
@@ -103,6 +108,9 @@ impl MpcSpec {
         }
         if let Some(v) = self.friction_velocity {
             crate::error::check_positive("controller.mpc.friction_velocity", v)?;
+        }
+        if let Some(k) = self.force_integral {
+            crate::error::check_non_negative("controller.mpc.force_integral", k)?;
         }
         Integrator::parse(self.integrator.as_deref().unwrap_or("euler"))
             .map_err(|e| field_error(e, "controller.mpc."))?;

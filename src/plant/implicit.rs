@@ -1,18 +1,26 @@
-//! The linearly implicit treatment of the wall's velocity-dependent contact force in one
-//! semi-implicit Euler knot: the sticking friction's stiff damping `μ f / v_eps` on a light
-//! arm, which the explicit step turns into a multiplier far below −1.
+//! The implicit treatment of the wall's velocity-dependent contact force in one semi-implicit
+//! Euler knot: the sticking friction's stiff damping `μ f / v_eps` on a light arm, which the
+//! explicit step turns into a multiplier far below −1, with the friction kept within its
+//! Coulomb bound when the knot moves the tip past sticking.
 
 use super::{Plant, PlantWorkspace};
 use crate::dynamics::{crba, frame_jacobian, frame_velocity};
 use crate::error::{Error, Result};
 use crate::scalar::Scalar;
+use nalgebra::Vector3;
 
-/// Replaces the explicit velocity increment `dv = a = dt M⁻¹ (τ + Jᵀ F)` of the state `x`
-/// by the linearly implicit `Δv = a + dt A D J Δv`, with `J` the tip's linear Jacobian
-/// (world), `D = ∂F/∂v_tip` the wall's contact law's velocity derivative and
-/// `A = M⁻¹ Jᵀ`; by Woodbury `Δv = a + A (I₃ − dt D J A)⁻¹ dt D J a`, one 3 × 3 solve.
-/// Out of contact, or for a wall without damping and friction, `dv` stays explicit; the
-/// surfaces and further contact points stay explicit too.
+/// Most Newton iterations of the implicit contact step.
+const NEWTON_ITERATIONS: usize = 30;
+
+/// Replaces the explicit velocity increment `dv = a = dt M⁻¹ (τ + Jᵀ F(v))` of the state `x`
+/// by the one implicit in the tip velocity, `Δv = a + dt A (F(v + J Δv) − F(v))`, with `J`
+/// the tip's linear Jacobian (world), `F` the wall's contact law at the knot's penetration
+/// and `A = M⁻¹ Jᵀ`: the tip-velocity change `w = J Δv` solves the three equations
+/// `w = J a + dt J A (F(v + w) − F(v))` by Newton's method, whose first iterate is the
+/// linearly implicit step. Solved in full, the friction stays within its Coulomb bound `μ f`
+/// however far the step moves the tip (the linearised friction, a damper `μ f / v_eps`,
+/// would hold many times that). Out of contact, or for a wall without damping and friction,
+/// `dv` stays explicit; the surfaces and further contact points stay explicit too.
 pub(crate) fn implicit_contact_increment<T: Scalar>(
     plant: &Plant,
     x: &[T],
@@ -31,8 +39,9 @@ pub(crate) fn implicit_contact_increment<T: Scalar>(
     let nv = m.nv();
     let kin = plant.kinematics(&x[..2 * nv], &mut ws.dynamics)?;
     let depth = wall.penetration(&kin.tip);
+    let n = wall.normal();
     let v = frame_velocity(m, &ws.dynamics, plant.tip_frame);
-    let d = law.velocity_derivative(depth, &wall.normal(), &v);
+    let d = law.velocity_derivative(depth, &n, &v);
     if d.iter().flatten().all(|e| e.val() == 0.0) {
         return Ok(());
     }
@@ -54,26 +63,86 @@ pub(crate) fn implicit_contact_increment<T: Scalar>(
         std::array::from_fn(|j| dot(rows[i], &a_cols[j * nv..(j + 1) * nv]))
     });
     let j_dv: [T; 3] = std::array::from_fn(|i| dot(rows[i], dv));
-    let h = T::c(dt);
-    let mut system = [[T::zero(); 3]; 3];
-    let mut rhs = [T::zero(); 3];
-    for i in 0..3 {
-        for k in 0..3 {
-            rhs[i] += h * d[i][k] * j_dv[k];
-            for (j, s) in system[i].iter_mut().enumerate() {
-                *s -= h * d[i][k] * ja[k][j];
-            }
-        }
-        system[i][i] += T::one();
-    }
-    let y = solve3(&system, &rhs)
-        .ok_or_else(|| Error::diverged("implicit contact step is singular"))?;
+    let force = |w: &[T; 3]| {
+        let vw = Vector3::new(v[0] + w[0], v[1] + w[1], v[2] + w[2]);
+        law.force(depth, &n, || vw).force
+    };
+    let f0 = force(&[T::zero(); 3]);
+    let impulse = solve_tip_velocity(&ja, &j_dv, dt, &v, f0, force, |w| {
+        let vw = Vector3::new(v[0] + w[0], v[1] + w[1], v[2] + w[2]);
+        law.velocity_derivative(depth, &n, &vw)
+    })?;
     for (j, col) in a_cols.chunks_exact(nv).enumerate() {
         for (d, &c) in dv.iter_mut().zip(col) {
-            *d += c * y[j];
+            *d += c * impulse[j];
         }
     }
     Ok(())
+}
+
+/// The contact impulse change `y = dt (F(v + w) − F(v))` of the implicit step, `w` solving
+/// `g(w) = w − b − G y(w) = 0` (`G = J A`, `b = J a`) by Newton's method from `w = 0` with
+/// the Jacobian `I − dt G D(v + w)`, the step halved while it does not shrink `|g|`; one
+/// iteration past convergence so that the derivative parts of a dual scalar converge too.
+fn solve_tip_velocity<T: Scalar>(
+    g_mat: &[[T; 3]; 3],
+    b: &[T; 3],
+    dt: f64,
+    v: &Vector3<T>,
+    f0: Vector3<T>,
+    force: impl Fn(&[T; 3]) -> Vector3<T>,
+    derivative: impl Fn(&[T; 3]) -> [[T; 3]; 3],
+) -> Result<[T; 3]> {
+    let h = T::c(dt);
+    let impulse = |w: &[T; 3]| -> [T; 3] {
+        let f = force(w);
+        std::array::from_fn(|i| h * (f[i] - f0[i]))
+    };
+    let residual = |w: &[T; 3]| -> [T; 3] {
+        let y = impulse(w);
+        std::array::from_fn(|i| w[i] - b[i] - (0..3).fold(T::zero(), |s, k| s + g_mat[i][k] * y[k]))
+    };
+    let norm = |r: &[T; 3]| r.iter().map(|e| e.val() * e.val()).sum::<f64>().sqrt();
+    let scale = b
+        .iter()
+        .chain(v.iter())
+        .map(|e| e.val().abs())
+        .fold(0.0, f64::max);
+    let tol = 1e-12 * (scale + 1e-3);
+    let mut w = [T::zero(); 3];
+    let mut r = residual(&w);
+    let mut last = false;
+    for _ in 0..NEWTON_ITERATIONS {
+        let dd = derivative(&w);
+        let mut system = [[T::zero(); 3]; 3];
+        for i in 0..3 {
+            for (j, s) in system[i].iter_mut().enumerate() {
+                *s = (0..3).fold(T::zero(), |acc, k| acc - h * g_mat[i][k] * dd[k][j]);
+            }
+            system[i][i] += T::one();
+        }
+        let step = solve3(&system, &r)
+            .ok_or_else(|| Error::diverged("implicit contact step is singular"))?;
+        let before = norm(&r);
+        let mut alpha = 1.0;
+        let trial = |alpha: f64| {
+            let w_try: [T; 3] = std::array::from_fn(|i| w[i] - step[i] * T::c(alpha));
+            let r_try = residual(&w_try);
+            (w_try, r_try)
+        };
+        let (mut w_try, mut r_try) = trial(alpha);
+        // halve the step while it does not shrink |g| (not once converged: rounding)
+        while !last && norm(&r_try) >= before && alpha > 1e-3 {
+            alpha *= 0.5;
+            (w_try, r_try) = trial(alpha);
+        }
+        (w, r) = (w_try, r_try);
+        if last {
+            break;
+        }
+        last = norm(&r) <= tol;
+    }
+    Ok(impulse(&w))
 }
 
 /// `s⁻¹ b` for a 3 × 3 matrix `s` by its adjugate (Cramer's rule); `None` when singular.

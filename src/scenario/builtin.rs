@@ -69,7 +69,7 @@ pub const BUILTIN: [(&str, &str); 13] = [
     ),
     (
         "mpc-slide",
-        "arm3-slide under mpc-force's MPC (30 knots x 10 ms at 100 Hz), the tip held on its reference in all three axes, the force weighted 1000, and its model's friction regularised at 0.03 m/s (at the wall's 0.01 m/s the sticking arm's 10-ms knot step diverges): holds F_d = 1 N, slides 0.1 m along the wall from t = 6 s, 10 s",
+        "arm3-slide under mpc-force's MPC (30 knots x 10 ms at 100 Hz), the tip held on its reference in all three axes, the force weighted 1000 with integral action (30 1/s), its knots stepping the contact force implicitly and its model's friction regularised at 0.03 m/s: holds F_d = 1 N, slides 0.1 m along the wall from t = 6 s, 10 s",
     ),
 ];
 
@@ -450,6 +450,7 @@ fn mpc_config(n: usize, tip_weights: [f64; 3]) -> MpcConfig {
             ],
             friction_velocity: None,
             model_file: None,
+            force_integral: None,
         },
         model: None,
     }
@@ -488,11 +489,17 @@ fn mpc_force(mut s: Scenario) -> Result<Scenario> {
 /// Friction regularisation speed of `mpc-slide`'s MPC model (m/s).
 pub const MPC_SLIDE_FRICTION_VELOCITY: f64 = 0.03;
 
+/// Integral gain K_fi (1/s) of `mpc-slide`'s offset-free force action, the cascade's.
+pub const MPC_SLIDE_FORCE_INTEGRAL: f64 = 30.0;
+
 /// `mpc-slide`: `arm3-slide` under the MPC of the built-ins, the tip target (1 cm inside the
 /// wall, where k_e · 1 cm = F_d) held in all three axes and the force weighted 1000; the
 /// MPC's model regularises the friction at [`MPC_SLIDE_FRICTION_VELOCITY`]: with the wall's
 /// 0.01 m/s the light arm's sticking friction is a damper so stiff that the explicit 10-ms
-/// knot step multiplies its mode by about −21 and the loop diverges.
+/// knot step multiplies its mode by about −21; its knots step the contact force implicitly
+/// in the tip velocity (no knot-step multiplier below −1 at any regularisation, the loop no
+/// longer marginal across stick and slip) and its force target carries the integral of
+/// F_d − f, which removes the bias of the smoothed friction during the slide.
 fn mpc_slide() -> Result<Scenario> {
     let mut s = arm3_slide_named("mpc-slide")?;
     let mut config = mpc_config(3, [1.0; 3]);
@@ -502,6 +509,8 @@ fn mpc_slide() -> Result<Scenario> {
         }
     }
     config.spec.friction_velocity = Some(MPC_SLIDE_FRICTION_VELOCITY);
+    config.spec.integrator = Some("euler_implicit_contact".into());
+    config.spec.force_integral = Some(MPC_SLIDE_FORCE_INTEGRAL);
     s.system.options.mpc = Some(config);
     s.system.options.rate = 100.0;
     Ok(s)

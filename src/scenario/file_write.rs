@@ -141,6 +141,10 @@ pub const SCENARIO_DOCS: &[FieldDoc] = &[
         "the MPC's own model (model mismatch); absent: the flown model",
     ),
     FieldDoc::new(
+        "controller.mpc.force_integral",
+        "K_fi (1/s): the force term's target F_d + K_fi z_f, z_f the integral of F_d - f in contact; absent: F_d",
+    ),
+    FieldDoc::new(
         "controller.clik",
         "tip-error gain (1/s), damping, its singular-value threshold, null-space gain (1/s)",
     ),

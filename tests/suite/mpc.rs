@@ -63,21 +63,18 @@ fn slide_rms_force_error(sc: &Scenario, f_d: f64) -> f64 {
     (e.iter().sum::<f64>() / e.len() as f64).sqrt()
 }
 
-/// On `arm3-slide`'s friction wall the MPC, whose model regularises the friction so that its
-/// knot step does not run away near sticking, holds F_d through the slide within 0.5 %
-/// (RMS), several times the cascade's error: its model's friction, weaker than the wall's
-/// below 0.03 m/s, mispredicts the tip as it starts and stops.
+/// On `arm3-slide`'s friction wall the MPC, its knots stepping the contact force implicitly
+/// in the tip velocity and its force target carrying the integral of F_d − f, holds F_d
+/// through the slide within 0.15 % (RMS), about twice the cascade's error: its one iteration
+/// per step lags the friction's switches between sticking and sliding.
 #[test]
-fn mpc_slide_holds_the_force_through_the_slide_within_half_a_percent() {
+fn mpc_slide_holds_the_force_through_the_slide_within_a_sixth_of_a_percent() {
     let f_d = 1.0;
     let cascade = slide_rms_force_error(&builtin("arm3-slide").unwrap(), f_d);
     let mpc = slide_rms_force_error(&builtin("mpc-slide").unwrap(), f_d);
     println!("RMS force error over the slide: cascade {cascade:.4e} N, MPC {mpc:.4e} N");
-    assert!(mpc < 5e-3 * f_d, "MPC {mpc}");
-    assert!(
-        cascade < mpc && mpc < 10.0 * cascade,
-        "MPC {mpc}, cascade {cascade}"
-    );
+    assert!(mpc < 1.5e-3 * f_d, "MPC {mpc}");
+    assert!(mpc < 3.0 * cascade, "MPC {mpc}, cascade {cascade}");
 }
 
 /// Below the friction's regularisation speed v_eps the sticking tip feels a damper of
@@ -118,6 +115,7 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
         );
         re
     };
+    implicit_knot_matches_fine_steps_past_sticking(&sc, &run.final_state);
     let most_negative = |v_eps: f64| most_negative_by(v_eps, Integrator::Euler);
     let implicit = most_negative_by(
         muav::environment::DEFAULT_FRICTION_VELOCITY,
@@ -129,6 +127,60 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
     let regularised = most_negative(muav::scenario::MPC_SLIDE_FRICTION_VELOCITY);
     let ratio = (1.0 - wall) / (1.0 - regularised);
     assert!((ratio - 3.0).abs() < 0.1, "{ratio}");
+}
+
+/// A 10-ms implicit-contact knot from the sticking contact of `x`, its joint torques raised
+/// until the tip slips, ends where a thousand 10-µs explicit steps do: the implicit friction
+/// stays within its Coulomb bound μ f (linearised, as a damper μ f / v_eps, it would hold the
+/// tip several times past it and the MPC predicting with it lost the loop soon after contact).
+fn implicit_knot_matches_fine_steps_past_sticking(sc: &Scenario, x: &[f64]) {
+    use muav::dynamics::{ControlledDynamics, TaskSpace};
+    let plant = plant_of(sc).unwrap();
+    let x = x[..plant.n_state()].to_vec();
+    let mut u = plant.hover_controls().unwrap();
+    let nu = u.len();
+    u[nu - 2] += 0.3; // shoulder torque (N m), far past what friction holds
+    let tip_velocity = |problem: &ShootingProblem<muav::plant::Plant>, knots: usize| {
+        let us = vec![DVector::from_vec(u.clone()); knots];
+        let xs = problem.rollout(&us).unwrap();
+        let mut ws = plant.workspace::<f64>();
+        plant
+            .task_point(xs[knots].as_slice(), &mut ws)
+            .unwrap()
+            .tip_velocity
+    };
+    let costs = || {
+        CostModel::new(vec![CostTerm::new(
+            muav::optimal_control::StateResidual::new(&plant, x.clone()).unwrap(),
+            1.0,
+        )])
+        .unwrap()
+    };
+    let knot = ShootingProblem::new(
+        plant.clone(),
+        x.clone(),
+        1,
+        0.01,
+        Integrator::EulerImplicitContact,
+        costs(),
+    )
+    .unwrap();
+    let fine = ShootingProblem::new(
+        plant.clone(),
+        x.clone(),
+        1000,
+        1e-5,
+        Integrator::Euler,
+        costs(),
+    )
+    .unwrap();
+    let (v_knot, v_fine) = (tip_velocity(&knot, 1), tip_velocity(&fine, 1000));
+    println!("tip velocity after 10 ms: implicit knot {v_knot:?}, fine steps {v_fine:?}");
+    assert!(v_fine.norm() > 0.05, "the tip slips: {}", v_fine.norm());
+    assert!(
+        (v_knot - v_fine).norm() < 0.1 * v_fine.norm(),
+        "{v_knot:?} against {v_fine:?}"
+    );
 }
 
 /// A tip target that moves with time is read at each knot's time, and moving the knots
