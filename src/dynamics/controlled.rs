@@ -79,9 +79,9 @@ pub trait ControlledDynamics: Send + Sync {
         }
     }
     /// Makes the knot's velocity increment `dv` (on entry the explicit `dt ν̇` at `(x, u)`,
-    /// with `ws` holding that evaluation) linearly implicit in the velocity dependence of the
-    /// contact forces: a stiff damping (sticking friction) then shrinks the step's mode instead
-    /// of overshooting it. The default (no contact) leaves `dv` explicit.
+    /// with `ws` holding that evaluation) implicit in the velocity dependence of the contact
+    /// forces: a stiff damping (sticking friction) then shrinks the step's mode instead of
+    /// overshooting it. The default (no contact) leaves `dv` explicit.
     fn implicit_contact_increment<T: Scalar>(
         &self,
         _x: &[T],

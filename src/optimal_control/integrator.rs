@@ -19,10 +19,11 @@ pub enum Integrator {
     /// plant the base pose times the SE(3) exponential of the body twist `dt ν⁺`), further
     /// states explicit.
     EulerSe3,
-    /// Semi-implicit Euler whose velocity increment is linearly implicit in the contact
-    /// forces' velocity dependence (friction and normal damping, by
+    /// Semi-implicit Euler whose velocity increment is implicit in the contact forces'
+    /// velocity dependence (friction and normal damping, by
     /// [`ControlledDynamics::implicit_contact_increment`]): stable for the stiff damping of a
-    /// sticking friction at any knot length; otherwise as [`Integrator::Euler`].
+    /// sticking friction at any knot length, the friction within its Coulomb bound; otherwise
+    /// as [`Integrator::Euler`].
     EulerImplicitContact,
     /// Classical fourth-order Runge–Kutta on the whole state, the control held over the knot.
     Rk4,

@@ -22,7 +22,7 @@ pub struct OptimalControlSpec {
     pub dt: f64,
     /// `"euler"` (semi-implicit on the coordinates, the default), `"euler_se3"` (semi-implicit
     /// with the base stepped on SE(3)), `"euler_implicit_contact"` (semi-implicit with the
-    /// contact force linearly implicit in the tip velocity) or `"rk4"`.
+    /// contact force implicit in the tip velocity) or `"rk4"`.
     pub integrator: Option<String>,
     /// Largest number of solver iterations, default 200.
     pub max_iterations: Option<usize>,

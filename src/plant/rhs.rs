@@ -601,7 +601,7 @@ impl ControlledDynamics for Plant {
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         Plant::control_bounds(self)
     }
-    /// The wall's force on the tip taken linearly implicit in the tip velocity
+    /// The wall's force on the tip taken implicit in the tip velocity
     /// (`src/plant/implicit.rs`).
     fn implicit_contact_increment<T: Scalar>(
         &self,
