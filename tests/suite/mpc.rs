@@ -1,7 +1,7 @@
 //! MPC as a controller (`controller.kind = "mpc"`): the built-in `mpc-force` settles at F_d
 //! where the paper's force law alone does not, its summary counts the control steps,
-//! `mpc-slide` holds the force during the slide on the friction wall as closely as the
-//! cascade, the receding horizon's targets follow the knots' times, and bad keys are named.
+//! `mpc-slide` holds the force during the slide on the friction wall within twice the
+//! cascade's error, its implicit contact knot keeps the friction within its Coulomb bound, the receding horizon's targets follow the knots' times, and bad keys are named.
 
 use muav::optimal_control::{
     CostModel, CostTerm, Integrator, ShootingProblem, TaskQuantity, TaskResidual,
@@ -234,6 +234,11 @@ fn mpc_keys_are_checked_naming_the_key() {
             "controller.mpc.integrator",
         ),
         ("rate = 100.0 ", "rate = 50.0 ", "controller.mpc.rate"),
+        (
+            "knots = 30 ",
+            "force_integral = -1.0\nknots = 30 ",
+            "controller.mpc.force_integral",
+        ),
         (
             "{ kind = \"control\", weight = 0.01 }",
             "{ kind = \"control\", weight = 0.01, weights = [1.0] }",
