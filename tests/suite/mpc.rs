@@ -1,7 +1,8 @@
 //! MPC as a controller (`controller.kind = "mpc"`): the built-in `mpc-force` settles at F_d
 //! where the paper's force law alone does not, its summary counts the control steps,
 //! `mpc-slide` holds the force during the slide on the friction wall within twice the
-//! cascade's error, its implicit contact knot keeps the friction within its Coulomb bound, the receding horizon's targets follow the knots' times, and bad keys are named.
+//! cascade's error, its implicit contact knot keeps the friction within its Coulomb bound,
+//! the receding horizon's targets follow the knots' times, and bad keys are named.
 
 use muav::optimal_control::{
     CostModel, CostTerm, Integrator, ShootingProblem, TaskQuantity, TaskResidual,
