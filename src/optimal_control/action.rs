@@ -9,6 +9,7 @@
 //! computed once per pass; no finite differences.
 
 use super::cost::CostModel;
+use super::dense::gauss_newton_hessian;
 use super::integrator::{Integrator, StepScratch, step};
 use super::residual::Point;
 use super::{DUAL_WIDTH, Dual};
@@ -63,10 +64,8 @@ pub struct ActionData<D: ControlledDynamics> {
     /// The stacked residual (unweighted) and `√W r`.
     r: Vec<f64>,
     swr: DVector<f64>,
-    /// `√W ∂r/∂z`, m × (nx + nu).
-    jr: DMatrix<f64>,
-    /// Scratch of [`gauss_newton_hessian`]: one row's nonzero columns.
-    row_nonzeros: Vec<usize>,
+    /// `(√W ∂r/∂z)ᵀ`, (nx + nu) × m: one column per residual component.
+    jrt: DMatrix<f64>,
     s64: StepScratch<f64>,
     ws64: D::Workspace<f64>,
     sd: StepScratch<Dual>,
@@ -206,8 +205,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             lzz: DMatrix::zeros(nz, nz),
             r: vec![0.0; m],
             swr: DVector::zeros(m),
-            jr: DMatrix::zeros(m, nz),
-            row_nonzeros: Vec::with_capacity(nz),
+            jrt: DMatrix::zeros(nz, m),
             s64: StepScratch::new(nx),
             ws64: self.dynamics.workspace(),
             sd: StepScratch::new(nx),
@@ -356,7 +354,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             }
             for (i, (rd, &sw)) in d.rd.iter().zip(&self.sqrt_w).enumerate() {
                 for k in 0..width {
-                    d.jr[(i, c0 + k)] = sw * eps(rd, k);
+                    d.jrt[(c0 + k, i)] = sw * eps(rd, k);
                 }
             }
         }
@@ -380,32 +378,9 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 self.t
             )));
         }
-        d.lz.gemv_tr(1.0, &d.jr, &d.swr, 0.0);
-        gauss_newton_hessian(&d.jr, &mut d.lzz, &mut d.row_nonzeros);
+        d.lz.gemv(1.0, &d.jrt, &d.swr, 0.0);
+        gauss_newton_hessian(&d.jrt, &mut d.lzz);
         Ok(())
-    }
-}
-
-/// `ℓ_zz = Jᵀ J` (Gauss–Newton) summed row by row over each row's nonzero entries only:
-/// most residual rows (state, control) depend on one or a few of the nx + nu directions, so
-/// this costs a fraction of the dense product. The lower triangle is formed, then mirrored.
-fn gauss_newton_hessian(jr: &DMatrix<f64>, lzz: &mut DMatrix<f64>, cols: &mut Vec<usize>) {
-    let nz = jr.ncols();
-    lzz.fill(0.0);
-    for r in 0..jr.nrows() {
-        cols.clear();
-        cols.extend((0..nz).filter(|&c| jr[(r, c)] != 0.0));
-        for (a, &ca) in cols.iter().enumerate() {
-            let va = jr[(r, ca)];
-            for &cb in &cols[..=a] {
-                lzz[(ca, cb)] += va * jr[(r, cb)];
-            }
-        }
-    }
-    for j in 0..nz {
-        for i in 0..j {
-            lzz[(i, j)] = lzz[(j, i)];
-        }
     }
 }
 

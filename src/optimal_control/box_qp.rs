@@ -8,6 +8,7 @@
 //! final free block is kept: the feedback gains are `K_f = −H_ff⁻¹ Q_ux,f`, zero on the
 //! clamped rows. All buffers are allocated at construction.
 
+use super::dense::axpy;
 use nalgebra::DMatrixView;
 
 /// Why the box-QP could not be solved.
@@ -129,6 +130,30 @@ impl BoxQp {
         for a in (0..nf).rev() {
             let s: f64 = (a + 1..nf).map(|c| l[c * n + a] * b[c]).sum();
             b[a] = (b[a] - s) / l[a * n + a];
+        }
+    }
+
+    /// Solves `(H_ff + μ I) X = B` in place with the kept factor, for `B` stored by rows
+    /// (one row of `ncols` per free variable, in [`Self::free`]'s order): the feedback
+    /// gains' solve for all columns at once.
+    pub fn solve_free_rows(&self, b: &mut [f64], ncols: usize) {
+        let (n, nf) = (self.n, self.free.len());
+        let l = &self.chol;
+        for a in 0..nf {
+            let (done, rest) = b.split_at_mut(a * ncols);
+            let row = &mut rest[..ncols];
+            for (c, prev) in done.chunks_exact(ncols).enumerate() {
+                axpy(row, -l[a * n + c], prev);
+            }
+            row.iter_mut().for_each(|v| *v /= l[a * n + a]);
+        }
+        for a in (0..nf).rev() {
+            let (head, later) = b.split_at_mut((a + 1) * ncols);
+            let row = &mut head[a * ncols..];
+            for (c, next) in (a + 1..nf).zip(later.chunks_exact(ncols)) {
+                axpy(row, -l[c * n + a], next);
+            }
+            row.iter_mut().for_each(|v| *v /= l[a * n + a]);
         }
     }
 

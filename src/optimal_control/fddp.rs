@@ -15,6 +15,9 @@
 
 use super::action::ActionData;
 use super::box_qp::BoxQp;
+use super::dense::{
+    add_symmetric_tn, axpy, col, col_mut, mirror_lower, symmetric_mul, transpose_into,
+};
 use super::problem::{ProblemData, ShootingProblem};
 use crate::dynamics::ControlledDynamics;
 use crate::error::{Error, Result};
@@ -35,21 +38,84 @@ fn gap_terms(
     *dq += f.dot(scratch);
 }
 
-/// `c += aᵀ b` for a symmetric sum (`b = V a` with `V` symmetric, `c` symmetric): the lower
-/// triangle from dot products of columns, then mirrored, half the work of the full product.
-fn add_symmetric_tn(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
-    let n = c.ncols();
-    for j in 0..n {
-        let bj = b.column(j);
-        for i in j..n {
-            c[(i, j)] += a.column(i).dot(&bj);
+/// The feedback gains `K_f = −(Q_uu + μ I)_ff⁻¹ Q_ux,f` on the box-QP's free rows, zero on
+/// the clamped ones, from the QP's kept factor: into `gains` (nu × nx) and `kt = Kᵀ`.
+fn feedback_gains(
+    qp: &BoxQp,
+    qzz: &DMatrix<f64>,
+    rows: &mut [f64],
+    kt: &mut DMatrix<f64>,
+    gains: &mut DMatrix<f64>,
+) {
+    let nx = gains.ncols();
+    let free = qp.free();
+    let b = &mut rows[..free.len() * nx];
+    for (row, &i) in b.chunks_exact_mut(nx).zip(free) {
+        // row i of Q_ux is column i of Q_xu (Q_zz is symmetric)
+        row.copy_from_slice(col(qzz, nx + i, 0, nx));
+    }
+    qp.solve_free_rows(b, nx);
+    kt.fill(0.0);
+    for (row, &i) in b.chunks_exact(nx).zip(free) {
+        for (k, &v) in col_mut(kt, i, 0, nx).iter_mut().zip(row) {
+            *k = -v;
         }
     }
-    for j in 0..n {
-        for i in 0..j {
-            c[(i, j)] = c[(j, i)];
+    transpose_into(kt, gains);
+}
+
+/// `V_x += Kᵀ g (+ Q_xu k)`, with `vx` holding `Q_x`, from `Q_zz` and `kt = Kᵀ`.
+fn value_gradient(
+    vx: &mut DVector<f64>,
+    qzz: &DMatrix<f64>,
+    kt: &DMatrix<f64>,
+    g: &[f64],
+    k: Option<&[f64]>,
+) {
+    let nx = vx.len();
+    let vx = vx.as_mut_slice();
+    for (a, &ga) in g.iter().enumerate() {
+        axpy(vx, ga, col(kt, a, 0, nx));
+    }
+    if let Some(k) = k {
+        for (a, &ka) in k.iter().enumerate() {
+            axpy(vx, ka, col(qzz, nx + a, 0, nx));
         }
     }
+}
+
+/// `T = Q_uu K + Q_ux` (nu × nx), from `Q_zz` and `kt = Kᵀ`.
+fn quu_k_plus_qux(tk: &mut DMatrix<f64>, qzz: &DMatrix<f64>, kt: &DMatrix<f64>) {
+    let (nu, nx) = tk.shape();
+    for j in 0..nx {
+        let tj = col_mut(tk, j, 0, nu);
+        tj.copy_from_slice(col(qzz, j, nx, nu));
+        for b in 0..nu {
+            axpy(tj, kt[(j, b)], col(qzz, nx + b, nx, nu));
+        }
+    }
+}
+
+/// `V_xx = Q_xx + Q_xu K (+ Kᵀ T)`, symmetric: its lower triangle from `Q_zz`, `kt = Kᵀ`
+/// and `T` (nu × nx, see [`quu_k_plus_qux`]), then mirrored.
+fn value_hessian(
+    vxx: &mut DMatrix<f64>,
+    qzz: &DMatrix<f64>,
+    kt: &DMatrix<f64>,
+    tk: Option<&DMatrix<f64>>,
+) {
+    let (nx, nu) = kt.shape();
+    for j in 0..nx {
+        let vj = col_mut(vxx, j, j, nx - j);
+        vj.copy_from_slice(col(qzz, j, j, nx - j));
+        for a in 0..nu {
+            axpy(vj, kt[(j, a)], col(qzz, nx + a, j, nx - j));
+            if let Some(tk) = tk {
+                axpy(vj, tk[(a, j)], col(kt, a, j, nx - j));
+            }
+        }
+    }
+    mirror_lower(vxx);
 }
 
 /// `μ` raised by the factor (from at least `1e-9`, so that a zero `μ` can grow).
@@ -199,6 +265,12 @@ pub struct BoxFddp<D: ControlledDynamics> {
     gains: Vec<DMatrix<f64>>,
     // scratch
     vf: DMatrix<f64>,
+    /// `Fᵀ` of the knot, (nx + nu) × nx.
+    ft: DMatrix<f64>,
+    /// `Kᵀ` of the knot, nx × nu.
+    kt: DMatrix<f64>,
+    /// The gains' right-hand sides by rows, nu · nx.
+    rows: Vec<f64>,
     tmp_ux: DMatrix<f64>,
     tmp_u: DVector<f64>,
     quuk: DVector<f64>,
@@ -206,7 +278,6 @@ pub struct BoxFddp<D: ControlledDynamics> {
     vdx: DVector<f64>,
     lb_du: Vec<f64>,
     ub_du: Vec<f64>,
-    rhs: Vec<f64>,
     qp: BoxQp,
     cost: f64,
     feasible: bool,
@@ -255,6 +326,9 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             k: vec![DVector::zeros(nu); n],
             gains: vec![DMatrix::zeros(nu, nx); n],
             vf: DMatrix::zeros(nx, nz),
+            ft: DMatrix::zeros(nz, nx),
+            kt: DMatrix::zeros(nx, nu),
+            rows: vec![0.0; nu * nx],
             tmp_ux: DMatrix::zeros(nu, nx),
             tmp_u: DVector::zeros(nu),
             quuk: DVector::zeros(nu),
@@ -262,7 +336,6 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             vdx: DVector::zeros(nx),
             lb_du: vec![0.0; nu],
             ub_du: vec![0.0; nu],
-            rhs: vec![0.0; nu],
             qp: BoxQp::new(nu),
             cost: f64::NAN,
             feasible: false,
@@ -435,15 +508,17 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         for t in (0..n).rev() {
             let d = &self.data.running[t];
             let f = d.fz();
-            let (vxx_next, vx_next) = (&self.vxx[t + 1], &self.vx[t + 1]);
-            // Q_zz = ℓ_zz + Fᵀ V'_xx F (V'_xx symmetric), without allocating
-            self.vf.gemm_tr(1.0, vxx_next, f, 0.0);
+            // Q_zz = ℓ_zz + Fᵀ V'_xx F, Q_z = ℓ_z + Fᵀ V'_x (V'_xx symmetric)
+            transpose_into(f, &mut self.ft);
+            symmetric_mul(&mut self.vf, &self.vxx[t + 1], f);
             let qzz = &mut self.qzz[t];
             qzz.copy_from(d.lzz());
-            add_symmetric_tn(qzz, f, &self.vf);
+            add_symmetric_tn(qzz, &self.ft, &self.vf);
             let qz = &mut self.qz[t];
             qz.copy_from(d.lz());
-            qz.gemv_tr(1.0, f, vx_next, 1.0);
+            for (k, &v) in self.vx[t + 1].iter().enumerate() {
+                axpy(qz.as_mut_slice(), v, col(&self.ft, k, 0, nx + nu));
+            }
             let quu = qzz.view((nx, nx), (nu, nu));
             let qu = qz.rows(nx, nu);
             // the control step: box-QP (feasible and bounded) or the unconstrained minimiser
@@ -469,19 +544,13 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             }
             let k = &mut self.k[t];
             k.as_mut_slice().copy_from_slice(self.qp.x());
-            // gains on the free rows: K_f = −(Q_uu + μ I)_ff⁻¹ Q_ux,f
-            let gains = &mut self.gains[t];
-            gains.fill(0.0);
-            let free = self.qp.free();
-            for j in 0..nx {
-                for (a, &i) in free.iter().enumerate() {
-                    self.rhs[a] = qzz[(nx + i, j)];
-                }
-                self.qp.solve_free(&mut self.rhs[..free.len()]);
-                for (a, &i) in free.iter().enumerate() {
-                    gains[(i, j)] = -self.rhs[a];
-                }
-            }
+            feedback_gains(
+                &self.qp,
+                qzz,
+                &mut self.rows,
+                &mut self.kt,
+                &mut self.gains[t],
+            );
             // projected gradient and expected improvement
             let u = &self.us[t];
             for i in 0..nu {
@@ -492,11 +561,8 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 }
             }
             self.quuk.gemv(1.0, &quu, k, 0.0);
-            let qux = qzz.view((nx, 0), (nu, nx));
-            let vx = &mut self.vx[t];
-            let vxx = &mut self.vxx[t];
+            let (vx, vxx) = (&mut self.vx[t], &mut self.vxx[t]);
             vx.copy_from(&qz.rows(0, nx));
-            vxx.copy_from(&qzz.view((0, 0), (nx, nx)));
             if tangent {
                 // as Crocoddyl's Box-FDDP: Q_u without its clamped components,
                 // V_x = Q_x + Kᵀ Q_u,f, V_xx = Q_xx + Q_xu K (+ μ I)
@@ -510,8 +576,8 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 }
                 dg -= self.tmp_u.dot(k);
                 dq -= k.dot(&self.quuk);
-                vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
-                vxx.gemm_tr(1.0, &qux, gains, 1.0);
+                value_gradient(vx, qzz, &self.kt, self.tmp_u.as_slice(), None);
+                value_hessian(vxx, qzz, &self.kt, None);
                 for i in 0..nx {
                     vxx[(i, i)] += reg;
                 }
@@ -523,19 +589,9 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 // V_xx = Q_xx + Kᵀ (Q_uu K + Q_ux) + Q_uxᵀ K
                 self.tmp_u.copy_from(&qu);
                 self.tmp_u += &self.quuk;
-                vx.gemv_tr(1.0, gains, &self.tmp_u, 1.0);
-                vx.gemv_tr(1.0, &qux, k, 1.0);
-                self.tmp_ux.copy_from(&qux);
-                self.tmp_ux.gemm_tr(1.0, &quu, gains, 1.0);
-                vxx.gemm_tr(1.0, gains, &self.tmp_ux, 1.0);
-                vxx.gemm_tr(1.0, &qux, gains, 1.0);
-            }
-            for i in 0..nx {
-                for j in 0..i {
-                    let s = 0.5 * (vxx[(i, j)] + vxx[(j, i)]);
-                    vxx[(i, j)] = s;
-                    vxx[(j, i)] = s;
-                }
+                value_gradient(vx, qzz, &self.kt, self.tmp_u.as_slice(), Some(k.as_slice()));
+                quu_k_plus_qux(&mut self.tmp_ux, qzz, &self.kt);
+                value_hessian(vxx, qzz, &self.kt, Some(&self.tmp_ux));
             }
             if !feasible {
                 vx.gemv(1.0, vxx, &self.fs[t], 1.0);

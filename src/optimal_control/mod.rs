@@ -20,6 +20,7 @@
 mod action;
 mod box_qp;
 mod cost;
+mod dense;
 mod fddp;
 mod integrator;
 mod problem;

@@ -1,0 +1,141 @@
+//! The small dense products of the backward pass and of the Gauss–Newton Hessian, written
+//! as column updates `c_j += b_kj a_k` over contiguous columns of column-major storage so
+//! that they vectorise. Every sum runs in one fixed order, so the results do not depend on
+//! the vector width the code is built for.
+
+use nalgebra::DMatrix;
+
+/// `c += s a`, entry by entry.
+#[inline(always)]
+pub(crate) fn axpy(c: &mut [f64], s: f64, a: &[f64]) {
+    for (c, a) in c.iter_mut().zip(a) {
+        *c += s * a;
+    }
+}
+
+/// Rows `r0..r0 + len` of column `j` of `m`.
+#[inline(always)]
+pub(crate) fn col(m: &DMatrix<f64>, j: usize, r0: usize, len: usize) -> &[f64] {
+    let at = j * m.nrows() + r0;
+    &m.as_slice()[at..at + len]
+}
+
+/// Rows `r0..r0 + len` of column `j` of `m`, mutable.
+#[inline(always)]
+pub(crate) fn col_mut(m: &mut DMatrix<f64>, j: usize, r0: usize, len: usize) -> &mut [f64] {
+    let at = j * m.nrows() + r0;
+    &mut m.as_mut_slice()[at..at + len]
+}
+
+/// `t = mᵀ` (`t` already of the transposed shape).
+pub(crate) fn transpose_into(m: &DMatrix<f64>, t: &mut DMatrix<f64>) {
+    let (r, c) = m.shape();
+    debug_assert_eq!(t.shape(), (c, r));
+    for j in 0..c {
+        for (i, &v) in col(m, j, 0, r).iter().enumerate() {
+            t[(j, i)] = v;
+        }
+    }
+}
+
+/// `c = a b` for a symmetric `a` (n × n, its columns standing for its rows) and `b` n × p.
+pub(crate) fn symmetric_mul(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (n, p) = b.shape();
+    debug_assert_eq!((a.shape(), c.shape()), ((n, n), (n, p)));
+    for j in 0..p {
+        let cj = col_mut(c, j, 0, n);
+        cj.fill(0.0);
+        for (k, &bkj) in col(b, j, 0, n).iter().enumerate() {
+            axpy(cj, bkj, col(a, k, 0, n));
+        }
+    }
+}
+
+/// `c += aᵀ b` where the sum is symmetric (as `aᵀ V a` with `b = V a`), from `at = aᵀ`
+/// (p × n) and `b` (n × p): the lower triangle of `c` (p × p) is formed, then mirrored.
+pub(crate) fn add_symmetric_tn(c: &mut DMatrix<f64>, at: &DMatrix<f64>, b: &DMatrix<f64>) {
+    let (n, p) = b.shape();
+    debug_assert_eq!((at.shape(), c.shape()), ((p, n), (p, p)));
+    for j in 0..p {
+        let cj = col_mut(c, j, j, p - j);
+        for (k, &bkj) in col(b, j, 0, n).iter().enumerate() {
+            axpy(cj, bkj, col(at, k, j, p - j));
+        }
+    }
+    mirror_lower(c);
+}
+
+/// Copies the lower triangle of the square `c` onto its upper triangle.
+pub(crate) fn mirror_lower(c: &mut DMatrix<f64>) {
+    let n = c.ncols();
+    for j in 1..n {
+        for i in 0..j {
+            c[(i, j)] = c[(j, i)];
+        }
+    }
+}
+
+/// `ℓ_zz = Jᵀ J` (Gauss–Newton) from `jt = Jᵀ` (nz × m, one column per residual row), row
+/// by row of `J` over the span of its nonzero entries: most residual rows (state, control)
+/// touch one or a few of the nz directions, so this costs a fraction of the dense product.
+pub(crate) fn gauss_newton_hessian(jt: &DMatrix<f64>, lzz: &mut DMatrix<f64>) {
+    let (nz, m) = jt.shape();
+    lzz.fill(0.0);
+    for r in 0..m {
+        let row = col(jt, r, 0, nz);
+        let Some(lo) = row.iter().position(|&v| v != 0.0) else {
+            continue;
+        };
+        let hi = nz - row.iter().rev().position(|&v| v != 0.0).unwrap_or(0);
+        for a in lo..hi {
+            let v = row[a];
+            if v != 0.0 {
+                axpy(col_mut(lzz, a, a, hi - a), v, &row[a..hi]);
+            }
+        }
+    }
+    mirror_lower(lzz);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_rng::Rng;
+
+    fn random(rng: &mut Rng, r: usize, c: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(r, c, |_, _| rng.next())
+    }
+
+    #[test]
+    fn products_equal_nalgebra_s() {
+        let mut rng = Rng(0x5eed_0fde_75e1);
+        let (n, p) = (7, 11);
+        let a = random(&mut rng, n, p);
+        let v0 = random(&mut rng, n, n);
+        let v = &v0 + v0.transpose();
+        let mut vb = DMatrix::zeros(n, p);
+        symmetric_mul(&mut vb, &v, &a);
+        assert!((&vb - &v * &a).amax() < 1e-13);
+        let mut at = DMatrix::zeros(p, n);
+        transpose_into(&a, &mut at);
+        assert_eq!(at, a.transpose());
+        let l0 = random(&mut rng, p, p);
+        let l = &l0 + l0.transpose();
+        let mut c = l.clone();
+        add_symmetric_tn(&mut c, &at, &vb);
+        assert!((&c - (&l + a.transpose() * &v * &a)).amax() < 1e-12);
+        // a Jacobian with zero spans at both ends of some rows and an empty row
+        let mut j = random(&mut rng, 5, p);
+        for c in 0..3 {
+            j[(1, c)] = 0.0;
+            j[(2, p - 1 - c)] = 0.0;
+        }
+        j.row_mut(3).fill(0.0);
+        j[(4, 5)] = 0.0;
+        let mut jt = DMatrix::zeros(p, 5);
+        transpose_into(&j, &mut jt);
+        let mut h = DMatrix::zeros(p, p);
+        gauss_newton_hessian(&jt, &mut h);
+        assert!((&h - j.transpose() * &j).amax() < 1e-13);
+    }
+}
