@@ -71,6 +71,11 @@ pub trait ControlledDynamics: Send + Sync {
             *o = d + xi;
         }
     }
+    /// How many leading components of the state [`Self::integrate_state`] moves on a manifold:
+    /// beyond them `x ⊕ δ = x + δ`, so a seed there needs no exponential. The default is 0.
+    fn manifold_dims(&self) -> usize {
+        0
+    }
     /// `x₁ ⊖ x₀`: the tangent vector at `x0` that [`Self::integrate_state`] takes to `x1`.
     /// The default is `x₁ − x₀`.
     fn state_difference<T: Scalar>(&self, x0: &[f64], x1: &[T], out: &mut [T]) {

@@ -9,7 +9,7 @@
 //! computed once per pass; no finite differences.
 
 use super::cost::CostModel;
-use super::dense::gauss_newton_hessian;
+use super::dense::{add_columns, gauss_newton_hessian};
 use super::integrator::{Integrator, StepScratch, step};
 use super::residual::Point;
 use super::{DUAL_WIDTH, Dual};
@@ -64,8 +64,11 @@ pub struct ActionData<D: ControlledDynamics> {
     /// The stacked residual (unweighted) and `√W r`.
     r: Vec<f64>,
     swr: DVector<f64>,
-    /// `(√W ∂r/∂z)ᵀ`, (nx + nu) × m: one column per residual component.
+    /// `√W ∂r/∂z`, m × (nx + nu), and its transpose.
+    jr: DMatrix<f64>,
     jrt: DMatrix<f64>,
+    /// Scratch of the Gauss–Newton Hessian: one column's nonzero rows.
+    rows: Vec<(usize, f64)>,
     s64: StepScratch<f64>,
     ws64: D::Workspace<f64>,
     sd: StepScratch<Dual>,
@@ -205,7 +208,9 @@ impl<D: ControlledDynamics> ActionModel<D> {
             lzz: DMatrix::zeros(nz, nz),
             r: vec![0.0; m],
             swr: DVector::zeros(m),
+            jr: DMatrix::zeros(m, nz),
             jrt: DMatrix::zeros(nz, m),
+            rows: Vec::with_capacity(m),
             s64: StepScratch::new(nx),
             ws64: self.dynamics.workspace(),
             sd: StepScratch::new(nx),
@@ -299,8 +304,8 @@ impl<D: ControlledDynamics> ActionModel<D> {
                     *zd = zd.derivative(j - c0);
                 }
             }
-            if self.tangent {
-                // x ⊕ δ with δ the seeds of the state's directions
+            if self.tangent && c0 < dyn_.manifold_dims() {
+                // x ⊕ δ with δ the seeds of the state's directions (plain beyond the manifold)
                 for (dx, zd) in d.dxd.iter_mut().zip(&d.zd) {
                     *dx = *zd - zd.re;
                 }
@@ -354,7 +359,9 @@ impl<D: ControlledDynamics> ActionModel<D> {
             }
             for (i, (rd, &sw)) in d.rd.iter().zip(&self.sqrt_w).enumerate() {
                 for k in 0..width {
-                    d.jrt[(c0 + k, i)] = sw * eps(rd, k);
+                    let v = sw * eps(rd, k);
+                    d.jr[(i, c0 + k)] = v;
+                    d.jrt[(c0 + k, i)] = v;
                 }
             }
         }
@@ -378,8 +385,9 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 self.t
             )));
         }
-        d.lz.gemv(1.0, &d.jrt, &d.swr, 0.0);
-        gauss_newton_hessian(&d.jrt, &mut d.lzz);
+        d.lz.fill(0.0);
+        add_columns(d.lz.as_mut_slice(), d.jrt.as_slice(), nz, d.swr.as_slice());
+        gauss_newton_hessian(&d.jr, &d.jrt, &mut d.lzz, &mut d.rows);
         Ok(())
     }
 }

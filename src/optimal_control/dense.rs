@@ -13,6 +13,61 @@ pub(crate) fn axpy(c: &mut [f64], s: f64, a: &[f64]) {
     }
 }
 
+/// `c[..R] += Σ s a_k[..R]` over the `(k, s)` terms, `a_k = a[k lda..]`, summed in a
+/// register block.
+#[inline(always)]
+fn block_update<const R: usize, I>(c: &mut [f64], a: &[f64], lda: usize, terms: I)
+where
+    I: Iterator<Item = (usize, f64)>,
+{
+    let mut acc = [0.0; R];
+    acc.copy_from_slice(&c[..R]);
+    for (k, s) in terms {
+        let ak = &a[k * lda..][..R];
+        for r in 0..R {
+            acc[r] += s * ak[r];
+        }
+    }
+    c[..R].copy_from_slice(&acc);
+}
+
+/// `c += Σ s a_k` over the `(k, s)` terms, the columns `a_k = a[k lda..][..c.len()]` of a
+/// column-major matrix; each entry is summed in the terms' order.
+pub(crate) fn add_terms<I>(c: &mut [f64], a: &[f64], lda: usize, terms: I)
+where
+    I: Iterator<Item = (usize, f64)> + Clone,
+{
+    if terms.clone().next().is_none() {
+        return;
+    }
+    let n = c.len();
+    let mut i = 0;
+    while n - i >= 8 {
+        block_update::<8, _>(&mut c[i..], &a[i..], lda, terms.clone());
+        i += 8;
+    }
+    if n - i >= 4 {
+        block_update::<4, _>(&mut c[i..], &a[i..], lda, terms.clone());
+        i += 4;
+    }
+    while i < n {
+        block_update::<1, _>(&mut c[i..], &a[i..], lda, terms.clone());
+        i += 1;
+    }
+}
+
+/// `c += Σ_k s_k a_k` (a matrix-vector product `c += A s` by columns).
+#[inline(always)]
+pub(crate) fn add_columns(c: &mut [f64], a: &[f64], lda: usize, s: &[f64]) {
+    add_terms(c, a, lda, s.iter().copied().enumerate());
+}
+
+/// The entries of `m` from `(r0, c0)` on, as `add_columns` reads a block.
+#[inline(always)]
+pub(crate) fn from(m: &DMatrix<f64>, r0: usize, c0: usize) -> &[f64] {
+    &m.as_slice()[c0 * m.nrows() + r0..]
+}
+
 /// Rows `r0..r0 + len` of column `j` of `m`.
 #[inline(always)]
 pub(crate) fn col(m: &DMatrix<f64>, j: usize, r0: usize, len: usize) -> &[f64] {
@@ -45,9 +100,7 @@ pub(crate) fn symmetric_mul(c: &mut DMatrix<f64>, a: &DMatrix<f64>, b: &DMatrix<
     for j in 0..p {
         let cj = col_mut(c, j, 0, n);
         cj.fill(0.0);
-        for (k, &bkj) in col(b, j, 0, n).iter().enumerate() {
-            axpy(cj, bkj, col(a, k, 0, n));
-        }
+        add_columns(cj, a.as_slice(), n, col(b, j, 0, n));
     }
 }
 
@@ -57,10 +110,7 @@ pub(crate) fn add_symmetric_tn(c: &mut DMatrix<f64>, at: &DMatrix<f64>, b: &DMat
     let (n, p) = b.shape();
     debug_assert_eq!((at.shape(), c.shape()), ((p, n), (p, p)));
     for j in 0..p {
-        let cj = col_mut(c, j, j, p - j);
-        for (k, &bkj) in col(b, j, 0, n).iter().enumerate() {
-            axpy(cj, bkj, col(at, k, j, p - j));
-        }
+        add_columns(col_mut(c, j, j, p - j), from(at, j, 0), p, col(b, j, 0, n));
     }
     mirror_lower(c);
 }
@@ -75,24 +125,29 @@ pub(crate) fn mirror_lower(c: &mut DMatrix<f64>) {
     }
 }
 
-/// `ℓ_zz = Jᵀ J` (Gauss–Newton) from `jt = Jᵀ` (nz × m, one column per residual row), row
-/// by row of `J` over the span of its nonzero entries: most residual rows (state, control)
-/// touch one or a few of the nz directions, so this costs a fraction of the dense product.
-pub(crate) fn gauss_newton_hessian(jt: &DMatrix<f64>, lzz: &mut DMatrix<f64>) {
-    let (nz, m) = jt.shape();
-    lzz.fill(0.0);
-    for r in 0..m {
-        let row = col(jt, r, 0, nz);
-        let Some(lo) = row.iter().position(|&v| v != 0.0) else {
-            continue;
-        };
-        let hi = nz - row.iter().rev().position(|&v| v != 0.0).unwrap_or(0);
-        for a in lo..hi {
-            let v = row[a];
-            if v != 0.0 {
-                axpy(col_mut(lzz, a, a, hi - a), v, &row[a..hi]);
-            }
-        }
+/// `ℓ_zz = Jᵀ J` (Gauss–Newton) from `J` (m × nz) and `jt = Jᵀ`, column by column of its
+/// lower triangle over the residual rows that touch that column's direction: most rows
+/// (state, control) touch one or a few of the nz directions, so this costs a fraction of the
+/// dense product. `rows` is scratch.
+pub(crate) fn gauss_newton_hessian(
+    j: &DMatrix<f64>,
+    jt: &DMatrix<f64>,
+    lzz: &mut DMatrix<f64>,
+    rows: &mut Vec<(usize, f64)>,
+) {
+    let (m, nz) = j.shape();
+    for a in 0..nz {
+        rows.clear();
+        rows.extend(
+            col(j, a, 0, m)
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(r, &v)| (r, v)),
+        );
+        let la = col_mut(lzz, a, a, nz - a);
+        la.fill(0.0);
+        add_terms(la, from(jt, a, 0), nz, rows.iter().copied());
     }
     mirror_lower(lzz);
 }
@@ -135,7 +190,7 @@ mod tests {
         let mut jt = DMatrix::zeros(p, 5);
         transpose_into(&j, &mut jt);
         let mut h = DMatrix::zeros(p, p);
-        gauss_newton_hessian(&jt, &mut h);
+        gauss_newton_hessian(&j, &jt, &mut h, &mut Vec::new());
         assert!((&h - j.transpose() * &j).amax() < 1e-13);
     }
 }

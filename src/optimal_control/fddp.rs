@@ -16,7 +16,7 @@
 use super::action::ActionData;
 use super::box_qp::BoxQp;
 use super::dense::{
-    add_symmetric_tn, axpy, col, col_mut, mirror_lower, symmetric_mul, transpose_into,
+    add_columns, add_symmetric_tn, col, col_mut, from, mirror_lower, symmetric_mul, transpose_into,
 };
 use super::problem::{ProblemData, ShootingProblem};
 use crate::dynamics::ControlledDynamics;
@@ -73,46 +73,38 @@ fn value_gradient(
     k: Option<&[f64]>,
 ) {
     let nx = vx.len();
-    let vx = vx.as_mut_slice();
-    for (a, &ga) in g.iter().enumerate() {
-        axpy(vx, ga, col(kt, a, 0, nx));
-    }
+    add_columns(vx.as_mut_slice(), kt.as_slice(), nx, g);
     if let Some(k) = k {
-        for (a, &ka) in k.iter().enumerate() {
-            axpy(vx, ka, col(qzz, nx + a, 0, nx));
-        }
+        add_columns(vx.as_mut_slice(), from(qzz, 0, nx), qzz.nrows(), k);
     }
 }
 
-/// `T = Q_uu K + Q_ux` (nu × nx), from `Q_zz` and `kt = Kᵀ`.
-fn quu_k_plus_qux(tk: &mut DMatrix<f64>, qzz: &DMatrix<f64>, kt: &DMatrix<f64>) {
+/// `T = Q_uu K + Q_ux` (nu × nx), from `Q_zz` and the gains `K`.
+fn quu_k_plus_qux(tk: &mut DMatrix<f64>, qzz: &DMatrix<f64>, gains: &DMatrix<f64>) {
     let (nu, nx) = tk.shape();
     for j in 0..nx {
         let tj = col_mut(tk, j, 0, nu);
         tj.copy_from_slice(col(qzz, j, nx, nu));
-        for b in 0..nu {
-            axpy(tj, kt[(j, b)], col(qzz, nx + b, nx, nu));
-        }
+        add_columns(tj, from(qzz, nx, nx), nx + nu, col(gains, j, 0, nu));
     }
 }
 
-/// `V_xx = Q_xx + Q_xu K (+ Kᵀ T)`, symmetric: its lower triangle from `Q_zz`, `kt = Kᵀ`
-/// and `T` (nu × nx, see [`quu_k_plus_qux`]), then mirrored.
+/// `V_xx = Q_xx + Q_xu K (+ Kᵀ T)`, symmetric: its lower triangle from `Q_zz`, the gains `K`,
+/// `kt = Kᵀ` and `T` (nu × nx, see [`quu_k_plus_qux`]), then mirrored.
 fn value_hessian(
     vxx: &mut DMatrix<f64>,
     qzz: &DMatrix<f64>,
+    gains: &DMatrix<f64>,
     kt: &DMatrix<f64>,
     tk: Option<&DMatrix<f64>>,
 ) {
-    let (nx, nu) = kt.shape();
+    let (nu, nx) = gains.shape();
     for j in 0..nx {
         let vj = col_mut(vxx, j, j, nx - j);
         vj.copy_from_slice(col(qzz, j, j, nx - j));
-        for a in 0..nu {
-            axpy(vj, kt[(j, a)], col(qzz, nx + a, j, nx - j));
-            if let Some(tk) = tk {
-                axpy(vj, tk[(a, j)], col(kt, a, j, nx - j));
-            }
+        add_columns(vj, from(qzz, j, nx), nx + nu, col(gains, j, 0, nu));
+        if let Some(tk) = tk {
+            add_columns(vj, from(kt, j, 0), nx, col(tk, j, 0, nu));
         }
     }
     mirror_lower(vxx);
@@ -516,9 +508,12 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             add_symmetric_tn(qzz, &self.ft, &self.vf);
             let qz = &mut self.qz[t];
             qz.copy_from(d.lz());
-            for (k, &v) in self.vx[t + 1].iter().enumerate() {
-                axpy(qz.as_mut_slice(), v, col(&self.ft, k, 0, nx + nu));
-            }
+            add_columns(
+                qz.as_mut_slice(),
+                self.ft.as_slice(),
+                nx + nu,
+                self.vx[t + 1].as_slice(),
+            );
             let quu = qzz.view((nx, nx), (nu, nu));
             let qu = qz.rows(nx, nu);
             // the control step: box-QP (feasible and bounded) or the unconstrained minimiser
@@ -577,7 +572,7 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 dg -= self.tmp_u.dot(k);
                 dq -= k.dot(&self.quuk);
                 value_gradient(vx, qzz, &self.kt, self.tmp_u.as_slice(), None);
-                value_hessian(vxx, qzz, &self.kt, None);
+                value_hessian(vxx, qzz, &self.gains[t], &self.kt, None);
                 for i in 0..nx {
                     vxx[(i, i)] += reg;
                 }
@@ -590,8 +585,8 @@ impl<D: ControlledDynamics> BoxFddp<D> {
                 self.tmp_u.copy_from(&qu);
                 self.tmp_u += &self.quuk;
                 value_gradient(vx, qzz, &self.kt, self.tmp_u.as_slice(), Some(k.as_slice()));
-                quu_k_plus_qux(&mut self.tmp_ux, qzz, &self.kt);
-                value_hessian(vxx, qzz, &self.kt, Some(&self.tmp_ux));
+                quu_k_plus_qux(&mut self.tmp_ux, qzz, &self.gains[t]);
+                value_hessian(vxx, qzz, &self.gains[t], &self.kt, Some(&self.tmp_ux));
             }
             if !feasible {
                 vx.gemv(1.0, vxx, &self.fs[t], 1.0);

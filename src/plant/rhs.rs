@@ -603,6 +603,10 @@ impl ControlledDynamics for Plant {
             *o = d + xi;
         }
     }
+    /// The base pose (Euler angles and position).
+    fn manifold_dims(&self) -> usize {
+        6
+    }
     /// The body twist `log(M₀⁻¹ M₁)` between the base poses (as Pinocchio's `difference` of a
     /// free flyer), the other states plainly.
     fn state_difference<T: Scalar>(&self, x0: &[f64], x1: &[T], out: &mut [T]) {
