@@ -69,7 +69,7 @@ pub const BUILTIN: [(&str, &str); 13] = [
     ),
     (
         "mpc-slide",
-        "arm3-slide under mpc-force's MPC (30 knots x 10 ms at 100 Hz), the tip held on its reference in all three axes, the force weighted 1000 with integral action (30 1/s), its knots stepping the contact force implicitly and its model's friction regularised at 0.03 m/s: holds F_d = 1 N, slides 0.1 m along the wall from t = 6 s, 10 s",
+        "arm3-slide under mpc-force's MPC (30 knots x 10 ms at 100 Hz), the tip held on its reference in all three axes, the force weighted 1000 with integral action (60 1/s), its knots stepping the contact force implicitly and its model's friction regularised at 0.08 m/s: holds F_d = 1 N, slides 0.1 m along the wall from t = 6 s, 10 s",
     ),
 ];
 
@@ -486,20 +486,22 @@ fn mpc_force(mut s: Scenario) -> Result<Scenario> {
     Ok(s)
 }
 
-/// Friction regularisation speed of `mpc-slide`'s MPC model (m/s).
-pub const MPC_SLIDE_FRICTION_VELOCITY: f64 = 0.03;
+/// Friction regularisation speed of `mpc-slide`'s MPC model (m/s), near the slide's peak tip
+/// speed (0.094 m/s): the model's friction a smooth damper over the tip speeds of the task, so
+/// that one Box-FDDP iteration per step converges through the switches between sticking and
+/// sliding (at 0.03 m/s the plan jumps at each switch and the loop chatters after the slide).
+pub const MPC_SLIDE_FRICTION_VELOCITY: f64 = 0.08;
 
-/// Integral gain K_fi (1/s) of `mpc-slide`'s offset-free force action, the cascade's.
-pub const MPC_SLIDE_FORCE_INTEGRAL: f64 = 30.0;
+/// Integral gain K_fi (1/s) of `mpc-slide`'s offset-free force action: twice the cascade's,
+/// its time constant 17 ms within two samples (the loop diverges near 160 1/s).
+pub const MPC_SLIDE_FORCE_INTEGRAL: f64 = 60.0;
 
 /// `mpc-slide`: `arm3-slide` under the MPC of the built-ins, the tip target (1 cm inside the
-/// wall, where k_e · 1 cm = F_d) held in all three axes and the force weighted 1000; the
-/// MPC's model regularises the friction at [`MPC_SLIDE_FRICTION_VELOCITY`]: with the wall's
-/// 0.01 m/s the light arm's sticking friction is a damper so stiff that the explicit 10-ms
-/// knot step multiplies its mode by about −21; its knots step the contact force implicitly
-/// in the tip velocity (no knot-step multiplier below −1 at any regularisation, the loop no
-/// longer marginal across stick and slip) and its force target carries the integral of
-/// F_d − f, which removes the bias of the smoothed friction during the slide.
+/// wall, where k_e · 1 cm = F_d) held in all three axes and the force weighted 1000; its
+/// knots step the contact force implicitly in the tip velocity (no knot-step multiplier
+/// below −1 at any regularisation), its model regularises the friction at
+/// [`MPC_SLIDE_FRICTION_VELOCITY`] and its force target carries the integral of F_d − f,
+/// which removes the bias of that smoothed friction.
 fn mpc_slide() -> Result<Scenario> {
     let mut s = arm3_slide_named("mpc-slide")?;
     let mut config = mpc_config(3, [1.0; 3]);

@@ -1,7 +1,8 @@
 //! MPC as a controller (`controller.kind = "mpc"`): the built-in `mpc-force` settles at F_d
 //! where the paper's force law alone does not, its summary counts the control steps,
-//! `mpc-slide` holds the force during the slide on the friction wall within twice the
-//! cascade's error, its implicit contact knot keeps the friction within its Coulomb bound,
+//! `mpc-slide` holds the force during the slide on the friction wall more closely than the
+//! cascade and settles after it, its implicit contact knot keeps the friction within its
+//! Coulomb bound,
 //! the receding horizon's targets follow the knots' times, and bad keys are named.
 
 use muav::optimal_control::{
@@ -47,17 +48,20 @@ fn mpc_force_holds_f_d_within_one_percent_where_the_force_law_alone_misses_it() 
     assert!((p.force - f_d).abs() > 0.1 * f_d, "{}", p.force);
 }
 
-/// RMS of the contact-force error from `f_d` over the slide, 6 s to 8 s, of a run of `sc`
-/// to the end of the slide.
-fn slide_rms_force_error(sc: &Scenario, f_d: f64) -> f64 {
+/// The contact force of a run of `sc` to `t_end`: times and forces.
+fn contact_force_of(sc: &Scenario, t_end: f64) -> (Vec<f64>, Vec<f64>) {
     let mut sc = sc.clone();
-    sc.t_end = 8.0;
+    sc.t_end = t_end;
     let mut ts = TimeSeries::new(timeseries_columns(&sc.closed_loop(None).unwrap()));
     simulate(&sc, None, Some(&mut ts)).unwrap();
-    let (t, f) = (ts.column("t").unwrap(), ts.column("contact_force").unwrap());
+    (ts.column("t").unwrap(), ts.column("contact_force").unwrap())
+}
+
+/// RMS of the contact-force error from `f_d` over the slide, 6 s to 8 s.
+fn slide_rms_force_error(t: &[f64], f: &[f64], f_d: f64) -> f64 {
     let e: Vec<f64> = t
         .iter()
-        .zip(&f)
+        .zip(f)
         .filter(|(t, _)| (6.0..=8.0).contains(*t))
         .map(|(_, f)| (f - f_d).powi(2))
         .collect();
@@ -65,17 +69,28 @@ fn slide_rms_force_error(sc: &Scenario, f_d: f64) -> f64 {
 }
 
 /// On `arm3-slide`'s friction wall the MPC, its knots stepping the contact force implicitly
-/// in the tip velocity and its force target carrying the integral of F_d − f, holds F_d
-/// through the slide within 0.15 % (RMS), about twice the cascade's error: its one iteration
-/// per step lags the friction's switches between sticking and sliding.
+/// in the tip velocity, its model's friction smoothed to a damper over the slide's tip speeds
+/// and its force target carrying the integral of F_d − f, holds F_d through the slide more
+/// closely than the cascade (RMS), and from the slide's end to the end of the run stays
+/// within 0.1 % of F_d.
 #[test]
-fn mpc_slide_holds_the_force_through_the_slide_within_a_sixth_of_a_percent() {
+fn mpc_slide_holds_the_force_through_the_slide_more_closely_than_the_cascade() {
     let f_d = 1.0;
-    let cascade = slide_rms_force_error(&builtin("arm3-slide").unwrap(), f_d);
-    let mpc = slide_rms_force_error(&builtin("mpc-slide").unwrap(), f_d);
-    println!("RMS force error over the slide: cascade {cascade:.4e} N, MPC {mpc:.4e} N");
-    assert!(mpc < 1.5e-3 * f_d, "MPC {mpc}");
-    assert!(mpc < 3.0 * cascade, "MPC {mpc}, cascade {cascade}");
+    let (t, f) = contact_force_of(&builtin("arm3-slide").unwrap(), 8.0);
+    let cascade = slide_rms_force_error(&t, &f, f_d);
+    let (t, f) = contact_force_of(&builtin("mpc-slide").unwrap(), 10.0);
+    let mpc = slide_rms_force_error(&t, &f, f_d);
+    let after = t
+        .iter()
+        .zip(&f)
+        .filter(|(t, _)| **t >= 8.0)
+        .fold(0.0f64, |m, (_, f)| m.max((f - f_d).abs()));
+    println!(
+        "RMS force error over the slide: cascade {cascade:.4e} N, MPC {mpc:.4e} N; after it the MPC within {after:.3e} N"
+    );
+    assert!(mpc < 3e-4 * f_d, "MPC {mpc}");
+    assert!(mpc < cascade, "MPC {mpc}, cascade {cascade}");
+    assert!(after < 1e-3 * f_d, "{after}");
 }
 
 /// Below the friction's regularisation speed v_eps the sticking tip feels a damper of
@@ -125,9 +140,11 @@ fn the_sticking_arms_knot_step_multiplier_grows_as_one_over_the_friction_regular
     assert!(implicit > -1.0 && implicit <= 1.0, "{implicit}");
     let wall = most_negative(muav::environment::DEFAULT_FRICTION_VELOCITY);
     assert!(wall < -20.0, "{wall}");
-    let regularised = most_negative(muav::scenario::MPC_SLIDE_FRICTION_VELOCITY);
+    let v_eps = muav::scenario::MPC_SLIDE_FRICTION_VELOCITY;
+    let regularised = most_negative(v_eps);
     let ratio = (1.0 - wall) / (1.0 - regularised);
-    assert!((ratio - 3.0).abs() < 0.1, "{ratio}");
+    let expected = v_eps / muav::environment::DEFAULT_FRICTION_VELOCITY;
+    assert!((ratio / expected - 1.0).abs() < 0.035, "{ratio}");
 }
 
 /// A 10-ms implicit-contact knot from the sticking contact of `x`, its joint torques raised
