@@ -50,22 +50,59 @@ where
         block_update::<4, _>(&mut c[i..], &a[i..], lda, terms.clone());
         i += 4;
     }
-    while i < n {
-        block_update::<1, _>(&mut c[i..], &a[i..], lda, terms.clone());
-        i += 1;
+    if n - i >= 2 {
+        block_update::<2, _>(&mut c[i..], &a[i..], lda, terms.clone());
+        i += 2;
+    }
+    if n > i {
+        block_update::<1, _>(&mut c[i..], &a[i..], lda, terms);
     }
 }
 
-/// `c += Σ_k s_k a_k` (a matrix-vector product `c += A s` by columns).
+/// `c[..R] += Σ_k s_k a_k[..R]` for the consecutive columns `a_k = a[k lda..]`, summed in
+/// a register block.
 #[inline(always)]
+fn block_columns<const R: usize>(c: &mut [f64], a: &[f64], lda: usize, s: &[f64]) {
+    let c: &mut [f64; R] = (&mut c[..R]).try_into().expect("a block of R rows");
+    let mut acc = *c;
+    for (ak, &sk) in a.chunks(lda).zip(s) {
+        let ak: &[f64; R] = ak[..R].try_into().expect("a block of R rows");
+        for r in 0..R {
+            acc[r] += sk * ak[r];
+        }
+    }
+    *c = acc;
+}
+
+/// `c += Σ_k s_k a_k` (a matrix-vector product `c += A s` by columns), the columns
+/// `a_k = a[k lda..][..c.len()]`; each entry is summed in the order of `k`.
 pub(crate) fn add_columns(c: &mut [f64], a: &[f64], lda: usize, s: &[f64]) {
-    add_terms(c, a, lda, s.iter().copied().enumerate());
+    if s.is_empty() {
+        return;
+    }
+    let n = c.len();
+    let mut i = 0;
+    while n - i >= 8 {
+        block_columns::<8>(&mut c[i..], &a[i..], lda, s);
+        i += 8;
+    }
+    if n - i >= 4 {
+        block_columns::<4>(&mut c[i..], &a[i..], lda, s);
+        i += 4;
+    }
+    if n - i >= 2 {
+        block_columns::<2>(&mut c[i..], &a[i..], lda, s);
+        i += 2;
+    }
+    if n > i {
+        block_columns::<1>(&mut c[i..], &a[i..], lda, s);
+    }
 }
 
 /// The entries of `m` from `(r0, c0)` on, as `add_columns` reads a block.
 #[inline(always)]
 pub(crate) fn from(m: &DMatrix<f64>, r0: usize, c0: usize) -> &[f64] {
-    &m.as_slice()[c0 * m.nrows() + r0..]
+    m.as_slice().get(c0 * m.nrows() + r0..).unwrap_or(&[])
 }
 
 /// Rows `r0..r0 + len` of column `j` of `m`.
@@ -110,9 +147,23 @@ pub(crate) fn add_symmetric_tn(c: &mut DMatrix<f64>, at: &DMatrix<f64>, b: &DMat
     let (n, p) = b.shape();
     debug_assert_eq!((at.shape(), c.shape()), ((p, n), (p, p)));
     for j in 0..p {
-        add_columns(col_mut(c, j, j, p - j), from(at, j, 0), p, col(b, j, 0, n));
+        let lo = aligned_start(j, p);
+        add_columns(
+            col_mut(c, j, lo, p - lo),
+            from(at, lo, 0),
+            p,
+            col(b, j, 0, n),
+        );
     }
     mirror_lower(c);
+}
+
+/// The first row to form of column `j` of a lower triangle of size `n`: at most `j`, such
+/// that the length `n − row` is a multiple of four where it can be, for whole register
+/// blocks. The entries above the diagonal this adds are overwritten by [`mirror_lower`].
+#[inline(always)]
+pub(crate) fn aligned_start(j: usize, n: usize) -> usize {
+    n.saturating_sub((n - j).next_multiple_of(4))
 }
 
 /// Copies the lower triangle of the square `c` onto its upper triangle.
@@ -145,9 +196,10 @@ pub(crate) fn gauss_newton_hessian(
                 .filter(|(_, v)| **v != 0.0)
                 .map(|(r, &v)| (r, v)),
         );
-        let la = col_mut(lzz, a, a, nz - a);
+        let lo = aligned_start(a, nz);
+        let la = col_mut(lzz, a, lo, nz - lo);
         la.fill(0.0);
-        add_terms(la, from(jt, a, 0), nz, rows.iter().copied());
+        add_terms(la, from(jt, lo, 0), nz, rows.iter().copied());
     }
     mirror_lower(lzz);
 }
@@ -192,5 +244,9 @@ mod tests {
         let mut h = DMatrix::zeros(p, p);
         gauss_newton_hessian(&j, &jt, &mut h, &mut Vec::new());
         assert!((&h - j.transpose() * &j).amax() < 1e-13);
+        // no residual at all (a terminal knot without terminal costs)
+        let (j0, jt0) = (DMatrix::zeros(0, p), DMatrix::zeros(p, 0));
+        gauss_newton_hessian(&j0, &jt0, &mut h, &mut Vec::new());
+        assert_eq!(h.amax(), 0.0);
     }
 }

@@ -16,7 +16,8 @@
 use super::action::ActionData;
 use super::box_qp::BoxQp;
 use super::dense::{
-    add_columns, add_symmetric_tn, col, col_mut, from, mirror_lower, symmetric_mul, transpose_into,
+    add_columns, add_symmetric_tn, aligned_start, col, col_mut, from, mirror_lower, symmetric_mul,
+    transpose_into,
 };
 use super::problem::{ProblemData, ShootingProblem};
 use crate::dynamics::ControlledDynamics;
@@ -100,11 +101,12 @@ fn value_hessian(
 ) {
     let (nu, nx) = gains.shape();
     for j in 0..nx {
-        let vj = col_mut(vxx, j, j, nx - j);
-        vj.copy_from_slice(col(qzz, j, j, nx - j));
-        add_columns(vj, from(qzz, j, nx), nx + nu, col(gains, j, 0, nu));
+        let lo = aligned_start(j, nx);
+        let vj = col_mut(vxx, j, lo, nx - lo);
+        vj.copy_from_slice(col(qzz, j, lo, nx - lo));
+        add_columns(vj, from(qzz, lo, nx), nx + nu, col(gains, j, 0, nu));
         if let Some(tk) = tk {
-            add_columns(vj, from(kt, j, 0), nx, col(tk, j, 0, nu));
+            add_columns(vj, from(kt, lo, 0), nx, col(tk, j, 0, nu));
         }
     }
     mirror_lower(vxx);
