@@ -14,7 +14,7 @@ libpinocchio==4.0.0 example-robot-data) and a built muav (MUAV=path, default
 target/release/muav). Prints both sides' iterations, cost, terminal tip error, time per
 iteration and total time, and the cost of muav's plan evaluated by Crocoddyl.
 
-    python python/benchmarks/crocoddyl_borinot.py [--repeats 7] [--integrator euler] [--cross]
+    python python/benchmarks/crocoddyl_borinot.py [--repeats 41] [--integrator euler] [--cross]
 """
 
 import argparse
@@ -284,7 +284,7 @@ class MuavSide:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=7, help="solves per side (median time)")
+    ap.add_argument("--repeats", type=int, default=41, help="solves per side (median time)")
     ap.add_argument(
         "--integrator",
         default="euler_se3",

@@ -327,5 +327,13 @@ mod tests {
             qp.solve_unconstrained(bad.as_view(), &[1.0, 2.0], 1.5)
                 .is_ok()
         );
+        // several right-hand sides by rows: H X = B with B = [[1, 0, 2], [0, 1, 5]]
+        qp.solve_unconstrained(h.as_view(), &[0.0, 0.0], 0.0)
+            .unwrap();
+        let mut rows = [1.0, 0.0, 2.0, 0.0, 1.0, 5.0];
+        qp.solve_free_rows(&mut rows, 3);
+        let x = DMatrix::from_row_slice(2, 3, &rows);
+        let b = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 2.0, 0.0, 1.0, 5.0]);
+        assert!((&h * x - b).amax() < 1e-15);
     }
 }
