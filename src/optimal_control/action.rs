@@ -64,8 +64,7 @@ pub struct ActionData<D: ControlledDynamics> {
     /// The stacked residual (unweighted) and `√W r`.
     r: Vec<f64>,
     swr: DVector<f64>,
-    /// `√W ∂r/∂z`, m × (nx + nu), and its transpose.
-    jr: DMatrix<f64>,
+    /// `(√W ∂r/∂z)ᵀ`, (nx + nu) × m: one column per residual component.
     jrt: DMatrix<f64>,
     /// Scratch of the Gauss–Newton Hessian: one column's nonzero rows.
     rows: Vec<(usize, f64)>,
@@ -208,7 +207,6 @@ impl<D: ControlledDynamics> ActionModel<D> {
             lzz: DMatrix::zeros(nz, nz),
             r: vec![0.0; m],
             swr: DVector::zeros(m),
-            jr: DMatrix::zeros(m, nz),
             jrt: DMatrix::zeros(nz, m),
             rows: Vec::with_capacity(m),
             s64: StepScratch::new(nx),
@@ -359,9 +357,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             }
             for (i, (rd, &sw)) in d.rd.iter().zip(&self.sqrt_w).enumerate() {
                 for k in 0..width {
-                    let v = sw * eps(rd, k);
-                    d.jr[(i, c0 + k)] = v;
-                    d.jrt[(c0 + k, i)] = v;
+                    d.jrt[(c0 + k, i)] = sw * eps(rd, k);
                 }
             }
         }
@@ -387,7 +383,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
         }
         d.lz.fill(0.0);
         add_columns(d.lz.as_mut_slice(), d.jrt.as_slice(), nz, d.swr.as_slice());
-        gauss_newton_hessian(&d.jr, &d.jrt, &mut d.lzz, &mut d.rows);
+        gauss_newton_hessian(&d.jrt, &mut d.lzz, &mut d.rows);
         Ok(())
     }
 }

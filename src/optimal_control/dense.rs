@@ -59,44 +59,11 @@ where
     }
 }
 
-/// `c[..R] += Σ_k s_k a_k[..R]` for the consecutive columns `a_k = a[k lda..]`, summed in
-/// a register block.
-#[inline(always)]
-fn block_columns<const R: usize>(c: &mut [f64], a: &[f64], lda: usize, s: &[f64]) {
-    let c: &mut [f64; R] = (&mut c[..R]).try_into().expect("a block of R rows");
-    let mut acc = *c;
-    for (ak, &sk) in a.chunks(lda).zip(s) {
-        let ak: &[f64; R] = ak[..R].try_into().expect("a block of R rows");
-        for r in 0..R {
-            acc[r] += sk * ak[r];
-        }
-    }
-    *c = acc;
-}
-
 /// `c += Σ_k s_k a_k` (a matrix-vector product `c += A s` by columns), the columns
 /// `a_k = a[k lda..][..c.len()]`; each entry is summed in the order of `k`.
+#[inline(always)]
 pub(crate) fn add_columns(c: &mut [f64], a: &[f64], lda: usize, s: &[f64]) {
-    if s.is_empty() {
-        return;
-    }
-    let n = c.len();
-    let mut i = 0;
-    while n - i >= 8 {
-        block_columns::<8>(&mut c[i..], &a[i..], lda, s);
-        i += 8;
-    }
-    if n - i >= 4 {
-        block_columns::<4>(&mut c[i..], &a[i..], lda, s);
-        i += 4;
-    }
-    if n - i >= 2 {
-        block_columns::<2>(&mut c[i..], &a[i..], lda, s);
-        i += 2;
-    }
-    if n > i {
-        block_columns::<1>(&mut c[i..], &a[i..], lda, s);
-    }
+    add_terms(c, a, lda, s.iter().copied().enumerate());
 }
 
 /// The entries of `m` from `(r0, c0)` on, as `add_columns` reads a block.
@@ -176,26 +143,19 @@ pub(crate) fn mirror_lower(c: &mut DMatrix<f64>) {
     }
 }
 
-/// `ℓ_zz = Jᵀ J` (Gauss–Newton) from `J` (m × nz) and `jt = Jᵀ`, column by column of its
-/// lower triangle over the residual rows that touch that column's direction: most rows
-/// (state, control) touch one or a few of the nz directions, so this costs a fraction of the
-/// dense product. `rows` is scratch.
+/// `ℓ_zz = Jᵀ J` (Gauss–Newton) from `jt = Jᵀ` (nz × m, one column per residual row),
+/// column by column of its lower triangle over the residual rows that touch that column's
+/// direction: most rows (state, control) touch one or a few of the nz directions, so this
+/// costs a fraction of the dense product. `rows` is scratch.
 pub(crate) fn gauss_newton_hessian(
-    j: &DMatrix<f64>,
     jt: &DMatrix<f64>,
     lzz: &mut DMatrix<f64>,
     rows: &mut Vec<(usize, f64)>,
 ) {
-    let (m, nz) = j.shape();
+    let (nz, m) = jt.shape();
     for a in 0..nz {
         rows.clear();
-        rows.extend(
-            col(j, a, 0, m)
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(r, &v)| (r, v)),
-        );
+        rows.extend((0..m).map(|r| (r, jt[(a, r)])).filter(|&(_, v)| v != 0.0));
         let lo = aligned_start(a, nz);
         let la = col_mut(lzz, a, lo, nz - lo);
         la.fill(0.0);
@@ -242,11 +202,10 @@ mod tests {
         let mut jt = DMatrix::zeros(p, 5);
         transpose_into(&j, &mut jt);
         let mut h = DMatrix::zeros(p, p);
-        gauss_newton_hessian(&j, &jt, &mut h, &mut Vec::new());
+        gauss_newton_hessian(&jt, &mut h, &mut Vec::new());
         assert!((&h - j.transpose() * &j).amax() < 1e-13);
         // no residual at all (a terminal knot without terminal costs)
-        let (j0, jt0) = (DMatrix::zeros(0, p), DMatrix::zeros(p, 0));
-        gauss_newton_hessian(&j0, &jt0, &mut h, &mut Vec::new());
+        gauss_newton_hessian(&DMatrix::zeros(p, 0), &mut h, &mut Vec::new());
         assert_eq!(h.amax(), 0.0);
     }
 }

@@ -483,7 +483,6 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         let feasible = self.feasible;
         let use_box = feasible && self.problem.has_control_bounds();
         let tangent = self.problem.in_tangent_space();
-        let (u_lb, u_ub) = self.problem.control_bounds();
         let term = &self.data.terminal;
         self.vxx[n].copy_from(&term.lxx());
         self.vx[n].copy_from(&term.lx());
@@ -500,55 +499,15 @@ impl<D: ControlledDynamics> BoxFddp<D> {
             );
         }
         for t in (0..n).rev() {
-            let d = &self.data.running[t];
-            let f = d.fz();
-            // Q_zz = ℓ_zz + Fᵀ V'_xx F, Q_z = ℓ_z + Fᵀ V'_x (V'_xx symmetric)
-            transpose_into(f, &mut self.ft);
-            symmetric_mul(&mut self.vf, &self.vxx[t + 1], f);
-            let qzz = &mut self.qzz[t];
-            qzz.copy_from(d.lzz());
-            add_symmetric_tn(qzz, &self.ft, &self.vf);
-            let qz = &mut self.qz[t];
-            qz.copy_from(d.lz());
-            add_columns(
-                qz.as_mut_slice(),
-                self.ft.as_slice(),
-                nx + nu,
-                self.vx[t + 1].as_slice(),
-            );
-            let quu = qzz.view((nx, nx), (nu, nu));
-            let qu = qz.rows(nx, nu);
-            // the control step: box-QP (feasible and bounded) or the unconstrained minimiser
-            let solved = if use_box {
-                let u = &self.us[t];
-                for i in 0..nu {
-                    self.lb_du[i] = u_lb[i] - u[i];
-                    self.ub_du[i] = u_ub[i] - u[i];
-                }
-                self.qp.solve(
-                    quu,
-                    qu.as_slice(),
-                    reg,
-                    &self.lb_du,
-                    &self.ub_du,
-                    self.k[t].as_slice(),
-                )
-            } else {
-                self.qp.solve_unconstrained(quu, qu.as_slice(), reg)
-            };
-            if solved.is_err() {
+            self.q_function(t);
+            if !self.control_step(t, reg, use_box) {
                 return false;
             }
-            let k = &mut self.k[t];
-            k.as_mut_slice().copy_from_slice(self.qp.x());
-            feedback_gains(
-                &self.qp,
-                qzz,
-                &mut self.rows,
-                &mut self.kt,
-                &mut self.gains[t],
-            );
+            let (qzz, qz, k) = (&self.qzz[t], &self.qz[t], &self.k[t]);
+            let quu = qzz.view((nx, nx), (nu, nu));
+            let qu = qz.rows(nx, nu);
             // projected gradient and expected improvement
+            let (u_lb, u_ub) = self.problem.control_bounds();
             let u = &self.us[t];
             for i in 0..nu {
                 let g = qu[i];
@@ -608,6 +567,51 @@ impl<D: ControlledDynamics> BoxFddp<D> {
         self.dg = dg;
         self.dq = dq;
         self.gradient = grad;
+        true
+    }
+
+    /// `Q_zz = ℓ_zz + Fᵀ V′_xx F` and `Q_z = ℓ_z + Fᵀ V′_x` of knot `t` (`V′_xx` symmetric).
+    fn q_function(&mut self, t: usize) {
+        let nz = self.problem.nx() + self.problem.nu();
+        let d = &self.data.running[t];
+        let f = d.fz();
+        transpose_into(f, &mut self.ft);
+        symmetric_mul(&mut self.vf, &self.vxx[t + 1], f);
+        let qzz = &mut self.qzz[t];
+        qzz.copy_from(d.lzz());
+        add_symmetric_tn(qzz, &self.ft, &self.vf);
+        let qz = &mut self.qz[t];
+        qz.copy_from(d.lz());
+        let vx = self.vx[t + 1].as_slice();
+        add_columns(qz.as_mut_slice(), self.ft.as_slice(), nz, vx);
+    }
+
+    /// The control step of knot `t`: the box-QP (`use_box`: feasible and bounded) or the
+    /// unconstrained minimiser of `½ δuᵀ (Q_uu + μ I) δu + Q_uᵀ δu`, into `k[t]`, and its
+    /// feedback gains; `false` if `Q_uu + μ I` is not positive definite.
+    fn control_step(&mut self, t: usize, reg: f64, use_box: bool) -> bool {
+        let (nx, nu) = (self.problem.nx(), self.problem.nu());
+        let (qzz, qz) = (&self.qzz[t], &self.qz[t]);
+        let quu = qzz.view((nx, nx), (nu, nu));
+        let qu = qz.rows(nx, nu);
+        let solved = if use_box {
+            let (u_lb, u_ub) = self.problem.control_bounds();
+            let u = &self.us[t];
+            for i in 0..nu {
+                self.lb_du[i] = u_lb[i] - u[i];
+                self.ub_du[i] = u_ub[i] - u[i];
+            }
+            let (lb, ub, k0) = (&self.lb_du, &self.ub_du, self.k[t].as_slice());
+            self.qp.solve(quu, qu.as_slice(), reg, lb, ub, k0)
+        } else {
+            self.qp.solve_unconstrained(quu, qu.as_slice(), reg)
+        };
+        if solved.is_err() {
+            return false;
+        }
+        self.k[t].as_mut_slice().copy_from_slice(self.qp.x());
+        let (rows, kt) = (&mut self.rows, &mut self.kt);
+        feedback_gains(&self.qp, qzz, rows, kt, &mut self.gains[t]);
         true
     }
 
