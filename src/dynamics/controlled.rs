@@ -72,9 +72,11 @@ pub trait ControlledDynamics: Send + Sync {
         }
     }
     /// How many leading components of the state [`Self::integrate_state`] moves on a manifold:
-    /// beyond them `x ⊕ δ = x + δ`, so a seed there needs no exponential. The default is 0.
+    /// beyond them `x ⊕ δ = x + δ`, so a seed there needs no exponential. The default, the
+    /// whole state, is right for any `integrate_state`; a dynamics that overrides it with a
+    /// manifold part gives that part's length to save the exponential elsewhere.
     fn manifold_dims(&self) -> usize {
-        0
+        self.nx()
     }
     /// `x₁ ⊖ x₀`: the tangent vector at `x0` that [`Self::integrate_state`] takes to `x1`.
     /// The default is `x₁ − x₀`.
