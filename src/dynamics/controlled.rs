@@ -100,6 +100,24 @@ pub trait ControlledDynamics: Send + Sync {
     }
     /// Lower and upper control bounds (each of length [`Self::nu`]; infinite where unbounded).
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>);
+    /// Where the dynamics has them in closed form at this point: `ẋ = f(t, x, u)` into
+    /// `xdot` and its Jacobians `∂f/∂x` into `fx` (`nx × nx`) and `∂f/∂u` into `fu`
+    /// (`nx × nu`), column-major, in the state's coordinates; returns whether it did. Where it
+    /// returns `false` the caller differentiates [`Self::rhs`] by dual numbers, as the default
+    /// (no closed form) asks.
+    #[allow(clippy::too_many_arguments)]
+    fn rhs_jacobian(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _u: &[f64],
+        _xdot: &mut [f64],
+        _fx: &mut [f64],
+        _fu: &mut [f64],
+        _ws: &mut Self::Workspace<f64>,
+    ) -> Result<bool> {
+        Ok(false)
+    }
 }
 
 /// The task-space quantities at one state: what the tip, vehicle and contact cost terms read.

@@ -10,6 +10,7 @@
 //! | function | computes |
 //! |---|---|
 //! | [`rnea`] | inverse dynamics τ(q, ν, ν̇) (recursive Newton–Euler) |
+//! | [`rnea_derivatives`] | its first derivatives ∂τ/∂q, ∂τ/∂ν at fixed ν̇ |
 //! | [`crba`] | mass matrix M(q) (composite rigid body) |
 //! | [`aba`] | forward dynamics ν̇ (articulated body, floating base) |
 //! | [`forward_dynamics`] | forward dynamics by the faster method for small trees |
@@ -35,6 +36,7 @@ mod mass_factor;
 mod point_force;
 mod report;
 mod rnea;
+mod rnea_derivatives;
 mod workspace;
 
 pub use aba::aba;
@@ -43,6 +45,7 @@ pub use controlled::{ControlledDynamics, TaskPoint, TaskSpace};
 pub use coupling::{coupling_wrench, coupling_wrench_after_kinematics};
 pub use crba::crba;
 pub use euler::{euler_rate_matrix, kinematic_matrix};
+pub(crate) use forward::{ABA_THRESHOLD, crba_solve};
 pub use forward::{
     forward_dynamics, forward_dynamics_crba, nonlinear_effects, state_derivative,
     state_derivative_after_kinematics, state_derivative_with_rates,
@@ -58,4 +61,5 @@ pub use point_force::{
 };
 pub use report::{DynamicsInput, DynamicsReport, dynamics_report};
 pub use rnea::rnea;
+pub use rnea_derivatives::{RneaTangents, rnea_at, rnea_derivatives};
 pub use workspace::Workspace;

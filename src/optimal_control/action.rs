@@ -6,11 +6,14 @@
 //! of the vector dual `DualSVec64<DUAL_WIDTH>` and pushes them through the whole discrete
 //! step and every residual at once, so `F_x`, `F_u` and the residual Jacobian come out of
 //! `⌈(nx + nu) / DUAL_WIDTH⌉` passes, with the real parts (every transcendental function)
-//! computed once per pass; no finite differences.
+//! computed once per pass; no finite differences. Where the dynamics gives its right-hand
+//! side's Jacobian in closed form ([`ControlledDynamics::rhs_jacobian`]) and the step is an
+//! explicit Euler one, the passes take `ẋ`'s dual parts from it by the chain rule,
+//! `δẋ = ∂f/∂x δx + ∂f/∂u δu`, instead of evaluating the right-hand side on dual numbers.
 
 use super::cost::CostModel;
 use super::dense::{add_columns, gauss_newton_hessian};
-use super::integrator::{Integrator, StepScratch, step};
+use super::integrator::{Integrator, StepScratch, advance, step};
 use super::residual::Point;
 use super::{DUAL_WIDTH, Dual};
 use crate::dynamics::ControlledDynamics;
@@ -70,6 +73,9 @@ pub struct ActionData<D: ControlledDynamics> {
     rows: Vec<(usize, f64)>,
     s64: StepScratch<f64>,
     ws64: D::Workspace<f64>,
+    /// `[∂f/∂x ∂f/∂u]` of the right-hand side, nx × (nx + nu) column-major, where the
+    /// dynamics has it in closed form.
+    dfdz: Vec<f64>,
     sd: StepScratch<Dual>,
     wsd: D::Workspace<Dual>,
     zd: Vec<Dual>,
@@ -83,6 +89,27 @@ pub struct ActionData<D: ControlledDynamics> {
 #[inline(always)]
 fn eps(d: &Dual, k: usize) -> f64 {
     d.eps.0.as_ref().map_or(0.0, |e| e[k])
+}
+
+/// `ẋ`'s dual numbers from its value `xdot` and the Jacobian `dfdz` (nx × nz column-major)
+/// of the seeded `z = (x, u)`: `δẋ = Σ_j ∂f/∂z_j δz_j`, over the seeded components only.
+fn chain_rule(xdot: &[f64], dfdz: &[f64], z: &[Dual], out: &mut [Dual]) {
+    let nx = xdot.len();
+    let zero = nalgebra::SVector::<f64, DUAL_WIDTH>::zeros();
+    for (o, &v) in out.iter_mut().zip(xdot) {
+        *o = Dual::new(v, num_dual::Derivative::some(zero));
+    }
+    for (j, zj) in z.iter().enumerate() {
+        let Some(e) = zj.eps.0.as_ref() else { continue };
+        let col = &dfdz[j * nx..(j + 1) * nx];
+        for (o, &c) in out.iter_mut().zip(col) {
+            if c != 0.0
+                && let Some(oe) = o.eps.0.as_mut()
+            {
+                *oe += e * c;
+            }
+        }
+    }
 }
 
 impl<D: ControlledDynamics> ActionModel<D> {
@@ -211,6 +238,7 @@ impl<D: ControlledDynamics> ActionModel<D> {
             rows: Vec::with_capacity(m),
             s64: StepScratch::new(nx),
             ws64: self.dynamics.workspace(),
+            dfdz: vec![0.0; nx * nz],
             sd: StepScratch::new(nx),
             wsd: self.dynamics.workspace(),
             zd: vec![z; nz],
@@ -294,6 +322,10 @@ impl<D: ControlledDynamics> ActionModel<D> {
         let nz = nx + nu;
         let d = data;
         let terms = &self.costs.terms;
+        let closed_form = !self.terminal && self.integrator.explicit_first_stage() && {
+            let (dfdx, dfdu) = d.dfdz.split_at_mut(nx * nx);
+            dyn_.rhs_jacobian(self.t, x, u, &mut d.s64.xdot, dfdx, dfdu, &mut d.ws64)?
+        };
         for c0 in (0..nz).step_by(DUAL_WIDTH) {
             let width = DUAL_WIDTH.min(nz - c0);
             for (j, (zd, &v)) in d.zd.iter_mut().zip(x.iter().chain(u)).enumerate() {
@@ -314,7 +346,20 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 }
             }
             let (xd, ud) = d.zd.split_at(nx);
-            if !self.terminal {
+            if closed_form {
+                chain_rule(&d.s64.xdot, &d.dfdz, &d.zd, &mut d.sd.xdot);
+                advance(
+                    dyn_,
+                    self.integrator,
+                    self.t,
+                    self.dt,
+                    xd,
+                    ud,
+                    &mut d.xnd,
+                    &mut d.sd,
+                    &mut d.wsd,
+                )?;
+            } else if !self.terminal {
                 step(
                     dyn_,
                     self.integrator,

@@ -68,6 +68,15 @@ impl<T: Scalar> StepScratch<T> {
     }
 }
 
+impl Integrator {
+    /// Whether the step reads the right-hand side at the knot's start only, and not the
+    /// workspace it left: then [`advance`] can take `ẋ` from elsewhere (its Jacobian in
+    /// closed form).
+    pub(crate) fn explicit_first_stage(self) -> bool {
+        matches!(self, Integrator::Euler | Integrator::EulerSe3)
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 /// One step from `(x, u)` at time `t` into `xnext`; leaves `f(t, x, u)` in `s.xdot`.
 pub(crate) fn step<D: ControlledDynamics, T: Scalar>(
@@ -81,9 +90,26 @@ pub(crate) fn step<D: ControlledDynamics, T: Scalar>(
     s: &mut StepScratch<T>,
     ws: &mut D::Workspace<T>,
 ) -> Result<()> {
+    dynamics.rhs(t, x, u, &mut s.xdot, ws)?;
+    advance(dynamics, integrator, t, dt, x, u, xnext, s, ws)
+}
+
+#[allow(clippy::too_many_arguments)]
+/// The rest of [`step`] from `ẋ = f(t, x, u)` in `s.xdot` (and, for
+/// [`Integrator::EulerImplicitContact`], `ws` holding that evaluation).
+pub(crate) fn advance<D: ControlledDynamics, T: Scalar>(
+    dynamics: &D,
+    integrator: Integrator,
+    t: f64,
+    dt: f64,
+    x: &[T],
+    u: &[T],
+    xnext: &mut [T],
+    s: &mut StepScratch<T>,
+    ws: &mut D::Workspace<T>,
+) -> Result<()> {
     let (nq, nv) = (dynamics.nq(), dynamics.nv());
     let h = T::c(dt);
-    dynamics.rhs(t, x, u, &mut s.xdot, ws)?;
     match integrator {
         Integrator::Euler => {
             for i in nq..x.len() {

@@ -16,6 +16,7 @@
 mod collision;
 mod environment;
 mod implicit;
+mod jacobian;
 mod rhs;
 
 pub use collision::Part;

@@ -90,13 +90,15 @@ pub struct PlantWorkspace<T: Scalar> {
     /// evaluation; controllers read it between [`Plant::observe`] and [`Plant::derivative`]).
     pub dynamics: Workspace<T>,
     /// Generalized force τ (vehicle wrench, then joint torques).
-    tau: Vec<T>,
+    pub(super) tau: Vec<T>,
     /// The contact forces on the further contact frames at the last observation.
-    points: Vec<PointForce<T>>,
+    pub(super) points: Vec<PointForce<T>>,
     /// The tip's 6 × nv frame Jacobian (the implicit contact step).
     pub(super) jac: Vec<T>,
     /// `M⁻¹ J_linᵀ`, its three columns one after another (the implicit contact step).
     pub(super) mass_inv_jt: Vec<T>,
+    /// Buffers of [`Plant::rhs_jacobian`], made on its first call.
+    pub(super) jacobian: Option<Box<super::jacobian::JacobianScratch>>,
 }
 
 /// A contact force on a contact frame other than the tip.
@@ -120,6 +122,7 @@ impl<T: Scalar> PlantWorkspace<T> {
             points: Vec::with_capacity(plant.contact_frames.len()),
             jac: vec![T::zero(); 6 * plant.model.nv()],
             mass_inv_jt: vec![T::zero(); 3 * plant.model.nv()],
+            jacobian: None,
         }
     }
 }
@@ -625,6 +628,19 @@ impl ControlledDynamics for Plant {
     }
     fn control_bounds(&self) -> (Vec<f64>, Vec<f64>) {
         Plant::control_bounds(self)
+    }
+    /// In closed form out of contact and without motor lag (`src/plant/jacobian.rs`).
+    fn rhs_jacobian(
+        &self,
+        _t: f64,
+        x: &[f64],
+        u: &[f64],
+        xdot: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+        ws: &mut PlantWorkspace<f64>,
+    ) -> Result<bool> {
+        Plant::rhs_jacobian(self, x, u, xdot, fx, fu, ws)
     }
     /// The wall's force on the tip taken implicit in the tip velocity
     /// (`src/plant/implicit.rs`).

@@ -203,3 +203,47 @@ fn ad_jacobian_equals_central_finite_differences() {
         }
     }
 }
+
+/// The tangent passes of `rnea_derivatives` equal the dual parts of RNEA run on dual numbers,
+/// one direction of `q` or `ν` at a time, on the paper model and random trees.
+#[test]
+fn rnea_derivatives_equal_dual_numbers_through_rnea() {
+    use num_dual::Dual64;
+    let mut rng = Rng(11);
+    for m in models() {
+        let nv = m.nv();
+        let mut ws = Workspace::<f64>::new(&m);
+        let mut wsd = Workspace::<Dual64>::new(&m);
+        let mut tangents = RneaTangents::new(&m);
+        let (mut d_q, mut d_nu) = (vec![0.0; nv * nv], vec![0.0; nv * nv]);
+        for _ in 0..5 {
+            let x = random_state(&mut rng, &m);
+            let (q, nu) = x.split_at(nv);
+            let nudot: Vec<f64> = (0..nv).map(|_| rng.range(-2.0, 2.0)).collect();
+            let mut tau = vec![0.0; nv];
+            rnea(&m, &mut ws, q, nu, &nudot, &mut tau);
+            rnea_derivatives(&m, &ws, nu, &mut tangents, &mut d_q, &mut d_nu);
+            let ad = Dual64::from_re;
+            let nudot_d: Vec<Dual64> = nudot.iter().map(|&v| ad(v)).collect();
+            let mut tau_d = vec![Dual64::from_re(0.0); nv];
+            for j in 0..2 * nv {
+                let mut xd: Vec<Dual64> = x.iter().map(|&v| ad(v)).collect();
+                xd[j] = xd[j].derivative();
+                let (qd, nud) = xd.split_at(nv);
+                rnea(&m, &mut wsd, qd, nud, &nudot_d, &mut tau_d);
+                let column = if j < nv {
+                    &d_q[j * nv..(j + 1) * nv]
+                } else {
+                    &d_nu[(j - nv) * nv..(j - nv + 1) * nv]
+                };
+                for (r, (t, &c)) in tau_d.iter().zip(column).enumerate() {
+                    let e = t.eps;
+                    assert!(
+                        (e - c).abs() < 1e-11 * (1.0 + e.abs()),
+                        "∂τ_{r}/∂x_{j} = {c}, dual numbers {e}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -127,3 +127,68 @@ fn wall_stiffness_sweep_keeps_friction_and_damping() {
     assert_eq!(w.friction_velocity(), w0.friction_velocity());
     assert_eq!((w.point(), w.normal()), (w0.point(), w0.normal()));
 }
+
+/// `Plant::rhs_jacobian` (closed form out of contact) equals the dual parts of `Plant::rhs` on
+/// dual numbers, one direction of `(x, u)` at a time: the paper's quadrotor with random
+/// trees, and a tilted-rotor hexarotor, at random states and commands with a thrust and a
+/// joint torque clamped from outside their bounds.
+#[test]
+fn plant_rhs_jacobian_equals_dual_numbers() {
+    use crate::common::{Rng, random_state, random_tree};
+    use muav::plant::Plant;
+    use muav::vehicle::RotorSet;
+    use num_dual::Dual64;
+    let mut rng = Rng(23);
+    let hexa = RotorSet::hexa_tilted(0.3, 0.5, 1e-5, 2e-7, 900.0).unwrap();
+    let mut plants = vec![];
+    for (n, rotors) in [(1, RotorSet::paper_default()), (3, hexa.clone()), (5, hexa)] {
+        let mut model = random_tree(&mut rng, n);
+        model.links[0].joint.limits.effort = Some(0.5);
+        plants.push(Plant::new(model, rotors, None).unwrap());
+    }
+    for plant in &plants {
+        let (nx, nu) = (plant.n_state(), plant.n_controls());
+        let mut ws = PlantWorkspace::<f64>::new(plant);
+        let mut wsd = PlantWorkspace::<Dual64>::new(plant);
+        let (mut fx, mut fu) = (vec![0.0; nx * nx], vec![0.0; nx * nu]);
+        let mut xdot = vec![0.0; nx];
+        let f_max = plant.rotors().f_max();
+        for trial in 0..4 {
+            let x = random_state(&mut rng, plant.model());
+            let mut u: Vec<f64> = (0..nu).map(|_| rng.range(0.1, 0.9) * f_max).collect();
+            let nr = plant.rotors().len();
+            for t in &mut u[nr..] {
+                *t = rng.range(-0.4, 0.4);
+            }
+            if trial == 1 {
+                u[0] = 1.5 * f_max;
+                u[nr] = -0.8;
+            }
+            let analytic = plant
+                .rhs_jacobian(&x, &u, &mut xdot, &mut fx, &mut fu, &mut ws)
+                .unwrap();
+            assert!(analytic);
+            let mut dxd = vec![Dual64::from_re(0.0); nx];
+            for j in 0..nx + nu {
+                let mut z: Vec<Dual64> = x.iter().chain(&u).map(|&v| Dual64::from_re(v)).collect();
+                z[j] = z[j].derivative();
+                plant
+                    .rhs(0.0, &z[..nx], &z[nx..], &mut dxd, &mut wsd)
+                    .unwrap();
+                let col = if j < nx {
+                    &fx[j * nx..(j + 1) * nx]
+                } else {
+                    &fu[(j - nx) * nx..(j - nx + 1) * nx]
+                };
+                for (r, (d, &c)) in dxd.iter().zip(col).enumerate() {
+                    assert!(
+                        (d.eps - c).abs() < 1e-10 * (1.0 + c.abs()),
+                        "∂f_{r}/∂z_{j} = {c}, dual numbers {}",
+                        d.eps
+                    );
+                    assert!((d.re - xdot[r]).abs() < 1e-12 * (1.0 + d.re.abs()));
+                }
+            }
+        }
+    }
+}
