@@ -4,7 +4,7 @@
 //! `ν̇` ([`rnea_derivatives`]) and `∂ν̇/∂u = M⁻¹ ∂τ/∂u`. A few `f64` passes replace one
 //! right-hand side on dual numbers per direction.
 
-use super::{Plant, PlantWorkspace, v3};
+use super::{Plant, PlantWorkspace, RotorInput, v3};
 use crate::dynamics::{
     ABA_THRESHOLD, RneaTangents, Workspace, crba_solve, rnea_at, rnea_derivatives,
 };
@@ -42,8 +42,8 @@ impl JacobianScratch {
 impl Plant {
     /// `ẋ = f(x, u)` into `xdot` and its Jacobians `∂f/∂x` into `fx` (`nx × nx`) and `∂f/∂u`
     /// into `fu` (`nx × nu`), column-major, where they have a closed form: no motor lag and no
-    /// contact force at the state. Returns `Ok(false)` otherwise (with `xdot` filled), for the
-    /// caller to differentiate [`Plant::rhs`] by dual numbers.
+    /// contact force at the state. Returns `Ok(false)` otherwise, for the caller to
+    /// differentiate [`Plant::rhs`] by dual numbers.
     pub fn rhs_jacobian(
         &self,
         x: &[f64],
@@ -53,10 +53,18 @@ impl Plant {
         fu: &mut [f64],
         ws: &mut PlantWorkspace<f64>,
     ) -> Result<bool> {
-        let obs = self.rhs(0.0, x, u, xdot, ws)?;
-        if self.rotors.n_states() > 0 || obs.contact.in_contact || !ws.points.is_empty() {
+        if self.rotors.n_states() > 0 {
             return Ok(false);
         }
+        // the observation first: in contact the caller differentiates on dual numbers
+        let n = self.model.n_state();
+        let obs = self.observe(x, ws)?;
+        if obs.contact.in_contact || !ws.points.is_empty() {
+            return Ok(false);
+        }
+        let m = self.rotors.len();
+        let thrusts = RotorInput::Thrusts(&u[..m]);
+        self.derivative(x, &[], &obs, thrusts, &u[m..], ws, &mut xdot[..n], &mut [])?;
         let (m, nv) = (&self.model, self.model.nv());
         let (q, nu) = x.split_at(nv);
         let s = ws
