@@ -346,21 +346,13 @@ impl<D: ControlledDynamics> ActionModel<D> {
                 }
             }
             let (xd, ud) = d.zd.split_at(nx);
-            if closed_form {
-                chain_rule(&d.s64.xdot, &d.dfdz, &d.zd, &mut d.sd.xdot);
+            if !self.terminal {
+                if closed_form {
+                    chain_rule(&d.s64.xdot, &d.dfdz, &d.zd, &mut d.sd.xdot);
+                } else {
+                    dyn_.rhs(self.t, xd, ud, &mut d.sd.xdot, &mut d.wsd)?;
+                }
                 advance(
-                    dyn_,
-                    self.integrator,
-                    self.t,
-                    self.dt,
-                    xd,
-                    ud,
-                    &mut d.xnd,
-                    &mut d.sd,
-                    &mut d.wsd,
-                )?;
-            } else if !self.terminal {
-                step(
                     dyn_,
                     self.integrator,
                     self.t,

@@ -62,16 +62,16 @@ impl Plant {
         if obs.contact.in_contact || !ws.points.is_empty() {
             return Ok(false);
         }
-        let m = self.rotors.len();
-        let thrusts = RotorInput::Thrusts(&u[..m]);
-        self.derivative(x, &[], &obs, thrusts, &u[m..], ws, &mut xdot[..n], &mut [])?;
+        let nr = self.rotors.len();
+        let thrusts = RotorInput::Thrusts(&u[..nr]);
+        self.derivative(x, &[], &obs, thrusts, &u[nr..], ws, &mut xdot[..n], &mut [])?;
         let (m, nv) = (&self.model, self.model.nv());
         let (q, nu) = x.split_at(nv);
         let s = ws
             .jacobian
             .get_or_insert_with(|| Box::new(JacobianScratch::new(m)));
         let d = &mut ws.dynamics;
-        // M's factor at the point: the right-hand side's own beyond the arms it solves by ABA
+        // the factor of M: the right-hand side's own, unless it solved by ABA
         if m.n_joints() > ABA_THRESHOLD {
             crba_solve(m, d, nu, &ws.tau)?;
         }
