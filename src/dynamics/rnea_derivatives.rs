@@ -13,7 +13,7 @@
 //! through gravity only (the fictitious base acceleration `−a_g(φ, θ)`; the yaw and the position
 //! do not enter the body-frame equations). With `ν̇₀` the forward dynamics, the derivatives of
 //! the forward dynamics follow as `∂ν̇/∂(q, ν) = −M⁻¹ ∂ID/∂(q, ν)` (Carpentier & Mansard, RSS
-//! 2018), which [`crate::plant::Plant::rhs_jacobian`] uses.
+//! 2018), which the plant's closed-form Jacobian (`src/plant/jacobian.rs`) uses.
 
 use super::Workspace;
 use super::rnea::rnea_passes;

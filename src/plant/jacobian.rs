@@ -14,7 +14,7 @@ use crate::spatial::products::{cross, mat_vec};
 use crate::spatial::{Mat3, Vec3};
 use crate::vehicle::MAX_ROTORS;
 
-/// Buffers of [`Plant::rhs_jacobian`].
+/// Buffers of [`rhs_jacobian`].
 #[derive(Clone, Debug)]
 pub(crate) struct JacobianScratch {
     tangents: RneaTangents,
@@ -39,101 +39,99 @@ impl JacobianScratch {
     }
 }
 
-impl Plant {
-    /// `ẋ = f(x, u)` into `xdot` and its Jacobians `∂f/∂x` into `fx` (`nx × nx`) and `∂f/∂u`
-    /// into `fu` (`nx × nu`), column-major, where they have a closed form: no motor lag and no
-    /// contact force at the state. Returns `Ok(false)` otherwise, for the caller to
-    /// differentiate [`Plant::rhs`] by dual numbers.
-    pub fn rhs_jacobian(
-        &self,
-        x: &[f64],
-        u: &[f64],
-        xdot: &mut [f64],
-        fx: &mut [f64],
-        fu: &mut [f64],
-        ws: &mut PlantWorkspace<f64>,
-    ) -> Result<bool> {
-        if self.rotors.n_states() > 0 {
-            return Ok(false);
-        }
-        // the observation first: in contact the caller differentiates on dual numbers
-        let n = self.model.n_state();
-        let obs = self.observe(x, ws)?;
-        if obs.contact.in_contact || !ws.points.is_empty() {
-            return Ok(false);
-        }
-        let nr = self.rotors.len();
-        let thrusts = RotorInput::Thrusts(&u[..nr]);
-        self.derivative(x, &[], &obs, thrusts, &u[nr..], ws, &mut xdot[..n], &mut [])?;
-        let (m, nv) = (&self.model, self.model.nv());
-        let (q, nu) = x.split_at(nv);
-        let s = ws
-            .jacobian
-            .get_or_insert_with(|| Box::new(JacobianScratch::new(m)));
-        let d = &mut ws.dynamics;
-        // the factor of M: the right-hand side's own, unless it solved by ABA
-        if m.n_joints() > ABA_THRESHOLD {
-            crba_solve(m, d, nu, &ws.tau)?;
-        }
-        // RNEA's passes at the point's ν̇
-        s.nudot.copy_from_slice(&d.nudot);
-        rnea_at(m, d, nu, &s.nudot, &mut s.id);
-        rnea_derivatives(m, d, nu, &mut s.tangents, &mut s.d_q, &mut s.d_nu);
-        let nx = 2 * nv;
-        fx[..nx * nx].fill(0.0);
-        fu.fill(0.0);
-        configuration_rate_jacobian(q, nu, fx, nx);
-        // the yaw's and the position's columns are zero
-        for j in (0..2).chain(6..nx) {
-            let (src, from) = if j < nv {
-                (&s.d_q, j)
-            } else {
-                (&s.d_nu, j - nv)
-            };
-            for (c, &v) in s.col.iter_mut().zip(&src[from * nv..(from + 1) * nv]) {
-                *c = -v;
-            }
-            solve_into(d, &mut s.col, &mut fx[j * nx + nv..(j + 1) * nx]);
-        }
-        self.input_jacobian(u, d, &mut s.col, fu, nx);
-        Ok(true)
+/// `ẋ = f(x, u)` into `xdot` and its Jacobians `∂f/∂x` into `fx` (`nx × nx`) and `∂f/∂u` into
+/// `fu` (`nx × nu`), column-major, where they have a closed form: no motor lag and no contact
+/// force at the state. Returns `Ok(false)` otherwise, for the caller to differentiate
+/// [`Plant::rhs`] by dual numbers.
+pub(crate) fn rhs_jacobian(
+    plant: &Plant,
+    x: &[f64],
+    u: &[f64],
+    xdot: &mut [f64],
+    fx: &mut [f64],
+    fu: &mut [f64],
+    ws: &mut PlantWorkspace<f64>,
+) -> Result<bool> {
+    if plant.rotors.n_states() > 0 {
+        return Ok(false);
     }
+    // the observation first: in contact the caller differentiates on dual numbers
+    let n = plant.model.n_state();
+    let obs = plant.observe(x, ws)?;
+    if obs.contact.in_contact || !ws.points.is_empty() {
+        return Ok(false);
+    }
+    let nr = plant.rotors.len();
+    let thrusts = RotorInput::Thrusts(&u[..nr]);
+    plant.derivative(x, &[], &obs, thrusts, &u[nr..], ws, &mut xdot[..n], &mut [])?;
+    let (m, nv) = (&plant.model, plant.model.nv());
+    let (q, nu) = x.split_at(nv);
+    let s = ws
+        .jacobian
+        .get_or_insert_with(|| Box::new(JacobianScratch::new(m)));
+    let d = &mut ws.dynamics;
+    // the factor of M: the right-hand side's own, unless it solved by ABA
+    if m.n_joints() > ABA_THRESHOLD {
+        crba_solve(m, d, nu, &ws.tau)?;
+    }
+    // RNEA's passes at the point's ν̇
+    s.nudot.copy_from_slice(&d.nudot);
+    rnea_at(m, d, nu, &s.nudot, &mut s.id);
+    rnea_derivatives(m, d, nu, &mut s.tangents, &mut s.d_q, &mut s.d_nu);
+    let nx = 2 * nv;
+    fx[..nx * nx].fill(0.0);
+    fu.fill(0.0);
+    configuration_rate_jacobian(q, nu, fx, nx);
+    // the yaw's and the position's columns are zero
+    for j in (0..2).chain(6..nx) {
+        let (src, from) = if j < nv {
+            (&s.d_q, j)
+        } else {
+            (&s.d_nu, j - nv)
+        };
+        for (c, &v) in s.col.iter_mut().zip(&src[from * nv..(from + 1) * nv]) {
+            *c = -v;
+        }
+        solve_into(d, &mut s.col, &mut fx[j * nx + nv..(j + 1) * nx]);
+    }
+    input_jacobian(plant, u, d, &mut s.col, fu, nx);
+    Ok(true)
+}
 
-    /// `∂ν̇/∂u = M⁻¹ ∂τ/∂u` into the acceleration rows of `fu`: a rotor's column is the body
-    /// wrench of a unit thrust, a joint's the unit torque; zero for a command clamped from
-    /// outside its bounds (a constant, as [`Plant::rhs`] holds it).
-    fn input_jacobian(
-        &self,
-        u: &[f64],
-        d: &mut Workspace<f64>,
-        col: &mut [f64],
-        fu: &mut [f64],
-        nx: usize,
-    ) {
-        let (nr, nv) = (self.rotors.len(), self.model.nv());
-        let f_max = self.rotors.f_max();
-        let mut unit = [0.0; MAX_ROTORS];
-        for i in 0..nr {
-            if !(0.0..=f_max).contains(&u[i]) {
-                continue;
-            }
-            unit[i] = 1.0;
-            let (force, torque) = self.rotors.wrench_of_forces(&unit[..nr]);
-            unit[i] = 0.0;
-            col.fill(0.0);
-            col[..3].copy_from_slice(torque.as_slice());
-            col[3..6].copy_from_slice(force.as_slice());
-            solve_into(d, col, &mut fu[i * nx + nv..(i + 1) * nx]);
+/// `∂ν̇/∂u = M⁻¹ ∂τ/∂u` into the acceleration rows of `fu`: a rotor's column is the body
+/// wrench of a unit thrust, a joint's the unit torque; zero for a command clamped from outside
+/// its bounds (a constant, as [`Plant::rhs`] holds it).
+fn input_jacobian(
+    plant: &Plant,
+    u: &[f64],
+    d: &mut Workspace<f64>,
+    col: &mut [f64],
+    fu: &mut [f64],
+    nx: usize,
+) {
+    let (nr, nv) = (plant.rotors.len(), plant.model.nv());
+    let f_max = plant.rotors.f_max();
+    let mut unit = [0.0; MAX_ROTORS];
+    for i in 0..nr {
+        if !(0.0..=f_max).contains(&u[i]) {
+            continue;
         }
-        for (j, link) in self.model.links.iter().enumerate() {
-            let e = link.joint.limits.effort.unwrap_or(f64::INFINITY);
-            if u[nr + j].abs() > e {
-                continue;
-            }
-            col.fill(0.0);
-            col[6 + j] = 1.0;
-            solve_into(d, col, &mut fu[(nr + j) * nx + nv..(nr + j + 1) * nx]);
+        unit[i] = 1.0;
+        let (force, torque) = plant.rotors.wrench_of_forces(&unit[..nr]);
+        unit[i] = 0.0;
+        col.fill(0.0);
+        col[..3].copy_from_slice(torque.as_slice());
+        col[3..6].copy_from_slice(force.as_slice());
+        solve_into(d, col, &mut fu[i * nx + nv..(i + 1) * nx]);
+    }
+    for (j, link) in plant.model.links.iter().enumerate() {
+        let e = link.joint.limits.effort.unwrap_or(f64::INFINITY);
+        if u[nr + j].abs() > e {
+            continue;
         }
+        col.fill(0.0);
+        col[6 + j] = 1.0;
+        solve_into(d, col, &mut fu[(nr + j) * nx + nv..(nr + j + 1) * nx]);
     }
 }
 

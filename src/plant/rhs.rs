@@ -97,7 +97,7 @@ pub struct PlantWorkspace<T: Scalar> {
     pub(super) jac: Vec<T>,
     /// `M⁻¹ J_linᵀ`, its three columns one after another (the implicit contact step).
     pub(super) mass_inv_jt: Vec<T>,
-    /// Buffers of [`Plant::rhs_jacobian`], made on its first call.
+    /// Buffers of the closed-form Jacobian (`jacobian.rs`), made on its first call.
     pub(super) jacobian: Option<Box<super::jacobian::JacobianScratch>>,
 }
 
@@ -640,7 +640,7 @@ impl ControlledDynamics for Plant {
         fu: &mut [f64],
         ws: &mut PlantWorkspace<f64>,
     ) -> Result<bool> {
-        Plant::rhs_jacobian(self, x, u, xdot, fx, fu, ws)
+        super::jacobian::rhs_jacobian(self, x, u, xdot, fx, fu, ws)
     }
     /// The wall's force on the tip taken implicit in the tip velocity
     /// (`src/plant/implicit.rs`).

@@ -128,13 +128,14 @@ fn wall_stiffness_sweep_keeps_friction_and_damping() {
     assert_eq!((w.point(), w.normal()), (w0.point(), w0.normal()));
 }
 
-/// `Plant::rhs_jacobian` (closed form out of contact) equals the dual parts of `Plant::rhs` on
+/// The plant's `rhs_jacobian` (closed form out of contact) equals the dual parts of `Plant::rhs` on
 /// dual numbers, one direction of `(x, u)` at a time: the paper's quadrotor with random
 /// trees, and a tilted-rotor hexarotor, at random states and commands with a thrust and a
 /// joint torque clamped from outside their bounds.
 #[test]
 fn plant_rhs_jacobian_equals_dual_numbers() {
     use crate::common::{Rng, random_state, random_tree};
+    use muav::dynamics::ControlledDynamics;
     use muav::plant::Plant;
     use muav::vehicle::RotorSet;
     use num_dual::Dual64;
@@ -165,7 +166,7 @@ fn plant_rhs_jacobian_equals_dual_numbers() {
                 u[nr] = -0.8;
             }
             let analytic = plant
-                .rhs_jacobian(&x, &u, &mut xdot, &mut fx, &mut fu, &mut ws)
+                .rhs_jacobian(0.0, &x, &u, &mut xdot, &mut fx, &mut fu, &mut ws)
                 .unwrap();
             assert!(analytic);
             let mut dxd = vec![Dual64::from_re(0.0); nx];
